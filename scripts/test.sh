@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# Sets everything up and runs every test: release suite, ASan+UBSan suite, TSan on the threaded tests, short fuzz runs.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+./scripts/setup.sh
+
+jobs=${VEPRO_JOBS:-$(nproc)}
+fuzz_seconds=${VEPRO_FUZZ_SECONDS:-15}
+
+stage() { printf '\n=== %s ===\n' "$*"; }
+
+stage "release build and tests"
+cmake -S . -B build/release -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build build/release -j "$jobs"
+ctest --test-dir build/release --output-on-failure -j "$jobs"
+
+stage "AddressSanitizer + UndefinedBehaviorSanitizer"
+cmake -S . -B build/asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVEPRO_SANITIZE=address -DVEPRO_BENCH=OFF >/dev/null
+cmake --build build/asan -j "$jobs"
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+  ctest --test-dir build/asan --output-on-failure -j "$jobs" -LE slow
+
+stage "ThreadSanitizer (tests labelled 'threads')"
+cmake -S . -B build/tsan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVEPRO_SANITIZE=thread -DVEPRO_BENCH=OFF >/dev/null
+cmake --build build/tsan -j "$jobs"
+TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 \
+  ctest --test-dir build/tsan --output-on-failure -j "$jobs" -L threads --no-tests=ignore
+
+stage "libFuzzer, ${fuzz_seconds}s per target"
+CC=clang CXX=clang++ cmake -S . -B build/fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVEPRO_FUZZ=ON \
+  -DVEPRO_TESTS=OFF -DVEPRO_BENCH=OFF >/dev/null
+cmake --build build/fuzz -j "$jobs"
+shopt -s nullglob
+for target in build/fuzz/fuzz/*/fuzz_*; do
+  [ -x "$target" ] || continue
+  name=$(basename "$target")
+  component=$(basename "$(dirname "$target")")
+  corpus=$(mktemp -d)
+  seeds=fuzz/$component/corpus/${name#fuzz_}
+  echo "fuzz: $name"
+  "$target" -max_total_time="$fuzz_seconds" -timeout=5 -rss_limit_mb=2048 -print_final_stats=1 \
+    "$corpus" $( [ -d "$seeds" ] && echo "$seeds" ) 2>&1 | tail -n 4
+  rm -rf "$corpus"
+done
+
+stage "all tests passed"
