@@ -1,0 +1,9 @@
+#!/usr/bin/env bash
+# Sets everything up, builds vepro and runs the main job: the Rabbit pocketing case, end to end, into out/rabbit/.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+./scripts/setup.sh
+jobs=${VEPRO_JOBS:-$(nproc)}
+cmake -S . -B build/release -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build build/release -j "$jobs" --target vepro
+exec ./examples/cases/run-all.sh --vepro build/release/cli/vepro --out out rabbit
