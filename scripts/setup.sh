@@ -8,6 +8,7 @@ packages=(
   libeigen3-dev libboost-dev libspdlog-dev libfmt-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libedit-dev                       # line editing for `vepro debug`
+  libpng-dev                        # PNG plots of setpoint streams
   libzstd-dev liblzma-dev zstd xz-utils   # benchmark-only comparison codecs
   libpolyclipping-dev               # test-only: Clipper cross-check of AMOBS
 )
