@@ -36,7 +36,7 @@ find_package(Threads REQUIRED)
 
 # Libraries, in dependency order: the ISA table, the two engines, the assembler, peripherals, the VM.
 # Each folder is one component with its own CMakeLists.txt.
-foreach(component isa object dy10 amobs assembler peripherals vm cases cli)
+foreach(component isa object dy10 amobs assembler peripherals vm cases net cli)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${component}/CMakeLists.txt)
     add_subdirectory(${component})
   endif()
