@@ -1,0 +1,635 @@
+// AMOBS offsets: raw offset loops with adaptive corner arcs (3-23..3-30), grid-hash interference removal,
+// and a global CCO that splits the raw loops at their intersections and links the valid pieces into whole curves.
+#include "amobs.h"
+#include "segment_grid.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+#include <tuple>
+
+namespace vepro::amobs {
+namespace {
+
+using detail::Segment;
+using detail::SegmentGrid;
+
+// Which side of its base set a raw offset point lies on. Closed sets decide by the material region,
+// open sets by travel direction; kCap marks the half circles around an open set's ends.
+enum class Side : std::uint8_t { kClosed, kRight, kLeft, kCap };
+
+struct BaseSet {
+  int index;  // position in the caller's span
+  std::vector<Point> points;
+  bool closed;
+};
+
+// One raw offset loop: the right-hand offset of a cyclic path, before any trimming. Every loop runs with its
+// base curve on its left, so the valid pieces of all loops link consistently at their intersections.
+struct RawLoop {
+  int set;
+  std::vector<Point> points;
+  std::vector<Side> sides;
+};
+
+Point operator-(Point a, Point b) { return {a.x - b.x, a.y - b.y}; }
+Point operator+(Point a, Point b) { return {a.x + b.x, a.y + b.y}; }
+Point operator*(double s, Point a) { return {s * a.x, s * a.y}; }
+double cross(Point a, Point b) { return a.x * b.y - a.y * b.x; }
+double dot(Point a, Point b) { return a.x * b.x + a.y * b.y; }
+bool operator==(Point a, Point b) { return a.x == b.x && a.y == b.y; }
+Point unit(Point a) {
+  const double len = std::hypot(a.x, a.y);
+  return {a.x / len, a.y / len};
+}
+Point right_normal(Point d) { return {d.y, -d.x}; }
+
+double signed_area(const std::vector<Point>& pts) {
+  double twice = 0;
+  for (std::size_t i = 0, n = pts.size(); i < n; ++i) twice += cross(pts[i], pts[(i + 1) % n]);
+  return twice / 2;
+}
+
+std::vector<BaseSet> clean(std::span<const Polyline> sets) {
+  std::vector<BaseSet> out;
+  for (std::size_t s = 0; s < sets.size(); ++s) {
+    BaseSet set{static_cast<int>(s), {}, sets[s].closed};
+    for (std::size_t j = 0; j < sets[s].points.size(); ++j) {
+      const Point p = sets[s].points[j];
+      if (!std::isfinite(p.x) || !std::isfinite(p.y))
+        throw std::invalid_argument("base set " + std::to_string(s) + " point " + std::to_string(j) +
+                                    ": coordinate is not finite");
+      if (set.points.empty() || !(set.points.back() == p)) set.points.push_back(p);
+    }
+    if (set.closed)
+      while (set.points.size() > 1 && set.points.back() == set.points.front()) set.points.pop_back();
+    if (!set.points.empty()) out.push_back(std::move(set));
+  }
+  return out;
+}
+
+bool collinear(const std::vector<Point>& pts) {
+  std::size_t far = 0;
+  double far2 = 0;
+  for (std::size_t i = 1; i < pts.size(); ++i) {
+    const Point d = pts[i] - pts[0];
+    if (dot(d, d) > far2) far2 = dot(d, d), far = i;
+  }
+  if (far2 == 0) return true;
+  const Point u = unit(pts[far] - pts[0]);
+  const double slack = 1e-9 * std::sqrt(far2);
+  return std::all_of(pts.begin(), pts.end(), [&](Point p) { return std::abs(cross(p - pts[0], u)) <= slack; });
+}
+
+class RawBuilder {
+ public:
+  RawBuilder(double radius, double sagitta) : r_(radius) {
+    // Largest arc step whose chord stays within `sagitta` of the circle; never coarser than 45 degrees.
+    step_ = sagitta < r_ ? std::min(std::numbers::pi / 4, 2 * std::acos(1 - sagitta / r_)) : std::numbers::pi / 4;
+    cos_step_ = std::cos(step_);
+  }
+
+  // Right-hand offset of the cyclic path `path` (consecutive points distinct); segment k runs path[k]->path[k+1]
+  // and is labelled seg_side[k]; turnaround vertices get cap arcs.
+  RawLoop loop(int set, const std::vector<Point>& path, const std::vector<Side>& seg_side,
+               const std::vector<bool>& turnaround) const {
+    RawLoop out{set, {}, {}};
+    const std::size_t m = path.size();
+    out.points.reserve(m + m / 2);
+    out.sides.reserve(m + m / 2);
+    if (m == 1) {
+      circle(path[0], seg_side[0], out);
+      return out;
+    }
+    for (std::size_t k = 0; k < m; ++k) {
+      const std::size_t prev = (k + m - 1) % m, next = (k + 1) % m;
+      const Point in = path[k] - path[prev], out_dir = path[next] - path[k];
+      const double shorter = std::min(std::hypot(in.x, in.y), std::hypot(out_dir.x, out_dir.y));
+      corner(path[k], unit(in), unit(out_dir), shorter, seg_side[prev], seg_side[k],
+             turnaround[k] ? Side::kCap : seg_side[k], out);
+    }
+    // Equal neighbours would be zero-length segments; they carry no geometry.
+    std::size_t w = 0;
+    for (std::size_t i = 0; i < out.points.size(); ++i)
+      if (w == 0 || !(out.points[i] == out.points[w - 1])) out.points[w] = out.points[i], out.sides[w++] = out.sides[i];
+    while (w > 1 && out.points[w - 1] == out.points[0]) --w;
+    out.points.resize(w);
+    out.sides.resize(w);
+    return out;
+  }
+
+ private:
+  void emit(Point p, Side side, RawLoop& out) const {
+    out.points.push_back(p);
+    out.sides.push_back(side);
+  }
+
+  void circle(Point c, Side side, RawLoop& out) const {
+    const int n = std::max(8, static_cast<int>(std::ceil(2 * std::numbers::pi / step_)));
+    for (int i = 0; i < n; ++i) {
+      const double a = -2 * std::numbers::pi * i / n;  // clockwise keeps the base point on the left
+      emit({c.x + r_ * std::cos(a), c.y + r_ * std::sin(a)}, side, out);
+    }
+  }
+
+  // The offset points at one base point p between incoming direction d_in and outgoing d_out (unit vectors);
+  // `shorter` is the length of the shorter of the two segments.
+  void corner(Point p, Point d_in, Point d_out, double shorter, Side in_side, Side out_side, Side arc_side,
+              RawLoop& out) const {
+    const Point n_in = right_normal(d_in), n_out = right_normal(d_out);
+    const double turn_sin = cross(d_in, d_out), turn_cos = dot(d_in, d_out);
+    const bool reversal = std::abs(turn_sin) <= 1e-12 && turn_cos < 0;
+    if (turn_sin >= 0 || reversal) {
+      // Left turn: the right side is convex and gets an arc around p (3-23..3-29); a turn within one arc step
+      // is one point on the bisector, the middle of the arc (3-30).
+      if (!reversal && turn_cos >= cos_step_) {
+        emit(p + r_ * unit(n_in + n_out), in_side, out);
+        return;
+      }
+      const double theta = reversal ? std::numbers::pi : std::atan2(turn_sin, turn_cos);
+      const int steps = static_cast<int>(std::ceil(theta / step_));
+      for (int i = 0; i <= steps; ++i) {
+        const double a = theta * i / steps, c = std::cos(a), s = std::sin(a);
+        const Point n{n_in.x * c - n_in.y * s, n_in.x * s + n_in.y * c};
+        emit(p + r_ * n, i == 0 ? in_side : i == steps ? out_side : arc_side, out);
+      }
+    } else if (r_ * turn_sin / (1 + turn_cos) >= -shorter / 2) {
+      // Right turn: the two offset lines meet at the miter point, which trims both locally. It is used only
+      // while it lies within the first half of both segments (r tan(θ/2) <= L/2), so that the raw curve never
+      // runs backwards along an offset line: backwards pieces beyond a segment's end would look valid.
+      emit(p + (r_ / (1 + turn_cos)) * (n_in + n_out), in_side, out);
+    } else {
+      // A sharper turn (or one at short segments) joins the two offset points by the chord, which lies within
+      // r of p and is trimmed globally like any other interference.
+      emit(p + r_ * n_in, in_side, out);
+      emit(p + r_ * n_out, out_side, out);
+    }
+  }
+
+  double r_, step_, cos_step_;
+};
+
+std::vector<RawLoop> raw_loops(const std::vector<BaseSet>& sets, const RawBuilder& builder) {
+  std::vector<RawLoop> loops;
+  for (std::size_t s = 0; s < sets.size(); ++s) {
+    const std::vector<Point>& p = sets[s].points;
+    const std::size_t n = p.size();
+    const int set = static_cast<int>(s);
+    if (sets[s].closed) {
+      // Both sides of a closed set: which one is material is decided later, per linked curve.
+      loops.push_back(builder.loop(set, p, std::vector<Side>(n, Side::kClosed), std::vector<bool>(n, false)));
+      if (n >= 3 && !collinear(p)) {
+        const std::vector<Point> reversed(p.rbegin(), p.rend());
+        loops.push_back(builder.loop(set, reversed, std::vector<Side>(n, Side::kClosed), std::vector<bool>(n, false)));
+      }
+    } else {
+      // An open set is walked there and back: its right side forward, its left side on the way back, with a
+      // cap around each end.
+      std::vector<Point> path(p.begin(), p.end());
+      for (std::size_t k = n - 1; k-- > 1;) path.push_back(p[k]);
+      std::vector<Side> seg_side(path.size(), Side::kLeft);
+      std::fill(seg_side.begin(), seg_side.begin() + static_cast<std::ptrdiff_t>(std::max<std::size_t>(n, 2) - 1),
+                Side::kRight);
+      std::vector<bool> turnaround(path.size(), false);
+      turnaround[0] = true;
+      if (n > 1) turnaround[n - 1] = true;
+      if (n == 1) seg_side[0] = Side::kCap;
+      loops.push_back(builder.loop(set, path, seg_side, turnaround));
+    }
+  }
+  std::erase_if(loops, [](const RawLoop& l) { return l.points.size() < 3; });
+  return loops;
+}
+
+// ---- intersections of the raw loops: lexicographically monotone chains, swept along x ----
+
+struct Chain {
+  std::uint32_t loop, first, count;
+  bool forward;  // segments run in increasing (x, y) order
+  double x0, y0, x1, y1;
+};
+
+struct Port {
+  std::uint32_t loop, seg;
+  double t;
+};
+
+struct Event {
+  Point at;
+  Port port[2];
+  int entering;  // the port whose incoming piece lies outside the other loop's left side: at a valid crossing
+                 // the curve arrives on it and leaves on the other port
+};
+
+bool lex_less(Point a, Point b) { return a.x < b.x || (a.x == b.x && a.y < b.y); }
+
+std::vector<Chain> monotone_chains(const std::vector<RawLoop>& loops) {
+  constexpr std::uint32_t kMaxChain = 32;  // short chains keep the bounding boxes tight
+  std::vector<Chain> chains;
+  for (std::uint32_t l = 0; l < loops.size(); ++l) {
+    const auto& pts = loops[l].points;
+    const std::uint32_t n = static_cast<std::uint32_t>(pts.size());
+    for (std::uint32_t i = 0; i < n;) {
+      const bool forward = lex_less(pts[i], pts[(i + 1) % n]);
+      Chain c{l, i, 0, forward, pts[i].x, pts[i].y, pts[i].x, pts[i].y};
+      while (i < n && c.count < kMaxChain && lex_less(pts[i], pts[(i + 1) % n]) == forward) {
+        const Point b = pts[(i + 1) % n];
+        c.x0 = std::min(c.x0, b.x), c.y0 = std::min(c.y0, b.y), c.x1 = std::max(c.x1, b.x), c.y1 = std::max(c.y1, b.y);
+        ++c.count, ++i;
+      }
+      chains.push_back(c);
+    }
+  }
+  return chains;
+}
+
+// Proper crossing of segments ab and cd; an orientation of exactly zero counts as positive, so a crossing
+// through a shared vertex is found once, on one of the two segments that meet there.
+bool crossing(Point a, Point b, Point c, Point d, double& t, double& u) {
+  const double o1 = cross(b - a, c - a), o2 = cross(b - a, d - a);
+  if ((o1 >= 0) == (o2 >= 0)) return false;
+  const double o3 = cross(d - c, a - c), o4 = cross(d - c, b - c);
+  if ((o3 >= 0) == (o4 >= 0)) return false;
+  t = o3 / (o3 - o4);
+  u = o1 / (o1 - o2);
+  return true;
+}
+
+void chain_pair_crossings(const std::vector<RawLoop>& loops, const Chain& ca, const Chain& cb,
+                          std::vector<Event>& events) {
+  const auto& pa = loops[ca.loop].points;
+  const auto& pb = loops[cb.loop].points;
+  const std::uint32_t na = static_cast<std::uint32_t>(pa.size()), nb = static_cast<std::uint32_t>(pb.size());
+  auto seg = [](const Chain& c, std::uint32_t k, std::uint32_t n) {
+    return (c.first + (c.forward ? k : c.count - 1 - k)) % n;
+  };
+  auto xlo = [](const std::vector<Point>& p, std::uint32_t s, std::uint32_t n) {
+    return std::min(p[s].x, p[(s + 1) % n].x);
+  };
+  auto xhi = [](const std::vector<Point>& p, std::uint32_t s, std::uint32_t n) {
+    return std::max(p[s].x, p[(s + 1) % n].x);
+  };
+  const bool same_loop = ca.loop == cb.loop;
+  std::uint32_t lo = 0;
+  for (std::uint32_t ka = 0; ka < ca.count; ++ka) {
+    const std::uint32_t sa = seg(ca, ka, na);
+    const Point a = pa[sa], b = pa[(sa + 1) % na];
+    const double ax0 = std::min(a.x, b.x), ax1 = std::max(a.x, b.x);
+    const double ay0 = std::min(a.y, b.y), ay1 = std::max(a.y, b.y);
+    while (lo < cb.count && xhi(pb, seg(cb, lo, nb), nb) < ax0) ++lo;
+    for (std::uint32_t kb = lo; kb < cb.count; ++kb) {
+      const std::uint32_t sb = seg(cb, kb, nb);
+      if (xlo(pb, sb, nb) > ax1) break;
+      if (same_loop && (sa == sb || (sa + 1) % na == sb || (sb + 1) % na == sa)) continue;
+      const Point c = pb[sb], d = pb[(sb + 1) % nb];
+      if (std::max(c.y, d.y) < ay0 || std::min(c.y, d.y) > ay1) continue;
+      double t, u;
+      if (crossing(a, b, c, d, t, u))
+        events.push_back({a + t * (b - a), {{ca.loop, sa, t}, {cb.loop, sb, u}}, cross(d - c, a - c) < 0 ? 0 : 1});
+    }
+  }
+}
+
+std::vector<Event> intersections(const std::vector<RawLoop>& loops) {
+  std::vector<Chain> chains = monotone_chains(loops);
+  std::sort(chains.begin(), chains.end(), [](const Chain& a, const Chain& b) {
+    return std::tie(a.x0, a.loop, a.first) < std::tie(b.x0, b.loop, b.first);
+  });
+  std::vector<Event> events;
+  for (std::size_t i = 0; i < chains.size(); ++i)
+    for (std::size_t j = i + 1; j < chains.size() && chains[j].x0 <= chains[i].x1; ++j)
+      if (chains[j].y0 <= chains[i].y1 && chains[i].y0 <= chains[j].y1)
+        chain_pair_crossings(loops, chains[i], chains[j], events);
+  return events;
+}
+
+// ---- CCO: pieces between intersections, their validity, and their linking into whole curves ----
+
+struct Piece {
+  std::uint32_t loop;
+  int from_event = -1, from_port = 0;  // -1: the whole loop is one piece
+  int to_event = -1, to_port = 0;
+  std::uint32_t first_vertex = 0, vertices = 0;  // raw vertices strictly inside the piece
+  bool valid = false;
+  Point probe{};  // a point of the piece, used for the material test
+  int next = -1;  // the piece the boundary continues on
+};
+
+struct Cco {
+  const std::vector<RawLoop>& loops;
+  const std::vector<Event>& events;
+  std::vector<Piece> pieces;
+  std::vector<std::array<int, 2>> in, out;  // per event and port: the piece arriving / leaving there
+
+  Cco(const std::vector<RawLoop>& l, const std::vector<Event>& e)
+      : loops(l), events(e), in(e.size(), {-1, -1}), out(e.size(), {-1, -1}) {
+    std::vector<std::vector<std::pair<int, int>>> on_loop(loops.size());  // (event, port)
+    for (std::size_t e = 0; e < events.size(); ++e)
+      for (int p = 0; p < 2; ++p) on_loop[events[e].port[p].loop].push_back({static_cast<int>(e), p});
+    for (std::uint32_t l = 0; l < loops.size(); ++l) {
+      auto& ports = on_loop[l];
+      const std::uint32_t n = static_cast<std::uint32_t>(loops[l].points.size());
+      if (ports.empty()) {
+        pieces.push_back({l, -1, 0, -1, 0, 0, n});
+        continue;
+      }
+      auto key = [&](const std::pair<int, int>& ep) {
+        const Port& p = events[ep.first].port[ep.second];
+        return std::make_tuple(p.seg, p.t, ep.first, ep.second);
+      };
+      std::sort(ports.begin(), ports.end(), [&](const auto& a, const auto& b) { return key(a) < key(b); });
+      for (std::size_t i = 0; i < ports.size(); ++i) {
+        const auto [fe, fp] = ports[i];
+        const auto [te, tp] = ports[(i + 1) % ports.size()];
+        const std::uint32_t s0 = events[fe].port[fp].seg, s1 = events[te].port[tp].seg;
+        std::uint32_t count = (s1 + n - s0) % n;
+        if (count == 0 && i + 1 == ports.size()) count = n;  // the last piece wraps all the way round
+        out[fe][fp] = in[te][tp] = static_cast<int>(pieces.size());
+        pieces.push_back({l, fe, fp, te, tp, (s0 + 1) % n, count});
+      }
+    }
+  }
+
+  Point vertex(const Piece& p, std::uint32_t i) const {
+    const auto& pts = loops[p.loop].points;
+    return pts[(p.first_vertex + i) % pts.size()];
+  }
+
+  // A point at fractional position f along the piece's polyline [from, interior vertices..., to].
+  Point along(const Piece& p, double f) const {
+    auto node = [&](std::uint32_t i) {
+      if (p.from_event < 0) return vertex(p, i);
+      if (i == 0) return events[p.from_event].at;
+      if (i > p.vertices) return events[p.to_event].at;
+      return vertex(p, i - 1);
+    };
+    const std::uint32_t i = static_cast<std::uint32_t>(f);
+    const double t = f - i;
+    return node(i) + t * (node(i + 1) - node(i));
+  }
+
+  // AMOBS' removal of invalid boundary points, applied to samples: a piece is valid or not as a whole, so its
+  // middle (and quartiles, by majority) decide.
+  void classify(const SegmentGrid& grid, double reach) {
+    for (Piece& p : pieces) {
+      const double span = p.from_event < 0 ? p.vertices : p.vertices + 1.0;
+      const int count = p.vertices >= 3 ? 3 : 1;
+      int votes = 0;
+      for (int q = 1; q <= count; ++q) {
+        const Point s = along(p, span * q / (count + 1));
+        votes += grid.any_within(s, reach) ? -1 : 1;
+        if (q == (count + 1) / 2) p.probe = s;
+      }
+      p.valid = votes > 0;
+    }
+  }
+
+  // The signed clearance of a piece's middle beyond `reach`, for deciding conflicting evidence at a crossing.
+  double clearance(const Piece& p, const SegmentGrid& grid, double reach) const {
+    return grid.nearest(p.probe) - reach;
+  }
+
+  // At a crossing only one pair can be on the boundary: the entering port's incoming piece and the other port's
+  // outgoing piece (that keeps the swept region on the left). It is linked when the pair is valid; when its
+  // two pieces disagree (a tangential crossing within the tolerance), the clearer one decides.
+  void link(const SegmentGrid& grid, double reach) {
+    for (std::size_t e = 0; e < events.size(); ++e) {
+      const int from = in[e][events[e].entering], to = out[e][1 - events[e].entering];
+      const bool valid = pieces[from].valid && pieces[to].valid;
+      const bool disputed = pieces[from].valid != pieces[to].valid;
+      if (valid || (disputed && clearance(pieces[from], grid, reach) + clearance(pieces[to], grid, reach) > 0)) {
+        pieces[from].next = to;
+      }
+    }
+    for (std::size_t i = 0; i < pieces.size(); ++i)
+      if (pieces[i].from_event < 0 && pieces[i].valid) pieces[i].next = static_cast<int>(i);
+  }
+};
+
+// A point of a linked curve before the sides are applied.
+struct CurvePoint {
+  Point at;
+  bool keep;
+  std::uint64_t key;  // (raw loop, raw vertex) it derives from; an intersection point takes its segment's start
+};
+std::uint64_t key_of(std::uint32_t loop, std::uint32_t vertex) { return (std::uint64_t{loop} << 32) | vertex; }
+
+struct Candidate {
+  int set;
+  std::uint64_t key;
+  Polyline curve;
+};
+
+class Assembler {
+ public:
+  Assembler(const std::vector<BaseSet>& sets, const std::vector<RawLoop>& loops, const std::vector<Event>& events,
+            const SegmentGrid& grid, double radius)
+      : sets_(sets), loops_(loops), events_(events), grid_(grid), outside_(radius > 0) {}
+
+  // One closed boundary curve (a cycle of linked pieces): kept whole, in runs (open sets), or not at all.
+  void add(const Cco& cco, const std::vector<int>& cycle) {
+    // The material test is the same for the whole curve: it never crosses a base curve.
+    bool has_closed = false;
+    for (int pi : cycle) has_closed |= has_side(cco.pieces[pi], Side::kClosed);
+    inside_ = has_closed && grid_.inside(cco.pieces[cycle.front()].probe);
+
+    std::vector<CurvePoint> pts;
+    for (std::size_t c = 0; c < cycle.size(); ++c) {
+      const Piece& p = cco.pieces[cycle[c]];
+      const auto& loop = loops_[p.loop];
+      const std::uint32_t n = static_cast<std::uint32_t>(loop.points.size());
+      if (p.from_event >= 0) {
+        // A crossing point is kept when either of the segments meeting there is.
+        const Port& from = events_[p.from_event].port[p.from_port];
+        const Piece& prev = cco.pieces[cycle[(c + cycle.size() - 1) % cycle.size()]];
+        const bool keep = segment_keep(from) || segment_keep(events_[prev.to_event].port[prev.to_port]);
+        pts.push_back({events_[p.from_event].at, keep, key_of(from.loop, from.seg)});
+      }
+      for (std::uint32_t i = 0; i < p.vertices; ++i) {
+        const std::uint32_t v = (p.first_vertex + i) % n;
+        pts.push_back({loop.points[v], keep_side(loop.sides[v]), key_of(p.loop, v)});
+      }
+    }
+    std::erase_if(pts, [&, prev = Point{NAN, NAN}](const CurvePoint& q) mutable {
+      const bool same = q.at == prev;
+      prev = q.at;
+      return same;
+    });
+    while (pts.size() > 1 && pts.back().at == pts.front().at) pts.pop_back();
+    if (std::all_of(pts.begin(), pts.end(), [](const CurvePoint& q) { return q.keep; })) {
+      add_closed(std::move(pts));
+      return;
+    }
+    // Start at a dropped point so that every kept run is contiguous.
+    const auto drop = std::find_if(pts.begin(), pts.end(), [](const CurvePoint& q) { return !q.keep; });
+    std::rotate(pts.begin(), drop, pts.end());
+    for (std::size_t i = 0; i < pts.size();) {
+      if (!pts[i].keep) {
+        ++i;
+        continue;
+      }
+      std::size_t j = i;
+      while (j < pts.size() && pts[j].keep) ++j;
+      add_open({pts.begin() + static_cast<std::ptrdiff_t>(i), pts.begin() + static_cast<std::ptrdiff_t>(j)});
+      i = j;
+    }
+  }
+
+  std::vector<Polyline> take() {
+    std::sort(candidates_.begin(), candidates_.end(),
+              [](const Candidate& a, const Candidate& b) { return std::tie(a.set, a.key) < std::tie(b.set, b.key); });
+    std::vector<Polyline> out;
+    for (Candidate& c : candidates_) out.push_back(std::move(c.curve));
+    return out;
+  }
+
+ private:
+  bool has_side(const Piece& p, Side side) const {
+    const auto& sides = loops_[p.loop].sides;
+    for (std::uint32_t i = 0; i < std::max<std::uint32_t>(p.vertices, 1); ++i)
+      if (sides[(p.first_vertex + i) % sides.size()] == side) return true;
+    return false;
+  }
+
+  bool keep_side(Side s) const {
+    switch (s) {
+      case Side::kClosed: return inside_ != outside_;
+      case Side::kRight: return outside_;
+      case Side::kLeft: return !outside_;
+      case Side::kCap: return false;
+    }
+    return false;
+  }
+  bool segment_keep(const Port& p) const {
+    const auto& sides = loops_[p.loop].sides;
+    return keep_side(sides[p.seg]) && keep_side(sides[(p.seg + 1) % sides.size()]);
+  }
+
+  int set_of(std::uint64_t key) const { return loops_[key >> 32].set; }
+  Side side_of(std::uint64_t key) const { return loops_[key >> 32].sides[key & 0xffffffffu]; }
+
+  // Open sets' left-side points were generated walking back; they are reversed to follow the travel direction.
+  bool mostly_left(const std::vector<CurvePoint>& pts) const {
+    std::ptrdiff_t balance = 0;
+    for (const CurvePoint& q : pts) balance += side_of(q.key) == Side::kLeft ? 1 : side_of(q.key) == Side::kRight ? -1 : 0;
+    return balance > 0;
+  }
+
+  static std::uint64_t min_key(const std::vector<CurvePoint>& pts) {
+    return std::min_element(pts.begin(), pts.end(), [](const CurvePoint& a, const CurvePoint& b) {
+             return a.key < b.key;
+           })->key;
+  }
+
+  void add_closed(std::vector<CurvePoint> pts) {
+    if (pts.size() < 3) return;
+    const std::uint64_t key = min_key(pts);
+    const int set = set_of(key);
+    std::vector<Point> curve;
+    curve.reserve(pts.size());
+    for (const CurvePoint& q : pts) curve.push_back(q.at);
+    bool reverse;
+    if (side_of(key) == Side::kClosed) {
+      const double base_area = signed_area(sets_[set].points);
+      reverse = (signed_area(curve) < 0) != (base_area < 0);
+    } else {
+      reverse = mostly_left(pts);
+    }
+    // Start at the point derived from the earliest base point, whatever the direction.
+    const auto start = std::find_if(pts.begin(), pts.end(), [&](const CurvePoint& q) { return q.key == key; });
+    std::rotate(curve.begin(), curve.begin() + (start - pts.begin()), curve.end());
+    if (reverse) std::reverse(curve.begin() + 1, curve.end());
+    candidates_.push_back({sets_[set].index, key, {std::move(curve), true}});
+  }
+
+  void add_open(std::vector<CurvePoint> pts) {
+    if (pts.size() < 2) return;
+    const std::uint64_t key = min_key(pts);
+    std::vector<Point> curve;
+    for (const CurvePoint& q : pts) curve.push_back(q.at);
+    if (mostly_left(pts)) std::reverse(curve.begin(), curve.end());
+    candidates_.push_back({sets_[set_of(key)].index, key, {std::move(curve), false}});
+  }
+
+  const std::vector<BaseSet>& sets_;
+  const std::vector<RawLoop>& loops_;
+  const std::vector<Event>& events_;
+  const SegmentGrid& grid_;
+  bool outside_;
+  bool inside_ = false;
+  std::vector<Candidate> candidates_;
+};
+
+void check_options(double radius, const Options& options) {
+  if (!std::isfinite(radius)) throw std::invalid_argument("offset radius is not finite");
+  if (!(options.tolerance > 0) || !std::isfinite(options.tolerance))
+    throw std::invalid_argument("tolerance must be a positive number of counts");
+  if (options.grid < 1 || options.grid > 65536) throw std::invalid_argument("grid must be 1..65536 cells per side");
+}
+
+}  // namespace
+
+namespace detail {
+SegmentGrid base_grid(std::span<const Polyline> base_sets, const Options& options) {
+  std::vector<Segment> segments;
+  for (const BaseSet& s : clean(base_sets)) {
+    const std::size_t n = s.points.size();
+    if (n == 1) segments.push_back({s.points[0], s.points[0], false});
+    const std::size_t count = s.closed && n > 2 ? n : n - 1;
+    for (std::size_t i = 0; i < count; ++i) segments.push_back({s.points[i], s.points[(i + 1) % n], s.closed});
+    if (s.closed && n == 2) segments.push_back({s.points[1], s.points[0], true});
+  }
+  return SegmentGrid(std::move(segments), options.grid);
+}
+}  // namespace detail
+
+std::vector<Polyline> offset(std::span<const Polyline> base_sets, double radius, const Options& options) {
+  check_options(radius, options);
+  const std::vector<BaseSet> sets = clean(base_sets);
+  if (radius == 0) {
+    std::vector<Polyline> same;
+    for (const BaseSet& s : sets) same.push_back({s.points, s.closed});
+    return same;
+  }
+  const double r = std::abs(radius);
+  const SegmentGrid grid = detail::base_grid(base_sets, options);
+  const std::vector<RawLoop> loops = raw_loops(sets, RawBuilder(r, options.tolerance / 4));
+  const std::vector<Event> events = intersections(loops);
+
+  Cco cco(loops, events);
+  // Interference margin: ε, but never more than half the radius, so that tiny radii still trim.
+  const double reach = r - std::min(options.tolerance, r / 2);
+  cco.classify(grid, reach);
+  cco.link(grid, reach);
+
+  if (getenv("AMOBS_DEBUG")) {
+    fprintf(stderr, "loops %zu events %zu pieces %zu\n", loops.size(), events.size(), cco.pieces.size());
+    for (size_t i = 0; i < cco.pieces.size(); ++i) { auto& p = cco.pieces[i];
+      Point a = p.from_event >= 0 ? events[p.from_event].at : Point{0,0}; Point b = p.to_event >= 0 ? events[p.to_event].at : Point{0,0};
+      fprintf(stderr, "piece %zu loop %u fe %d fp %d te %d tp %d nv %u valid %d next %d (%.0f,%.0f)->(%.0f,%.0f)\n", i, p.loop, p.from_event, p.from_port, p.to_event, p.to_port, p.vertices, p.valid, p.next, a.x,a.y,b.x,b.y); }
+  }
+  Assembler assembler(sets, loops, events, grid, radius);
+  // Every boundary curve is a cycle of linked pieces. A chain that does not close is discarded: it can only be
+  // made of pieces misjudged within the tolerance (the tests compare loop counts with Clipper).
+  std::vector<bool> done(cco.pieces.size(), false);
+  for (std::size_t start = 0; start < cco.pieces.size(); ++start) {
+    if (done[start] || cco.pieces[start].next < 0) continue;
+    std::vector<int> chain;
+    int at = static_cast<int>(start);
+    while (at >= 0 && !done[at]) {
+      done[at] = true;
+      chain.push_back(at);
+      at = cco.pieces[at].next;
+    }
+    if (at == static_cast<int>(start)) assembler.add(cco, chain);
+  }
+  return assembler.take();
+}
+
+}  // namespace vepro::amobs

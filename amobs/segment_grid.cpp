@@ -1,0 +1,138 @@
+// Uniform grid hash over the base segments (thesis §3.5: grid search, default 256x256).
+#include "segment_grid.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace vepro::amobs::detail {
+
+double distance_squared(Point q, const Segment& s) {
+  const double dx = s.b.x - s.a.x, dy = s.b.y - s.a.y;
+  const double len2 = dx * dx + dy * dy;
+  double t = len2 > 0 ? ((q.x - s.a.x) * dx + (q.y - s.a.y) * dy) / len2 : 0.0;
+  t = std::clamp(t, 0.0, 1.0);
+  const double ex = s.a.x + t * dx - q.x, ey = s.a.y + t * dy - q.y;
+  return ex * ex + ey * ey;
+}
+
+SegmentGrid::SegmentGrid(std::vector<Segment> segments, int cells_per_side) : segments_(std::move(segments)) {
+  if (segments_.size() >= std::numeric_limits<std::uint32_t>::max())
+    throw std::invalid_argument("too many base points for the grid hash");
+  if (segments_.empty()) {
+    cell_start_.assign(2, 0);
+    return;
+  }
+  double x1 = -std::numeric_limits<double>::infinity(), y1 = x1;
+  x0_ = y0_ = std::numeric_limits<double>::infinity();
+  for (const Segment& s : segments_) {
+    x0_ = std::min({x0_, s.a.x, s.b.x});
+    y0_ = std::min({y0_, s.a.y, s.b.y});
+    x1 = std::max({x1, s.a.x, s.b.x});
+    y1 = std::max({y1, s.a.y, s.b.y});
+  }
+  const double extent = std::max(x1 - x0_, y1 - y0_);
+  cell_ = extent > 0 ? extent / cells_per_side : 1.0;
+  nx_ = std::clamp(static_cast<int>(std::ceil((x1 - x0_) / cell_)), 1, cells_per_side);
+  ny_ = std::clamp(static_cast<int>(std::ceil((y1 - y0_) / cell_)), 1, cells_per_side);
+
+  // Every cell a segment passes through (row by row), so long segments do not flood their bounding box.
+  const double slack = cell_ * 1e-9;
+  auto for_each_cell = [&](const Segment& s, auto&& visit) {
+    const double ylo = std::min(s.a.y, s.b.y), yhi = std::max(s.a.y, s.b.y);
+    for (int cy = row(ylo - slack), last = row(yhi + slack); cy <= last; ++cy) {
+      double xlo = std::min(s.a.x, s.b.x), xhi = std::max(s.a.x, s.b.x);
+      if (s.b.y != s.a.y) {
+        const double band0 = y0_ + cy * cell_ - slack, band1 = y0_ + (cy + 1) * cell_ + slack;
+        const double t0 = std::clamp((band0 - s.a.y) / (s.b.y - s.a.y), 0.0, 1.0);
+        const double t1 = std::clamp((band1 - s.a.y) / (s.b.y - s.a.y), 0.0, 1.0);
+        const double xa = s.a.x + t0 * (s.b.x - s.a.x), xb = s.a.x + t1 * (s.b.x - s.a.x);
+        xlo = std::min(xa, xb);
+        xhi = std::max(xa, xb);
+      }
+      for (int cx = column(xlo - slack), end = column(xhi + slack); cx <= end; ++cx) visit(cy * nx_ + cx);
+    }
+  };
+  cell_start_.assign(static_cast<std::size_t>(nx_) * ny_ + 1, 0);
+  for (const Segment& s : segments_) for_each_cell(s, [&](int c) { ++cell_start_[c + 1]; });
+  for (std::size_t c = 1; c < cell_start_.size(); ++c) cell_start_[c] += cell_start_[c - 1];
+  entries_.resize(cell_start_.back());
+  std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+  for (std::uint32_t i = 0; i < segments_.size(); ++i)
+    for_each_cell(segments_[i], [&](int c) { entries_[fill[c]++] = i; });
+}
+
+int SegmentGrid::column(double x) const {
+  return std::clamp(static_cast<int>(std::floor((x - x0_) / cell_)), 0, nx_ - 1);
+}
+int SegmentGrid::row(double y) const { return std::clamp(static_cast<int>(std::floor((y - y0_) / cell_)), 0, ny_ - 1); }
+
+double SegmentGrid::cell_distance_squared(Point q, int cx, int cy) const {
+  const double lx = x0_ + cx * cell_, ly = y0_ + cy * cell_;
+  const double dx = std::max({lx - q.x, 0.0, q.x - (lx + cell_)});
+  const double dy = std::max({ly - q.y, 0.0, q.y - (ly + cell_)});
+  return dx * dx + dy * dy;
+}
+
+bool SegmentGrid::any_within(Point q, double reach) const {
+  if (reach <= 0 || segments_.empty()) return false;
+  const double reach2 = reach * reach;
+  for (int cy = row(q.y - reach), y1 = row(q.y + reach); cy <= y1; ++cy)
+    for (int cx = column(q.x - reach), x1 = column(q.x + reach); cx <= x1; ++cx) {
+      const int c = cy * nx_ + cx;
+      if (cell_start_[c] == cell_start_[c + 1] || cell_distance_squared(q, cx, cy) >= reach2) continue;
+      for (std::uint32_t e = cell_start_[c]; e < cell_start_[c + 1]; ++e)
+        if (distance_squared(q, segments_[entries_[e]]) < reach2) return true;
+    }
+  return false;
+}
+
+double SegmentGrid::nearest(Point q) const {
+  double best2 = std::numeric_limits<double>::infinity();
+  auto visit = [&](int cx, int cy) {
+    if (cx < 0 || cy < 0 || cx >= nx_ || cy >= ny_) return;
+    const int c = cy * nx_ + cx;
+    if (cell_start_[c] == cell_start_[c + 1] || cell_distance_squared(q, cx, cy) >= best2) return;
+    for (std::uint32_t e = cell_start_[c]; e < cell_start_[c + 1]; ++e)
+      best2 = std::min(best2, distance_squared(q, segments_[entries_[e]]));
+  };
+  const int qx = column(q.x), qy = row(q.y);
+  // Ring k holds the cells at Chebyshev distance k from q's (clamped) cell, all at least (k-1) cells away.
+  for (int k = 0; k <= std::max(nx_, ny_); ++k) {
+    const double bound = (k - 1) * cell_;
+    if (bound > 0 && best2 <= bound * bound) break;
+    if (k == 0) {
+      visit(qx, qy);
+      continue;
+    }
+    for (int cx = qx - k; cx <= qx + k; ++cx) {
+      visit(cx, qy - k);
+      visit(cx, qy + k);
+    }
+    for (int cy = qy - k + 1; cy <= qy + k - 1; ++cy) {
+      visit(qx - k, cy);
+      visit(qx + k, cy);
+    }
+  }
+  return std::sqrt(best2);
+}
+
+bool SegmentGrid::inside(Point q) const {
+  if (segments_.empty() || q.y < y0_ || q.y > y0_ + ny_ * cell_) return false;
+  // Horizontal ray to +x through q's row; a crossing counts only in the cell that holds it, once.
+  bool in = false;
+  const int cy = row(q.y);
+  for (int cx = column(q.x); cx < nx_; ++cx) {
+    const int c = cy * nx_ + cx;
+    for (std::uint32_t e = cell_start_[c]; e < cell_start_[c + 1]; ++e) {
+      const Segment& s = segments_[entries_[e]];
+      if (!s.bounds_region || (s.a.y > q.y) == (s.b.y > q.y)) continue;
+      const double x = s.a.x + (q.y - s.a.y) * (s.b.x - s.a.x) / (s.b.y - s.a.y);
+      if (x > q.x && column(x) == cx) in = !in;
+    }
+  }
+  return in;
+}
+
+}  // namespace vepro::amobs::detail

@@ -1,0 +1,76 @@
+// `vepro asm`: assembles a .vasm source into a .vbin object file, optionally with a listing.
+#include "command.h"
+
+#include "assembler/assembler.h"
+#include "object/vbin.h"
+
+#include <cstdio>
+#include <iostream>
+
+namespace vepro::cli {
+namespace {
+
+struct AsmOptions {
+  std::string input;
+  std::string output;
+  std::string listing;
+  std::vector<std::string> include_dirs;
+};
+
+bool write_file(const std::string& path, const void* data, size_t size) {
+  std::FILE* f = std::fopen(path.c_str(), "wb");
+  if (!f) return false;
+  const bool ok = std::fwrite(data, 1, size, f) == size;
+  return std::fclose(f) == 0 && ok;
+}
+
+std::string default_output(const std::string& input) {
+  const size_t dot = input.rfind('.');
+  const size_t slash = input.rfind('/');
+  const bool has_extension = dot != std::string::npos && (slash == std::string::npos || dot > slash);
+  return (has_extension ? input.substr(0, dot) : input) + ".vbin";
+}
+
+int run(const AsmOptions& o) {
+  assembler::Options options;
+  options.include_dirs = o.include_dirs;
+  options.listing = !o.listing.empty();
+  const assembler::Result result = assembler::assemble_file(o.input, options);
+  for (const assembler::Diagnostic& d : result.diagnostics) std::cerr << assembler::format(d);
+  if (!result.ok()) {
+    const size_t errors = result.error_count();
+    std::cerr << "vepro asm: error: " << o.input << ": " << errors << (errors == 1 ? " error" : " errors") << ", no output written\n";
+    return kExitInputError;
+  }
+  const std::string output = o.output.empty() ? default_output(o.input) : o.output;
+  const std::vector<std::byte> bytes = object::write(*result.program);
+  if (!write_file(output, bytes.data(), bytes.size())) {
+    std::cerr << "vepro asm: error: " << output << ": cannot write the object file\n";
+    return kExitInputError;
+  }
+  if (!o.listing.empty() && !write_file(o.listing, result.listing.data(), result.listing.size())) {
+    std::cerr << "vepro asm: error: " << o.listing << ": cannot write the listing\n";
+    return kExitInputError;
+  }
+  return kExitOk;
+}
+
+RegisterCommand reg{10, [](CLI::App& app, int& rc) {
+  static AsmOptions options;
+  auto* sub = app.add_subcommand("asm", "Assemble a VEPRO source (.vasm) into an object file (.vbin)");
+  sub->add_option("source", options.input, "source file")->required();
+  sub->add_option("-o,--output", options.output, "object file (default: the source name with .vbin)");
+  sub->add_option("-l,--listing", options.listing, "write a listing: address, encoding words, source line");
+  sub->add_option("-I,--include", options.include_dirs, "directory searched by INCLUDE, DATAFILE and DY10FILE");
+  sub->callback([&rc] {
+    try {
+      rc = run(options);
+    } catch (const std::exception& e) {
+      std::cerr << "vepro asm: error: " << options.input << ": " << e.what() << '\n';
+      rc = kExitInternal;
+    }
+  });
+}};
+
+}  // namespace
+}  // namespace vepro::cli

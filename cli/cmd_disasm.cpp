@@ -1,0 +1,60 @@
+// `vepro disasm`: prints a .vbin object file as source that reassembles to the identical file.
+#include "command.h"
+
+#include "assembler/assembler.h"
+#include "assembler/disassembler.h"
+#include "object/vbin.h"
+
+#include <cstdio>
+#include <iostream>
+
+namespace vepro::cli {
+namespace {
+
+struct DisasmOptions {
+  std::string input;
+  std::string output;
+};
+
+int run(const DisasmOptions& o) {
+  auto bytes = assembler::read_whole_file(o.input);
+  if (!bytes) {
+    std::cerr << "vepro disasm: error: " << o.input << ": cannot read the file\n";
+    return kExitInputError;
+  }
+  auto program = object::read(std::as_bytes(std::span(bytes->data(), bytes->size())));
+  if (!program) {
+    std::cerr << "vepro disasm: error: " << o.input << ": " << program.error().message() << '\n';
+    return kExitInputError;
+  }
+  const std::string text = assembler::disassemble(*program);
+  if (o.output.empty()) {
+    std::cout << text;
+    return std::cout.flush() ? kExitOk : kExitInputError;
+  }
+  std::FILE* f = std::fopen(o.output.c_str(), "wb");
+  const bool ok = f && std::fwrite(text.data(), 1, text.size(), f) == text.size();
+  if (!f || std::fclose(f) != 0 || !ok) {
+    std::cerr << "vepro disasm: error: " << o.output << ": cannot write the source\n";
+    return kExitInputError;
+  }
+  return kExitOk;
+}
+
+RegisterCommand reg{20, [](CLI::App& app, int& rc) {
+  static DisasmOptions options;
+  auto* sub = app.add_subcommand("disasm", "Disassemble an object file (.vbin) into source that reassembles identically");
+  sub->add_option("object", options.input, "object file")->required();
+  sub->add_option("-o,--output", options.output, "source file to write (default: standard output)");
+  sub->callback([&rc] {
+    try {
+      rc = run(options);
+    } catch (const std::exception& e) {
+      std::cerr << "vepro disasm: error: " << options.input << ": " << e.what() << '\n';
+      rc = kExitInternal;
+    }
+  });
+}};
+
+}  // namespace
+}  // namespace vepro::cli

@@ -1,0 +1,299 @@
+// `vepro dy10 encode|decode|info`: CSV trajectories to ΔY10 images and containers, back, and their statistics.
+#include "command.h"
+#include "dy10/container.h"
+#include "dy10/dy10.h"
+#include "dy10/stream.h"
+
+#include <fmt/format.h>
+
+#include <charconv>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+namespace vepro::cli {
+namespace {
+
+namespace dy = vepro::dy10;
+
+// A refusal of the user's input, already naming the file and the place in it.
+struct InputError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+std::string trim(std::string_view s) {
+  const auto first = s.find_first_not_of(" \t\r");
+  if (first == std::string_view::npos) return {};
+  return std::string(s.substr(first, s.find_last_not_of(" \t\r") - first + 1));
+}
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> fields;
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t comma = line.find(',', start);
+    fields.push_back(trim(std::string_view(line).substr(start, comma - start)));
+    if (comma == std::string::npos) return fields;
+    start = comma + 1;
+  }
+}
+
+// A CSV with a header row of names and one int64 per field; blank lines are skipped.
+std::vector<dy::Axis> read_csv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(fmt::format("{}: cannot open for reading", path));
+  std::vector<dy::Axis> columns;
+  std::string line;
+  for (uint64_t number = 1; std::getline(in, line); ++number) {
+    if (trim(line).empty()) continue;
+    const std::vector<std::string> fields = split(line);
+    if (columns.empty()) {
+      for (const std::string& name : fields) {
+        if (name.empty()) throw InputError(fmt::format("{}:{}: the header row has an empty column name", path, number));
+        columns.push_back({name, {}});
+      }
+      continue;
+    }
+    if (fields.size() != columns.size())
+      throw InputError(fmt::format("{}:{}: {} fields, the header has {}", path, number, fields.size(), columns.size()));
+    for (std::size_t c = 0; c < fields.size(); ++c) {
+      int64_t value = 0;
+      const std::string& f = fields[c];
+      const auto [end, ec] = std::from_chars(f.data(), f.data() + f.size(), value);
+      if (ec != std::errc{} || end != f.data() + f.size() || f.empty())
+        throw InputError(fmt::format("{}:{}: column {} ('{}'): '{}' is not a 64-bit integer", path, number, c + 1,
+                                     columns[c].name, f));
+      columns[c].samples.push_back(value);
+    }
+  }
+  if (in.bad()) throw InputError(fmt::format("{}: read error", path));
+  if (columns.empty()) throw InputError(fmt::format("{}: no header row", path));
+  return columns;
+}
+
+void write_text(const std::string& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  if (!out) throw InputError(fmt::format("{}: cannot open for writing", path));
+  out << text;
+  if (!out.flush()) throw InputError(fmt::format("{}: write error", path));
+}
+
+std::optional<int> parse_order(const std::string& text) {
+  if (text == "auto") return std::nullopt;
+  int order = -1;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), order);
+  if (ec != std::errc{} || end != text.data() + text.size() || order < 0 || order > dy::kMaxOrder)
+    throw UsageError(fmt::format("--order {}: expected 0..{} or auto", text, dy::kMaxOrder));
+  return order;
+}
+
+struct EncodeOptions {
+  std::string input, output, order = "auto", axis;
+};
+
+void encode_file(const EncodeOptions& o) {
+  const std::optional<int> order = parse_order(o.order);
+  std::vector<dy::Axis> columns = read_csv(o.input);
+  if (!o.axis.empty()) {
+    const auto it = std::find_if(columns.begin(), columns.end(), [&](const dy::Axis& a) { return a.name == o.axis; });
+    if (it == columns.end()) throw InputError(fmt::format("{}: no column named '{}'", o.input, o.axis));
+    columns = {std::move(*it)};
+  }
+  std::vector<uint32_t> words;
+  try {
+    // One column is one bare image as in the contract; more need the container.
+    if (columns.size() == 1)
+      words = order ? dy::encode(columns[0].samples, *order) : dy::encode_auto(columns[0].samples);
+    else
+      words = dy::write_container(columns, order);
+  } catch (const dy::Error& e) {
+    throw InputError(fmt::format("{}: {}", o.input, e.what()));
+  }
+  dy::write_word_file(o.output, words);
+}
+
+// The axes of a bare image (named "y") or of a container.
+std::vector<dy::ContainerAxis> read_axes(const std::string& path, const std::vector<uint32_t>& words) {
+  try {
+    if (dy::is_container(words)) return dy::read_container(words);
+    dy::Decoded decoded = dy::decode(words);
+    if (decoded.words_used != words.size())
+      throw dy::Error(fmt::format("word {}: {} words of trailing garbage after the image", decoded.words_used,
+                                  words.size() - decoded.words_used));
+    return {{"y", std::move(decoded.samples), {std::span<const uint32_t>(words)}}};
+  } catch (const dy::Error& e) {
+    throw InputError(fmt::format("{}: {}", path, e.what()));
+  }
+}
+
+std::vector<int64_t> read_feed_profile(const std::string& path) {
+  std::vector<dy::Axis> columns = read_csv(path);
+  if (columns.size() != 1)
+    throw InputError(fmt::format("{}: a feed profile has one column, this one has {}", path, columns.size()));
+  return std::move(columns[0].samples);
+}
+
+struct DecodeOptions {
+  std::string input, output, feed_profile;
+  std::optional<int64_t> feed_const;
+  int64_t f_max = 100;
+};
+
+void decode_file(const DecodeOptions& o) {
+  const std::vector<uint32_t> words = dy::read_word_file(o.input);
+  const std::vector<dy::ContainerAxis> axes = read_axes(o.input, words);
+  std::string csv;
+  for (std::size_t a = 0; a < axes.size(); ++a) csv += (a ? "," : "") + axes[a].name;
+  csv += '\n';
+  auto row = [&](auto&& value_of) {
+    for (std::size_t a = 0; a < axes.size(); ++a) fmt::format_to(std::back_inserter(csv), "{}{}", a ? "," : "", value_of(axes[a]));
+    csv += '\n';
+  };
+
+  if (!o.feed_const && o.feed_profile.empty()) {
+    for (std::size_t k = 0; k < axes[0].samples.size(); ++k) row([k](const dy::ContainerAxis& a) { return a.samples[k]; });
+    write_text(o.output, csv);
+    return;
+  }
+
+  for (const auto& a : axes)
+    if (a.samples.size() != axes[0].samples.size())
+      throw InputError(fmt::format("{}: axis '{}' has {} samples, '{}' has {}: one feed needs equal lengths", o.input,
+                                   a.name, a.samples.size(), axes[0].name, axes[0].samples.size()));
+  if (axes[0].samples.empty()) throw InputError(fmt::format("{}: there are no samples to feed along", o.input));
+  std::vector<int64_t> feeds;
+  if (o.feed_const) {
+    if (*o.feed_const == 0) throw UsageError("--feed-const 0 never reaches the end");
+    if (*o.feed_const < -o.f_max || *o.feed_const > o.f_max)
+      throw UsageError(fmt::format("--feed-const {} is outside [-{}, {}]", *o.feed_const, o.f_max, o.f_max));
+  } else {
+    feeds = read_feed_profile(o.feed_profile);
+    for (std::size_t i = 0; i < feeds.size(); ++i)
+      if (feeds[i] < -o.f_max || feeds[i] > o.f_max)
+        throw InputError(fmt::format("{}:{}: feedrate {} is outside [-{}, {}]", o.feed_profile, i + 2, feeds[i],
+                                     o.f_max, o.f_max));
+  }
+
+  dy::Interpolator phase(axes[0].samples.size(), o.f_max);
+  if (o.feed_const && *o.feed_const < 0) phase.seek(axes[0].samples.size() - 1);
+  auto setpoints = [&] {
+    row([&](const dy::ContainerAxis& a) {
+      const uint64_t i = phase.index();
+      return phase.interpolate(a.samples[i], i + 1 < a.samples.size() ? a.samples[i + 1] : a.samples[i]);
+    });
+  };
+  setpoints();
+  if (o.feed_const) {
+    while (*o.feed_const > 0 ? !phase.at_end() : !phase.at_start()) {
+      phase.tick(*o.feed_const);
+      setpoints();
+    }
+  } else {
+    for (int64_t f : feeds) {
+      phase.tick(f);
+      setpoints();
+    }
+  }
+  write_text(o.output, csv);
+}
+
+std::string percent(double part, double whole) { return whole == 0 ? "-" : fmt::format("{:.2f}%", 100 * part / whole); }
+
+void print_image_info(std::string& out, std::span<const uint32_t> image) {
+  const dy::ImageInfo i = dy::image_info(image);
+  const double bytes = 4.0 * static_cast<double>(i.total_words);
+  fmt::format_to(std::back_inserter(out), "  header: order n = {}, samples L = {}, LF words w1 = {}, ZF index w2 = {}\n",
+                 i.order, i.samples, i.lf_words, i.zf_index);
+  std::string ics;
+  for (int32_t v : i.ic) ics += fmt::format(" {}", v);
+  fmt::format_to(std::back_inserter(out), "  IC:{}\n", ics.empty() ? " (none)" : ics);
+  fmt::format_to(std::back_inserter(out),
+                 "  fields: LF {} bits, AF {} bits ({} words each), SF {} bits ({} words), ZF {} bits ({} words)\n",
+                 i.lf_bits, i.lf_bits, i.lf_words, i.sf_bits, i.sf_words, i.zf_bits, i.zf_words);
+  fmt::format_to(std::back_inserter(out), "  items: {} for {} differences ({} non-zero, {} zero runs)\n", i.items,
+                 i.differences, i.sf_bits, i.zero_runs);
+  fmt::format_to(std::back_inserter(out), "  size: {} words = {} bytes, {} bits/sample\n", i.total_words, bytes,
+                 i.samples ? fmt::format("{:.3f}", bytes * 8 / i.samples) : "-");
+  fmt::format_to(std::back_inserter(out), "  ratio: {} of raw int32, {} of raw {}-byte samples (minimal width)\n",
+                 percent(bytes, 4.0 * i.samples), percent(bytes, static_cast<double>(i.min_sample_bytes) * i.samples),
+                 i.min_sample_bytes);
+  const double bound_bytes = i.entropy_bits * static_cast<double>(i.differences) / 8;
+  fmt::format_to(std::back_inserter(out),
+                 "  order-0 entropy of D: {:.4f} bits/difference, bound {:.0f} bytes for D (ΔY10 fields: {} bytes)\n",
+                 i.entropy_bits, bound_bytes, 4 * (i.total_words - dy::kHeaderWords - i.order));
+}
+
+void info_file(const std::string& path) {
+  const std::vector<uint32_t> words = dy::read_word_file(path);
+  const std::vector<dy::ContainerAxis> axes = read_axes(path, words);
+  std::string out;
+  if (dy::is_container(words))
+    fmt::format_to(std::back_inserter(out), "{}: ΔY10 container, {} words, {} axes\n", path, words.size(), axes.size());
+  else
+    fmt::format_to(std::back_inserter(out), "{}: ΔY10 image, {} words\n", path, words.size());
+  for (const auto& axis : axes)
+    for (std::size_t i = 0; i < axis.images.size(); ++i) {
+      fmt::format_to(std::back_inserter(out), "axis {} image {}:\n", axis.name, i);
+      print_image_info(out, axis.images[i]);
+    }
+  std::cout << out;
+}
+
+// Runs one subcommand, turning every refusal into the documented message and exit code.
+template <class Body>
+int guarded(const char* command, const std::string& file, Body body) {
+  try {
+    body();
+    return kExitOk;
+  } catch (const UsageError& e) {
+    std::cerr << "vepro dy10 " << command << ": error: " << e.what() << '\n';
+    return kExitUsage;
+  } catch (const InputError& e) {
+    std::cerr << "vepro dy10 " << command << ": error: " << e.what() << '\n';
+    return kExitInputError;
+  } catch (const dy::Error& e) {
+    // Word-file I/O and the codec name the file themselves only for I/O; add it for the rest.
+    const std::string what = e.what();
+    std::cerr << "vepro dy10 " << command << ": error: " << (what.starts_with(file) ? what : file + ": " + what)
+              << '\n';
+    return kExitInputError;
+  } catch (const std::exception& e) {
+    std::cerr << "vepro dy10 " << command << ": internal error: " << file << ": " << e.what() << '\n';
+    return kExitInternal;
+  }
+}
+
+RegisterCommand reg{40, [](CLI::App& app, int& rc) {
+  auto* dy10 = app.add_subcommand("dy10", "ΔY10 trajectory codec: encode CSV, decode (optionally at a feedrate), info");
+  dy10->require_subcommand(1);
+
+  static EncodeOptions enc;
+  auto* e = dy10->add_subcommand("encode", "CSV (header row, one column per axis) to a ΔY10 image or container");
+  e->add_option("input", enc.input, "CSV file")->required();
+  e->add_option("-o,--output", enc.output, "output .dy10 file")->required();
+  e->add_option("--order", enc.order, "difference order 0..15 or auto (smallest image per axis)");
+  e->add_option("--axis", enc.axis, "encode only this column, as one bare image");
+  e->callback([&rc] { rc = guarded("encode", enc.input, [] { encode_file(enc); }); });
+
+  static DecodeOptions dec;
+  auto* d = dy10->add_subcommand("decode", "ΔY10 image or container to CSV, optionally interpolated at a feedrate");
+  d->add_option("input", dec.input, "ΔY10 file")->required();
+  d->add_option("-o,--output", dec.output, "output CSV file")->required();
+  auto* fc = d->add_option("--feed-const", dec.feed_const, "constant feedrate F in [-f_max, f_max], F != 0");
+  auto* fp = d->add_option("--feed", dec.feed_profile, "CSV with one column: the feedrate of each tick");
+  fc->excludes(fp);
+  d->add_option("--f-max", dec.f_max, "the feedrate that reproduces the samples (default 100)")
+      ->check(CLI::Range(int64_t{1}, int64_t{INT32_MAX}));
+  d->callback([&rc] { rc = guarded("decode", dec.input, [] { decode_file(dec); }); });
+
+  static std::string info_input;
+  auto* i = dy10->add_subcommand("info", "header, field sizes, bits/sample, ratios and the entropy bound");
+  i->add_option("input", info_input, "ΔY10 file")->required();
+  i->callback([&rc] { rc = guarded("info", info_input, [] { info_file(info_input); }); });
+}};
+
+}  // namespace
+}  // namespace vepro::cli

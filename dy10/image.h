@@ -1,0 +1,52 @@
+// The decoder's core, shared by the one-shot decoder and the streaming cursor: header parsing and a resumable state.
+#pragma once
+
+#include "dy10.h"
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace vepro::dy10::detail {
+
+// Where the fields of one image lie inside the words given; built only from a header that passed every check.
+struct Layout {
+  const uint32_t* image = nullptr;
+  uint64_t available = 0;  // words given, the image may be shorter
+  int order = 0;
+  uint32_t samples = 0;
+  uint32_t lf_words = 0;
+  uint32_t zf_index = 0;
+  std::array<int64_t, kMaxOrder> ic{};
+
+  uint64_t lf_start() const { return kHeaderWords + order; }
+  uint64_t af_start() const { return lf_start() + lf_words; }
+  uint64_t sf_start() const { return af_start() + lf_words; }
+  uint64_t sf_words() const { return zf_index - sf_start(); }
+};
+
+// Everything needed to resume decoding at sample `sample`; the cursor keeps one per checkpoint.
+struct State {
+  uint32_t sample = 0;       // samples produced so far
+  uint64_t item_bit = 0;     // LF/AF bit of the next item
+  uint64_t sf_bit = 0;
+  uint64_t zf_bit = 0;
+  uint64_t items = 0;        // items read; its parity gives the next LF bit
+  uint64_t run_left = 0;     // zeros of the current run still to produce
+  bool last_was_zero = false;  // zero items never follow each other: runs are maximal
+  std::array<int64_t, kMaxOrder> acc{};  // acc[j] = (∇^j y)[sample - 1]
+};
+
+Layout parse_header(std::span<const uint32_t> words);
+
+// Produces the next `count` samples into `out`; throws Error at the first inconsistency.
+void decode_samples(const Layout& layout, State& state, int64_t* out, uint32_t count);
+
+// All samples from `state` on, grown chunk by chunk.
+std::vector<int64_t> decode_all(const Layout& layout, State& state);
+
+// After the last sample: checks the padding and word counts of every field; returns the image's word count.
+uint64_t finish(const Layout& layout, const State& state);
+
+}  // namespace vepro::dy10::detail

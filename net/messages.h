@@ -1,0 +1,124 @@
+// The payload of every message type as a struct, with its little-endian encoding and checked decoding.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "net/protocol.h"
+
+namespace vepro::net {
+
+inline constexpr int32_t kFeedMax = 1000;  // f_max: feed overrides are per-mille, as in the DCU (peripherals/feed.h)
+inline constexpr int kMaxAxes = 9;         // x y z a b c u v w
+inline constexpr size_t kMaxTokenBytes = 256;
+
+enum class ErrorCode : uint16_t {
+  kBadFrame = 1,       // the frame broke the protocol; the server closes the connection
+  kUnauthorized = 2,   // missing or wrong token; closed
+  kBadRequest = 3,     // a valid frame that makes no sense now (e.g. run with nothing uploaded)
+  kImageRejected = 4,  // the uploaded image failed the loader's check
+  kRunFailed = 5,      // the runner could not produce the setpoints (e.g. a VM fault)
+  kLagged = 6,         // the subscriber fell behind the server's history; closed, may resume
+  kLimit = 7,          // a size or count limit was exceeded
+  kIdle = 8,           // no traffic for the idle time; closed
+  kBusy = 9,           // too many clients, or a run is already in progress
+};
+
+enum class RunOutcome : uint8_t { kCompleted = 1, kFailed = 2, kStopped = 3 };
+enum class ServerState : uint8_t { kIdle = 0, kLoaded = 1, kStarting = 2, kRunning = 3, kFinished = 4, kFailed = 5 };
+
+struct Hello {
+  static constexpr MessageType type = MessageType::kHello;
+  std::string token;
+};
+struct Ok {
+  static constexpr MessageType type = MessageType::kOk;
+  MessageType request{};
+};
+struct Error {
+  static constexpr MessageType type = MessageType::kError;
+  ErrorCode code{};
+  std::string message;
+};
+// Chunks arrive in order: `offset` is the number of bytes sent before, `total` the same in every chunk.
+struct UploadChunk {
+  static constexpr MessageType type = MessageType::kUpload;
+  uint64_t total = 0;
+  uint64_t offset = 0;
+  std::vector<std::byte> data;
+};
+struct Run {
+  static constexpr MessageType type = MessageType::kRun;
+};
+// `run` 0: the run in progress, or else the next one to start.
+struct Subscribe {
+  static constexpr MessageType type = MessageType::kSubscribe;
+  uint32_t run = 0;
+  uint64_t from = 0;
+};
+struct StreamStart {
+  static constexpr MessageType type = MessageType::kStreamStart;
+  uint32_t run = 0;
+  uint16_t axes = 0;
+};
+// Rows of `width` = axes + 3 values (t, axes..., plc, rapid); row i has sequence number first + i.
+struct Setpoints {
+  static constexpr MessageType type = MessageType::kSetpoints;
+  uint32_t run = 0;
+  uint64_t first = 0;
+  uint16_t width = 0;
+  std::vector<int64_t> values;
+  size_t rows() const { return width ? values.size() / width : 0; }
+};
+struct RunEnd {
+  static constexpr MessageType type = MessageType::kRunEnd;
+  uint32_t run = 0;
+  uint64_t total = 0;  // setpoints in the run: the sequence number after the last
+  RunOutcome outcome{};
+  std::string message;
+};
+struct Feed {
+  static constexpr MessageType type = MessageType::kFeed;
+  int32_t permille = kFeedMax;
+};
+struct StatusQuery {
+  static constexpr MessageType type = MessageType::kStatusQuery;
+};
+struct Status {
+  static constexpr MessageType type = MessageType::kStatus;
+  ServerState state{};
+  uint32_t run = 0;
+  uint64_t emitted = 0;  // setpoints emitted so far by the run
+  uint64_t sample = 0;   // index of the program's setpoint the last tick came from
+  int32_t feed = kFeedMax;
+  std::vector<int64_t> position;  // the axes of the last emitted setpoint
+};
+struct Bye {
+  static constexpr MessageType type = MessageType::kBye;
+};
+
+std::vector<std::byte> encode(const Hello& m);
+std::vector<std::byte> encode(const Ok& m);
+std::vector<std::byte> encode(const Error& m);
+std::vector<std::byte> encode(const UploadChunk& m);
+std::vector<std::byte> encode(const Run& m);
+std::vector<std::byte> encode(const Subscribe& m);
+std::vector<std::byte> encode(const StreamStart& m);
+std::vector<std::byte> encode(const Setpoints& m);
+std::vector<std::byte> encode(const RunEnd& m);
+std::vector<std::byte> encode(const Feed& m);
+std::vector<std::byte> encode(const StatusQuery& m);
+std::vector<std::byte> encode(const Status& m);
+std::vector<std::byte> encode(const Bye& m);
+
+// Decodes the payload of a frame of M's type; throws ProtocolError naming the message and field.
+template <class M>
+M decode(std::span<const std::byte> payload);
+
+std::string to_string(ErrorCode code);
+std::string to_string(ServerState state);
+std::string to_string(RunOutcome outcome);
+
+}  // namespace vepro::net

@@ -1,0 +1,28 @@
+// The .vbin object file: write a Program to bytes and read it back with every field checked (docs/formats.md).
+#pragma once
+
+#include "object/program.h"
+#include "isa/expected.h"
+
+#include <cstddef>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace vepro::object {
+
+inline constexpr uint32_t kFormatVersion = 1;
+
+struct LoadError {
+  size_t offset;  // byte offset in the file where the inconsistency was found
+  std::string reason;
+  std::string message() const { return "byte " + std::to_string(offset) + ": " + reason; }
+};
+
+std::vector<std::byte> write(const Program& program);
+Expected<Program, LoadError> read(std::span<const std::byte> bytes);
+
+// CRC-32 (IEEE 802.3, as zlib's crc32) of the bytes.
+uint32_t crc32(std::span<const std::byte> bytes);
+
+}  // namespace vepro::object

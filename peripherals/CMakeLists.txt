@@ -1,0 +1,12 @@
+# vepro_peripherals: the MMU, TMU, DCU and PLC of Fig. 5-4, usable and testable without the VM.
+add_library(vepro_peripherals
+  curve.cpp
+  dcu.cpp
+  fault.cpp
+  feed.cpp
+  mmu.cpp
+  plc.cpp
+  tmu.cpp
+)
+target_include_directories(vepro_peripherals PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(vepro_peripherals PUBLIC Threads::Threads PRIVATE vepro_dy10)

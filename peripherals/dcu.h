@@ -1,0 +1,73 @@
+// The DCU: turns curves into setpoints (SIL-limited linear interpolation, rapid moves, PLC words and events).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <deque>
+#include <optional>
+#include <span>
+
+#include "curve.h"
+#include "plc.h"
+#include "setpoint.h"
+
+namespace vepro::periph {
+
+struct DcuConfig {
+  int dim = 3;       // axes per setpoint (DIM)
+  int32_t sil = 1;   // largest step of any axis between interpolated setpoints (SIL), >= 1
+};
+
+// How one OUT moves: the LI and OE flags and the safe Z of rapid moves.
+struct Motion {
+  bool interpolate = false;        // LI
+  bool output = true;              // OE: when clear nothing is emitted but the position still moves
+  std::optional<int32_t> safe_z;   // absolute Z of rapid moves (axis 3); none: straight rapid moves
+};
+
+// Only kernel 0 drives it. `position` is the position registers R(1..dim): missing curve axes are read from
+// them and the last point is left in them.
+class Dcu {
+ public:
+  Dcu(DcuConfig config, SetpointSink& sink, size_t block_rows = 4096);
+  Dcu(const Dcu&) = delete;
+  Dcu& operator=(const Dcu&) = delete;
+
+  Plc& plc() { return plc_; }
+  const DcuConfig& config() const { return config_; }
+
+  // Every piece of the curve in order: a rapid move to its first point when the tool is elsewhere, then the
+  // piece's points (interpolated under LI).
+  void out(const Curve& curve, std::span<int32_t> position, const Motion& motion);
+  // OUT of an empty curve: a cutting move from where the tool is to the position registers.
+  void move_to(std::span<int32_t> position, const Motion& motion);
+  // EVE: the value rides on the next setpoint emitted (one event per setpoint, in order).
+  void event(int32_t value) { events_.push_back(value); }
+  // Emits what is still pending (events on hold setpoints) and hands the last block to the sink.
+  void finish(std::span<const int32_t> position);
+
+  uint64_t setpoints() const { return emitted_; }
+  // Where the tool is, once anything has been output.
+  std::optional<std::span<const int32_t>> tool_position() const;
+
+ private:
+  using Point = std::array<int32_t, kMaxAxis>;
+  void check_position(std::span<const int32_t> position) const;
+  void start_at(std::span<const int32_t> position, bool output);
+  void rapid_to(const Point& target, const Motion& motion);
+  void line_to(const Point& target, const Motion& motion, uint8_t flags);
+  void emit(const Point& p, uint8_t flags);
+  void flush_block();
+
+  DcuConfig config_;
+  SetpointSink& sink_;
+  size_t block_rows_;
+  SetpointBlock block_;
+  Plc plc_;
+  std::deque<int32_t> events_;
+  Point current_{};
+  bool have_current_ = false;
+  uint64_t emitted_ = 0;
+};
+
+}  // namespace vepro::periph

@@ -1,0 +1,92 @@
+// `vepro import` and `vepro plot` end to end: outputs, error messages and exit codes.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <sys/wait.h>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int exit_code;
+  std::string err;
+};
+
+class CliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("vepro_cases_cli_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  fs::path write(const std::string& name, const std::string& text) {
+    std::ofstream(dir_ / name) << text;
+    return dir_ / name;
+  }
+  std::string read(const std::string& name) {
+    std::ifstream in(dir_ / name, std::ios::binary);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+  }
+  Result run(const std::string& args) {
+    const fs::path err = dir_ / "stderr.txt";
+    const std::string command = std::string(VEPRO_EXECUTABLE) + " " + args + " 2>" + err.string() + " >/dev/null";
+    const int status = std::system(command.c_str());
+    std::ifstream in(err);
+    std::ostringstream text;
+    text << in.rdbuf();
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, text.str()};
+  }
+  fs::path dir_;
+};
+
+TEST_F(CliTest, ImportWritesBaseSetCsv) {
+  const fs::path svg = write("square.svg", "<svg><path d=\"M0 0 H10 V10 H0 Z\"/></svg>");
+  const Result r = run("import " + svg.string() + " --size 10 --cpm 100 --step 2500 -o " + (dir_ / "out.csv").string());
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(read("out.csv"), "set,x,y\n0,0,1000\n0,250,1000\n0,500,1000\n0,750,1000\n0,1000,1000\n0,1000,750\n"
+                             "0,1000,500\n0,1000,250\n0,1000,0\n0,750,0\n0,500,0\n0,250,0\n0,0,0\n0,0,250\n"
+                             "0,0,500\n0,0,750\n");
+}
+
+TEST_F(CliTest, ImportErrorNamesFileLineAndColumn) {
+  const fs::path svg = write("bad.svg", "<svg>\n<path d=\"M0 0 L1 q\"/>\n</svg>");
+  const Result r = run("import " + svg.string() + " --size 10 --cpm 100 --step 100 -o " + (dir_ / "out.csv").string());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err, svg.string() + ":2:18: error: path data: expected a number\n");
+  const Result missing = run("import " + (dir_ / "none.svg").string() + " --size 10 --cpm 100 --step 100 -o x.csv");
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_NE(missing.err.find("cannot open"), std::string::npos);
+}
+
+TEST_F(CliTest, PlotWritesThreeViewsAsSvgAndPng) {
+  const fs::path stream = write("s.csv", "t,x,y,z,plc,rapid\n0,0,0,5,0,1\n1,0,0,0,0,1\n2,100,0,0,0,0\n3,100,100,0,0,0\n");
+  const Result r = run("plot " + stream.string() + " -o " + (dir_ / "p").string() + " --png");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  for (const char* view : {"top", "iso", "front"}) {
+    EXPECT_NE(read(std::string("p-") + view + ".svg").find("<polyline"), std::string::npos) << view;
+    EXPECT_EQ(read(std::string("p-") + view + ".png").substr(1, 3), "PNG") << view;
+  }
+  const fs::path bad = write("bad.csv", "t,x,y,z,plc,rapid\n0,0,0,0,0,0\n1,zz,0,0,0,0\n");
+  const Result e = run("plot " + bad.string() + " -o " + (dir_ / "q").string());
+  EXPECT_EQ(e.exit_code, 1);
+  EXPECT_EQ(e.err, "vepro plot: error: " + bad.string() + ":3: column x: 'zz' is not a number\n");
+}
+
+TEST_F(CliTest, PlotTablePrintsTheSizeSummary) {
+  const fs::path rows = write("rows.csv", "case,base_commands,base_bytes,compressed_bytes,stream_commands,stream_bytes\n"
+                                          "Rabbit,220011,1320066,133433,3907907,31263256\n");
+  const fs::path out = dir_ / "table.txt";
+  const int status = std::system((std::string(VEPRO_EXECUTABLE) + " plot --table " + rows.string() + " >" + out.string()).c_str());
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+  EXPECT_NE(read("table.txt").find("0.427 %"), std::string::npos);
+}
+
+}  // namespace

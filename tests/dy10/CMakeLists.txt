@@ -1,0 +1,4 @@
+# Tests of the ΔY10 codec, cursor, interpolator, container and the `vepro dy10` command.
+add_executable(test_dy10 test_codec.cpp test_stream.cpp test_container.cpp)
+target_link_libraries(test_dy10 PRIVATE vepro_dy10 GTest::gmock GTest::gtest_main)
+gtest_discover_tests(test_dy10 DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,456 @@
+// The server on real loopback sockets with a fake runner: streams, watchers, resume, feed, limits, hostile input.
+#include "net/client.h"
+#include "net/protocol.h"
+#include "net/server.h"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <random>
+#include <sstream>
+#include <thread>
+
+namespace vepro::net {
+namespace {
+
+using namespace std::chrono_literals;
+
+// Accepts images "FAKE <rows> <axes>" and "FAIL <message>"; the stream is a known function of the row index.
+class FakeRunner : public Runner {
+ public:
+  static std::vector<std::byte> image(const std::string& text) {
+    const auto b = std::as_bytes(std::span(text.data(), text.size()));
+    return {b.begin(), b.end()};
+  }
+  static SetpointTable expected(size_t rows, int axes) {
+    SetpointTable t;
+    t.axes = axes;
+    for (size_t i = 0; i < rows; ++i) {
+      const auto n = static_cast<int64_t>(i);
+      t.values.push_back(n);
+      for (int a = 0; a < axes; ++a) t.values.push_back(n * (a + 1) - 7 * a);
+      t.values.push_back(0x17004E20 + n / 100);
+      t.values.push_back(n % 50 < 3);
+    }
+    return t;
+  }
+  std::optional<std::string> check(std::span<const std::byte> bytes) override {
+    const std::string text = as_text(bytes);
+    if (text.rfind("FAKE ", 0) != 0 && text.rfind("FAIL ", 0) != 0) return "byte 0: not a fake program";
+    return std::nullopt;
+  }
+  Expected<SetpointTable, std::string> run(std::span<const std::byte> bytes) override {
+    std::istringstream in(as_text(bytes));
+    std::string kind;
+    in >> kind;
+    if (kind == "FAIL") return unexpected(std::string(in.str().substr(5)));
+    size_t rows = 0;
+    int axes = 0;
+    in >> rows >> axes;
+    return expected(rows, axes);
+  }
+
+ private:
+  static std::string as_text(std::span<const std::byte> bytes) {
+    return std::string(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+  }
+};
+
+class Serving {
+ public:
+  explicit Serving(ServerOptions options) : server(std::move(options), runner), thread([this] { server.run(); }) {}
+  ~Serving() {
+    server.stop();
+    thread.join();
+  }
+  std::string address() const { return "127.0.0.1:" + std::to_string(server.port()); }
+
+  FakeRunner runner;
+  Server server;
+  std::thread thread;
+};
+
+ServerOptions options(uint32_t hz) {
+  ServerOptions o;
+  o.servo_hz = hz;
+  return o;
+}
+
+struct Watched {
+  uint32_t run = 0;
+  int axes = 0;
+  uint64_t first = 0;
+  std::vector<int64_t> values;
+  std::optional<RunEnd> end;
+};
+
+// Reads events until the run ends, or until `stop_after` rows when given; checks the sequence numbers run on.
+Watched watch(Client& client, uint64_t from = 0, std::optional<size_t> stop_after = std::nullopt) {
+  Watched w;
+  w.first = from;
+  uint64_t next = from;
+  while (!w.end) {
+    auto event = client.next_event(30s);
+    if (auto* start = std::get_if<StreamStart>(&event)) {
+      w.run = start->run;
+      w.axes = start->axes;
+    } else if (auto* batch = std::get_if<Setpoints>(&event)) {
+      EXPECT_EQ(batch->first, next) << "a gap or a repeat in the sequence numbers";
+      next = batch->first + batch->rows();
+      w.values.insert(w.values.end(), batch->values.begin(), batch->values.end());
+      if (stop_after && w.values.size() / batch->width >= *stop_after) return w;
+    } else {
+      w.end = std::get<RunEnd>(event);
+    }
+  }
+  return w;
+}
+
+void wait_subscribed_then_run(const std::string& address, const std::string& program) {
+  Client uploader(address, "");
+  uploader.upload(FakeRunner::image(program));
+  uploader.run();
+}
+
+TEST(Server, UploadRunWatchGivesExactlyTheRunnersStream) {
+  for (uint32_t hz : {0u, 20000u}) {
+    Serving s(options(hz));
+    Client watcher(s.address(), "");
+    watcher.subscribe(0, 0);
+    wait_subscribed_then_run(s.address(), "FAKE 3000 3");
+    const Watched w = watch(watcher);
+    EXPECT_EQ(w.axes, 3);
+    EXPECT_EQ(w.run, 1u);
+    ASSERT_TRUE(w.end);
+    EXPECT_EQ(w.end->outcome, RunOutcome::kCompleted);
+    EXPECT_EQ(w.end->total, 3000u);
+    EXPECT_EQ(w.values, FakeRunner::expected(3000, 3).values) << "at " << hz << " Hz";
+  }
+}
+
+TEST(Server, TenConcurrentWatchersEachGetTheWholeStream) {
+  Serving s(options(16000));
+  std::vector<std::unique_ptr<Client>> watchers;
+  for (int i = 0; i < 10; ++i) {
+    watchers.push_back(std::make_unique<Client>(s.address(), ""));
+    watchers.back()->subscribe(0, 0);
+  }
+  std::vector<Watched> results(10);
+  std::vector<std::thread> threads;
+  for (int i = 0; i < 10; ++i) threads.emplace_back([&, i] { results[i] = watch(*watchers[i]); });
+  wait_subscribed_then_run(s.address(), "FAKE 4000 5");
+  for (auto& t : threads) t.join();
+  const auto expected = FakeRunner::expected(4000, 5).values;
+  for (const auto& w : results) EXPECT_EQ(w.values, expected);
+}
+
+TEST(Server, DisconnectMidStreamAndResume) {
+  Serving s(options(10000));
+  auto first = std::make_unique<Client>(s.address(), "");
+  first->subscribe(0, 0);
+  wait_subscribed_then_run(s.address(), "FAKE 5000 2");
+  const Watched head = watch(*first, 0, 1000);
+  first.reset();  // drops the connection mid-stream
+  ASSERT_FALSE(head.end);
+  const uint64_t resume_at = head.values.size() / 5;
+
+  Client second(s.address(), "");
+  second.subscribe(head.run, resume_at);
+  Watched tail = watch(second, resume_at);
+  ASSERT_TRUE(tail.end);
+  std::vector<int64_t> joined = head.values;
+  joined.insert(joined.end(), tail.values.begin(), tail.values.end());
+  EXPECT_EQ(joined, FakeRunner::expected(5000, 2).values);
+}
+
+TEST(Server, SlowSubscriberOfAnUnpacedRunLosesNothing) {
+  ServerOptions o = options(0);
+  o.history = 64;  // far smaller than the run: the run must wait for the subscriber
+  Serving s(o);
+  Client watcher(s.address(), "");
+  watcher.subscribe(0, 0);
+  wait_subscribed_then_run(s.address(), "FAKE 3000 1");
+  Watched w;
+  uint64_t next = 0;
+  while (!w.end) {
+    auto event = watcher.next_event(30s);
+    if (auto* batch = std::get_if<Setpoints>(&event)) {
+      ASSERT_EQ(batch->first, next);
+      next += batch->rows();
+      w.values.insert(w.values.end(), batch->values.begin(), batch->values.end());
+      std::this_thread::sleep_for(100us);
+    } else if (auto* end = std::get_if<RunEnd>(&event)) {
+      w.end = *end;
+    }
+  }
+  EXPECT_EQ(w.values, FakeRunner::expected(3000, 1).values);
+}
+
+TEST(Server, HistoryPolicyRefusesWhatIsNoLongerHeld) {
+  ServerOptions o = options(0);
+  o.history = 16;
+  Serving s(o);
+  wait_subscribed_then_run(s.address(), "FAKE 100 1");  // nobody watches: the run completes at once
+  Client probe(s.address(), "");
+  while (probe.status().state != ServerState::kFinished) std::this_thread::sleep_for(1ms);
+  try {
+    probe.subscribe(1, 0);
+    FAIL() << "subscribed to setpoints that are gone";
+  } catch (const ServerError& e) {
+    EXPECT_EQ(e.code, ErrorCode::kLagged);
+    EXPECT_NE(std::string(e.what()).find("the oldest held is 84"), std::string::npos) << e.what();
+  }
+  probe.subscribe(1, 84);
+  const Watched tail = watch(probe, 84);
+  ASSERT_TRUE(tail.end);
+  const auto all = FakeRunner::expected(100, 1).values;
+  EXPECT_EQ(tail.values, std::vector<int64_t>(all.end() - 16 * 4, all.end()));
+}
+
+// The t column of the fake stream is the program's setpoint index, so the watched t column shows the feed.
+std::vector<int64_t> t_column(const Watched& w) {
+  std::vector<int64_t> t;
+  for (size_t i = 0; i < w.values.size(); i += static_cast<size_t>(w.axes) + 3) t.push_back(w.values[i]);
+  return t;
+}
+
+TEST(Server, FeedOverrideAndReversalMidRun) {
+  Serving s(options(4000));
+  Client watcher(s.address(), "");
+  watcher.subscribe(0, 0);
+  wait_subscribed_then_run(s.address(), "FAKE 2000 3");
+  Client operator_panel(s.address(), "");
+
+  Watched w = watch(watcher, 0, 300);
+  operator_panel.feed(-1000);
+  EXPECT_EQ(operator_panel.status().feed, -1000);
+  // Read until the path is seen going backwards, then go forward at half feed to the end.
+  std::vector<int64_t> t;
+  while (true) {
+    Watched more = watch(watcher, w.values.size() / 6, 20);
+    w.values.insert(w.values.end(), more.values.begin(), more.values.end());
+    t = t_column(w);
+    if (t.size() >= 2 && t[t.size() - 1] < t[t.size() - 2]) break;
+  }
+  operator_panel.feed(500);
+  const Watched rest = watch(watcher, w.values.size() / 6);
+  w.values.insert(w.values.end(), rest.values.begin(), rest.values.end());
+  t = t_column(w);
+
+  const auto program = FakeRunner::expected(2000, 3);
+  bool backwards = false, held = false;
+  for (size_t i = 1; i < t.size(); ++i) {
+    const int64_t step = t[i] - t[i - 1];
+    ASSERT_TRUE(step >= -1 && step <= 1) << "tick " << i << " jumps from " << t[i - 1] << " to " << t[i];
+    backwards |= step == -1;
+    held |= step == 0;
+  }
+  EXPECT_TRUE(backwards);
+  EXPECT_TRUE(held);  // half feed holds each setpoint for two ticks
+  EXPECT_EQ(t.front(), 0);
+  EXPECT_EQ(t.back(), 1999);
+  // Every emitted row is the program's row at that index.
+  for (size_t i = 0; i < t.size(); ++i) {
+    const auto row = program.row(static_cast<size_t>(t[i]));
+    ASSERT_TRUE(std::equal(row.begin(), row.end(), w.values.begin() + static_cast<std::ptrdiff_t>(i * 6)));
+  }
+  const Status st = operator_panel.status();
+  EXPECT_EQ(st.state, ServerState::kFinished);
+  EXPECT_EQ(st.emitted, t.size());
+  EXPECT_EQ(st.sample, 1999u);
+  EXPECT_EQ(st.feed, 500);
+  const auto last = program.row(1999);
+  EXPECT_EQ(st.position, std::vector<int64_t>(last.begin() + 1, last.begin() + 4));
+}
+
+TEST(Server, RunFailureReachesTheRequesterAndTheWatchers) {
+  Serving s(options(1000));
+  Client watcher(s.address(), "");
+  watcher.subscribe(0, 0);
+  Client uploader(s.address(), "");
+  uploader.upload(FakeRunner::image("FAIL kernel 0 at 0x2018: bad address"));
+  try {
+    uploader.run();
+    FAIL() << "the run should have failed";
+  } catch (const ServerError& e) {
+    EXPECT_EQ(e.code, ErrorCode::kRunFailed);
+    EXPECT_NE(std::string(e.what()).find("bad address"), std::string::npos);
+  }
+  const Watched w = watch(watcher);
+  ASSERT_TRUE(w.end);
+  EXPECT_EQ(w.end->outcome, RunOutcome::kFailed);
+  EXPECT_EQ(w.end->message, "kernel 0 at 0x2018: bad address");
+  EXPECT_EQ(uploader.status().state, ServerState::kFailed);
+}
+
+TEST(Server, RequestsOutOfTurn) {
+  Serving s(options(1000));
+  Client c(s.address(), "");
+  try {
+    c.run();
+    FAIL();
+  } catch (const ServerError& e) {
+    EXPECT_EQ(e.code, ErrorCode::kBadRequest);
+  }
+  try {
+    c.upload(FakeRunner::image("garbage"));
+    FAIL();
+  } catch (const ServerError& e) {
+    EXPECT_EQ(e.code, ErrorCode::kImageRejected);
+    EXPECT_NE(std::string(e.what()).find("not a fake program"), std::string::npos);
+  }
+  EXPECT_EQ(c.status().state, ServerState::kIdle);  // the connection survives refused requests
+  c.upload(FakeRunner::image("FAKE 100000 1"));
+  c.run();
+  try {
+    c.run();
+    FAIL();
+  } catch (const ServerError& e) {
+    EXPECT_EQ(e.code, ErrorCode::kBusy);
+  }
+}
+
+TEST(Server, ImagesAreUploadedInChunksAndLimited) {
+  ServerOptions o = options(0);
+  o.max_image = 100'000;
+  Serving s(o);
+  Client c(s.address(), "");
+  std::string big = "FAKE 10 2 ";
+  big.resize(90'000, ' ');  // three chunks
+  c.upload(FakeRunner::image(big));
+  c.run();
+  EXPECT_NE(c.status().state, ServerState::kIdle);
+  Client d(s.address(), "");
+  try {
+    d.upload(std::vector<std::byte>(100'001));
+    FAIL();
+  } catch (const ServerError& e) {
+    EXPECT_EQ(e.code, ErrorCode::kLimit);
+  }
+}
+
+TEST(Server, TokenIsRequiredAndChecked) {
+  ServerOptions o = options(1000);
+  o.token = "s3cret";
+  Serving s(o);
+  try {
+    Client c(s.address(), "wrong");
+    FAIL();
+  } catch (const ServerError& e) {
+    EXPECT_EQ(e.code, ErrorCode::kUnauthorized);
+    EXPECT_NE(std::string(e.what()).find("wrong token"), std::string::npos);
+  }
+  EXPECT_THROW(Client(s.address(), ""), ServerError);
+  Client ok(s.address(), "s3cret");
+  EXPECT_EQ(ok.status().state, ServerState::kIdle);
+}
+
+TEST(Server, NonLoopbackNeedsAToken) {
+  FakeRunner runner;
+  ServerOptions o;
+  o.listen = "0.0.0.0:0";
+  try {
+    Server server(o, runner);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("needs --token"), std::string::npos);
+  }
+  o.listen = "not-an-ip:80";
+  EXPECT_THROW(Server(o, runner), std::invalid_argument);
+}
+
+// Reads until the server's error frame (returned) or the connection closes (nullopt).
+std::optional<Error> error_reply(Client& c) {
+  try {
+    while (true) {
+      Frame f = c.receive(10s);
+      if (f.type == MessageType::kError) return decode<Error>(f.payload);
+    }
+  } catch (const ServerError&) {
+    throw;
+  } catch (const ClientError&) {
+    return std::nullopt;
+  }
+}
+
+TEST(Server, MalformedFramesAreRefusedAndOthersAreServed) {
+  Serving s(options(2000));
+  Client watcher(s.address(), "");
+  watcher.subscribe(0, 0);
+  std::vector<std::thread> threads;
+  Watched w;
+  threads.emplace_back([&] { w = watch(watcher); });
+  wait_subscribed_then_run(s.address(), "FAKE 2000 3");
+
+  {  // bad checksum
+    Client c(s.address(), "");
+    auto frame = encode_frame(MessageType::kStatusQuery, 1, {});
+    frame.back() ^= std::byte{1};
+    c.send_bytes(frame);
+    const auto e = error_reply(c);
+    ASSERT_TRUE(e);
+    EXPECT_EQ(e->code, ErrorCode::kBadFrame);
+    EXPECT_NE(e->message.find("CRC-32"), std::string::npos);
+  }
+  {  // a length beyond the frame limit
+    Client c(s.address(), "");
+    auto frame = encode_frame(MessageType::kUpload, 1, std::vector<std::byte>(100));
+    frame[12] = std::byte{0xFF}, frame[13] = std::byte{0xFF}, frame[14] = std::byte{0xFF}, frame[15] = std::byte{0x7F};
+    c.send_bytes(std::span(frame).first(kHeaderSize));
+    const auto e = error_reply(c);
+    ASSERT_TRUE(e);
+    EXPECT_NE(e->message.find("exceeds the limit"), std::string::npos);
+  }
+  {  // a server message sent by a client
+    Client c(s.address(), "");
+    c.send_bytes(encode_frame(MessageType::kStatus, 1, {}));
+    const auto e = error_reply(c);
+    ASSERT_TRUE(e);
+    EXPECT_EQ(e->code, ErrorCode::kBadFrame);
+  }
+  std::mt19937 rng(8);
+  for (int trial = 0; trial < 20; ++trial) {  // noise, with and without a hello first
+    Client c(s.address(), "");
+    std::vector<std::byte> noise(1 + rng() % 3000);
+    for (auto& b : noise) b = static_cast<std::byte>(rng());
+    c.send_bytes(noise);
+    const auto e = error_reply(c);
+    ASSERT_TRUE(e);
+    EXPECT_EQ(e->code, ErrorCode::kBadFrame);
+  }
+  threads[0].join();
+  EXPECT_EQ(w.values, FakeRunner::expected(2000, 3).values);
+}
+
+TEST(Server, TooManyClientsAreTurnedAway) {
+  ServerOptions o = options(1000);
+  o.max_clients = 2;
+  Serving s(o);
+  Client a(s.address(), "");
+  Client b(s.address(), "");
+  try {
+    Client c(s.address(), "");
+    FAIL();
+  } catch (const ServerError& e) {
+    EXPECT_EQ(e.code, ErrorCode::kBusy);
+  }
+}
+
+TEST(Server, IdleClientsAreDisconnected) {
+  ServerOptions o = options(1000);
+  o.idle_timeout = 200ms;
+  Serving s(o);
+  Client silent(s.address(), "");
+  const auto e = error_reply(silent);
+  ASSERT_TRUE(e);
+  EXPECT_EQ(e->code, ErrorCode::kIdle);
+
+  Client waiting(s.address(), "");  // a subscriber waiting for a run is not idle
+  waiting.subscribe(0, 0);
+  std::this_thread::sleep_for(600ms);
+  wait_subscribed_then_run(s.address(), "FAKE 10 1");
+  EXPECT_EQ(watch(waiting).values, FakeRunner::expected(10, 1).values);
+}
+
+}  // namespace
+}  // namespace vepro::net

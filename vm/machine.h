@@ -1,0 +1,76 @@
+// The composition root: builds the MMU, TMU, DCU (with its PLC) and the kernels for one program and runs them.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <thread>
+#include <vector>
+
+#include "object/program.h"
+#include "peripherals/dcu.h"
+#include "peripherals/mmu.h"
+#include "peripherals/setpoint.h"
+#include "peripherals/tmu.h"
+#include "vm/code.h"
+#include "vm/fault.h"
+#include "vm/kernel.h"
+
+namespace vepro::vm {
+
+struct MachineOptions {
+  int kernels = 1 + static_cast<int>(isa::kMaxKernel);  // kernel 0 plus the auxiliaries STA may start
+  bool threaded = true;        // one OS thread per auxiliary kernel that has a block; false: all on one thread
+  uint64_t max_steps = 0;      // instructions per kernel (over all its rounds); 0 = unlimited
+  std::optional<unsigned> safe_z_register;  // R(i) holding the absolute Z of rapid moves; none: straight rapids
+};
+
+struct RunResult {
+  std::optional<Fault> fault;          // empty: kernel 0 reached END
+  std::vector<uint64_t> instructions;  // executed, per kernel
+  uint64_t setpoints = 0;
+};
+
+class Machine {
+ public:
+  // Throws std::invalid_argument for a configuration the machine cannot run (DIM, SIL, WOR, NCR, kernels).
+  Machine(object::Program program, periph::SetpointSink& sink, MachineOptions options = {});
+  ~Machine();
+  Machine(const Machine&) = delete;
+  Machine& operator=(const Machine&) = delete;
+
+  // From the entry to END or the first fault; the setpoints go to the sink. Call once.
+  RunResult run();
+
+  // Single-threaded stepping for a debugger (do not mix with run()): one instruction of one kernel. An idle
+  // auxiliary kernel with a round waiting takes it first; one with nothing to do returns kRoundEnded.
+  StepStatus step(int kernel);
+  // Flushes the DCU once stepping is over (run() does this itself).
+  void finish_output();
+
+  const Kernel& kernel(int k) const { return *kernels_[static_cast<size_t>(k)]; }
+  int kernel_count() const { return static_cast<int>(kernels_.size()); }
+  const Code& code() const { return code_; }
+  const periph::Mmu& mmu() const { return mmu_; }
+  const periph::Dcu& dcu() const { return dcu_; }
+  const periph::Tmu& tmu() const { return tmu_; }
+
+ private:
+  StepStatus service(int k, uint64_t budget);  // an auxiliary kernel's slice of work
+  void aux_thread(int k);
+  RunResult run_threaded();
+  RunResult run_serial();
+  RunResult result();
+
+  object::Program program_;
+  MachineOptions options_;
+  Code code_;
+  periph::Mmu mmu_;
+  periph::Tmu tmu_;
+  periph::Dcu dcu_;
+  std::vector<std::unique_ptr<Kernel>> kernels_;
+  std::vector<std::thread> threads_;
+  bool started_ = false;
+};
+
+}  // namespace vepro::vm
