@@ -4,8 +4,6 @@
 #include "segment_grid.h"
 
 #include <algorithm>
-#include <cstdio>
-#include <cstdlib>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -44,10 +42,7 @@ Point operator*(double s, Point a) { return {s * a.x, s * a.y}; }
 double cross(Point a, Point b) { return a.x * b.y - a.y * b.x; }
 double dot(Point a, Point b) { return a.x * b.x + a.y * b.y; }
 bool operator==(Point a, Point b) { return a.x == b.x && a.y == b.y; }
-Point unit(Point a) {
-  const double len = std::hypot(a.x, a.y);
-  return {a.x / len, a.y / len};
-}
+Point unit(Point a) { return (1 / std::sqrt(dot(a, a))) * a; }
 Point right_normal(Point d) { return {d.y, -d.x}; }
 
 double signed_area(const std::vector<Point>& pts) {
@@ -95,24 +90,31 @@ class RawBuilder {
     cos_step_ = std::cos(step_);
   }
 
-  // Right-hand offset of the cyclic path `path` (consecutive points distinct); segment k runs path[k]->path[k+1]
-  // and is labelled seg_side[k]; turnaround vertices get cap arcs.
-  RawLoop loop(int set, const std::vector<Point>& path, const std::vector<Side>& seg_side,
-               const std::vector<bool>& turnaround) const {
+  // Right-hand offset of a cyclic path of m points (consecutive points distinct): point(k) is its k-th point,
+  // segment k runs point(k) -> point(k+1) and is labelled side(k); turnaround(k) vertices get cap arcs.
+  template <class PointAt, class SideOf, class Turnaround>
+  RawLoop loop(int set, std::size_t m, PointAt point, SideOf side, Turnaround turnaround) const {
     RawLoop out{set, {}, {}};
-    const std::size_t m = path.size();
     out.points.reserve(m + m / 2);
     out.sides.reserve(m + m / 2);
     if (m == 1) {
-      circle(path[0], seg_side[0], out);
+      circle(point(0), side(0), out);
       return out;
     }
+    auto segment = [&](std::size_t k, Point& direction, double& length) {
+      const Point d = point((k + 1) % m) - point(k);
+      length = std::sqrt(dot(d, d));
+      direction = (1 / length) * d;
+    };
+    Point d_in, d_out;
+    double len_in, len_out;
+    segment(m - 1, d_in, len_in);
     for (std::size_t k = 0; k < m; ++k) {
-      const std::size_t prev = (k + m - 1) % m, next = (k + 1) % m;
-      const Point in = path[k] - path[prev], out_dir = path[next] - path[k];
-      const double shorter = std::min(std::hypot(in.x, in.y), std::hypot(out_dir.x, out_dir.y));
-      corner(path[k], unit(in), unit(out_dir), shorter, seg_side[prev], seg_side[k],
-             turnaround[k] ? Side::kCap : seg_side[k], out);
+      segment(k, d_out, len_out);
+      const std::size_t prev = (k + m - 1) % m;
+      corner(point(k), d_in, d_out, std::min(len_in, len_out), side(prev), side(k),
+             turnaround(k) ? Side::kCap : side(k), out);
+      d_in = d_out, len_in = len_out;
     }
     // Equal neighbours would be zero-length segments; they carry no geometry.
     std::size_t w = 0;
@@ -159,14 +161,22 @@ class RawBuilder {
         const Point n{n_in.x * c - n_in.y * s, n_in.x * s + n_in.y * c};
         emit(p + r_ * n, i == 0 ? in_side : i == steps ? out_side : arc_side, out);
       }
-    } else if (r_ * turn_sin / (1 + turn_cos) >= -shorter / 2) {
-      // Right turn: the two offset lines meet at the miter point, which trims both locally. It is used only
-      // while it lies within the first half of both segments (r tan(θ/2) <= L/2), so that the raw curve never
-      // runs backwards along an offset line: backwards pieces beyond a segment's end would look valid.
+    } else if (r_ * -turn_sin / (1 + turn_cos) <= shorter / 2) {
+      // Right turn: the two offset lines meet at the miter point (r tan(θ/2) from p along both), which trims
+      // both locally. Used only within the first half of both segments, so the raw curve never runs backwards
+      // along an offset line: pieces beyond a segment's end would be farther than r from it and look valid.
       emit(p + (r_ / (1 + turn_cos)) * (n_in + n_out), in_side, out);
+    } else if (turn_cos >= 0) {
+      // A turn of up to 90 degrees whose miter lies beyond half a segment (the radius exceeds the radius of
+      // curvature there): stop both offset lines at half the shorter segment and join them. On dense curves the
+      // raw curve then follows the offsets of the segment middles smoothly through the swallowtail, which gives
+      // one self-intersection instead of a zigzag with one per base point.
+      const double half = shorter / 2;
+      emit(p + r_ * n_in - half * d_in, in_side, out);
+      emit(p + r_ * n_out + half * d_out, out_side, out);
     } else {
-      // A sharper turn (or one at short segments) joins the two offset points by the chord, which lies within
-      // r of p and is trimmed globally like any other interference.
+      // A sharp right turn: the chord between the two offset points lies within r of p and is trimmed
+      // globally like any other interference.
       emit(p + r_ * n_in, in_side, out);
       emit(p + r_ * n_out, out_side, out);
     }
@@ -181,26 +191,23 @@ std::vector<RawLoop> raw_loops(const std::vector<BaseSet>& sets, const RawBuilde
     const std::vector<Point>& p = sets[s].points;
     const std::size_t n = p.size();
     const int set = static_cast<int>(s);
+    auto closed_side = [](std::size_t) { return Side::kClosed; };
+    auto no_turnaround = [](std::size_t) { return false; };
     if (sets[s].closed) {
       // Both sides of a closed set: which one is material is decided later, per linked curve.
-      loops.push_back(builder.loop(set, p, std::vector<Side>(n, Side::kClosed), std::vector<bool>(n, false)));
-      if (n >= 3 && !collinear(p)) {
-        const std::vector<Point> reversed(p.rbegin(), p.rend());
-        loops.push_back(builder.loop(set, reversed, std::vector<Side>(n, Side::kClosed), std::vector<bool>(n, false)));
-      }
+      loops.push_back(builder.loop(set, n, [&](std::size_t k) { return p[k]; }, closed_side, no_turnaround));
+      if (n >= 3 && !collinear(p))
+        loops.push_back(builder.loop(set, n, [&](std::size_t k) { return p[n - 1 - k]; }, closed_side, no_turnaround));
+    } else if (n == 1) {
+      loops.push_back(builder.loop(set, 1, [&](std::size_t) { return p[0]; }, [](std::size_t) { return Side::kCap; },
+                                   no_turnaround));
     } else {
-      // An open set is walked there and back: its right side forward, its left side on the way back, with a
-      // cap around each end.
-      std::vector<Point> path(p.begin(), p.end());
-      for (std::size_t k = n - 1; k-- > 1;) path.push_back(p[k]);
-      std::vector<Side> seg_side(path.size(), Side::kLeft);
-      std::fill(seg_side.begin(), seg_side.begin() + static_cast<std::ptrdiff_t>(std::max<std::size_t>(n, 2) - 1),
-                Side::kRight);
-      std::vector<bool> turnaround(path.size(), false);
-      turnaround[0] = true;
-      if (n > 1) turnaround[n - 1] = true;
-      if (n == 1) seg_side[0] = Side::kCap;
-      loops.push_back(builder.loop(set, path, seg_side, turnaround));
+      // An open set is walked there and back (2n - 2 points): its right side forward, its left side on the way
+      // back, with a cap around each end.
+      loops.push_back(builder.loop(
+          set, 2 * n - 2, [&](std::size_t k) { return k < n ? p[k] : p[2 * n - 2 - k]; },
+          [&](std::size_t k) { return k + 1 < n ? Side::kRight : Side::kLeft; },
+          [&](std::size_t k) { return k == 0 || k == n - 1; }));
     }
   }
   std::erase_if(loops, [](const RawLoop& l) { return l.points.size() < 3; });
@@ -211,6 +218,7 @@ std::vector<RawLoop> raw_loops(const std::vector<BaseSet>& sets, const RawBuilde
 
 struct Chain {
   std::uint32_t loop, first, count;
+  std::uint32_t run;  // chains cut from one monotone run cannot cross each other
   bool forward;  // segments run in increasing (x, y) order
   double x0, y0, x1, y1;
 };
@@ -232,12 +240,16 @@ bool lex_less(Point a, Point b) { return a.x < b.x || (a.x == b.x && a.y < b.y);
 std::vector<Chain> monotone_chains(const std::vector<RawLoop>& loops) {
   constexpr std::uint32_t kMaxChain = 32;  // short chains keep the bounding boxes tight
   std::vector<Chain> chains;
+  std::uint32_t run = 0;
   for (std::uint32_t l = 0; l < loops.size(); ++l) {
     const auto& pts = loops[l].points;
     const std::uint32_t n = static_cast<std::uint32_t>(pts.size());
     for (std::uint32_t i = 0; i < n;) {
       const bool forward = lex_less(pts[i], pts[(i + 1) % n]);
-      Chain c{l, i, 0, forward, pts[i].x, pts[i].y, pts[i].x, pts[i].y};
+      if (!chains.empty() && (chains.back().loop != l || chains.back().forward != forward ||
+                              chains.back().first + chains.back().count != i))
+        ++run;
+      Chain c{l, i, 0, run, forward, pts[i].x, pts[i].y, pts[i].x, pts[i].y};
       while (i < n && c.count < kMaxChain && lex_less(pts[i], pts[(i + 1) % n]) == forward) {
         const Point b = pts[(i + 1) % n];
         c.x0 = std::min(c.x0, b.x), c.y0 = std::min(c.y0, b.y), c.x1 = std::max(c.x1, b.x), c.y1 = std::max(c.y1, b.y);
@@ -304,7 +316,7 @@ std::vector<Event> intersections(const std::vector<RawLoop>& loops) {
   std::vector<Event> events;
   for (std::size_t i = 0; i < chains.size(); ++i)
     for (std::size_t j = i + 1; j < chains.size() && chains[j].x0 <= chains[i].x1; ++j)
-      if (chains[j].y0 <= chains[i].y1 && chains[i].y0 <= chains[j].y1)
+      if (chains[j].run != chains[i].run && chains[j].y0 <= chains[i].y1 && chains[i].y0 <= chains[j].y1)
         chain_pair_crossings(loops, chains[i], chains[j], events);
   return events;
 }
@@ -541,9 +553,12 @@ class Assembler {
     } else {
       reverse = mostly_left(pts);
     }
-    // Start at the point derived from the earliest base point, whatever the direction.
-    const auto start = std::find_if(pts.begin(), pts.end(), [&](const CurvePoint& q) { return q.key == key; });
-    std::rotate(curve.begin(), curve.begin() + (start - pts.begin()), curve.end());
+    // Start next to where the base set starts (the first of equally near points), whatever the direction.
+    const Point origin = sets_[set].points.front();
+    std::size_t start = 0;
+    for (std::size_t i = 1; i < curve.size(); ++i)
+      if (dot(curve[i] - origin, curve[i] - origin) < dot(curve[start] - origin, curve[start] - origin)) start = i;
+    std::rotate(curve.begin(), curve.begin() + static_cast<std::ptrdiff_t>(start), curve.end());
     if (reverse) std::reverse(curve.begin() + 1, curve.end());
     candidates_.push_back({sets_[set].index, key, {std::move(curve), true}});
   }
@@ -573,12 +588,9 @@ void check_options(double radius, const Options& options) {
   if (options.grid < 1 || options.grid > 65536) throw std::invalid_argument("grid must be 1..65536 cells per side");
 }
 
-}  // namespace
-
-namespace detail {
-SegmentGrid base_grid(std::span<const Polyline> base_sets, const Options& options) {
+SegmentGrid grid_of(const std::vector<BaseSet>& sets, const Options& options) {
   std::vector<Segment> segments;
-  for (const BaseSet& s : clean(base_sets)) {
+  for (const BaseSet& s : sets) {
     const std::size_t n = s.points.size();
     if (n == 1) segments.push_back({s.points[0], s.points[0], false});
     const std::size_t count = s.closed && n > 2 ? n : n - 1;
@@ -586,6 +598,13 @@ SegmentGrid base_grid(std::span<const Polyline> base_sets, const Options& option
     if (s.closed && n == 2) segments.push_back({s.points[1], s.points[0], true});
   }
   return SegmentGrid(std::move(segments), options.grid);
+}
+
+}  // namespace
+
+namespace detail {
+SegmentGrid base_grid(std::span<const Polyline> base_sets, const Options& options) {
+  return grid_of(clean(base_sets), options);
 }
 }  // namespace detail
 
@@ -598,7 +617,7 @@ std::vector<Polyline> offset(std::span<const Polyline> base_sets, double radius,
     return same;
   }
   const double r = std::abs(radius);
-  const SegmentGrid grid = detail::base_grid(base_sets, options);
+  const SegmentGrid grid = grid_of(sets, options);
   const std::vector<RawLoop> loops = raw_loops(sets, RawBuilder(r, options.tolerance / 4));
   const std::vector<Event> events = intersections(loops);
 
@@ -608,12 +627,6 @@ std::vector<Polyline> offset(std::span<const Polyline> base_sets, double radius,
   cco.classify(grid, reach);
   cco.link(grid, reach);
 
-  if (getenv("AMOBS_DEBUG")) {
-    fprintf(stderr, "loops %zu events %zu pieces %zu\n", loops.size(), events.size(), cco.pieces.size());
-    for (size_t i = 0; i < cco.pieces.size(); ++i) { auto& p = cco.pieces[i];
-      Point a = p.from_event >= 0 ? events[p.from_event].at : Point{0,0}; Point b = p.to_event >= 0 ? events[p.to_event].at : Point{0,0};
-      fprintf(stderr, "piece %zu loop %u fe %d fp %d te %d tp %d nv %u valid %d next %d (%.0f,%.0f)->(%.0f,%.0f)\n", i, p.loop, p.from_event, p.from_port, p.to_event, p.to_port, p.vertices, p.valid, p.next, a.x,a.y,b.x,b.y); }
-  }
   Assembler assembler(sets, loops, events, grid, radius);
   // Every boundary curve is a cycle of linked pieces. A chain that does not close is discarded: it can only be
   // made of pieces misjudged within the tolerance (the tests compare loop counts with Clipper).

@@ -34,14 +34,20 @@ SegmentGrid::SegmentGrid(std::vector<Segment> segments, int cells_per_side) : se
   }
   const double extent = std::max(x1 - x0_, y1 - y0_);
   cell_ = extent > 0 ? extent / cells_per_side : 1.0;
+  inverse_cell_ = 1 / cell_;
   nx_ = std::clamp(static_cast<int>(std::ceil((x1 - x0_) / cell_)), 1, cells_per_side);
   ny_ = std::clamp(static_cast<int>(std::ceil((y1 - y0_) / cell_)), 1, cells_per_side);
 
   // Every cell a segment passes through (row by row), so long segments do not flood their bounding box.
   const double slack = cell_ * 1e-9;
   auto for_each_cell = [&](const Segment& s, auto&& visit) {
-    const double ylo = std::min(s.a.y, s.b.y), yhi = std::max(s.a.y, s.b.y);
-    for (int cy = row(ylo - slack), last = row(yhi + slack); cy <= last; ++cy) {
+    const int cx0 = column(std::min(s.a.x, s.b.x) - slack), cx1 = column(std::max(s.a.x, s.b.x) + slack);
+    const int cy0 = row(std::min(s.a.y, s.b.y) - slack), cy1 = row(std::max(s.a.y, s.b.y) + slack);
+    if (cx0 == cx1 && cy0 == cy1) {
+      visit(cy0 * nx_ + cx0);  // the common case: a short segment inside one cell
+      return;
+    }
+    for (int cy = cy0; cy <= cy1; ++cy) {
       double xlo = std::min(s.a.x, s.b.x), xhi = std::max(s.a.x, s.b.x);
       if (s.b.y != s.a.y) {
         const double band0 = y0_ + cy * cell_ - slack, band1 = y0_ + (cy + 1) * cell_ + slack;
@@ -64,9 +70,11 @@ SegmentGrid::SegmentGrid(std::vector<Segment> segments, int cells_per_side) : se
 }
 
 int SegmentGrid::column(double x) const {
-  return std::clamp(static_cast<int>(std::floor((x - x0_) / cell_)), 0, nx_ - 1);
+  return static_cast<int>(std::clamp(std::floor((x - x0_) * inverse_cell_), 0.0, nx_ - 1.0));
 }
-int SegmentGrid::row(double y) const { return std::clamp(static_cast<int>(std::floor((y - y0_) / cell_)), 0, ny_ - 1); }
+int SegmentGrid::row(double y) const {
+  return static_cast<int>(std::clamp(std::floor((y - y0_) * inverse_cell_), 0.0, ny_ - 1.0));
+}
 
 double SegmentGrid::cell_distance_squared(Point q, int cx, int cy) const {
   const double lx = x0_ + cx * cell_, ly = y0_ + cy * cell_;
@@ -78,13 +86,24 @@ double SegmentGrid::cell_distance_squared(Point q, int cx, int cy) const {
 bool SegmentGrid::any_within(Point q, double reach) const {
   if (reach <= 0 || segments_.empty()) return false;
   const double reach2 = reach * reach;
-  for (int cy = row(q.y - reach), y1 = row(q.y + reach); cy <= y1; ++cy)
-    for (int cx = column(q.x - reach), x1 = column(q.x + reach); cx <= x1; ++cx) {
-      const int c = cy * nx_ + cx;
-      if (cell_start_[c] == cell_start_[c + 1] || cell_distance_squared(q, cx, cy) >= reach2) continue;
-      for (std::uint32_t e = cell_start_[c]; e < cell_start_[c + 1]; ++e)
-        if (distance_squared(q, segments_[entries_[e]]) < reach2) return true;
-    }
+  auto hit = [&](int cx, int cy) {
+    if (cx < 0 || cy < 0 || cx >= nx_ || cy >= ny_) return false;
+    const int c = cy * nx_ + cx;
+    if (cell_start_[c] == cell_start_[c + 1] || cell_distance_squared(q, cx, cy) >= reach2) return false;
+    for (std::uint32_t e = cell_start_[c]; e < cell_start_[c + 1]; ++e)
+      if (distance_squared(q, segments_[entries_[e]]) < reach2) return true;
+    return false;
+  };
+  // Nearest cells first: an interfering segment is usually close, and the search stops there.
+  const int qx = column(q.x), qy = row(q.y);
+  const int rings = std::min(static_cast<int>(std::ceil(reach * inverse_cell_)) + 1, std::max(nx_, ny_));
+  if (hit(qx, qy)) return true;
+  for (int k = 1; k <= rings; ++k) {
+    for (int cx = qx - k; cx <= qx + k; ++cx)
+      if (hit(cx, qy - k) || hit(cx, qy + k)) return true;
+    for (int cy = qy - k + 1; cy <= qy + k - 1; ++cy)
+      if (hit(qx - k, cy) || hit(qx + k, cy)) return true;
+  }
   return false;
 }
 

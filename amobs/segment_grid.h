@@ -34,7 +34,7 @@ class SegmentGrid {
   double cell_distance_squared(Point q, int cx, int cy) const;
 
   std::vector<Segment> segments_;
-  double x0_ = 0, y0_ = 0, cell_ = 1;
+  double x0_ = 0, y0_ = 0, cell_ = 1, inverse_cell_ = 1;
   int nx_ = 1, ny_ = 1;
   std::vector<std::uint32_t> cell_start_;  // CSR: cell c holds entries_[cell_start_[c] .. cell_start_[c+1])
   std::vector<std::uint32_t> entries_;

@@ -17,12 +17,12 @@ void append_path(std::string& out, const Polyline& curve, double x0, double y1, 
   char buf[96];
   std::snprintf(buf, sizeof buf, "\" stroke-width=\"%.2f\" d=\"", width);
   out += buf;
-  // Dense curves are thinned to about one point per 0.25 px; the ends are always kept.
+  // Dense curves are thinned to about one point per 0.5 px; the ends are always kept.
   double last_x = NAN, last_y = NAN;
   for (std::size_t i = 0; i < curve.points.size(); ++i) {
     const double x = (curve.points[i].x - x0) * scale, y = (y1 - curve.points[i].y) * scale;
     const bool end = i == 0 || i + 1 == curve.points.size();
-    if (!end && std::hypot(x - last_x, y - last_y) < 0.25) continue;
+    if (!end && std::hypot(x - last_x, y - last_y) < 0.5) continue;
     std::snprintf(buf, sizeof buf, "%c%.2f %.2f", i == 0 ? 'M' : 'L', x, y);
     out += buf;
     last_x = x, last_y = y;

@@ -28,6 +28,7 @@ using isa::Operand;
 
 constexpr uint32_t kNone = UINT32_MAX;
 constexpr int kMaxIncludeDepth = 16;
+constexpr size_t kMaxNameLength = 255;  // what a .vbin symbol can hold
 constexpr size_t kMaxEvalStack = 256;
 
 std::string hex(uint64_t v) {
@@ -43,7 +44,8 @@ std::string directory_of(const std::string& path) {
 
 struct SourceFile {
   std::string name;
-  std::string text;
+  std::string owned;      // an included file's text; the main source is the caller's
+  std::string_view text;
 };
 
 struct Symbol {
@@ -117,10 +119,11 @@ class Assembler {
     // Typical sources have a line per ~25 bytes and an instruction word per ~8: growing these by
     // doubling would copy them and touch twice the memory.
     statements_.reserve(source.size() / 24 + 16);
+    symbol_index_.reserve(source.size() / 256 + 16);
     program_.code.reserve(source.size() / 8 + 16);
     program_.lines.reserve(source.size() / 24 + 16);
     instruction_start_.reserve(source.size() / 8 + 16);
-    load(std::string(source), file_name, 0);
+    load(source, {}, file_name, 0);
     lay_out();
     Result result;
     std::stable_sort(diagnostics_.begin(), diagnostics_.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
@@ -183,7 +186,7 @@ class Assembler {
   void diagnose(Diagnostic::Severity severity, uint32_t statement, uint32_t column, std::string message) {
     const Statement& st = statements_[statement];
     diagnostics_.push_back({(uint64_t{statement} + 1) << 20 | std::min<uint32_t>(column, 0xFFFFF),
-                            Diagnostic{severity, files_[st.file].name, st.line, column, std::move(message), std::string(st.text)}});
+                            Diagnostic{severity, files_[st.file].name, st.line, column, std::move(message), std::string(st.text())}});
     if (severity == Diagnostic::Severity::error) ++error_count_;
   }
   void error(uint32_t statement, uint32_t column, std::string message) { diagnose(Diagnostic::Severity::error, statement, column, std::move(message)); }
@@ -205,9 +208,10 @@ class Assembler {
     syntax_.steps.resize(a.steps);
   }
 
-  void load(std::string text, const std::string& name, int depth) {
+  void load(std::string_view source, std::string owned, const std::string& name, int depth) {
     const uint32_t file = static_cast<uint32_t>(files_.size());
-    files_.push_back({name, std::move(text)});
+    files_.push_back({name, std::move(owned), {}});
+    files_.back().text = files_.back().owned.empty() ? source : std::string_view(files_.back().owned);
     include_stack_.push_back(file);
     std::string_view rest = files_.back().text;
     uint32_t line = 0;
@@ -216,13 +220,16 @@ class Assembler {
       std::string_view text_line = rest.substr(0, newline);
       rest = newline == std::string_view::npos ? std::string_view() : rest.substr(newline + 1);
       if (!text_line.empty() && text_line.back() == '\r') text_line.remove_suffix(1);
-      ++line;
-      if (line == 0) break;  // 4 billion lines: no line number left to report
+      if (++line == 0 || text_line.size() > UINT32_MAX) {
+        report_file_error(name, "more than 2^32 lines, or a line longer than 4 GiB: too large to assemble");
+        break;
+      }
       const uint32_t index = static_cast<uint32_t>(statements_.size());
       Statement& st = statements_.emplace_back();
       st.file = file;
       st.line = line;
-      st.text = text_line;
+      st.line_begin = text_line.data();
+      st.line_length = static_cast<uint32_t>(text_line.size());
       detail::ParseError parse_error;
       const Arenas before = arenas();
       if (!detail::parse_line(text_line, st, syntax_, parse_error)) {
@@ -244,7 +251,7 @@ class Assembler {
       switch (st.directive) {
         case Directive::DIM: case Directive::DIO: case Directive::FPL: case Directive::NCR: case Directive::SIL: case Directive::WOR: {
           uint32_t& first = declaration_[static_cast<size_t>(st.directive) - static_cast<size_t>(Directive::DIM)];
-          if (first != kNone) error(index, st.mnemonic_column, std::string(st.mnemonic) + " is declared twice (first at " + where(first) + ")");
+          if (first != kNone) error(index, st.mnemonic_column, std::string(st.mnemonic()) + " is declared twice (first at " + where(first) + ")");
           else first = index;
           break;
         }
@@ -253,24 +260,28 @@ class Assembler {
         default: break;
       }
     }
-    if (st.label.empty()) return;
+    if (st.label().empty()) return;
     object::SymbolKind kind = object::SymbolKind::label;
     if (st.kind == StatementKind::directive && st.directive == Directive::EQU) kind = object::SymbolKind::equ;
     if (st.kind == StatementKind::directive && st.directive == Directive::DEF) kind = object::SymbolKind::def;
     if (st.kind == StatementKind::directive && kind == object::SymbolKind::label && st.directive != Directive::BGN) {
-      error(index, st.label_column, "a label cannot name a " + std::string(st.mnemonic) + " directive (only EQU, DEF, BGN and instructions)");
+      error(index, st.label_column, "a label cannot name a " + std::string(st.mnemonic()) + " directive (only EQU, DEF, BGN and instructions)");
       return;
     }
-    if (detail::is_reserved(st.label)) {
-      error(index, st.label_column, "'" + std::string(st.label) + "' is a reserved word (mnemonic, directive, flag, binary literal or kernel prefix) and cannot be a name");
+    if (st.label().size() > kMaxNameLength) {
+      error(index, st.label_column, "a name is at most 255 characters");
       return;
     }
-    auto [it, inserted] = symbol_index_.try_emplace(st.label, static_cast<uint32_t>(symbols_.size()));
+    if (detail::is_reserved(st.label())) {
+      error(index, st.label_column, "'" + std::string(st.label()) + "' is a reserved word (mnemonic, directive, flag, binary literal or kernel prefix) and cannot be a name");
+      return;
+    }
+    auto [it, inserted] = symbol_index_.try_emplace(st.label(), static_cast<uint32_t>(symbols_.size()));
     if (!inserted) {
-      error(index, st.label_column, "'" + std::string(st.label) + "' is already defined at " + where(symbols_[it->second].statement));
+      error(index, st.label_column, "'" + std::string(st.label()) + "' is already defined at " + where(symbols_[it->second].statement));
       return;
     }
-    Symbol& s = symbols_.emplace_back(Symbol{st.label, kind, index});
+    Symbol& s = symbols_.emplace_back(Symbol{st.label(), kind, index});
     s.block_label = st.kind == StatementKind::directive && st.directive == Directive::BGN;
   }
 
@@ -295,7 +306,7 @@ class Assembler {
     const Statement& st = statements_[statement];
     auto ops = syntax_.operands_of(st);
     if (k >= ops.size() || ops[k].kind != OperandKind::string) {
-      error(statement, k < ops.size() ? ops[k].column : st.mnemonic_column, std::string(st.mnemonic) + " needs " + what + " as a quoted string");
+      error(statement, k < ops.size() ? ops[k].column : st.mnemonic_column, std::string(st.mnemonic()) + " needs " + what + " as a quoted string");
       return std::nullopt;
     }
     return ops[k].name;
@@ -311,7 +322,7 @@ class Assembler {
     if (!found) return;
     for (uint32_t f : include_stack_)
       if (files_[f].name == found->first) return error(index, st.mnemonic_column, "INCLUDE cycle: '" + found->first + "' is already being assembled");
-    load(std::move(found->second), found->first, depth + 1);
+    load({}, std::move(found->second), found->first, depth + 1);
   }
 
   // ---- expressions ----
@@ -452,13 +463,13 @@ class Assembler {
     const Statement& st = statements_[statement];
     auto ops = syntax_.operands_of(st);
     if (ops.size() != 1 || ops[0].kind == OperandKind::string) {
-      error(statement, st.mnemonic_column, std::string(st.mnemonic) + " takes one number");
+      error(statement, st.mnemonic_column, std::string(st.mnemonic()) + " takes one number");
       return fallback;
     }
     auto v = evaluate(ops[0].expr, statement, Context::value);
     if (!v) return fallback;
     if (*v < lo || *v > hi) {
-      error(statement, ops[0].column, std::string(st.mnemonic) + " " + std::to_string(*v) + " is outside " + std::to_string(lo) + ".." +
+      error(statement, ops[0].column, std::string(st.mnemonic()) + " " + std::to_string(*v) + " is outside " + std::to_string(lo) + ".." +
                                           (hi == UINT32_MAX ? std::string("2^32-1") : std::to_string(hi)) + why);
       return fallback;
     }
@@ -486,8 +497,8 @@ class Assembler {
 
   void place(uint32_t index) {
     const Statement& st = statements_[index];
-    if (!st.label.empty()) {
-      auto it = symbol_index_.find(st.label);
+    if (!st.label().empty()) {
+      auto it = symbol_index_.find(st.label());
       if (it != symbol_index_.end() && symbols_[it->second].statement == index) {
         if (symbols_[it->second].kind == object::SymbolKind::label) pending_labels_.push_back(it->second);
         else symbol_value(it->second);
@@ -498,7 +509,7 @@ class Assembler {
     const Arenas before = arenas();
     Statement again;
     detail::ParseError unused;
-    detail::parse_line(st.text, again, syntax_, unused);  // it parsed in pass 1, so it parses now
+    detail::parse_line(st.text(), again, syntax_, unused);  // it parsed in pass 1, so it parses now
     statements_[index].first_operand = again.first_operand;
     statements_[index].operand_count = again.operand_count;
     assemble_instruction(index);
@@ -510,7 +521,7 @@ class Assembler {
     switch (st.directive) {
       case Directive::EQU:
       case Directive::DEF:
-        if (st.label.empty()) error(index, st.mnemonic_column, std::string(st.mnemonic) + " needs a name before it, as in " + (st.directive == Directive::EQU ? "Rtab EQU 0x10" : "X DEF R(1)"));
+        if (st.label().empty()) error(index, st.mnemonic_column, std::string(st.mnemonic()) + " needs a name before it, as in " + (st.directive == Directive::EQU ? "Rtab EQU 0x10" : "X DEF R(1)"));
         return;
       case Directive::BGN: return begin_block(index);
       case Directive::ORG: return org(index);
@@ -527,7 +538,7 @@ class Assembler {
     const Statement& st = statements_[index];
     auto ops = syntax_.operands_of(st);
     if (ops.size() != 1 || ops[0].kind == OperandKind::string) {
-      error(index, st.mnemonic_column, std::string(st.mnemonic) + " takes one expression, as in " + example);
+      error(index, st.mnemonic_column, std::string(st.mnemonic()) + " takes one expression, as in " + example);
       return std::nullopt;
     }
     return evaluate(ops[0].expr, index, Context::value);
@@ -597,8 +608,8 @@ class Assembler {
 
   void add_data(uint32_t index, uint32_t address, std::vector<uint32_t> words) {
     const Statement& st = statements_[index];
-    if (words.empty()) return error(index, st.mnemonic_column, std::string(st.mnemonic) + " places no words");
-    if (address + 4ull * words.size() > (1ull << 32)) return error(index, st.mnemonic_column, std::string(st.mnemonic) + " runs past the 32-bit address space");
+    if (words.empty()) return error(index, st.mnemonic_column, std::string(st.mnemonic()) + " places no words");
+    if (address + 4ull * words.size() > (1ull << 32)) return error(index, st.mnemonic_column, std::string(st.mnemonic()) + " runs past the 32-bit address space");
     if (options_.listing) placed_[index].data = static_cast<uint32_t>(data_.size());
     data_.push_back({address, std::move(words), index});
   }
@@ -837,7 +848,7 @@ class Assembler {
 
     const isa::Row* chosen = nullptr;
     Op op{};
-    for (Op candidate : st.rows) {
+    for (Op candidate : st.rows()) {
       const isa::Row& row = isa::row(candidate);
       if (ops.size() < row.min_operands() || ops.size() > row.max_operands()) continue;
       bool fits = true;
@@ -876,11 +887,11 @@ class Assembler {
     std::string given;
     for (size_t k = 0; k < count; ++k) given += (k ? ", " : "") + std::string(slot_kind_name(resolved[k]));
     std::string forms;
-    for (Op candidate : st.rows) {
+    for (Op candidate : st.rows()) {
       const isa::Row& row = isa::row(candidate);
       forms += (forms.empty() ? "" : ", ") + std::string(row.mnemonic) + (row.shape.empty() ? "" : " ") + std::string(row.shape);
     }
-    error(index, st.mnemonic_column, "no form of " + std::string(isa::row(st.rows.front()).mnemonic) + " takes (" + given + "); the forms are " + forms +
+    error(index, st.mnemonic_column, "no form of " + std::string(isa::row(st.rows().front()).mnemonic) + " takes (" + given + "); the forms are " + forms +
                                          " (R register, V value, I integer, N immediate, M memory, C curve, F flag, L label; lowercase = optional)");
   }
 
@@ -1097,7 +1108,7 @@ class Assembler {
     for (size_t k = 0; k < statements_.size() && k < placed_.size(); ++k) {
       const Statement& st = statements_[k];
       const Placed& p = placed_[k];
-      std::string_view source = st.text;
+      std::string_view source = st.text();
       bool printed = false;
       for (uint32_t w = p.code_begin; w < p.code_end;) {
         auto in = isa::decode(program_.code, w);

@@ -1,9 +1,9 @@
 // Line parser: labels, mnemonics in listing or call form, flattened operands, expressions in reverse Polish order.
 #include "assembler/syntax.h"
 
-#include <array>
+#include <algorithm>
 #include <string>
-#include <unordered_map>
+#include <vector>
 
 namespace vepro::assembler::detail {
 namespace {
@@ -29,19 +29,28 @@ bool is_binary_literal(std::string_view word) {
   return true;
 }
 
-const std::unordered_map<std::string, Keyword>& keywords() {
-  static const auto table = [] {
-    std::unordered_map<std::string, Keyword> t;
-    for (const isa::Row& r : isa::kRows) t[std::string(r.mnemonic)] = {isa::rows_of(r.mnemonic), false, {}};
-    for (const isa::Alias& a : isa::kAliases) t[std::string(a.alias)] = {isa::rows_of(a.alias), false, {}};
-    static constexpr std::pair<std::string_view, Directive> directives[] = {
-        {"EQU", Directive::EQU}, {"DEF", Directive::DEF}, {"BGN", Directive::BGN}, {"DIM", Directive::DIM},
-        {"DIO", Directive::DIO}, {"FPL", Directive::FPL}, {"NCR", Directive::NCR}, {"SIL", Directive::SIL},
-        {"WOR", Directive::WOR}, {"ORG", Directive::ORG}, {"ENTRY", Directive::ENTRY}, {"DATA", Directive::DATA},
-        {"DATAFILE", Directive::DATAFILE}, {"DY10FILE", Directive::DY10FILE}, {"INCLUDE", Directive::INCLUDE},
-        {"LOC", Directive::LOC}};
-    static_assert(std::size(directives) == std::size(isa::kDirectives));
-    for (auto [name, d] : directives) t[std::string(name)] = {{}, true, d};
+// A word of up to 8 characters, uppercased and packed into an integer: keyword lookup without hashing strings.
+uint64_t pack_upper(std::string_view word) {
+  uint64_t key = 0;
+  for (char c : word) key = key << 8 | static_cast<unsigned char>(upper(c));
+  return key;
+}
+
+struct KeywordTable {
+  std::vector<std::pair<uint64_t, Keyword>> entries;  // sorted by packed key
+};
+
+const KeywordTable& keywords() {
+  static const KeywordTable table = [] {
+    KeywordTable t;
+    for (const isa::Row& r : isa::kRows) t.entries.push_back({pack_upper(r.mnemonic), {isa::rows_of(r.mnemonic), false, {}}});
+    for (const isa::Alias& a : isa::kAliases) t.entries.push_back({pack_upper(a.alias), {isa::rows_of(a.alias), false, {}}});
+    // detail::Directive lists the directives in the order of isa::kDirectives.
+    static_assert(std::size(isa::kDirectives) == static_cast<size_t>(Directive::LOC) + 1);
+    for (size_t k = 0; k < std::size(isa::kDirectives); ++k)
+      t.entries.push_back({pack_upper(isa::kDirectives[k].name), {{}, true, static_cast<Directive>(k)}});
+    std::sort(t.entries.begin(), t.entries.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    t.entries.erase(std::unique(t.entries.begin(), t.entries.end(), [](const auto& a, const auto& b) { return a.first == b.first; }), t.entries.end());
     return t;
   }();
   return table;
@@ -111,7 +120,8 @@ class Parser {
   }
 
   void parse_statement(Statement& st) {
-    st.text = s_;
+    st.line_begin = s_.data();
+    st.line_length = static_cast<uint32_t>(s_.size());
     if (!is_alpha(peek())) {
       if (peek() != 0) fail(i_, "expected a label, mnemonic or directive" + found());
       return;
@@ -120,8 +130,9 @@ class Parser {
     std::string_view word = identifier();
     const Keyword* kw = find_keyword(word);
     if (const bool colon = accept(':'); colon || !kw) {
-      st.label = word;
+      if (word.size() > UINT16_MAX) fail(col - 1, "a name of more than 65535 characters");
       st.label_column = col;
+      st.label_length = static_cast<uint16_t>(word.size());
       if (!is_alpha(peek())) {
         if (peek() != 0) fail(i_, "expected a mnemonic or directive after label '" + std::string(word) + "'" + found());
         return;
@@ -135,8 +146,9 @@ class Parser {
       if (!kw && !colon) fail(label_col - 1, "unknown mnemonic or directive '" + std::string(label) + "'");
       if (!kw) fail(col - 1, "unknown mnemonic or directive '" + std::string(word) + "'");
     }
-    st.mnemonic = word;
     st.mnemonic_column = col;
+    st.mnemonic_length = static_cast<uint8_t>(word.size());  // keywords are at most 8 characters
+    st.keyword = kw;
     st.first_operand = static_cast<uint32_t>(syntax_.operands.size());
     if (kw->is_directive) {
       st.kind = StatementKind::directive;
@@ -144,7 +156,6 @@ class Parser {
       parse_directive_arguments(st.directive);
     } else {
       st.kind = StatementKind::instruction;
-      st.rows = kw->rows;
       parse_instruction_operands();
     }
     st.operand_count = static_cast<uint32_t>(syntax_.operands.size()) - st.first_operand;
@@ -434,12 +445,11 @@ class Parser {
 }  // namespace
 
 const Keyword* find_keyword(std::string_view word) {
-  if (word.size() > kMaxKeyword) return nullptr;
-  std::string key(word.size(), ' ');
-  for (size_t k = 0; k < word.size(); ++k) key[k] = upper(word[k]);
-  const auto& table = keywords();
-  auto it = table.find(key);
-  return it == table.end() ? nullptr : &it->second;
+  if (word.empty() || word.size() > kMaxKeyword) return nullptr;
+  const uint64_t key = pack_upper(word);
+  const auto& entries = keywords().entries;
+  auto it = std::lower_bound(entries.begin(), entries.end(), key, [](const auto& e, uint64_t k) { return e.first < k; });
+  return it != entries.end() && it->first == key ? &it->second : nullptr;
 }
 
 int find_flag(std::string_view word) {
@@ -464,7 +474,8 @@ bool parse_line(std::string_view text, Statement& statement, Syntax& syntax, Par
   Statement empty;
   empty.file = statement.file;
   empty.line = statement.line;
-  empty.text = text;
+  empty.line_begin = text.data();
+  empty.line_length = static_cast<uint32_t>(text.size());
   statement = empty;
   return false;
 }

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <span>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -52,33 +53,10 @@ struct OperandSyntax {
   uint32_t first_step = 0, step_count = 0;
 };
 
+// In the order of isa::kDirectives.
 enum class Directive : uint8_t { EQU, DEF, BGN, DIM, DIO, FPL, NCR, SIL, WOR, ORG, ENTRY, DATA, DATAFILE, DY10FILE, INCLUDE, LOC };
 
 enum class StatementKind : uint8_t { empty, instruction, directive };
-
-struct Statement {
-  uint32_t file = 0;  // index into the assembler's file list
-  uint32_t line = 0;
-  std::string_view text;  // the whole source line
-  std::string_view label;
-  uint32_t label_column = 0;
-  StatementKind kind = StatementKind::empty;
-  Directive directive{};
-  std::span<const isa::Op> rows;  // instruction: the rows of its mnemonic
-  std::string_view mnemonic;
-  uint32_t mnemonic_column = 0;
-  uint32_t first_operand = 0, operand_count = 0;
-};
-
-// Arenas that statements index into.
-struct Syntax {
-  std::vector<ExprNode> nodes;
-  std::vector<OperandSyntax> operands;
-  std::vector<Step> steps;
-  std::span<const OperandSyntax> operands_of(const Statement& s) const {
-    return std::span(operands).subspan(s.first_operand, s.operand_count);
-  }
-};
 
 // The words a line can start with.
 struct Keyword {
@@ -92,6 +70,38 @@ const Keyword* find_keyword(std::string_view word);
 bool is_reserved(std::string_view name);
 // Flag index for a flag name (any case), or -1.
 int find_flag(std::string_view word);
+
+// One source line. Kept compact (a million-line program holds a million of these): the label and
+// mnemonic are stored as columns and lengths within the line's text.
+struct Statement {
+  const char* line_begin = nullptr;
+  uint32_t line_length = 0;
+  uint32_t file = 0;  // index into the assembler's file list
+  uint32_t line = 0;
+  uint32_t label_column = 0;  // 0 when there is no label
+  uint32_t mnemonic_column = 0;
+  uint32_t first_operand = 0, operand_count = 0;
+  const Keyword* keyword = nullptr;
+  uint16_t label_length = 0;
+  uint8_t mnemonic_length = 0;
+  StatementKind kind = StatementKind::empty;
+  Directive directive{};
+
+  std::string_view text() const { return {line_begin, line_length}; }
+  std::string_view label() const { return label_column ? text().substr(label_column - 1, label_length) : std::string_view(); }
+  std::string_view mnemonic() const { return mnemonic_column ? text().substr(mnemonic_column - 1, mnemonic_length) : std::string_view(); }
+  std::span<const isa::Op> rows() const { return keyword ? keyword->rows : std::span<const isa::Op>(); }
+};
+
+// Arenas that statements index into.
+struct Syntax {
+  std::vector<ExprNode> nodes;
+  std::vector<OperandSyntax> operands;
+  std::vector<Step> steps;
+  std::span<const OperandSyntax> operands_of(const Statement& s) const {
+    return std::span(operands).subspan(s.first_operand, s.operand_count);
+  }
+};
 
 // Parses one line into `statement` (and the arenas). On a syntax error returns false with the column
 // and message; the statement is then left empty.

@@ -2,6 +2,7 @@
 #include "pocketing.h"
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -11,6 +12,7 @@ namespace {
 
 constexpr double kWorkpieceX = 300, kWorkpieceY = 200, kWorkpieceZ = 20;  // Table 5-7, mm
 constexpr double kSafeAboveTopMm = 5;                                     // Zup of Table 5-9
+constexpr std::int64_t kSeparator = INT32_MIN;  // the VM's base-set separator word (periph::kPieceSeparator)
 
 // Even-odd rule over every set: inside the outer boundary and outside all islands.
 bool in_pocket(const std::vector<BaseSet>& sets, double x, double y) {
@@ -55,7 +57,7 @@ double clearing_radius(const std::vector<BaseSet>& sets, int grid) {
   std::int32_t min_x = std::numeric_limits<std::int32_t>::max(), min_y = min_x, max_x = 0, max_y = 0;
   for (const CountPoint& p : sets[0].points)
     min_x = std::min(min_x, p.x), max_x = std::max(max_x, p.x), min_y = std::min(min_y, p.y), max_y = std::max(max_y, p.y);
-  // Distances to a thinned copy of the curves: points no further apart than half a grid spacing.
+  // Distances to a thinned copy of the curves, consecutive points about half a grid spacing apart.
   const double spacing = std::max(max_x - min_x, max_y - min_y) / static_cast<double>(grid);
   std::vector<BaseSet> thin;
   for (const BaseSet& set : sets) {
@@ -113,6 +115,14 @@ CaseData make_pocketing_case(const std::string& name, std::vector<BaseSet> sets,
       p = {p.x + shift_x, p.y + shift_y};
       base.rows.push_back({static_cast<std::int64_t>(i), p.x, p.y});
     }
+  // The same sets as the VM loads a curve register (peripherals/curve.h): each closed set repeats its first
+  // point, and a row of separator words ends every set but the last.
+  CaseTable bcur{"bcur", {"x", "y"}, {}};
+  for (std::size_t i = 0; i < sets.size(); ++i) {
+    if (i > 0) bcur.rows.push_back({kSeparator, kSeparator});
+    for (const CountPoint& p : sets[i].points) bcur.rows.push_back({p.x, p.y});
+    bcur.rows.push_back({sets[i].points.front().x, sets[i].points.front().y});
+  }
   const PocketPlan plan = plan_pocketing(sequences, clearing_radius(sets), kWorkpieceZ);
   CaseTable offsets{"offsets", {"index", "r"}, {}};
   for (std::size_t i = 0; i < plan.offsets.size(); ++i) offsets.rows.push_back({static_cast<std::int64_t>(i), plan.offsets[i]});
@@ -122,7 +132,7 @@ CaseData make_pocketing_case(const std::string& name, std::vector<BaseSet> sets,
                            to_counts(plan.levels[i].tool_diameter_mm)});
   const std::int32_t safe_z = to_counts(kWorkpieceZ + kSafeAboveTopMm);
   CaseTable initial{"initial", {"x0", "y0", "z0", "zup"}, {{0, 0, safe_z, safe_z}}};
-  return {name, {base, offsets, levels, initial}};
+  return {name, {base, bcur, offsets, levels, initial}};
 }
 
 std::vector<PocketSequence> rabbit_sequences() { return {{6, 2.5}, {4, 2.5}, {2, 2.5}, {2, 3.5}}; }

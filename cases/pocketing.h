@@ -18,8 +18,9 @@ struct PocketSequence {
 // Twice the signed area of a closed set (shoelace, counts²): positive when counter-clockwise (y up).
 double twice_signed_area(const BaseSet& set);
 
-// Puts the set of largest area first and orients it counter-clockwise, every other set (island) clockwise:
-// then one negative offset radius moves every curve into the pocket (to the left of travel).
+// Puts the set of largest area first (the outer boundary, set 0 as in thesis Fig. 5-1), counter-clockwise, and
+// every island clockwise, so the pocket is on the left of travel everywhere. AMOBS itself takes the even-odd
+// interior whatever the order (negative radius = inside); the fixed order makes the case files canonical.
 void orient_for_pocketing(std::vector<BaseSet>& sets);
 
 // Largest distance from a pocket point (inside set 0, outside every island) to the nearest curve, in counts,
@@ -42,8 +43,8 @@ struct PocketPlan {
 PocketPlan plan_pocketing(const std::vector<PocketSequence>& sequences, double clearing_radius_counts,
                           double top_z_mm);
 
-// The case folder: base (set,x,y), offsets (index,r), levels (level,z,end,tool_diameter_um),
-// initial (x0,y0,z0,zup). The drawing is centred on a 300 x 200 x 20 mm workpiece whose corner is the origin.
+// The case folder: base (set,x,y), bcur (x,y: the sets as the VM loads them, see docs/cases.md),
+// offsets (index,r), levels (level,z,end,tool_diameter_um), initial (x0,y0,z0,zup). The drawing is centred on a 300 x 200 x 20 mm workpiece whose corner is the origin.
 CaseData make_pocketing_case(const std::string& name, std::vector<BaseSet> sets,
                              const std::vector<PocketSequence>& sequences);
 

@@ -93,11 +93,13 @@ void decode_order(const Layout& layout, State& state, int64_t* out, uint32_t cou
       if (lf.available() < 33 || sf.available() == 0) break;
       const uint64_t flip = (items & 1) == 0 ? ~uint64_t{0} : 0;
       const int length = std::countl_zero(lf.buffer() ^ flip);
-      if (length > 32) break;
+      if (length == 0 || length > 32) break;  // 0: a first item of 0s, refused below
       const uint64_t amplitude = af.buffer() >> (64 - length);
       const bool zero = amplitude == 0;
-      if (zero ? last_was_zero : (amplitude >> (length - 1)) != 1) break;
-      if (zero && length > 1) {
+      // Bitwise, not short-circuit: zeros and values alternate unpredictably, so no branch on which it is.
+      const bool leading_one = (amplitude >> (length - 1)) == 1;
+      if ((zero & last_was_zero) | (!zero & !leading_one)) break;
+      if (zero & (length > 1)) {
         zf.refill();
         if (zf.available() < length) break;
         const uint64_t zeros = zf.buffer() >> (64 - length);
@@ -124,6 +126,8 @@ void decode_order(const Layout& layout, State& state, int64_t* out, uint32_t cou
 
     const uint64_t at = lf.position();
     const uint64_t length = lf.run((items & 1) == 0, 64);
+    // Items end at a transition, so only the first item can start with the wrong bit.
+    if (length == 0 && at < lf.field_bits()) fail_at(layout.lf_start(), at, "LF", "the first item's bits must be 1");
     if (length == 0)
       fail_at(layout.lf_start(), at, "LF",
               fmt::format("LF ends after {} items, {} of the {} samples the header claims", items, first + done,

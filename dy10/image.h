@@ -40,7 +40,8 @@ struct State {
 
 Layout parse_header(std::span<const uint32_t> words);
 
-// Produces the next `count` samples into `out`; throws Error at the first inconsistency.
+// Produces the next `count` samples (at most the samples left) into `out`; throws Error at the first
+// inconsistency.
 void decode_samples(const Layout& layout, State& state, int64_t* out, uint32_t count);
 
 // All samples from `state` on, grown chunk by chunk.

@@ -54,15 +54,17 @@ Interpolator::Interpolator(uint64_t samples, int64_t f_max) : f_max_(f_max) {
   if (samples == 0) throw Error("interpolator: there are no samples to move along");
   if (f_max < 1 || f_max > INT32_MAX)
     throw Error(fmt::format("interpolator: f_max = {} is outside 1..2^31-1", f_max));
-  if (samples - 1 > static_cast<uint64_t>(INT64_MAX) ||
-      __builtin_mul_overflow(static_cast<int64_t>(samples - 1), f_max, &last_))
+  // samples * f_max must fit, so that phase + f stays inside int64 before the clamp.
+  int64_t beyond_last = 0;
+  if (samples > static_cast<uint64_t>(INT64_MAX) ||
+      __builtin_mul_overflow(static_cast<int64_t>(samples), f_max, &beyond_last))
     throw Error(fmt::format("interpolator: {} samples at f_max = {} overflow the 64-bit phase", samples, f_max));
+  last_ = beyond_last - f_max;
 }
 
 void Interpolator::tick(int64_t f) {
   if (f < -f_max_ || f > f_max_)
     throw Error(fmt::format("interpolator: feedrate {} is outside [-{}, {}]", f, f_max_, f_max_));
-  // |f| <= f_max <= last_ + f_max keeps the sum inside int64 before the clamp.
   phase_ = std::clamp(phase_ + f, int64_t{0}, last_);
 }
 

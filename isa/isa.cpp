@@ -74,33 +74,27 @@ std::optional<std::string> check_row(const Instruction& in) {
 }
 
 std::optional<std::string> check_operand(const Operand& op, char letter, size_t slot) {
-  // Built only on failure: validation runs once per assembled instruction.
-  struct Where {
-    size_t slot;
-    operator std::string() const { return "operand " + std::to_string(slot + 1); }
-    std::string operator+(const std::string& rest) const { return std::string(*this) + rest; }
-    std::string operator+(const char* rest) const { return std::string(*this) + rest; }
-  } const where{slot};
+  auto where = [slot] { return "operand " + std::to_string(slot + 1); };  // built only on failure
   if (!(allowed_modes(letter) & bit(op.mode)))
-    return where + " cannot be " + std::string(mode_name(op.mode)) + " (slot '" + letter + "')";
+    return where() + " cannot be " + std::string(mode_name(op.mode)) + " (slot '" + letter + "')";
   switch (op.mode) {
     case Mode::reg:
-      if (op.word >= kRegisterCount) return where + ": register index " + std::to_string(op.word) + " is outside 0..1023";
+      if (op.word >= kRegisterCount) return where() + ": register index " + std::to_string(op.word) + " is outside 0..1023";
       break;
     case Mode::memory:
     case Mode::code:
-      if (op.word % kWordBytes) return where + ": address " + hex(op.word) + " is not a multiple of 4";
+      if (op.word % kWordBytes) return where() + ": address " + hex(op.word) + " is not a multiple of 4";
       break;
     case Mode::curve:
-      if (op.word >> kCurveUsedBits) return where + ": curve word " + hex(op.word) + " has reserved bits set";
-      if (((op.word >> kKernelShift) & 31) > kMaxKernel + 1) return where + ": kernel qualifier beyond K15";
+      if (op.word >> kCurveUsedBits) return where() + ": curve word " + hex(op.word) + " has reserved bits set";
+      if (((op.word >> kKernelShift) & 31) > kMaxKernel + 1) return where() + ": kernel qualifier beyond K15";
       break;
     case Mode::flag:
-      if (op.word >= std::size(kFlagNames)) return where + ": flag index " + std::to_string(op.word) + " is outside 0..7";
+      if (op.word >= std::size(kFlagNames)) return where() + ": flag index " + std::to_string(op.word) + " is outside 0..7";
       break;
     case Mode::immediate:
       if ((letter == 'I' || letter == 'i') && op.value() < 0)
-        return where + ": index " + std::to_string(op.value()) + " is negative";
+        return where() + ": index " + std::to_string(op.value()) + " is negative";
       break;
     case Mode::absent: break;
   }

@@ -33,23 +33,23 @@ size_t Client::complete(Start start, std::optional<std::chrono::milliseconds> ti
     socket_.cancel(ignored);
     io_.restart();
     io_.run();
-    throw ClientError(address_ + ": " + what + ": no answer within " + std::to_string(timeout->count()) + " ms");
+    throw ClientError(what + ": no answer within " + std::to_string(timeout->count()) + " ms");
   }
-  if (result) throw ClientError(address_ + ": " + what + ": " + result.message());
+  if (result) throw ClientError(what + ": " + result.message());
   return transferred;
 }
 
 Client::Client(const std::string& address, const std::string& token, std::chrono::milliseconds timeout)
-    : socket_(io_), address_(address), timeout_(timeout) {
+    : socket_(io_), timeout_(timeout) {
   const auto colon = address.rfind(':');
   if (colon == std::string::npos || colon == 0 || colon + 1 == address.size()) {
-    throw ClientError(address + ": not HOST:PORT");
+    throw ClientError("not HOST:PORT");
   }
   std::string host = address.substr(0, colon);
   if (host.size() >= 2 && host.front() == '[' && host.back() == ']') host = host.substr(1, host.size() - 2);
   boost::system::error_code ec;
   const auto endpoints = tcp::resolver(io_).resolve(host, address.substr(colon + 1), ec);
-  if (ec) throw ClientError(address + ": cannot resolve: " + ec.message());
+  if (ec) throw ClientError("cannot resolve the host: " + ec.message());
   complete([&](auto handler) { asio::async_connect(socket_, endpoints, handler); }, timeout_, "connect");
   socket_.set_option(tcp::no_delay(true));
   send(Hello{token});
@@ -72,7 +72,7 @@ Frame Client::receive(std::optional<std::chrono::milliseconds> timeout) {
     try {
       if (auto frame = decoder_.next()) return std::move(*frame);
     } catch (const ProtocolError& e) {
-      throw ClientError(address_ + ": " + e.what());
+      throw ClientError(e.what());
     }
     const size_t n = complete([&](auto handler) { socket_.async_read_some(asio::buffer(buffer), handler); }, timeout, "receive");
     decoder_.push(std::span(buffer).first(n));
@@ -87,10 +87,10 @@ void Client::expect_ok(MessageType request) {
       throw ServerError(error.code, error.message);
     }
     if (frame.type != MessageType::kOk || decode<Ok>(frame.payload).request != request) {
-      throw ClientError(address_ + ": expected ok for " + to_string(request) + ", got " + to_string(frame.type));
+      throw ClientError("expected ok for " + to_string(request) + ", got " + to_string(frame.type));
     }
   } catch (const ProtocolError& e) {
-    throw ClientError(address_ + ": " + e.what());
+    throw ClientError(e.what());
   }
 }
 
@@ -122,10 +122,10 @@ Status Client::status() {
       const auto error = decode<Error>(frame.payload);
       throw ServerError(error.code, error.message);
     }
-    if (frame.type != MessageType::kStatus) throw ClientError(address_ + ": expected status, got " + to_string(frame.type));
+    if (frame.type != MessageType::kStatus) throw ClientError("expected status, got " + to_string(frame.type));
     return decode<Status>(frame.payload);
   } catch (const ProtocolError& e) {
-    throw ClientError(address_ + ": " + e.what());
+    throw ClientError(e.what());
   }
 }
 
@@ -145,10 +145,10 @@ Client::Event Client::next_event(std::optional<std::chrono::milliseconds> timeou
         const auto error = decode<Error>(frame.payload);
         throw ServerError(error.code, error.message);
       }
-      default: throw ClientError(address_ + ": unexpected " + to_string(frame.type) + " in a setpoint stream");
+      default: throw ClientError("unexpected " + to_string(frame.type) + " in a setpoint stream");
     }
   } catch (const ProtocolError& e) {
-    throw ClientError(address_ + ": " + e.what());
+    throw ClientError(e.what());
   }
 }
 

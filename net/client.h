@@ -16,7 +16,7 @@
 
 namespace vepro::net {
 
-// The connection failed, timed out or the server broke the protocol.
+// The connection failed, timed out or the server broke the protocol (the message does not repeat the address).
 struct ClientError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
@@ -61,7 +61,6 @@ class Client {
 
   boost::asio::io_context io_;
   boost::asio::ip::tcp::socket socket_;
-  std::string address_;
   std::chrono::milliseconds timeout_;
   FrameDecoder decoder_;
   uint32_t send_sequence_ = 0;

@@ -335,26 +335,33 @@ class Session : public std::enable_shared_from_this<Session> {
     if (chunk.offset == 0) {
       upload_.clear();
       upload_total_ = chunk.total;
-      if (chunk.total > server_.options.max_image) {
-        upload_total_ = 0;
-        fail(ErrorCode::kLimit, "image of " + std::to_string(chunk.total) + " bytes exceeds the limit of " +
-                                    std::to_string(server_.options.max_image));
-        return;
+      upload_received_ = 0;
+      upload_refused_ = chunk.total > server_.options.max_image;
+      if (upload_refused_) {
+        reject(ErrorCode::kLimit, "image of " + std::to_string(chunk.total) + " bytes exceeds the limit of " +
+                                      std::to_string(server_.options.max_image));
       }
-    } else if (chunk.total != upload_total_ || chunk.offset != upload_.size()) {
-      fail(ErrorCode::kBadRequest, "upload chunk at byte " + std::to_string(chunk.offset) + " of " + std::to_string(chunk.total) +
-                                       ", expected byte " + std::to_string(upload_.size()) + " of " + std::to_string(upload_total_));
+    } else if (chunk.total != upload_total_ || chunk.offset != upload_received_) {
+      reject(ErrorCode::kBadRequest, "upload chunk at byte " + std::to_string(chunk.offset) + " of " +
+                                         std::to_string(chunk.total) + ", expected byte " + std::to_string(upload_received_) +
+                                         " of " + std::to_string(upload_total_));
+      upload_.clear();
+      upload_refused_ = true;
       return;
     }
+    upload_received_ += chunk.data.size();
+    // The rest of a refused upload is read and dropped: the client already has its error.
+    if (upload_refused_) return;
     upload_.insert(upload_.end(), chunk.data.begin(), chunk.data.end());
-    if (upload_.size() < upload_total_) return;
-    if (auto why = server_.runner.check(upload_)) {
-      upload_.clear();
+    if (upload_received_ < upload_total_) return;
+    upload_refused_ = true;  // complete: a further chunk must start a new upload
+    auto image = std::move(upload_);
+    upload_.clear();
+    if (auto why = server_.runner.check(image)) {
       reject(ErrorCode::kImageRejected, *why);
       return;
     }
-    server_.image = std::move(upload_);
-    upload_.clear();
+    server_.image = std::move(image);
     if (server_.state != ServerState::kStarting && server_.state != ServerState::kRunning) server_.state = ServerState::kLoaded;
     server_.log(name_ + ": uploaded " + std::to_string(server_.image.size()) + " bytes");
     send(Ok{MessageType::kUpload});
@@ -472,6 +479,8 @@ class Session : public std::enable_shared_from_this<Session> {
   Clock::time_point last_activity_{};
   std::vector<std::byte> upload_;
   uint64_t upload_total_ = 0;
+  uint64_t upload_received_ = 0;
+  bool upload_refused_ = true;  // no upload is open
   std::shared_ptr<RunState> run_;
   uint64_t cursor_ = 0;
 };
@@ -558,7 +567,13 @@ void Server::Impl::start_run(std::weak_ptr<Session> requester) {
   const uint32_t id = ++last_run_id;
   log("run " + std::to_string(id) + ": starting");
   asio::post(worker, [this, id, requester, program = image] {
-    auto result = runner.run(program);
+    // An exception must not end the worker thread: it becomes the run's error like any other.
+    Expected<SetpointTable, std::string> result = unexpected(std::string("the runner failed"));
+    try {
+      result = runner.run(program);
+    } catch (const std::exception& e) {
+      result = unexpected("the runner failed: " + std::string(e.what()));
+    }
     asio::post(io, [this, id, requester, result = std::move(result)]() mutable { run_ready(id, requester, std::move(result)); });
   });
 }
@@ -583,6 +598,7 @@ void Server::Impl::run_ready(uint32_t id, std::weak_ptr<Session> requester, Expe
   run->last_row.assign(table->width(), 0);
   RunState* raw = run.get();
   run->pacer = std::make_unique<Pacer>(io, options.servo_hz, [this, raw] { return tick(*raw); });
+  run->pacer->on_wake = options.on_pacer_wake;
   current = run;
   state = ServerState::kRunning;
   for (Session* s : waiters) s->attach(run, 0);

@@ -24,6 +24,7 @@ struct ServerOptions {
   std::chrono::milliseconds idle_timeout{30'000};
   size_t history = 1u << 18;            // setpoints of a run kept for slow and resuming subscribers
   std::function<void(const std::string&)> log;  // one line per connection event or client error; may be empty
+  std::function<void(std::chrono::nanoseconds)> on_pacer_wake;  // how late each servo wake-up was (benchmarks)
 };
 
 class Server {

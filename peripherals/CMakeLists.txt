@@ -6,6 +6,7 @@ add_library(vepro_peripherals
   feed.cpp
   mmu.cpp
   plc.cpp
+  setpoint_io.cpp
   tmu.cpp
 )
 target_include_directories(vepro_peripherals PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)

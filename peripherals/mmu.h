@@ -28,6 +28,9 @@ class RegisterFile {
   void set_r(int index, int32_t value);  // R(1023) = S is read-only
   // The position registers R(1..dim) of the DCU (axis k is R(k)).
   std::span<int32_t> position(int dim) { return std::span<int32_t>(r_).subspan(1, static_cast<size_t>(dim)); }
+  std::span<const int32_t> r_values(int first, int count) const {
+    return std::span<const int32_t>(r_).subspan(static_cast<size_t>(first), static_cast<size_t>(count));
+  }
   int curve_count() const { return static_cast<int>(curves_.size()); }
   const Curve& c(int index) const { return slot(index).get(); }
   Curve& edit_c(int index) { return slot(index).edit(); }

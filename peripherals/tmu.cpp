@@ -99,7 +99,7 @@ uint32_t Tmu::unwaited_mask() const {
   std::lock_guard lock(mutex_);
   uint32_t mask = 0;
   for (int k = 1; k < kernel_count(); ++k)
-    if (slot(k).live && !slot(k).waited && !slot(k).terminated) mask |= 1u << (k - 1);
+    if (slot(k).rounds > 0 && !slot(k).waited && !slot(k).terminated) mask |= 1u << (k - 1);
   return mask;
 }
 

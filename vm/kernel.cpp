@@ -61,6 +61,7 @@ StepStatus Kernel::run(uint64_t budget) {
     }
     for (uint64_t n = 0; n < budget; ++n) {
       if (pc_ >= code.size()) fail(FaultKind::kOpcode, "execution ran past the end of the code");
+      if (ctx_.before_instruction) ctx_.before_instruction(id_, pc_);
       switch (dispatch(code[pc_])) {
         case Flow::kNext: ++pc_, ++steps_; break;
         case Flow::kJumped: ++steps_; break;
@@ -179,12 +180,27 @@ periph::Motion Kernel::motion() const {
   return m;
 }
 
-void Kernel::output(const Curve& curve) {
-  std::span<int32_t> position = regs_->position(static_cast<int>(ctx_.dim));
-  if (curve.axes() == 0)
-    ctx_.dcu.move_to(position, motion());
-  else
-    ctx_.dcu.out(curve, position, motion());
+void Kernel::output(const Curve& curve, const isa::Operand& named) {
+  int dim = static_cast<int>(ctx_.dim);
+  std::span<int32_t> position = regs_->position(dim);
+  int owner = named.curve_ref().kernel;
+  if (owner <= 0) {
+    if (curve.axes() == 0)
+      ctx_.dcu.move_to(position, motion());
+    else
+      ctx_.dcu.out(curve, position, motion());
+    return;
+  }
+  // Kk.C(i): kernel k computed the curve at its own position registers (its Y in Table 5-5); the master's
+  // registers take only the axes the curve moved.
+  std::array<int32_t, periph::kMaxAxis> theirs{};
+  auto published = ctx_.tmu.published(owner).r_values(1, dim);
+  std::copy(published.begin(), published.end(), theirs.begin());
+  std::span<int32_t> fill(theirs.data(), static_cast<size_t>(dim));
+  if (curve.axes() == 0) return ctx_.dcu.move_to(fill, motion());
+  ctx_.dcu.out(curve, fill, motion());
+  for (int a = 1; a <= dim; ++a)
+    if (curve.has_axis(a)) position[a - 1] = fill[a - 1];
 }
 
 Kernel::Flow Kernel::jump_if(bool condition, const Slot& slot) {
@@ -546,18 +562,17 @@ Kernel::Flow Kernel::exec_REV_C(const isa::Instruction& in) {
 Kernel::Flow Kernel::exec_OUT_C(const isa::Instruction& in) {
   dcu_only("OUT");
   auto index = [this](const isa::Operand& op) { return index_value(op); };
-  const Curve& c = source(in.operands[0]);
   if (in.count == 1 && in.operands[0].curve_ref().axis == 0)
-    output(c);  // no copy of the common case
+    output(source(in.operands[0]), in.operands[0]);  // no copy in the common case
   else
-    output(ranged(operand_curve(in.operands[0]), in, 1, index));
+    output(ranged(operand_curve(in.operands[0]), in, 1, index), in.operands[0]);
   return Flow::kNext;
 }
 
 Kernel::Flow Kernel::exec_OUT_CC(const isa::Instruction& in) {
   dcu_only("OUT");
   Curve joined = add_interpolated_axis(operand_curve(in.operands[0]), source(in.operands[1]));
-  output(joined);
+  output(joined, in.operands[0]);
   regs_->set_c(0, std::move(joined));
   return Flow::kNext;
 }
@@ -569,7 +584,7 @@ Kernel::Flow Kernel::exec_OUT_CIIC(const isa::Instruction& in) {
   if (part.length() == 0) fail(FaultKind::kCurve, "elements of an empty curve");
   part = part.slice(static_cast<size_t>(index(in.operands[1])), static_cast<size_t>(index(in.operands[2])));
   Curve joined = add_interpolated_axis(part, source(in.operands[3]));
-  output(joined);
+  output(joined, in.operands[0]);
   regs_->set_c(0, std::move(joined));
   return Flow::kNext;
 }

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <vector>
 
@@ -25,6 +26,8 @@ struct KernelContext {
   uint32_t dim = 3;
   std::optional<unsigned> safe_z_register;  // register holding the absolute Z of rapid moves
   uint64_t max_steps = 0;  // per kernel; 0 = unlimited
+  // Called before every instruction when set (the debugger's undo log, the tests' injected yields).
+  std::function<void(int kernel, size_t pc)> before_instruction;
 };
 
 enum class StepStatus {
@@ -82,7 +85,8 @@ class Kernel {
   void write_result(const isa::Operand& named, periph::Curve result);  // to C(0), or C(0.n) for an axis form
   void store_r(const isa::Operand& reg, int64_t value);  // wraps to the word, sets OF/UF
   periph::Motion motion() const;
-  void output(const periph::Curve& curve);
+  // OUT; axes the curve lacks come from the position registers of the kernel that owns the curve.
+  void output(const periph::Curve& curve, const isa::Operand& named);
 
   int id_;
   KernelContext ctx_;

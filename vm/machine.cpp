@@ -42,7 +42,7 @@ Machine::Machine(object::Program program, periph::SetpointSink& sink, MachineOpt
       tmu_(options.kernels),
       dcu_({static_cast<int>(program_.config.dim), static_cast<int32_t>(program_.config.sil)}, sink) {
   KernelContext context{code_, mmu_, tmu_, dcu_, program_.config.fpl, program_.config.dim, options_.safe_z_register,
-                        options_.max_steps};
+                        options_.max_steps, options_.before_instruction};
   for (int k = 0; k < options_.kernels; ++k) kernels_.push_back(std::make_unique<Kernel>(k, context));
   kernels_[0]->begin_program();
 }
@@ -53,11 +53,11 @@ Machine::~Machine() {
     if (t.joinable()) t.join();
 }
 
-StepStatus Machine::service(int k, uint64_t budget) {
+std::optional<StepStatus> Machine::service(int k, uint64_t budget) {
   Kernel& kernel = *kernels_[static_cast<size_t>(k)];
   if (!kernel.in_round()) {
     auto snapshot = tmu_.take_round(k);
-    if (!snapshot) return StepStatus::kRoundEnded;
+    if (!snapshot) return std::nullopt;
     kernel.begin_round(std::move(*snapshot), *code_.block(k));
   }
   if (tmu_.stop_requested(k)) {
@@ -73,7 +73,7 @@ StepStatus Machine::service(int k, uint64_t budget) {
 
 StepStatus Machine::step(int k) {
   if (k == 0) return kernels_[0]->run(1);
-  return service(k, 1);
+  return service(k, 1).value_or(StepStatus::kRoundEnded);
 }
 
 void Machine::finish_output() { dcu_.finish(mmu_.shared().position(static_cast<int>(program_.config.dim))); }
@@ -90,11 +90,7 @@ RunResult Machine::run_serial() {
   auto aux_round = [&] {
     bool progressed = false;
     for (int k = 1; k < kernel_count(); ++k) {
-      if (!code_.block(k)) continue;
-      uint64_t before = kernels_[static_cast<size_t>(k)]->steps();
-      bool was_in_round = kernels_[static_cast<size_t>(k)]->in_round();
-      service(k, kQuantum);
-      progressed |= kernels_[static_cast<size_t>(k)]->steps() != before || was_in_round;
+      if (code_.block(k) && service(k, kQuantum)) progressed = true;
     }
     return progressed;
   };

@@ -23,6 +23,7 @@ struct MachineOptions {
   bool threaded = true;        // one OS thread per auxiliary kernel that has a block; false: all on one thread
   uint64_t max_steps = 0;      // instructions per kernel (over all its rounds); 0 = unlimited
   std::optional<unsigned> safe_z_register;  // R(i) holding the absolute Z of rapid moves; none: straight rapids
+  std::function<void(int kernel, size_t pc)> before_instruction;  // see KernelContext
 };
 
 struct RunResult {
@@ -56,7 +57,8 @@ class Machine {
   const periph::Tmu& tmu() const { return tmu_; }
 
  private:
-  StepStatus service(int k, uint64_t budget);  // an auxiliary kernel's slice of work
+  // An auxiliary kernel's slice of work; nothing when it has no round to run.
+  std::optional<StepStatus> service(int k, uint64_t budget);
   void aux_thread(int k);
   RunResult run_threaded();
   RunResult run_serial();

@@ -3,6 +3,8 @@
 
 #include <chrono>
 #include <cstdio>
+#include <ctime>
+#include <algorithm>
 #include <string>
 
 namespace {
@@ -48,22 +50,26 @@ std::string generate(size_t lines) {
 int main() {
   constexpr size_t kLines = 1'000'000;
   const std::string source = generate(kLines);
-  double best = 0;
+  // Wall time depends on what else the machine runs; process CPU time is what the assembler costs.
+  double best_wall = 0, best_cpu = 0;
   size_t words = 0;
   for (int run = 0; run < 5; ++run) {
     const auto start = std::chrono::steady_clock::now();
+    const std::clock_t cpu_start = std::clock();
     const vepro::assembler::Result r = vepro::assembler::assemble(source, "bench.vasm");
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double cpu_seconds = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
     if (!r.ok()) {
       std::fprintf(stderr, "bench_assembler: the generated program does not assemble: %s\n",
                    r.diagnostics.empty() ? "?" : vepro::assembler::format(r.diagnostics.front()).c_str());
       return 1;
     }
     words = r.program->code.size();
-    const double rate = kLines / seconds;
-    std::printf("run %d: %zu lines, %zu code words in %.3f s = %.2f M lines/s\n", run + 1, kLines, words, seconds, rate / 1e6);
-    if (rate > best) best = rate;
+    std::printf("run %d: %zu lines, %zu code words: wall %.3f s = %.2f M lines/s, cpu %.3f s = %.2f M lines/s\n", run + 1, kLines, words,
+                seconds, kLines / seconds / 1e6, cpu_seconds, kLines / cpu_seconds / 1e6);
+    best_wall = std::max(best_wall, kLines / seconds);
+    best_cpu = std::max(best_cpu, kLines / cpu_seconds);
   }
-  std::printf("assembler: best %.2f M lines/s (target >= 1 M lines/s)\n", best / 1e6);
+  std::printf("assembler: best %.2f M lines/s wall, %.2f M lines/s cpu (target >= 1 M lines/s)\n", best_wall / 1e6, best_cpu / 1e6);
   return 0;
 }

@@ -4,7 +4,6 @@
 
 #include <cstdint>
 #include <cstdlib>
-#include <cstring>
 #include <vector>
 
 namespace {
@@ -20,8 +19,10 @@ void require(bool ok) {
 
 // Arbitrary words: decode must refuse with Error or accept an image that is exactly the encoder's output.
 void fuzz_words(const uint8_t* data, std::size_t size) {
-  std::vector<uint32_t> words(size / 4);
-  std::memcpy(words.data(), data, words.size() * 4);
+  std::vector<uint32_t> words(size / 4);  // the last size % 4 bytes cannot form a word
+  for (std::size_t i = 0; i < words.size(); ++i)
+    words[i] = uint32_t{data[4 * i]} | uint32_t{data[4 * i + 1]} << 8 | uint32_t{data[4 * i + 2]} << 16 |
+               uint32_t{data[4 * i + 3]} << 24;
   if (!words.empty() && (words[0] & kMaxSamples) > kMaxFuzzSamples) return;
   Decoded decoded;
   try {

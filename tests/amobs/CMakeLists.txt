@@ -2,7 +2,13 @@
 find_path(POLYCLIPPING_INCLUDE_DIR polyclipping/clipper.hpp REQUIRED)
 find_library(POLYCLIPPING_LIBRARY polyclipping REQUIRED)
 
-add_executable(amobs_test offset_test.cpp clipper_cross_test.cpp metrics_test.cpp)
-target_link_libraries(amobs_test PRIVATE vepro_amobs ${POLYCLIPPING_LIBRARY} GTest::gtest_main)
-target_include_directories(amobs_test PRIVATE ${PROJECT_SOURCE_DIR} ${POLYCLIPPING_INCLUDE_DIR})
+foreach(name amobs_test amobs_thesis_test)
+  add_executable(${name})
+  target_link_libraries(${name} PRIVATE vepro_amobs ${POLYCLIPPING_LIBRARY} GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR} ${POLYCLIPPING_INCLUDE_DIR})
+endforeach()
+target_sources(amobs_test PRIVATE offset_test.cpp clipper_cross_test.cpp metrics_test.cpp)
+target_sources(amobs_thesis_test PRIVATE thesis_cases_test.cpp)
 gtest_discover_tests(amobs_test)
+# Clipper needs about a second per dense offset: too slow for the sanitizer runs.
+gtest_discover_tests(amobs_thesis_test PROPERTIES LABELS slow DISCOVERY_TIMEOUT 60)

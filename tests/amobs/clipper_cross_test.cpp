@@ -1,6 +1,5 @@
 // Cross-check against Clipper 6's round offset: same number of closed loops, symmetric Hausdorff <= 10 µm.
 #include "amobs/amobs.h"
-#include "amobs/shapes.h"
 #include "reference.h"
 
 #include <gtest/gtest.h>
@@ -10,16 +9,7 @@
 namespace vepro::amobs {
 namespace {
 
-using test::clipper_offset;
-using test::hausdorff;
-
-void expect_matches_clipper(const std::vector<Polyline>& sets, double radius, const std::string& what) {
-  const std::vector<Polyline> ours = offset(sets, radius);
-  const std::vector<Polyline> reference = clipper_offset(sets, radius);
-  EXPECT_EQ(ours.size(), reference.size()) << what << ", r = " << radius;
-  for (const Polyline& c : ours) EXPECT_TRUE(c.closed) << what << ", r = " << radius;
-  EXPECT_LE(hausdorff(ours, reference), 10.0) << what << ", r = " << radius;
-}
+using test::expect_matches_clipper;
 
 TEST(ClipperCross, RandomStarShapedPolygons) {
   std::mt19937 rng(4);
@@ -106,12 +96,6 @@ TEST(ClipperCross, ThinFeaturesVanishAndSharpSpikes) {
     for (double r : {100.0, 700.0, 2000.0, 6000.0})
       for (double sign : {1.0, -1.0}) expect_matches_clipper({star}, sign * r, "spiky star " + std::to_string(spikes));
   }
-}
-
-TEST(ClipperCross, ClubAndDoodleAtTheThesisRadii) {
-  for (const Polyline& base : {shapes::club(10000), shapes::doodle(20000)})
-    for (double r : {2500.0, 5000.0, 7500.0, 10000.0, 12500.0})
-      for (double sign : {1.0, -1.0}) expect_matches_clipper({base}, sign * r, base.points.size() == 10000 ? "club" : "doodle");
 }
 
 }  // namespace

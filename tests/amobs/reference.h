@@ -4,34 +4,38 @@
 #include "amobs/amobs.h"
 #include "amobs/segment_grid.h"
 
+#include <gtest/gtest.h>
 #include <polyclipping/clipper.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <string>
 #include <vector>
 
 namespace vepro::amobs::test {
 
 // Clipper's offset of the even-odd region of `sets` (all closed): simplified first, so that self-intersecting
-// and nested inputs mean the same region as in the engine.
+// and nested inputs mean the same region as in the engine. Clipper works on integers, so coordinates are
+// scaled by 16 to keep its rounding (amplified where two offsets cross at a shallow angle) well below 1 count.
 inline std::vector<Polyline> clipper_offset(const std::vector<Polyline>& sets, double radius) {
+  constexpr double kScale = 16;
   ClipperLib::Paths paths;
   for (const Polyline& s : sets) {
     ClipperLib::Path path;
-    for (Point p : s.points) path.push_back({std::llround(p.x), std::llround(p.y)});
+    for (Point p : s.points) path.push_back({std::llround(p.x * kScale), std::llround(p.y * kScale)});
     paths.push_back(path);
   }
   ClipperLib::SimplifyPolygons(paths, ClipperLib::pftEvenOdd);
-  ClipperLib::ClipperOffset offsetter(2.0, 0.2);
+  ClipperLib::ClipperOffset offsetter(2.0, 0.2 * kScale);
   offsetter.AddPaths(paths, ClipperLib::jtRound, ClipperLib::etClosedPolygon);
   ClipperLib::Paths solution;
-  offsetter.Execute(solution, radius);
+  offsetter.Execute(solution, radius * kScale);
   std::vector<Polyline> out;
   for (const auto& path : solution) {
     Polyline c{{}, true};
-    for (const auto& p : path) c.points.push_back({static_cast<double>(p.X), static_cast<double>(p.Y)});
+    for (const auto& p : path) c.points.push_back({p.X / kScale, p.Y / kScale});
     out.push_back(c);
   }
   return out;
@@ -94,6 +98,15 @@ inline Polyline random_star(std::mt19937& rng, int vertices, double r_min, doubl
     c.points.push_back({std::round(cx + r * std::cos(a)), std::round(cy + r * std::sin(a))});
   }
   return c;
+}
+
+// Same number of loops as Clipper, all closed, within 10 µm of its curves (symmetric Hausdorff).
+inline void expect_matches_clipper(const std::vector<Polyline>& sets, double radius, const std::string& what) {
+  const std::vector<Polyline> ours = offset(sets, radius);
+  const std::vector<Polyline> reference = clipper_offset(sets, radius);
+  EXPECT_EQ(ours.size(), reference.size()) << what << ", r = " << radius;
+  for (const Polyline& c : ours) EXPECT_TRUE(c.closed) << what << ", r = " << radius;
+  EXPECT_LE(hausdorff(ours, reference), 10.0) << what << ", r = " << radius;
 }
 
 }  // namespace vepro::amobs::test

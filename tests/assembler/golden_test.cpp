@@ -5,10 +5,12 @@
 //   ; expect-warning: 3:9: text               likewise for a warning
 // A file with no expect-error must assemble; every error and warning must be expected.
 #include "assembler/assembler.h"
+#include "assembler/syntax.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <sstream>
 
@@ -132,3 +134,29 @@ INSTANTIATE_TEST_SUITE_P(Cases, GoldenCase, testing::ValuesIn(case_names()), [](
 
 }  // namespace
 }  // namespace vepro::assembler
+
+namespace vepro::assembler::detail {
+namespace {
+
+// The parser's directive numbering follows isa::kDirectives, the single list of directive names.
+TEST(Keywords, EveryDirectiveAndMnemonicIsFoundInAnyCase) {
+  for (size_t k = 0; k < std::size(isa::kDirectives); ++k) {
+    std::string lower(isa::kDirectives[k].name);
+    for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    const Keyword* kw = find_keyword(lower);
+    ASSERT_NE(kw, nullptr) << lower;
+    EXPECT_TRUE(kw->is_directive);
+    EXPECT_EQ(static_cast<size_t>(kw->directive), k) << lower;
+  }
+  for (const isa::Row& r : isa::kRows) {
+    const Keyword* kw = find_keyword(r.mnemonic);
+    ASSERT_NE(kw, nullptr) << r.mnemonic;
+    EXPECT_FALSE(kw->is_directive);
+  }
+  EXPECT_EQ(find_keyword("Loop"), nullptr);
+  EXPECT_TRUE(is_reserved("clr") && is_reserved("ZF") && is_reserved("b0101") && is_reserved("K3"));
+  EXPECT_FALSE(is_reserved("r") || is_reserved("Kx") || is_reserved("b2"));
+}
+
+}  // namespace
+}  // namespace vepro::assembler::detail

@@ -63,7 +63,6 @@ TEST(RoundTrip, CallFormAndListingFormGiveIdenticalWords) {
   for (size_t row = 0; row < isa::kRowCount; ++row) {
     for (int trial = 0; trial < 20; ++trial) {
       const isa::Instruction in = test::random_instruction(static_cast<isa::Op>(row), rng);
-      // A negative immediate after '.' would read as a '.-' separator typo; the thesis' '.' operands are indexes.
       Result listing = must_assemble(kWideOpen + "        " + isa::format(in) + "\n");
       Result call = must_assemble(kWideOpen + "        " + call_form(in, rng) + "\n");
       ASSERT_TRUE(listing.ok() && call.ok());

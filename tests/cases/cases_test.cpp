@@ -134,13 +134,24 @@ TEST(Cases, PocketingCaseIsCentredOnTheWorkpieceWithAllTables) {
   const CaseData data = make_pocketing_case("rabbit", import_drawing("rabbit", 244.1, 7.47), rabbit_sequences());
   std::set<std::string> names;
   for (const auto& t : data.tables) names.insert(t.name);
-  EXPECT_EQ(names, (std::set<std::string>{"base", "offsets", "levels", "initial"}));
+  EXPECT_EQ(names, (std::set<std::string>{"base", "bcur", "offsets", "levels", "initial"}));
   const CaseTable& base = data.tables[0];
   std::int64_t min_x = INT64_MAX, max_x = 0, max_set = 0;
   for (const auto& row : base.rows) min_x = std::min(min_x, row[1]), max_x = std::max(max_x, row[1]), max_set = std::max(max_set, row[0]);
   EXPECT_EQ(max_set, 10);
   EXPECT_NEAR(static_cast<double>(min_x + max_x), 300000, 2);  // centred in 300 mm
-  const CaseTable& offsets = data.tables[1];
+  const CaseTable& bcur = data.tables[1];
+  EXPECT_EQ(bcur.rows.size(), base.rows.size() + 11 + 10);  // a closing repeat per set, a separator between sets
+  EXPECT_EQ(bcur.rows.front(), (std::vector<std::int64_t>{base.rows[0][1], base.rows[0][2]}));
+  std::size_t separators = 0;
+  for (std::size_t i = 1; i < bcur.rows.size(); ++i) {
+    if (bcur.rows[i][0] != INT32_MIN) continue;
+    ++separators;
+    EXPECT_EQ(bcur.rows[i][1], INT32_MIN);
+    EXPECT_NE(bcur.rows[i - 1][0], INT32_MIN);
+  }
+  EXPECT_EQ(separators, 10u);
+  const CaseTable& offsets = data.tables[2];
   for (const auto& row : offsets.rows) EXPECT_LT(row[1], 0);
   EXPECT_GT(offsets.rows.size(), 20u);
 }

@@ -137,7 +137,7 @@ std::vector<int64_t> random_sequence(std::mt19937_64& rng, std::size_t length, i
       case 1: v = (rng() & 1) ? kMax32 : kMin32; break;
       case 2: slope = static_cast<int64_t>(rng() % 7) - 3; break;
       case 3: v = order == 0 ? ((rng() & 1) ? kMax64 : kMin64) : v; break;
-      default: v += slope; break;
+      default: v = static_cast<int64_t>(static_cast<uint64_t>(v) + static_cast<uint64_t>(slope)); break;  // wraps
     }
     y[k] = v;
   }
@@ -300,6 +300,12 @@ TEST(Dy10Refuses, GarbageInPaddingAndFields) {
   image = fig43_image();
   image[4] = bits("0100 11 1 1 00 10 1 0 101  000000000000000");  // 12 written as 0100
   EXPECT_THAT(error_of(image), HasSubstr("word 4 bit 0 (AF): 4-bit amplitude 4 has a leading 0"));
+}
+
+TEST(Dy10Refuses, FirstItemOfZeros) {
+  std::vector<uint32_t> image = fig43_image();
+  image[3] = ~image[3];  // every LF bit inverted, padding included
+  EXPECT_THAT(error_of(image), HasSubstr("word 3 bit 0 (LF): the first item's bits must be 1"));
 }
 
 TEST(Dy10Refuses, NonMaximalZeroRuns) {

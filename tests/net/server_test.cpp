@@ -438,7 +438,7 @@ TEST(Server, TooManyClientsAreTurnedAway) {
 
 TEST(Server, IdleClientsAreDisconnected) {
   ServerOptions o = options(1000);
-  o.idle_timeout = 200ms;
+  o.idle_timeout = 1000ms;  // long enough for a loaded machine to get the hello through
   Serving s(o);
   Client silent(s.address(), "");
   const auto e = error_reply(silent);
@@ -447,7 +447,7 @@ TEST(Server, IdleClientsAreDisconnected) {
 
   Client waiting(s.address(), "");  // a subscriber waiting for a run is not idle
   waiting.subscribe(0, 0);
-  std::this_thread::sleep_for(600ms);
+  std::this_thread::sleep_for(2500ms);
   wait_subscribed_then_run(s.address(), "FAKE 10 1");
   EXPECT_EQ(watch(waiting).values, FakeRunner::expected(10, 1).values);
 }

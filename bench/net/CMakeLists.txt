@@ -1,0 +1,3 @@
+# Pacing jitter of the servo clock (bare, and inside a streaming server) and unpaced streaming throughput.
+add_executable(bench_net bench_net.cpp)
+target_link_libraries(bench_net PRIVATE vepro_net)

@@ -1,0 +1,184 @@
+// `vepro run`: runs a .vbin on the VM and writes its setpoint stream (csv, hal or bin), with a summary.
+#include "command.h"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <iostream>
+#include <iterator>
+
+#include "object/vbin.h"
+#include "peripherals/feed.h"
+#include "peripherals/setpoint_io.h"
+#include "vm/machine.h"
+
+namespace vepro::cli {
+namespace {
+
+struct RunOptions {
+  std::string input;
+  std::string output;
+  std::string format = "csv";
+  int kernels = 1 + static_cast<int>(isa::kMaxKernel);
+  uint64_t max_steps = 1'000'000'000;
+  double feed = 1.0;
+  std::string safe_z;
+  bool serial = false;
+};
+
+// Progress on a terminal: setpoints so far, redrawn a few times a second.
+class Progress : public periph::SetpointSink {
+ public:
+  explicit Progress(periph::SetpointSink& next) : next_(next), shown_(isatty(STDERR_FILENO) != 0) {}
+  void write(const periph::SetpointBlock& block) override {
+    next_.write(block);
+    rows_ += block.size();
+    if (!shown_) return;
+    auto now = std::chrono::steady_clock::now();
+    if (now - last_ < std::chrono::milliseconds(250)) return;
+    last_ = now;
+    std::fprintf(stderr, "\rvepro run: %.1f M setpoints ...", static_cast<double>(rows_) / 1e6);
+    drawn_ = true;
+  }
+  void clear() {
+    if (drawn_) std::fprintf(stderr, "\r%60s\r", "");
+  }
+
+ private:
+  periph::SetpointSink& next_;
+  bool shown_;
+  bool drawn_ = false;
+  uint64_t rows_ = 0;
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+};
+
+// --feed: a fraction of f_max when |F| <= 1, else per-mille (500 = half speed); negative runs backwards.
+int64_t feed_per_mille(double feed) {
+  double per_mille = std::abs(feed) <= 1.0 ? feed * periph::kFeedMax : feed;
+  int64_t f = std::llround(per_mille);
+  if (f == 0 || f < -periph::kFeedMax || f > periph::kFeedMax || !std::isfinite(feed))
+    throw std::invalid_argument("--feed " + std::to_string(feed) + " is outside -1..1 (or -1000..1000 per mille), or zero");
+  return f;
+}
+
+// --safe-z: a register number or a DEF name of the program.
+unsigned safe_z_register(const std::string& spec, const object::Program& program) {
+  for (const object::Symbol& s : program.symbols)
+    if (s.kind == object::SymbolKind::def && s.name == spec) return s.value;
+  std::string digits = spec.rfind("R(", 0) == 0 && spec.back() == ')' ? spec.substr(2, spec.size() - 3) : spec;
+  size_t used = 0;
+  unsigned long r = 0;
+  try {
+    r = std::stoul(digits, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != digits.size())
+    throw std::invalid_argument("--safe-z " + spec + " is neither a register number nor a DEF name of the program");
+  return static_cast<unsigned>(r);
+}
+
+int exit_code_of(const vm::Fault& f) {
+  switch (f.kind) {
+    case periph::FaultKind::kStepLimit: return kExitStepLimit;
+    case periph::FaultKind::kDeadlock: return kExitDeadlock;
+    default: return kExitFault;
+  }
+}
+
+int run(const RunOptions& o) {
+  auto input_error = [&](const std::string& file, const std::string& what) {
+    std::cerr << "vepro run: error: " << file << ": " << what << '\n';
+    return kExitInputError;
+  };
+  std::ifstream in(o.input, std::ios::binary);
+  if (!in) return input_error(o.input, "cannot open the object file");
+  std::vector<char> raw{std::istreambuf_iterator<char>(in), {}};
+  std::vector<std::byte> bytes(raw.size());
+  std::memcpy(bytes.data(), raw.data(), raw.size());
+  auto program = object::read(bytes);
+  if (!program) return input_error(o.input, program.error().message());
+
+  periph::StreamFormat format;
+  int64_t feed;
+  vm::MachineOptions options;
+  try {
+    format = periph::parse_stream_format(o.format);
+    feed = feed_per_mille(o.feed);
+    options.kernels = o.kernels;
+    options.max_steps = o.max_steps;
+    options.threaded = !o.serial;
+    if (!o.safe_z.empty()) options.safe_z_register = safe_z_register(o.safe_z, *program);
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "vepro run: error: " << e.what() << '\n';
+    return kExitUsage;
+  }
+
+  std::ofstream out(o.output, std::ios::binary | std::ios::trunc);
+  if (!out) return input_error(o.output, "cannot open the output file");
+  const int dim = static_cast<int>(program->config.dim);
+  periph::StreamWriter writer(out, format, dim);
+  periph::MemorySink collected(dim);
+  const bool resampling = feed != periph::kFeedMax;
+  Progress progress(resampling ? static_cast<periph::SetpointSink&>(collected) : writer);
+
+  auto start = std::chrono::steady_clock::now();
+  vm::RunResult result;
+  try {
+    vm::Machine machine(std::move(*program), progress, options);
+    result = machine.run();
+  } catch (const std::invalid_argument& e) {
+    progress.clear();
+    return input_error(o.input, e.what());
+  }
+  progress.clear();
+  if (resampling) writer.write(periph::resample(collected.stream, feed));
+  try {
+    writer.finish();
+  } catch (const std::exception& e) {
+    return input_error(o.output, e.what());
+  }
+  double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  std::cerr << "vepro run: " << writer.rows() << " setpoints";
+  if (resampling) std::cerr << " (" << result.setpoints << " before feed " << feed << "/1000)";
+  std::cerr << ", instructions:";
+  for (size_t k = 0; k < result.instructions.size(); ++k)
+    if (k == 0 || result.instructions[k] > 0) std::cerr << " k" << k << '=' << result.instructions[k];
+  std::fprintf(stderr, ", %.3f s\n", seconds);
+  if (result.fault) {
+    std::cerr << "vepro run: error: " << o.input << ": " << result.fault->message() << '\n';
+    return exit_code_of(*result.fault);
+  }
+  return kExitOk;
+}
+
+RegisterCommand reg{40, [](CLI::App& app, int& rc) {
+  static RunOptions options;
+  auto* sub = app.add_subcommand("run", "Run a VEPRO object file (.vbin) on the VM and write its setpoint stream");
+  sub->add_option("program", options.input, "object file")->required();
+  sub->add_option("-o,--output", options.output, "setpoint stream file")->required();
+  sub->add_option("--format", options.format, "csv | hal (LinuxCNC halstreamer) | bin (docs/vm.md)")
+      ->check(CLI::IsMember({"csv", "hal", "bin"}));
+  sub->add_option("--kernels", options.kernels, "kernels of the machine, the master included (1..16)")
+      ->check(CLI::Range(1, 16));
+  sub->add_option("--max-steps", options.max_steps, "instruction limit per kernel (0: none)");
+  sub->add_option("--feed", options.feed, "feedrate: fraction of f_max (-1..1) or per mille; negative runs backwards");
+  sub->add_option("--safe-z", options.safe_z, "register (number or DEF name) holding the absolute Z of rapid moves");
+  sub->add_flag("--serial", options.serial, "run every kernel interleaved on one thread");
+  sub->callback([&rc] {
+    try {
+      rc = run(options);
+    } catch (const std::exception& e) {
+      std::cerr << "vepro run: error: " << options.input << ": " << e.what() << '\n';
+      rc = kExitInternal;
+    }
+  });
+}};
+
+}  // namespace
+}  // namespace vepro::cli

@@ -1,0 +1,74 @@
+// The thesis programs run to completion on small data; Table 5-5's four-kernel rewrite gives exactly the
+// setpoints of Table 5-3, threaded or not.
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "thesis_data.h"
+#include "vm_test_util.h"
+
+using namespace vepro;
+using namespace vepro::vm::testing;
+
+namespace {
+
+object::Program thesis(const std::string& name) {
+  auto r = assembler::assemble_file(std::string(VEPRO_EXAMPLES) + "/thesis/" + name);
+  EXPECT_TRUE(r.ok()) << name << " does not assemble";
+  object::Program p = with_thesis_memory(*r.program);
+  p.config.sil = 40;  // coarser interpolation than the default 1 count keeps the streams (and the test) small
+  return p;
+}
+
+vm::MachineOptions options(bool threaded) {
+  vm::MachineOptions o;
+  o.threaded = threaded;
+  o.safe_z_register = 6;  // Zup
+  return o;
+}
+
+}  // namespace
+
+TEST(Thesis, Table53RunsAndCutsOneCurvePerY) {
+  VmRun run = run_program(thesis("table5-3.vasm"), options(false));
+  ASSERT_FALSE(run.result.fault) << run.fault_text();
+  const auto& s = run.stream();
+  ASSERT_GT(s.size(), 100000u);
+  EXPECT_EQ(std::vector<int32_t>(s.row(0).begin(), s.row(0).end()), (std::vector<int32_t>{1000, 0, 30000}));
+  EXPECT_EQ(std::vector<int32_t>(s.row(s.size() - 1).begin(), s.row(s.size() - 1).end()),
+            (std::vector<int32_t>{1000, 0, 30000}));
+  std::set<int32_t> cut_y;
+  size_t rapid = 0;
+  for (size_t i = 0; i < s.size(); ++i) {
+    if (s.rapid(i)) {
+      ++rapid;
+    } else if (i > 0 && !s.rapid(i - 1) && s.row(i)[1] == s.row(i - 1)[1]) {
+      cut_y.insert(s.row(i)[1]);
+    }
+    if (i > 0)
+      for (int k = 0; k < 3; ++k) ASSERT_LE(std::abs(s.row(i)[k] - s.row(i - 1)[k]), 40) << "SIL at setpoint " << i;
+  }
+  EXPECT_EQ(cut_y.size(), 100u);  // 100 passes at Y = 0, 1000, ..., 99000
+  EXPECT_EQ(*cut_y.begin(), 0);
+  EXPECT_EQ(*cut_y.rbegin(), 99000);
+  EXPECT_GT(rapid, 100u);
+}
+
+TEST(Thesis, Table55GivesTheSetpointsOfTable53) {
+  VmRun sequential = run_program(thesis("table5-3.vasm"), options(false));
+  ASSERT_FALSE(sequential.result.fault) << sequential.fault_text();
+  std::vector<std::vector<uint64_t>> counts;
+  for (bool threaded : {false, true}) {
+    VmRun parallel = run_program(thesis("table5-5.vasm"), options(threaded));
+    ASSERT_FALSE(parallel.result.fault) << parallel.fault_text();
+    EXPECT_EQ(parallel.stream(), sequential.stream()) << (threaded ? "threaded" : "single-threaded");
+    counts.push_back(parallel.result.instructions);
+    for (int k = 1; k <= 4; ++k) EXPECT_GT(parallel.result.instructions[k], 20u * 6) << "kernel " << k << ": 20 rounds";
+  }
+  EXPECT_EQ(counts[0], counts[1]);
+}
+
+TEST(Thesis, Table59Assembles) {
+  auto r = assembler::assemble_file(std::string(VEPRO_EXAMPLES) + "/thesis/table5-9.vasm");
+  EXPECT_TRUE(r.ok());
+}
