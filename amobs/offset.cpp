@@ -185,7 +185,11 @@ class RawBuilder {
   double r_, step_, cos_step_;
 };
 
-std::vector<RawLoop> raw_loops(const std::vector<BaseSet>& sets, const RawBuilder& builder) {
+// Which raw loops of a closed set are built: its right side (walking its points in order) and/or its left.
+enum Sides : std::uint8_t { kRightSide = 1, kLeftSide = 2, kBothSides = 3 };
+
+std::vector<RawLoop> raw_loops(const std::vector<BaseSet>& sets, const std::vector<Sides>& sides,
+                               const RawBuilder& builder) {
   std::vector<RawLoop> loops;
   for (std::size_t s = 0; s < sets.size(); ++s) {
     const std::vector<Point>& p = sets[s].points;
@@ -195,8 +199,9 @@ std::vector<RawLoop> raw_loops(const std::vector<BaseSet>& sets, const RawBuilde
     auto no_turnaround = [](std::size_t) { return false; };
     if (sets[s].closed) {
       // Both sides of a closed set: which one is material is decided later, per linked curve.
-      loops.push_back(builder.loop(set, n, [&](std::size_t k) { return p[k]; }, closed_side, no_turnaround));
-      if (n >= 3 && !collinear(p))
+      if (sides[s] & kRightSide)
+        loops.push_back(builder.loop(set, n, [&](std::size_t k) { return p[k]; }, closed_side, no_turnaround));
+      if ((sides[s] & kLeftSide) && n >= 3 && !collinear(p))
         loops.push_back(builder.loop(set, n, [&](std::size_t k) { return p[n - 1 - k]; }, closed_side, no_turnaround));
     } else if (n == 1) {
       loops.push_back(builder.loop(set, 1, [&](std::size_t) { return p[0]; }, [](std::size_t) { return Side::kCap; },
@@ -319,6 +324,32 @@ std::vector<Event> intersections(const std::vector<RawLoop>& loops) {
       if (chains[j].run != chains[i].run && chains[j].y0 <= chains[i].y1 && chains[i].y0 <= chains[j].y1)
         chain_pair_crossings(loops, chains[i], chains[j], events);
   return events;
+}
+
+// A closed set that crosses neither itself nor another closed set has the material region on one side all
+// along, and only the raw loop on the requested side can yield curves on that side (a valid offset point is
+// reached from its base point without crossing a base curve). Skipping the other halves the work.
+std::vector<Sides> sides_needed(const std::vector<BaseSet>& sets, const SegmentGrid& grid, double radius) {
+  std::vector<RawLoop> closed;
+  std::vector<std::size_t> index;
+  for (std::size_t s = 0; s < sets.size(); ++s)
+    if (sets[s].closed && sets[s].points.size() >= 3 && !collinear(sets[s].points)) {
+      closed.push_back({static_cast<int>(s), sets[s].points, {}});
+      index.push_back(s);
+    }
+  std::vector<bool> crossed(closed.size(), false);
+  for (const Event& e : intersections(closed)) crossed[e.port[0].loop] = crossed[e.port[1].loop] = true;
+  std::vector<Sides> sides(sets.size(), kBothSides);
+  for (std::size_t c = 0; c < closed.size(); ++c) {
+    if (crossed[c]) continue;
+    const BaseSet& set = sets[index[c]];
+    // Material lies left of the set when its inside (counter-clockwise) or its outside (clockwise) is
+    // material, which the other sets decide by parity at any of its points.
+    const bool left_is_material =
+        (signed_area(set.points) > 0) != grid.inside(set.points[0], static_cast<std::int32_t>(index[c]));
+    sides[index[c]] = left_is_material == (radius < 0) ? kLeftSide : kRightSide;
+  }
+  return sides;
 }
 
 // ---- CCO: pieces between intersections, their validity, and their linking into whole curves ----
@@ -590,12 +621,13 @@ void check_options(double radius, const Options& options) {
 
 SegmentGrid grid_of(const std::vector<BaseSet>& sets, const Options& options) {
   std::vector<Segment> segments;
-  for (const BaseSet& s : sets) {
+  for (std::int32_t id = 0; id < static_cast<std::int32_t>(sets.size()); ++id) {
+    const BaseSet& s = sets[id];
     const std::size_t n = s.points.size();
-    if (n == 1) segments.push_back({s.points[0], s.points[0], false});
+    if (n == 1) segments.push_back({s.points[0], s.points[0], id, false});
     const std::size_t count = s.closed && n > 2 ? n : n - 1;
-    for (std::size_t i = 0; i < count; ++i) segments.push_back({s.points[i], s.points[(i + 1) % n], s.closed});
-    if (s.closed && n == 2) segments.push_back({s.points[1], s.points[0], true});
+    for (std::size_t i = 0; i < count; ++i) segments.push_back({s.points[i], s.points[(i + 1) % n], id, s.closed});
+    if (s.closed && n == 2) segments.push_back({s.points[1], s.points[0], id, true});
   }
   return SegmentGrid(std::move(segments), options.grid);
 }
@@ -618,7 +650,8 @@ std::vector<Polyline> offset(std::span<const Polyline> base_sets, double radius,
   }
   const double r = std::abs(radius);
   const SegmentGrid grid = grid_of(sets, options);
-  const std::vector<RawLoop> loops = raw_loops(sets, RawBuilder(r, options.tolerance / 4));
+  const std::vector<RawLoop> loops =
+      raw_loops(sets, sides_needed(sets, grid, radius), RawBuilder(r, options.tolerance / 4));
   const std::vector<Event> events = intersections(loops);
 
   Cco cco(loops, events);

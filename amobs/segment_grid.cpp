@@ -137,7 +137,7 @@ double SegmentGrid::nearest(Point q) const {
   return std::sqrt(best2);
 }
 
-bool SegmentGrid::inside(Point q) const {
+bool SegmentGrid::inside(Point q, std::int32_t except) const {
   if (segments_.empty() || q.y < y0_ || q.y > y0_ + ny_ * cell_) return false;
   // Horizontal ray to +x through q's row; a crossing counts only in the cell that holds it, once.
   bool in = false;
@@ -146,7 +146,7 @@ bool SegmentGrid::inside(Point q) const {
     const int c = cy * nx_ + cx;
     for (std::uint32_t e = cell_start_[c]; e < cell_start_[c + 1]; ++e) {
       const Segment& s = segments_[entries_[e]];
-      if (!s.bounds_region || (s.a.y > q.y) == (s.b.y > q.y)) continue;
+      if (!s.bounds_region || s.set == except || (s.a.y > q.y) == (s.b.y > q.y)) continue;
       const double x = s.a.x + (q.y - s.a.y) * (s.b.x - s.a.x) / (s.b.y - s.a.y);
       if (x > q.x && column(x) == cx) in = !in;
     }

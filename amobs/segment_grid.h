@@ -11,6 +11,7 @@ namespace vepro::amobs::detail {
 
 struct Segment {
   Point a, b;
+  std::int32_t set;    // which base set it belongs to
   bool bounds_region;  // part of a closed set, so it counts for the even-odd interior
 };
 
@@ -25,8 +26,8 @@ class SegmentGrid {
   bool any_within(Point q, double reach) const;
   // Distance from q to the nearest segment (infinity when there are none).
   double nearest(Point q) const;
-  // Even-odd: is q inside the region bounded by the closed sets' segments?
-  bool inside(Point q) const;
+  // Even-odd: is q inside the region bounded by the closed sets' segments (ignoring set `except`)?
+  bool inside(Point q, std::int32_t except = -1) const;
 
  private:
   int column(double x) const;

@@ -153,16 +153,16 @@ void decode_file(const DecodeOptions& o) {
     csv += '\n';
   };
 
+  for (const auto& a : axes)
+    if (a.samples.size() != axes[0].samples.size())
+      throw InputError(fmt::format("{}: axis '{}' has {} samples, '{}' has {}: CSV rows need equal lengths", o.input,
+                                   a.name, a.samples.size(), axes[0].name, axes[0].samples.size()));
+
   if (!o.feed_const && o.feed_profile.empty()) {
     for (std::size_t k = 0; k < axes[0].samples.size(); ++k) row([k](const dy::ContainerAxis& a) { return a.samples[k]; });
     write_text(o.output, csv);
     return;
   }
-
-  for (const auto& a : axes)
-    if (a.samples.size() != axes[0].samples.size())
-      throw InputError(fmt::format("{}: axis '{}' has {} samples, '{}' has {}: one feed needs equal lengths", o.input,
-                                   a.name, a.samples.size(), axes[0].name, axes[0].samples.size()));
   if (axes[0].samples.empty()) throw InputError(fmt::format("{}: there are no samples to feed along", o.input));
   std::vector<int64_t> feeds;
   if (o.feed_const) {

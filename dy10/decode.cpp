@@ -99,6 +99,47 @@ void decode_order(const Layout& layout, State& state, int64_t* out, uint32_t cou
       // Bitwise, not short-circuit: zeros and values alternate unpredictably, so no branch on which it is.
       const bool leading_one = (amplitude >> (length - 1)) == 1;
       if ((zero & last_was_zero) | (!zero & !leading_one)) break;
+      if constexpr (N <= 2) {
+        // Orders 0..2, the usual ones: a value, a lone zero and a short run are one branch-free step that
+        // stores kAhead samples and keeps `produced` of them; the accumulators jump in closed form, since
+        // during zeros order 1 holds y and order 2 moves y linearly.
+        constexpr uint32_t kAhead = 4;
+        zf.refill();
+        const bool run = zero & (length > 1);
+        const uint64_t run_length = zf.buffer() >> (64 - length);
+        const uint64_t produced = run ? run_length : 1;
+        if (run & ((zf.available() < length) | ((run_length >> (length - 1)) != 1) | (produced > count - done)))
+          break;
+        if (produced <= kAhead && count - done >= kAhead) {
+          lf.consume(length);
+          af.consume(length);
+          zf.consume(run ? length : 0);
+          const uint64_t negative = (sf.buffer() >> 63) & !zero;
+          sf.consume(static_cast<int>(!zero));
+          const int64_t d = static_cast<int64_t>((amplitude ^ (0 - negative)) + negative);
+          if constexpr (N == 0) {
+            out[done] = d;
+            for (uint32_t i = 1; i < kAhead; ++i) out[done + i] = 0;
+          } else if constexpr (N == 1) {
+            if (__builtin_add_overflow(acc[0], d, &acc[0])) overflow();
+            for (uint32_t i = 0; i < kAhead; ++i) out[done + i] = acc[0];
+          } else {
+            if (__builtin_add_overflow(acc[1], d, &acc[1]) | __builtin_add_overflow(acc[0], acc[1], &acc[0]))
+              overflow();
+            // Unsigned: the samples past `produced` are overwritten later and may wrap meanwhile.
+            for (uint32_t i = 0; i < kAhead; ++i)
+              out[done + i] = static_cast<int64_t>(static_cast<uint64_t>(acc[0]) + i * static_cast<uint64_t>(acc[1]));
+            int64_t advance;
+            if (__builtin_mul_overflow(static_cast<int64_t>(produced - 1), acc[1], &advance) |
+                __builtin_add_overflow(acc[0], advance, &acc[0]))
+              overflow();
+          }
+          done += static_cast<uint32_t>(produced);
+          last_was_zero = zero;
+          ++items;
+          continue;
+        }
+      }
       if (zero & (length > 1)) {
         zf.refill();
         if (zf.available() < length) break;

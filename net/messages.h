@@ -89,7 +89,7 @@ struct StatusQuery {
 struct Status {
   static constexpr MessageType type = MessageType::kStatus;
   ServerState state{};
-  uint32_t run = 0;
+  uint32_t run = 0;      // the latest run that streamed (0: none yet); the numbers below are its
   uint64_t emitted = 0;  // setpoints emitted so far by the run
   uint64_t sample = 0;   // index of the program's setpoint the last tick came from
   int32_t feed = kFeedMax;

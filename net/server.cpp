@@ -186,6 +186,17 @@ class Session : public std::enable_shared_from_this<Session> {
 
   uint64_t cursor() const { return cursor_; }
 
+  // Answers to this session's run request.
+  void run_reply(const std::optional<std::string>& error) {
+    if (error) {
+      reject(ErrorCode::kRunFailed, *error);
+    } else {
+      send(Ok{MessageType::kRun});
+    }
+  }
+  void busy(const std::string& message) { reject(ErrorCode::kBusy, message); }
+  void bad_request(const std::string& message) { reject(ErrorCode::kBadRequest, message); }
+
   void close() {
     if (closed_) return;
     const auto self = shared_from_this();  // the server's reference goes below; this call must finish first
@@ -367,18 +378,6 @@ class Session : public std::enable_shared_from_this<Session> {
     send(Ok{MessageType::kUpload});
   }
 
- public:
-  void run_reply(const std::optional<std::string>& error) {
-    if (error) {
-      reject(ErrorCode::kRunFailed, *error);
-    } else {
-      send(Ok{MessageType::kRun});
-    }
-  }
-  void busy(const std::string& message) { reject(ErrorCode::kBusy, message); }
-  void bad_request(const std::string& message) { reject(ErrorCode::kBadRequest, message); }
-
- private:
   void subscribe(const Subscribe& m) {
     if (run_ || server_.waiting.count(this)) {
       reject(ErrorCode::kBadRequest, "already subscribed");
@@ -392,6 +391,7 @@ class Session : public std::enable_shared_from_this<Session> {
         return;
       }
       server_.waiting.insert(this);
+      server_.log(name_ + ": subscribed to the next run");
       send(Ok{MessageType::kSubscribe});
       return;
     }
@@ -410,6 +410,7 @@ class Session : public std::enable_shared_from_this<Session> {
                                      " is no longer held; the oldest held is " + std::to_string(current->history.begin()));
       return;
     }
+    server_.log(name_ + ": subscribed to run " + std::to_string(current->id) + " from " + std::to_string(m.from));
     send(Ok{MessageType::kSubscribe});
     attach(current, m.from);
   }
@@ -608,8 +609,9 @@ void Server::Impl::run_ready(uint32_t id, std::weak_ptr<Session> requester, Expe
 }
 
 Status Server::Impl::status() const {
-  Status s{state, last_run_id, 0, 0, feed, {}};
+  Status s{state, 0, 0, 0, feed, {}};
   if (current) {
+    s.run = current->id;
     s.emitted = current->produced();
     s.sample = current->feed_control->sample();
     if (current->produced() > 0) {

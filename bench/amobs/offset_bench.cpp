@@ -75,7 +75,14 @@ void BM_AmobsOffset(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(state.range(0)), benchmark::Counter::kIsIterationInvariantRate |
                                                                    benchmark::Counter::kInvert);
 }
-BENCHMARK(BM_AmobsOffset)->Arg(25000)->Arg(100000)->Arg(220000)->Arg(400000)->Arg(1600000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_AmobsOffset)
+    ->Arg(25000)
+    ->Arg(100000)
+    ->Arg(220000)
+    ->Arg(400000)
+    ->Arg(1600000)
+    ->Unit(benchmark::kMillisecond)
+    ->MinWarmUpTime(0.5);
 
 void BM_ClipperRoundOffset(benchmark::State& state) {
   const auto& base = contour(static_cast<std::size_t>(state.range(0)));
@@ -99,7 +106,7 @@ BENCHMARK(BM_ClipperRoundOffset)->Arg(25000)->Arg(100000)->Arg(220000)->Unit(ben
 int main(int argc, char** argv) {
   // Keep freed memory in the process, as the long-running VM does: otherwise every call of a large offset pays
   // the kernel's page faults for fresh pages again, which on this VM costs more than the offset itself.
-  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_MMAP_MAX, 0);
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;

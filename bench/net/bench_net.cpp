@@ -19,7 +19,7 @@ class SyntheticRunner : public Runner {
  public:
   explicit SyntheticRunner(size_t rows) : rows_(rows) {}
   std::optional<std::string> check(std::span<const std::byte>) override { return std::nullopt; }
-  Expected<SetpointTable, std::string> run(std::span<const std::byte>) override {
+  vepro::Expected<SetpointTable, std::string> run(std::span<const std::byte>) override {
     SetpointTable t;
     for (size_t i = 0; i < rows_; ++i) {
       const auto n = static_cast<int64_t>(i);

@@ -45,9 +45,9 @@ inline std::vector<detail::Segment> segments_of(const std::vector<Polyline>& cur
   std::vector<detail::Segment> segs;
   for (const Polyline& c : curves) {
     const std::size_t n = c.points.size();
-    if (n == 1) segs.push_back({c.points[0], c.points[0], false});
-    for (std::size_t i = 0; i + 1 < n; ++i) segs.push_back({c.points[i], c.points[i + 1], false});
-    if (c.closed && n > 2) segs.push_back({c.points[n - 1], c.points[0], false});
+    if (n == 1) segs.push_back({c.points[0], c.points[0], -1, false});
+    for (std::size_t i = 0; i + 1 < n; ++i) segs.push_back({c.points[i], c.points[i + 1], -1, false});
+    if (c.closed && n > 2) segs.push_back({c.points[n - 1], c.points[0], -1, false});
   }
   return segs;
 }

@@ -5,4 +5,4 @@ gtest_discover_tests(peripherals_tests TEST_PREFIX "peripherals." PROPERTIES LAB
 add_executable(peripherals_tmu_threads_tests tmu_threads_test.cpp)
 target_link_libraries(peripherals_tmu_threads_tests PRIVATE vepro_peripherals GTest::gtest_main)
 gtest_discover_tests(peripherals_tmu_threads_tests TEST_PREFIX "peripherals." PROPERTIES LABELS "peripherals;threads")
-target_sources(peripherals_tests PRIVATE feed_test.cpp)
+target_sources(peripherals_tests PRIVATE feed_test.cpp setpoint_io_test.cpp)

@@ -65,7 +65,9 @@ TEST(Dcu, InterpolationNeverStepsMoreThanSilAndEndsExactly) {
     EXPECT_TRUE(hits(1000, 13));
     EXPECT_TRUE(hits(-357, 999));
     // At SIL 1 a segment takes as many setpoints as its longest axis moves; the repeated point adds none.
-    if (sil == 1) EXPECT_EQ(s.size(), 1u + 1000 + 1357 + 1001);
+    if (sil == 1) {
+      EXPECT_EQ(s.size(), 1u + 1000 + 1357 + 1001);
+    }
   }
 }
 

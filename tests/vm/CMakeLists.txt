@@ -1,6 +1,6 @@
 # VM tests: annotated .vasm cases per command family, faults, the thesis programs and the determinism stress test.
-add_executable(vm_tests case_runner_test.cpp thesis_test.cpp)
-target_link_libraries(vm_tests PRIVATE vepro_vm vepro_asm GTest::gtest_main)
+add_executable(vm_tests case_runner_test.cpp program_test.cpp thesis_test.cpp)
+target_link_libraries(vm_tests PRIVATE vepro_vm vepro_asm vepro_dy10 GTest::gtest_main)
 target_include_directories(vm_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(vm_tests PRIVATE VEPRO_VM_CASES="${CMAKE_CURRENT_SOURCE_DIR}/cases"
                                             VEPRO_EXAMPLES="${PROJECT_SOURCE_DIR}/examples")

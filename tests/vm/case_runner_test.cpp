@@ -85,7 +85,9 @@ void check(const VmRun& run, const std::string& expect, const std::string& where
     size_t i = std::stoull(m[1]);
     ASSERT_LT(i, run.stream().size());
     EXPECT_EQ(widen(run.stream().row(i)), numbers(m[2]));
-    if (m[3].matched) EXPECT_EQ(run.stream().rapid(i), m[3] == "rapid");
+    if (m[3].matched) {
+      EXPECT_EQ(run.stream().rapid(i), m[3] == "rapid");
+    }
   } else if (std::regex_match(expect, m, plc)) {
     size_t i = std::stoull(m[1]);
     ASSERT_LT(i, run.stream().size());

@@ -45,8 +45,7 @@ TEST(Thesis, Table53RunsAndCutsOneCurvePerY) {
     } else if (i > 0 && !s.rapid(i - 1) && s.row(i)[1] == s.row(i - 1)[1]) {
       cut_y.insert(s.row(i)[1]);
     }
-    if (i > 0)
-      for (int k = 0; k < 3; ++k) ASSERT_LE(std::abs(s.row(i)[k] - s.row(i - 1)[k]), 40) << "SIL at setpoint " << i;
+    for (int k = 0; i > 0 && k < 3; ++k) ASSERT_LE(std::abs(s.row(i)[k] - s.row(i - 1)[k]), 40) << "SIL at setpoint " << i;
   }
   EXPECT_EQ(cut_y.size(), 100u);  // 100 passes at Y = 0, 1000, ..., 99000
   EXPECT_EQ(*cut_y.begin(), 0);
