@@ -27,8 +27,9 @@ struct Options {
 // radius > 0 is the outside of the material region, radius < 0 its inside; the region is the even-odd
 // interior of all closed sets, so an island inside an outer boundary is a hole whatever the point order.
 // For open sets radius > 0 is the right-hand side of the travel direction. Closed results are oriented like
-// the base set they derive from, open ones follow its travel direction; results are ordered by base set,
-// then by the base point they start at. Empty when nothing remains; radius == 0 returns the cleaned base sets.
+// the base set they derive from and start next to its first point; open ones follow its travel direction.
+// Results are ordered by base set, then by where they begin along its offset. Empty when nothing remains;
+// radius == 0 returns the cleaned base sets.
 // Throws std::invalid_argument for a non-finite coordinate or radius, or a tolerance/grid out of range.
 std::vector<Polyline> offset(std::span<const Polyline> base_sets, double radius, const Options& options = {});
 

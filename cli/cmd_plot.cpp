@@ -34,6 +34,11 @@ int print_table(const PlotArgs& args) {
   return vepro::cli::kExitOk;
 }
 
+int cannot_write(const std::string& file) {
+  std::cerr << "vepro plot: error: " << file << ": cannot write\n";
+  return vepro::cli::kExitInputError;
+}
+
 // Writes <prefix>-<view>.svg (and .png) for the three views.
 int plot_stream(const PlotArgs& args) {
   using namespace vepro::cli;
@@ -57,14 +62,15 @@ int plot_stream(const PlotArgs& args) {
   for (View view : {View::kTop, View::kIsometric, View::kFront}) {
     const Picture picture = project(stream, view, args.options);
     const std::string base = args.prefix + "-" + view_name(view);
-    std::ofstream(base + ".svg", std::ios::binary) << to_svg(picture);
+    std::ofstream svg(base + ".svg", std::ios::binary);
+    svg << to_svg(picture);
+    svg.close();
+    if (!svg) return cannot_write(base + ".svg");
     if (args.png) {
       std::ofstream png(base + ".png", std::ios::binary);
       write_png(png, rasterize(picture));
-    }
-    if (!std::ifstream(base + ".svg")) {
-      std::cerr << "vepro plot: error: " << base << ".svg: cannot write\n";
-      return kExitInputError;
+      png.close();
+      if (!png) return cannot_write(base + ".png");
     }
     progress.advance();
   }
@@ -89,7 +95,12 @@ vepro::cli::RegisterCommand reg{65, [](CLI::App& app, int& rc) {
       std::cerr << "vepro plot: error: needs a stream file and -o prefix (or --table file)\n" << sub->help();
       rc = vepro::cli::kExitUsage;
     } else {
-      rc = plot_stream(args);
+      try {
+        rc = plot_stream(args);
+      } catch (const std::exception& e) {  // e.g. out of memory on a huge stream
+        std::cerr << "vepro plot: error: " << args.stream << ": " << e.what() << '\n';
+        rc = vepro::cli::kExitInputError;
+      }
     }
   });
 }};

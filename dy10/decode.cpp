@@ -86,63 +86,31 @@ void decode_order(const Layout& layout, State& state, int64_t* out, uint32_t cou
 
     // Fast path: items of at most 32 bits, values without a branch on their sign, zero runs that end inside
     // this call. Anything else (long items, field ends, errors) falls through to the general path below.
+    uint64_t flip = (items & 1) == 0 ? ~uint64_t{0} : 0;  // all ones while the next item's LF bits are 1
     while (done < count) {
-      lf.refill();
-      af.refill();
-      sf.refill();
-      if (lf.available() < 33 || sf.available() == 0) break;
-      const uint64_t flip = (items & 1) == 0 ? ~uint64_t{0} : 0;
+      // LF and AF sit at the same bit of fields of the same size, so one test serves both.
+      if (lf.available() <= 32) {
+        lf.refill();
+        af.refill();
+        if (lf.available() <= 32) break;
+      }
+      if (sf.available() == 0) {
+        sf.refill();
+        if (sf.available() == 0) break;
+      }
       const int length = std::countl_zero(lf.buffer() ^ flip);
-      if (length == 0 || length > 32) break;  // 0: a first item of 0s, refused below
+      if (static_cast<unsigned>(length - 1) >= 32) break;  // 0 (a first item of 0s) or long: general path
       const uint64_t amplitude = af.buffer() >> (64 - length);
       const bool zero = amplitude == 0;
-      // Bitwise, not short-circuit: zeros and values alternate unpredictably, so no branch on which it is.
-      const bool leading_one = (amplitude >> (length - 1)) == 1;
-      if ((zero & last_was_zero) | (!zero & !leading_one)) break;
-      if constexpr (N <= 2) {
-        // Orders 0..2, the usual ones: a value, a lone zero and a short run are one branch-free step that
-        // stores kAhead samples and keeps `produced` of them; the accumulators jump in closed form, since
-        // during zeros order 1 holds y and order 2 moves y linearly.
-        constexpr uint32_t kAhead = 4;
-        zf.refill();
-        const bool run = zero & (length > 1);
-        const uint64_t run_length = zf.buffer() >> (64 - length);
-        const uint64_t produced = run ? run_length : 1;
-        if (run & ((zf.available() < length) | ((run_length >> (length - 1)) != 1) | (produced > count - done)))
-          break;
-        if (produced <= kAhead && count - done >= kAhead) {
-          lf.consume(length);
-          af.consume(length);
-          zf.consume(run ? length : 0);
-          const uint64_t negative = (sf.buffer() >> 63) & !zero;
-          sf.consume(static_cast<int>(!zero));
-          const int64_t d = static_cast<int64_t>((amplitude ^ (0 - negative)) + negative);
-          if constexpr (N == 0) {
-            out[done] = d;
-            for (uint32_t i = 1; i < kAhead; ++i) out[done + i] = 0;
-          } else if constexpr (N == 1) {
-            if (__builtin_add_overflow(acc[0], d, &acc[0])) overflow();
-            for (uint32_t i = 0; i < kAhead; ++i) out[done + i] = acc[0];
-          } else {
-            if (__builtin_add_overflow(acc[1], d, &acc[1]) | __builtin_add_overflow(acc[0], acc[1], &acc[0]))
-              overflow();
-            // Unsigned: the samples past `produced` are overwritten later and may wrap meanwhile.
-            for (uint32_t i = 0; i < kAhead; ++i)
-              out[done + i] = static_cast<int64_t>(static_cast<uint64_t>(acc[0]) + i * static_cast<uint64_t>(acc[1]));
-            int64_t advance;
-            if (__builtin_mul_overflow(static_cast<int64_t>(produced - 1), acc[1], &advance) |
-                __builtin_add_overflow(acc[0], advance, &acc[0]))
-              overflow();
-          }
-          done += static_cast<uint32_t>(produced);
-          last_was_zero = zero;
-          ++items;
-          continue;
-        }
-      }
+      // A value's leading bit is AF's next bit. Bitwise, not short-circuit: zeros and values alternate
+      // unpredictably, so no branch on which it is.
+      const bool leading_one = af.buffer() >> 63;
+      if ((!leading_one) & (!zero | last_was_zero)) break;
       if (zero & (length > 1)) {
-        zf.refill();
-        if (zf.available() < length) break;
+        if (zf.available() < length) {
+          zf.refill();
+          if (zf.available() < length) break;
+        }
         const uint64_t zeros = zf.buffer() >> (64 - length);
         if (zeros >> (length - 1) != 1 || zeros > count - done) break;
         zf.consume(length);
@@ -152,6 +120,7 @@ void decode_order(const Layout& layout, State& state, int64_t* out, uint32_t cou
           if (integrate(0, out[done])) overflow();
         last_was_zero = true;
         ++items;
+        flip = ~flip;
         continue;
       }
       lf.consume(length);
@@ -161,6 +130,7 @@ void decode_order(const Layout& layout, State& state, int64_t* out, uint32_t cou
       if (integrate(static_cast<int64_t>((amplitude ^ (0 - negative)) + negative), out[done])) overflow();
       last_was_zero = zero;
       ++items;
+      flip = ~flip;
       ++done;
     }
     if (done == count) break;

@@ -347,25 +347,26 @@ class Session : public std::enable_shared_from_this<Session> {
       upload_.clear();
       upload_total_ = chunk.total;
       upload_received_ = 0;
-      upload_refused_ = chunk.total > server_.options.max_image;
-      if (upload_refused_) {
+      upload_state_ = UploadState::kOpen;
+      if (chunk.total > server_.options.max_image) {
+        upload_state_ = UploadState::kRefused;
         reject(ErrorCode::kLimit, "image of " + std::to_string(chunk.total) + " bytes exceeds the limit of " +
                                       std::to_string(server_.options.max_image));
+        return;
       }
-    } else if (chunk.total != upload_total_ || chunk.offset != upload_received_) {
-      reject(ErrorCode::kBadRequest, "upload chunk at byte " + std::to_string(chunk.offset) + " of " +
-                                         std::to_string(chunk.total) + ", expected byte " + std::to_string(upload_received_) +
-                                         " of " + std::to_string(upload_total_));
+    } else if (upload_state_ == UploadState::kRefused) {
+      return;  // the rest of a refused upload: the client already has its one answer
+    } else if (upload_state_ == UploadState::kNone || chunk.total != upload_total_ || chunk.offset != upload_received_) {
+      upload_state_ = UploadState::kRefused;
       upload_.clear();
-      upload_refused_ = true;
+      reject(ErrorCode::kBadRequest, "upload chunk at byte " + std::to_string(chunk.offset) + " of " +
+                                         std::to_string(chunk.total) + " does not continue an upload");
       return;
     }
     upload_received_ += chunk.data.size();
-    // The rest of a refused upload is read and dropped: the client already has its error.
-    if (upload_refused_) return;
     upload_.insert(upload_.end(), chunk.data.begin(), chunk.data.end());
     if (upload_received_ < upload_total_) return;
-    upload_refused_ = true;  // complete: a further chunk must start a new upload
+    upload_state_ = UploadState::kNone;
     auto image = std::move(upload_);
     upload_.clear();
     if (auto why = server_.runner.check(image)) {
@@ -481,7 +482,7 @@ class Session : public std::enable_shared_from_this<Session> {
   std::vector<std::byte> upload_;
   uint64_t upload_total_ = 0;
   uint64_t upload_received_ = 0;
-  bool upload_refused_ = true;  // no upload is open
+  enum class UploadState { kNone, kOpen, kRefused } upload_state_ = UploadState::kNone;
   std::shared_ptr<RunState> run_;
   uint64_t cursor_ = 0;
 };

@@ -18,10 +18,15 @@ Code::Code(const object::Program& program) : program_(program), blocks_(isa::kMa
     slots_.push_back({*decoded, kNoTarget, std::nullopt});
     w += decoded->size();
   }
+  // A label may also be the end of the code: jumping there runs off the code (a fault when executed).
+  const uint32_t end = static_cast<uint32_t>(program.code_end());
   for (Slot& s : slots_)
     for (unsigned k = 0; k < s.in.count; ++k)
-      if (s.in.operands[k].mode == isa::Mode::code)
-        if (auto i = index_of(s.in.operands[k].word)) s.target = static_cast<uint32_t>(*i);
+      if (s.in.operands[k].mode == isa::Mode::code) {
+        uint32_t address = s.in.operands[k].word;
+        if (auto i = index_of(address)) s.target = static_cast<uint32_t>(*i);
+        if (address == end && !slots_.back().bad) s.target = static_cast<uint32_t>(slots_.size());
+      }
   for (const object::Block& b : program.blocks)
     if (b.kernel <= isa::kMaxKernel) blocks_[b.kernel] = index_of(b.address);
   entry_ = index_of(program.entry).value_or(slots_.size());

@@ -99,7 +99,8 @@ void BM_ClipperRoundOffset(benchmark::State& state) {
   }
   state.counters["loops"] = static_cast<double>(loops);
 }
-BENCHMARK(BM_ClipperRoundOffset)->Arg(25000)->Arg(100000)->Arg(220000)->Unit(benchmark::kMillisecond)->Iterations(1);
+// Clipper grows about quadratically on dense contours (42 s CPU at 100k points here), so it stops at 100k.
+BENCHMARK(BM_ClipperRoundOffset)->Arg(25000)->Arg(100000)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace
 

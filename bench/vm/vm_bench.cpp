@@ -64,7 +64,7 @@ Loop:   INC R(1)
   }
   state.counters["instructions/s"] = benchmark::Counter(static_cast<double>(instructions), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_ScalarLoop)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ScalarLoop)->Unit(benchmark::kMillisecond);  // one thread: CPU time, robust to a loaded machine
 
 void BM_OutStreaming(benchmark::State& state) {
   constexpr int kPoints = 1'000'000;
@@ -99,9 +99,9 @@ Loop:   OUT C(2)                      ; a million unit steps, then one rapid bac
   }
   state.counters["setpoints/s"] = benchmark::Counter(static_cast<double>(setpoints), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_OutStreaming)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_OutStreaming)->Unit(benchmark::kMillisecond);
 
-// GCO dominates: SIL is coarse so that the DCU has little to do.
+// GCO dominates: SIL is coarse so that the DCU has little to do. Wall time: the parallel speed-up is the point.
 void BM_Thesis(benchmark::State& state, const char* name, bool threaded) {
   object::Program p = thesis(name, 20000);
   vm::MachineOptions options;

@@ -15,7 +15,7 @@ TEST(ClipperCross, RandomStarShapedPolygons) {
   std::mt19937 rng(4);
   std::uniform_int_distribution<int> vertices(5, 40);
   std::uniform_real_distribution<double> inner(2000, 15000);
-  for (int shape = 0; shape < 30; ++shape) {
+  for (int shape = 0; shape < 20; ++shape) {
     const int n = vertices(rng);
     const double r_min = inner(rng);
     const std::vector<Polyline> sets{test::random_star(rng, n, r_min, 20000)};

@@ -88,7 +88,9 @@ TEST(Offset, RadiusLargerThanThePartLeavesNothingInside) {
   EXPECT_TRUE(offset(base, -60000).empty());
   const auto around = offset(base, 200000);
   ASSERT_EQ(around.size(), 1u);
-  expect_in_band(base, around, 200000, 1);
+  // A sample of its points keeps the (grid-wide) distance queries cheap.
+  const std::vector<Polyline> sample{{resample(around[0], 300, 0), true}};
+  expect_in_band(base, sample, 200000, 1);
 }
 
 TEST(Offset, DuplicateAndCollinearPointsDoNotChangeTheResult) {

@@ -329,6 +329,28 @@ TEST(Server, ImagesAreUploadedInChunksAndLimited) {
   }
 }
 
+TEST(Server, UploadChunksMustContinueTheUploadAndGetOneAnswer) {
+  Serving s(options(1000));
+  Client c(s.address(), "");  // hello was frame 0; the raw frames below go on from 1
+  auto chunk = [](uint64_t offset, size_t size) { return encode(UploadChunk{10, offset, std::vector<std::byte>(size)}); };
+  c.send_bytes(encode_frame(MessageType::kUpload, 1, chunk(4, 3)));  // no upload open
+  c.send_bytes(encode_frame(MessageType::kUpload, 2, chunk(0, 5)));
+  c.send_bytes(encode_frame(MessageType::kUpload, 3, chunk(7, 3)));  // skips bytes 5 and 6
+  c.send_bytes(encode_frame(MessageType::kUpload, 4, chunk(9, 1)));  // the rest of the refused upload
+  c.send_bytes(encode_frame(MessageType::kStatusQuery, 5, {}));
+  std::vector<MessageType> replies;
+  for (int i = 0; i < 3; ++i) {
+    const Frame f = c.receive(10s);
+    replies.push_back(f.type);
+    if (f.type == MessageType::kError) {
+      const auto e = decode<Error>(f.payload);
+      EXPECT_EQ(e.code, ErrorCode::kBadRequest);
+      EXPECT_NE(e.message.find("does not continue an upload"), std::string::npos) << e.message;
+    }
+  }
+  EXPECT_EQ(replies, (std::vector<MessageType>{MessageType::kError, MessageType::kError, MessageType::kStatus}));
+}
+
 TEST(Server, TokenIsRequiredAndChecked) {
   ServerOptions o = options(1000);
   o.token = "s3cret";

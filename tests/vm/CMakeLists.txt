@@ -11,3 +11,9 @@ target_link_libraries(vm_stress_tests PRIVATE vepro_vm vepro_asm GTest::gtest_ma
 target_include_directories(vm_stress_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(vm_stress_tests PRIVATE VEPRO_EXAMPLES="${PROJECT_SOURCE_DIR}/examples")
 gtest_discover_tests(vm_stress_tests TEST_PREFIX "vm." PROPERTIES LABELS "vm;threads")
+
+if(TARGET vepro)
+  add_test(NAME vm.cli_run COMMAND ${CMAKE_COMMAND} -DVEPRO=$<TARGET_FILE:vepro> -DSRC=${PROJECT_SOURCE_DIR}
+           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_run -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_run.cmake)
+  set_tests_properties(vm.cli_run PROPERTIES LABELS "vm;cli")
+endif()

@@ -71,3 +71,15 @@ TEST(Thesis, Table59Assembles) {
   auto r = assembler::assemble_file(std::string(VEPRO_EXAMPLES) + "/thesis/table5-9.vasm");
   EXPECT_TRUE(r.ok());
 }
+
+TEST(Examples, SmallVmProgramsRunTheSameThreadedAndNot) {
+  for (const char* name : {"circle.vasm", "parallel.vasm"}) {
+    auto r = assembler::assemble_file(std::string(VEPRO_EXAMPLES) + "/vm/" + name);
+    ASSERT_TRUE(r.ok()) << name << " does not assemble";
+    VmRun serial = run_program(*r.program, options(false));
+    VmRun threaded = run_program(*r.program, options(true));
+    ASSERT_FALSE(serial.result.fault) << name << ": " << serial.fault_text();
+    EXPECT_GT(serial.stream().size(), 1000u) << name;
+    EXPECT_EQ(serial.stream(), threaded.stream()) << name;
+  }
+}
