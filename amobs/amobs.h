@@ -18,8 +18,8 @@ struct Polyline {
 };
 
 struct Options {
-  double tolerance = 1.0;  // ε in counts: arc chords stay within ε/4 of the circle; points closer than |r| - ε
-                           // to a base curve are invalid (tool interference)
+  double tolerance = 1.0;  // ε in counts: arc chords stay within ε/4 of the circle; offset points closer than
+                           // |r| - min(ε, |r|/2) to a base curve are invalid (tool interference)
   int grid = 256;          // cells per side of the uniform grid hash over the base segments
 };
 

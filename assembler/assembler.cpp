@@ -70,8 +70,6 @@ constexpr size_t kEntryFixup = SIZE_MAX;
 struct Fixup {
   size_t word;  // index into code, or kEntryFixup for the entry address
   uint32_t symbol;
-  uint32_t statement;
-  uint32_t column;
 };
 
 // A resolved operand; `label` is set when it is a code label whose address is fixed up later.
@@ -133,12 +131,12 @@ class Assembler {
     return result;
   }
 
+ private:
   void report_file_error(const std::string& file, std::string message) {
     diagnostics_.push_back({0, Diagnostic{Diagnostic::Severity::error, file, 0, 0, std::move(message), {}}});
     ++error_count_;
   }
 
- private:
   Options options_;
   std::deque<SourceFile> files_;
   std::vector<uint32_t> include_stack_;
@@ -174,7 +172,7 @@ class Assembler {
   uint32_t flow_ended_at_ = kNone;  // statement of the END/JMP/RTS after which no label has come yet
   Op flow_ended_by_ = Op::END;
   uint32_t r0_set_at_ = kNone;      // statement whose R(0) value has not been overwritten by the program
-  uint32_t r0_clobbered_at_ = kNone;
+  uint32_t r0_clobbered_at_ = kNone, r0_clobbered_column_ = 0;
   struct Location {
     bool present = false;
     std::string file;
@@ -582,7 +580,7 @@ class Assembler {
       auto it = symbol_index_.find(syntax_.nodes[ops[0].expr.first].name);
       if (it != symbol_index_.end() && symbols_[it->second].kind == object::SymbolKind::label) {
         symbols_[it->second].used = true;
-        fixups_.push_back({kEntryFixup, it->second, index, ops[0].column});
+        fixups_.push_back({kEntryFixup, it->second});
         return;
       }
     }
@@ -779,7 +777,13 @@ class Assembler {
         return r;
       }
       case OperandKind::name: return resolve_name(op.name, index, op.column, true);
-      case OperandKind::compound: r.operand = Operand::reg(isa::kScratchRegister); return r;
+      case OperandKind::compound:
+        if (auto it = symbol_index_.find(op.name); !op.name.empty() && it != symbol_index_.end() && symbols_[it->second].kind == object::SymbolKind::label) {
+          symbols_[it->second].used = true;
+          return fail_operand(index, op.column, "'" + std::string(op.name) + "' is a code label: a label cannot take + - * (there is no label arithmetic)");
+        }
+        r.operand = Operand::reg(isa::kScratchRegister);
+        return r;
       case OperandKind::string: return fail_operand(index, op.column, "a string is only allowed in directives");
     }
     return std::nullopt;
@@ -878,7 +882,7 @@ class Assembler {
     } else {
       track_r0(in, index);
     }
-    emit(in, index, label_slot == kNone ? kNone : resolved[label_slot].label, label_slot == kNone ? 0 : ops[label_slot].column);
+    emit(in, index, label_slot == kNone ? kNone : resolved[label_slot].label);
     if (in.op == Op::END_N) end_block(in.operands[0].word, index);
   }
 
@@ -907,7 +911,10 @@ class Assembler {
     }
     if (!base) return false;
     if (base->operand.mode == Mode::reg && base->operand.word == isa::kScratchRegister) note_r0_read(index);
-    if (r0_set_at_ != kNone && r0_clobbered_at_ == kNone) r0_clobbered_at_ = index;
+    if (r0_set_at_ != kNone && r0_clobbered_at_ == kNone) {
+      r0_clobbered_at_ = index;
+      r0_clobbered_column_ = op.column;
+    }
     std::vector<isa::Instruction> steps;
     steps.push_back({Op::MOV_RV, 2, {Operand::reg(isa::kScratchRegister), base->operand}});
     for (uint32_t k = op.first_step; k < op.first_step + op.step_count; ++k) {
@@ -930,13 +937,13 @@ class Assembler {
       }
       steps.push_back({row, 2, {Operand::reg(isa::kScratchRegister), Operand::immediate(static_cast<int32_t>(constant))}});
     }
-    for (const isa::Instruction& in : steps) emit(in, index, kNone, 0);
+    for (const isa::Instruction& in : steps) emit(in, index, kNone);
     return true;
   }
 
   void note_r0_read(uint32_t index) {
     if (r0_clobbered_at_ != kNone) {
-      warning(r0_clobbered_at_, 1, "this compound operand is computed in R(0), overwriting the R(0) set at " + where(r0_set_at_) + " and read at " + where(index) +
+      warning(r0_clobbered_at_, r0_clobbered_column_, "this compound operand is computed in R(0), overwriting the R(0) set at " + where(r0_set_at_) + " and read at " + where(index) +
                                        " (R(0) is the assembler's scratch register)");
       r0_set_at_ = kNone;
     }
@@ -959,7 +966,7 @@ class Assembler {
     }
   }
 
-  void emit(const isa::Instruction& in, uint32_t index, uint32_t label, uint32_t label_column) {
+  void emit(const isa::Instruction& in, uint32_t index, uint32_t label) {
     const Statement& st = statements_[index];
     if (flow_ended_at_ != kNone && pending_labels_.empty() && pending_blocks_.empty()) {
       warning(index, st.mnemonic_column, "unreachable: no label since the " + std::string(isa::row(flow_ended_by_).mnemonic) + " at " + where(flow_ended_at_));
@@ -978,7 +985,7 @@ class Assembler {
     instruction_start_[at] = 1;
     if (label != kNone) {
       for (size_t k = 0; k < in.count; ++k)
-        if (in.operands[k].mode == Mode::code) fixups_.push_back({at + 1 + k, label, index, label_column});
+        if (in.operands[k].mode == Mode::code) fixups_.push_back({at + 1 + k, label});
     }
     record_line(here, st);
     if (ends_flow(in.op)) {

@@ -208,16 +208,31 @@ std::string format_operand(const Operand& op, const SymbolLookup& names) {
     if (auto name = names(op.mode, op.word)) return std::string(*name);
   switch (op.mode) {
     case Mode::immediate: return std::to_string(op.value());
-    case Mode::reg: return "R(" + std::to_string(op.word) + ")";
-    case Mode::memory: return "@" + hex(op.word);
+    case Mode::reg: {
+      std::string s = "R(";
+      s += std::to_string(op.word);
+      s += ')';
+      return s;
+    }
+    case Mode::memory: return '@' + hex(op.word);
     case Mode::code: return hex(op.word);
     case Mode::flag: return op.word < std::size(kFlagNames) ? std::string(kFlagNames[op.word]) : "?";
     case Mode::curve: {
       const CurveRef c = op.curve_ref();
-      std::string s = c.kernel >= 0 ? "K" + std::to_string(c.kernel) + ".C(" : "C(";
+      std::string s;
+      if (c.kernel >= 0) {
+        s += 'K';
+        s += std::to_string(c.kernel);
+        s += '.';
+      }
+      s += "C(";
       s += std::to_string(c.index);
-      if (c.axis) s += "." + std::to_string(c.axis);
-      return s + ")";
+      if (c.axis) {
+        s += '.';
+        s += std::to_string(c.axis);
+      }
+      s += ')';
+      return s;
     }
     case Mode::absent: break;
   }

@@ -12,3 +12,12 @@ target_sources(amobs_thesis_test PRIVATE thesis_cases_test.cpp)
 gtest_discover_tests(amobs_test)
 # Clipper needs about a second per dense offset: too slow for the sanitizer runs.
 gtest_discover_tests(amobs_thesis_test PROPERTIES LABELS slow DISCOVERY_TIMEOUT 60)
+
+# The `vepro offset` command end to end, when the CLI is part of the build.
+if(TARGET vepro)
+  add_executable(amobs_cli_test cli_test.cpp)
+  target_link_libraries(amobs_cli_test PRIVATE GTest::gtest_main)
+  target_compile_definitions(amobs_cli_test PRIVATE VEPRO_BINARY="$<TARGET_FILE:vepro>")
+  add_dependencies(amobs_cli_test vepro)
+  gtest_discover_tests(amobs_cli_test)
+endif()

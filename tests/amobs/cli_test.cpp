@@ -1,0 +1,91 @@
+// `vepro offset` end to end: CSV in, CSV/SVG/report out, and file:line errors with exit code 1.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CliRun {
+  int exit_code;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+class OffsetCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("amobs_cli_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  fs::path write(const std::string& name, const std::string& text) {
+    std::ofstream(dir_ / name) << text;
+    return dir_ / name;
+  }
+  CliRun vepro(const std::string& args) {
+    const std::string cmd = std::string(VEPRO_BINARY) + " offset " + args + " >" + (dir_ / "stdout").string() +
+                            " 2>" + (dir_ / "stderr").string();
+    const int status = std::system(cmd.c_str());
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(dir_ / "stdout"), slurp(dir_ / "stderr")};
+  }
+  fs::path dir_;
+};
+
+const char* kPocket =
+    "set,x,y\n0,0,0\n0,10000,0\n0,10000,10000\n0,0,10000\n0,0,0\n"
+    "1,4000,4000\n1,6000,4000\n1,6000,6000\n1,4000,6000\n1,4000,4000\n";
+
+TEST_F(OffsetCli, WritesCurvesPlotAndReport) {
+  const fs::path base = write("base.csv", kPocket);
+  const CliRun r = vepro(base.string() + " --radius -500,600 -o " + (dir_ / "off.csv").string() + " --plot " +
+                      (dir_ / "off.svg").string() + " --report");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string csv = slurp(dir_ / "off.csv");
+  EXPECT_EQ(csv.rfind("radius,curve,x,y\n", 0), 0u);
+  // r = -500: inside the boundary and around the island (curves 0 and 1); r = 600: outside, and into the island.
+  EXPECT_NE(csv.find("\n-500,0,500.000,500.000\n"), std::string::npos);
+  EXPECT_NE(csv.find("\n-500,1,"), std::string::npos);
+  EXPECT_EQ(csv.find("\n-500,2,"), std::string::npos);
+  EXPECT_NE(csv.find("\n600,1,"), std::string::npos);
+  EXPECT_NE(slurp(dir_ / "off.svg").find("<svg"), std::string::npos);
+  EXPECT_NE(r.out.find("r=-500 curves=2 closed=2"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("e(j): min="), std::string::npos);
+}
+
+TEST_F(OffsetCli, ReportsBadCsvWithFileAndLine) {
+  const fs::path bad = write("bad.csv", "set,x,y\n0,0,0\n0,1e3,oops\n");
+  const CliRun r = vepro(bad.string() + " --radius 5");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("vepro offset: error: " + bad.string() + ":3: y 'oops' is not a finite number"),
+            std::string::npos)
+      << r.err;
+  const CliRun header = vepro(write("h.csv", "x,y\n1,2\n").string() + " --radius 5");
+  EXPECT_EQ(header.exit_code, 1);
+  EXPECT_NE(header.err.find("h.csv:1: header"), std::string::npos) << header.err;
+  const CliRun fields = vepro(write("f.csv", "set,x,y\n0,1\n").string() + " --radius 5");
+  EXPECT_EQ(fields.exit_code, 1);
+  EXPECT_NE(fields.err.find("f.csv:2: expected 3 fields"), std::string::npos) << fields.err;
+  const CliRun missing = vepro((dir_ / "none.csv").string() + " --radius 5");
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_NE(missing.err.find("none.csv: cannot open"), std::string::npos);
+  EXPECT_EQ(vepro(write("ok.csv", kPocket).string()).exit_code, 2);  // --radius is required
+}
+
+}  // namespace
