@@ -104,8 +104,9 @@ void encode_file(const EncodeOptions& o) {
   }
   std::vector<uint32_t> words;
   try {
-    // One column is one bare image as in the contract; more need the container.
-    if (columns.size() == 1)
+    // One column that fits is one bare image as in the contract; more columns, or a longer one, need the
+    // container.
+    if (columns.size() == 1 && columns[0].samples.size() <= dy::kMaxSamples)
       words = order ? dy::encode(columns[0].samples, *order) : dy::encode_auto(columns[0].samples);
     else
       words = dy::write_container(columns, order);

@@ -3,6 +3,7 @@
 
 #include "net/client.h"
 #include "net/stream.h"
+#include "peripherals/curve.h"
 
 #include <cmath>
 #include <fstream>
@@ -120,7 +121,7 @@ int watch(const WatchOptions& o) {
             throw net::ClientError("setpoint " + std::to_string(batch->first) + " arrived where " + std::to_string(next) +
                                    " was due");
           }
-          net::write_csv_rows(out, batch->values, batch->width);
+          net::write_csv_rows(out, batch->first, batch->values, batch->width);
           next += batch->rows();
         } else {
           const auto& end = std::get<net::RunEnd>(event);
@@ -168,10 +169,9 @@ int status(const Connection& o) {
   return with_client("status", o.address, [&] {
     net::Client client(o.address, o.token);
     const net::Status s = client.status();
-    static constexpr const char* kAxisNames[net::kMaxAxes] = {"x", "y", "z", "a", "b", "c", "u", "v", "w"};
     std::cout << "state " << to_string(s.state) << "\nrun " << s.run << "\nemitted " << s.emitted << "\nsample " << s.sample
               << "\nfeed " << feed_text(s.feed) << "\nposition";
-    for (size_t a = 0; a < s.position.size(); ++a) std::cout << ' ' << kAxisNames[a] << '=' << s.position[a];
+    for (size_t a = 0; a < s.position.size(); ++a) std::cout << ' ' << periph::axis_name(static_cast<int>(a) + 1) << '=' << s.position[a];
     std::cout << '\n';
     client.bye();
     return int(kExitOk);

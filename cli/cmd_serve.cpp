@@ -1,7 +1,6 @@
 // `vepro serve`: the VEPRO hardware on the network; uploaded .vbin programs run on the VM, their setpoints stream out.
 #include "command.h"
 
-#include "net/messages.h"
 #include "net/server.h"
 #include "object/vbin.h"
 #include "peripherals/setpoint.h"
@@ -20,11 +19,11 @@ struct ServeOptions {
   ServeOptions() { server.listen = "127.0.0.1:7878"; }
   net::ServerOptions server;
   double idle_seconds = 30;
-  uint64_t max_steps = 0;
+  uint64_t max_steps = 1'000'000'000;  // as `vepro run`: an uploaded endless loop must not hold the worker forever
   uint64_t max_setpoints = 50'000'000;
 };
 
-// Collects the VM's setpoints as the rows the server streams: t (the setpoint index), axes, plc, rapid.
+// Collects the VM's setpoints as the rows the server streams: t (the setpoint index), axes, plc, flags, event.
 class TableSink : public periph::SetpointSink {
  public:
   TableSink(int axes, uint64_t limit) : limit_(limit) { table.axes = axes; }
@@ -36,7 +35,8 @@ class TableSink : public periph::SetpointSink {
       table.values.push_back(static_cast<int64_t>(table.rows()));
       for (int32_t v : block.row(i)) table.values.push_back(v);
       table.values.push_back(block.plc[i]);
-      table.values.push_back(block.rapid(i) ? 1 : 0);
+      table.values.push_back((block.rapid(i) ? net::kRapidFlag : 0) | (block.flags[i] & periph::kEvent ? net::kEventFlag : 0));
+      table.values.push_back(block.event[i]);
     }
   }
   net::SetpointTable table;
@@ -53,10 +53,6 @@ class VmRunner : public net::Runner {
   std::optional<std::string> check(std::span<const std::byte> image) override {
     auto program = object::read(image);
     if (!program) return program.error().message();
-    if (program->config.dim < 1 || program->config.dim > net::kMaxAxes) {
-      return "DIM " + std::to_string(program->config.dim) + ": the setpoint stream names at most " +
-             std::to_string(net::kMaxAxes) + " axes";
-    }
     return std::nullopt;
   }
 
@@ -113,7 +109,8 @@ RegisterCommand reg{60, [](CLI::App& app, int& rc) {
       ->capture_default_str()->check(CLI::Range(0.001, 86400.0));
   sub->add_option("--history", options.server.history, "setpoints kept per run for slow and resuming watchers")
       ->capture_default_str()->check(CLI::PositiveNumber);
-  sub->add_option("--max-steps", options.max_steps, "instructions per kernel before a run is stopped (0: no limit)");
+  sub->add_option("--max-steps", options.max_steps, "instructions per kernel before a run is stopped (0: no limit)")
+      ->capture_default_str();
   sub->add_option("--max-setpoints", options.max_setpoints, "setpoints a run may emit")->capture_default_str();
   sub->callback([&rc] {
     try {

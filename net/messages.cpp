@@ -165,7 +165,7 @@ Setpoints decode<Setpoints>(std::span<const std::byte> payload) {
   m.first = r.get<uint64_t>("first sequence");
   m.width = r.get<uint16_t>("width");
   const auto rows = r.get<uint32_t>("rows");
-  if (m.width < 4 || m.width > kMaxAxes + 3) r.fail("row width " + std::to_string(m.width) + " outside 4.." + std::to_string(kMaxAxes + 3));
+  if (m.width < 5 || m.width > kMaxAxes + 4) r.fail("row width " + std::to_string(m.width) + " outside 5.." + std::to_string(kMaxAxes + 4));
   if (r.remaining() != uint64_t{rows} * m.width * 8) {
     r.fail(std::to_string(rows) + " rows of " + std::to_string(m.width) + " values need " +
            std::to_string(uint64_t{rows} * m.width * 8) + " bytes, the payload has " + std::to_string(r.remaining()));

@@ -11,7 +11,7 @@
 namespace vepro::net {
 
 inline constexpr int32_t kFeedMax = 1000;  // f_max: feed overrides are per-mille, as in the DCU (peripherals/feed.h)
-inline constexpr int kMaxAxes = 9;         // x y z a b c u v w
+inline constexpr int kMaxAxes = 15;        // as the VM's DIM (periph::kMaxAxis)
 inline constexpr size_t kMaxTokenBytes = 256;
 
 enum class ErrorCode : uint16_t {
@@ -63,7 +63,7 @@ struct StreamStart {
   uint32_t run = 0;
   uint16_t axes = 0;
 };
-// Rows of `width` = axes + 3 values (t, axes..., plc, rapid); row i has sequence number first + i.
+// Rows of `width` = axes + 4 values (see SetpointTable); row i has sequence number first + i.
 struct Setpoints {
   static constexpr MessageType type = MessageType::kSetpoints;
   uint32_t run = 0;

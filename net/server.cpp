@@ -26,7 +26,7 @@ using Clock = std::chrono::steady_clock;
 namespace {
 
 constexpr size_t kReadChunk = 16 * 1024;
-constexpr size_t kMaxRowsPerFrame = 4096;          // 4096 rows of 12 values: 393 KiB, under the protocol ceiling
+constexpr size_t kMaxRowsPerFrame = 4096;          // 4096 rows of 19 values: 623 KiB, under the protocol ceiling
 constexpr size_t kMaxQueuedReplyBytes = 1u << 20;  // a client that sends requests without reading the replies
 
 // The last `capacity` rows of a run, by sequence number.

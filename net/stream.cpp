@@ -2,7 +2,7 @@
 #include "net/stream.h"
 
 #include "net/messages.h"
-#include "net/protocol.h"
+#include "peripherals/curve.h"
 
 #include <algorithm>
 
@@ -27,14 +27,22 @@ bool SampleRateFeed::next(int32_t feed_permille, std::span<int64_t> row) {
 }
 
 void write_csv_header(std::ostream& out, int axes) {
-  static constexpr const char* kAxisNames[kMaxAxes] = {"x", "y", "z", "a", "b", "c", "u", "v", "w"};
   out << 't';
-  for (int a = 0; a < axes; ++a) out << ',' << kAxisNames[a];
-  out << ",plc,rapid\n";
+  for (int a = 1; a <= axes; ++a) out << ',' << periph::axis_name(a);
+  out << ",plc,rapid,event\n";
 }
 
-void write_csv_rows(std::ostream& out, std::span<const int64_t> values, size_t width) {
-  for (size_t i = 0; i < values.size(); ++i) out << values[i] << ((i + 1) % width ? ',' : '\n');
+void write_csv_rows(std::ostream& out, uint64_t first_sequence, std::span<const int64_t> values, size_t width) {
+  const size_t axes = width - 4;
+  for (size_t at = 0; at + width <= values.size(); at += width) {
+    const auto row = values.subspan(at, width);
+    out << first_sequence++;
+    for (size_t a = 1; a <= axes; ++a) out << ',' << row[a];
+    const int64_t flags = row[axes + 2];
+    out << ',' << row[axes + 1] << ',' << (flags & kRapidFlag ? 1 : 0) << ',';
+    if (flags & kEventFlag) out << row[axes + 3];
+    out << '\n';
+  }
 }
 
 }  // namespace vepro::net

@@ -14,15 +14,18 @@
 
 namespace vepro::net {
 
-// Rows of `width()` int64 values: t, one value per axis, plc, rapid (0 or 1).
+inline constexpr int64_t kRapidFlag = 1;  // the move arriving at the setpoint is a rapid move
+inline constexpr int64_t kEventFlag = 2;  // the event column holds an EVE value
+
+// Rows of `width()` int64 values: t (the program's setpoint index), one value per axis, plc, flags, event.
 struct SetpointTable {
   int axes = 3;
   std::vector<int64_t> values;
 
-  size_t width() const { return static_cast<size_t>(axes) + 3; }
+  size_t width() const { return static_cast<size_t>(axes) + 4; }
   size_t rows() const { return values.size() / width(); }
   std::span<const int64_t> row(size_t i) const { return std::span(values).subspan(i * width(), width()); }
-  // Empty when well-formed, else why not (axes outside 1..9, a partial last row).
+  // Empty when well-formed, else why not (axes outside 1..15, a partial last row).
   std::optional<std::string> check() const;
 };
 
@@ -65,8 +68,9 @@ class SampleRateFeed : public FeedControl {
   uint64_t sample_ = 0;
 };
 
-// The setpoint CSV of `vepro run`: header t,x,y,z,... (one column per axis), plc, rapid; integers; '\n'.
+// The setpoint CSV of `vepro run` (docs/vm.md): header t,x,y,z,...,plc,rapid,event; t is the row's number in the
+// stream (here its sequence number, so that a resumed file goes on where it stopped), event empty when none.
 void write_csv_header(std::ostream& out, int axes);
-void write_csv_rows(std::ostream& out, std::span<const int64_t> values, size_t width);
+void write_csv_rows(std::ostream& out, uint64_t first_sequence, std::span<const int64_t> values, size_t width);
 
 }  // namespace vepro::net

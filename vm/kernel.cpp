@@ -2,6 +2,7 @@
 #include "kernel.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -127,15 +128,19 @@ unsigned Kernel::target(const isa::Operand& op) const {
   return ref.index;
 }
 
+namespace {
+// The axis of a one-axis curve; a whole register with several axes is ambiguous.
+int sole_axis(const Curve& c) {
+  if (c.dimension() != 1)
+    periph::fault(FaultKind::kCurve, "the curve has " + std::to_string(c.dimension()) + " axes: name one, as C(i.n)");
+  return std::countr_zero(c.axes());
+}
+}  // namespace
+
 std::span<const int32_t> Kernel::source_axis(const isa::Operand& op) const {
   const Curve& c = source(op);
   unsigned axis = op.curve_ref().axis;
-  if (axis != 0) return c.axis(static_cast<int>(axis));
-  if (c.dimension() != 1)
-    fail(FaultKind::kCurve, "the curve has " + std::to_string(c.dimension()) + " axes: name one, as C(i.n)");
-  for (int k = 1; k <= periph::kMaxAxis; ++k)
-    if (c.has_axis(k)) return c.axis(k);
-  fail(FaultKind::kCurve, "unreachable");
+  return c.axis(axis != 0 ? static_cast<int>(axis) : sole_axis(c));
 }
 
 Curve Kernel::operand_curve(const isa::Operand& op) const {
@@ -347,7 +352,6 @@ void check_bits(std::span<const int32_t> values, int64_t first, int64_t last, co
     fault(FaultKind::kCurve, std::string(command) + " bit " + std::to_string(last) + " is beyond the curve's " +
                                  std::to_string(values.size()) + " elements");
 }
-using periph::fault;
 }  // namespace
 
 Kernel::Flow Kernel::exec_MOV_RCII(const isa::Instruction& in) {
@@ -476,13 +480,8 @@ Kernel::Flow Kernel::exec_MOV_CCII(const isa::Instruction& in) {
     regs_->set_c(static_cast<int>(reg), std::move(picked));
     return Flow::kNext;
   }
-  if (picked.dimension() != 1)
-    fail(FaultKind::kCurve, "the source has " + std::to_string(picked.dimension()) + " axes: name one, as C(i.n)");
-  for (int k = 1; k <= periph::kMaxAxis; ++k)
-    if (picked.has_axis(k)) {
-      auto column = picked.axis(k);
-      write_axis(reg, dst_axis, std::vector<int32_t>(column.begin(), column.end()), picked.piece_starts());
-    }
+  auto column = picked.axis(sole_axis(picked));
+  write_axis(reg, dst_axis, std::vector<int32_t>(column.begin(), column.end()), picked.piece_starts());
   return Flow::kNext;
 }
 

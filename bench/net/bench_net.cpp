@@ -23,7 +23,7 @@ class SyntheticRunner : public Runner {
     SetpointTable t;
     for (size_t i = 0; i < rows_; ++i) {
       const auto n = static_cast<int64_t>(i);
-      t.values.insert(t.values.end(), {n, n, -n, n / 3, 0, 0});
+      t.values.insert(t.values.end(), {n, n, -n, n / 3, 0, 0, 0});
     }
     return t;
   }

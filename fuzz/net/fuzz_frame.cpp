@@ -2,6 +2,7 @@
 #include "net/messages.h"
 #include "net/protocol.h"
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 

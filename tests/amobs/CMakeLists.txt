@@ -11,7 +11,7 @@ target_sources(amobs_test PRIVATE offset_test.cpp clipper_cross_test.cpp metrics
 target_sources(amobs_thesis_test PRIVATE thesis_cases_test.cpp)
 gtest_discover_tests(amobs_test)
 # Clipper needs about a second per dense offset: too slow for the sanitizer runs.
-gtest_discover_tests(amobs_thesis_test PROPERTIES LABELS slow DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(amobs_thesis_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS slow)
 
 # The `vepro offset` command end to end, when the CLI is part of the build.
 if(TARGET vepro)

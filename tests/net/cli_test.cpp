@@ -1,11 +1,7 @@
 // `vepro serve`, `upload`, `watch`, `status` and `feed` end to end: real processes, the VM as the runner.
-#include "net/stream.h"
-#include "object/vbin.h"
-#include "peripherals/setpoint.h"
-#include "vm/machine.h"
-
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <filesystem>
@@ -13,6 +9,7 @@
 #include <regex>
 #include <sstream>
 #include <thread>
+#include <sys/wait.h>
 #include <unistd.h>
 
 namespace vepro::net {
@@ -21,7 +18,7 @@ namespace {
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 
-// A cut along x with SIL interpolation, then a rapid move over the safe Z and a second cut.
+// A cut along x with SIL interpolation, spindle on and an event, then a move across and a second cut.
 constexpr const char* kProgram = R"(        DIM 3
         SIL 5
 Px      EQU 0x0
@@ -29,6 +26,8 @@ Px      EQU 0x0
         ORG 0x100
         SOE
         SLI
+        PLC 385895968
+        EVE 11
         MOV R(2), 7
         MOV C(2.1), Px, 0, 15
         OUT C(2)
@@ -117,25 +116,6 @@ class ServeCli : public ::testing::Test {
   pid_t server_pid_ = 0;
 };
 
-// The CSV the program's setpoints make, from the VM run in this process.
-std::string expected_csv(const std::string& vbin) {
-  const std::string bytes = slurp(vbin);
-  auto program = object::read(std::as_bytes(std::span(bytes.data(), bytes.size())));
-  EXPECT_TRUE(program);
-  const int dim = static_cast<int>(program->config.dim);
-  periph::MemorySink sink(dim);
-  vm::Machine machine(std::move(*program), sink);
-  EXPECT_FALSE(machine.run().fault);
-  std::ostringstream out;
-  write_csv_header(out, dim);
-  for (size_t i = 0; i < sink.stream.size(); ++i) {
-    out << i;
-    for (int32_t v : sink.stream.row(i)) out << ',' << v;
-    out << ',' << sink.stream.plc[i] << ',' << (sink.stream.rapid(i) ? 1 : 0) << '\n';
-  }
-  return out.str();
-}
-
 TEST_F(ServeCli, UploadRunWatchWritesTheVmStream) {
   const std::string vbin = assemble("prog", kProgram);
   const std::string address = serve("--listen 127.0.0.1:0 --servo-hz 2000");
@@ -148,9 +128,11 @@ TEST_F(ServeCli, UploadRunWatchWritesTheVmStream) {
   EXPECT_EQ(slurp(dir_ / "out.txt"), "run 1 started\n");
   ASSERT_TRUE(wait_for([&] { return fs::exists(dir_ / "watch.rc") && !slurp(dir_ / "watch.rc").empty(); }));
   EXPECT_EQ(slurp(dir_ / "watch.rc"), "0\n") << slurp(dir_ / "watch.err");
+  ASSERT_EQ(vepro("run " + vbin + " -o " + path("run.csv")), 0) << slurp(dir_ / "err.txt");
   const std::string csv = slurp(dir_ / "watched.csv");
-  EXPECT_EQ(csv, expected_csv(vbin));
+  EXPECT_EQ(csv, slurp(dir_ / "run.csv"));
   EXPECT_GT(std::count(csv.begin(), csv.end(), '\n'), 5);
+  EXPECT_NE(csv.find(",385895968,0,11\n"), std::string::npos) << csv;
 
   ASSERT_EQ(vepro("status " + address), 0);
   const std::string status = slurp(dir_ / "out.txt");

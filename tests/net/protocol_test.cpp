@@ -123,10 +123,10 @@ TEST(Messages, RoundTrip) {
   const auto s = round_trip(Subscribe{3, 1234567890123ull});
   EXPECT_EQ(s.run, 3u);
   EXPECT_EQ(s.from, 1234567890123ull);
-  const auto sp = round_trip(Setpoints{2, 77, 4, {1, -2, INT64_MIN, INT64_MAX, 5, 6, 7, 8}});
+  const auto sp = round_trip(Setpoints{2, 77, 5, {1, -2, INT64_MIN, INT64_MAX, 5, 6, 7, 8, 9, 10}});
   EXPECT_EQ(sp.first, 77u);
   EXPECT_EQ(sp.rows(), 2u);
-  EXPECT_EQ(sp.values, (std::vector<int64_t>{1, -2, INT64_MIN, INT64_MAX, 5, 6, 7, 8}));
+  EXPECT_EQ(sp.values, (std::vector<int64_t>{1, -2, INT64_MIN, INT64_MAX, 5, 6, 7, 8, 9, 10}));
   const auto end = round_trip(RunEnd{2, 500, RunOutcome::kFailed, "fault"});
   EXPECT_EQ(end.total, 500u);
   EXPECT_EQ(end.outcome, RunOutcome::kFailed);
@@ -145,7 +145,7 @@ TEST(Messages, RefuseBadPayloads) {
   EXPECT_THROW(decode<net::Run>(bytes({0})), ProtocolError);
   EXPECT_THROW(decode<Subscribe>(bytes({1, 0, 0, 0})), ProtocolError);
   EXPECT_THROW(decode<UploadChunk>(encode(UploadChunk{2, 0, bytes({1, 2, 3})})), ProtocolError);
-  auto sp = encode(Setpoints{1, 0, 4, {1, 2, 3, 4}});
+  auto sp = encode(Setpoints{1, 0, 5, {1, 2, 3, 4, 5}});
   sp.pop_back();
   EXPECT_THROW(decode<Setpoints>(sp), ProtocolError);
   EXPECT_THROW(decode<Setpoints>(encode(Setpoints{1, 0, 2, {1, 2}})), ProtocolError);

@@ -15,7 +15,8 @@ namespace {
 
 using namespace std::chrono_literals;
 
-// Accepts images "FAKE <rows> <axes>" and "FAIL <message>"; the stream is a known function of the row index.
+// Accepts images "FAKE <rows> <axes>" and "FAIL <message>"; the stream is a known function of the row index,
+// with rapid moves and events.
 class FakeRunner : public Runner {
  public:
   static std::vector<std::byte> image(const std::string& text) {
@@ -30,7 +31,8 @@ class FakeRunner : public Runner {
       t.values.push_back(n);
       for (int a = 0; a < axes; ++a) t.values.push_back(n * (a + 1) - 7 * a);
       t.values.push_back(0x17004E20 + n / 100);
-      t.values.push_back(n % 50 < 3);
+      t.values.push_back((n % 50 < 3 ? kRapidFlag : 0) | (n % 97 == 5 ? kEventFlag : 0));
+      t.values.push_back(n % 97 == 5 ? 2 * n : 0);
     }
     return t;
   }
@@ -152,7 +154,7 @@ TEST(Server, DisconnectMidStreamAndResume) {
   const Watched head = watch(*first, 0, 1000);
   first.reset();  // drops the connection mid-stream
   ASSERT_FALSE(head.end);
-  const uint64_t resume_at = head.values.size() / 5;
+  const uint64_t resume_at = head.values.size() / 6;
 
   Client second(s.address(), "");
   second.subscribe(head.run, resume_at);
@@ -204,13 +206,13 @@ TEST(Server, HistoryPolicyRefusesWhatIsNoLongerHeld) {
   const Watched tail = watch(probe, 84);
   ASSERT_TRUE(tail.end);
   const auto all = FakeRunner::expected(100, 1).values;
-  EXPECT_EQ(tail.values, std::vector<int64_t>(all.end() - 16 * 4, all.end()));
+  EXPECT_EQ(tail.values, std::vector<int64_t>(all.end() - 16 * 5, all.end()));
 }
 
 // The t column of the fake stream is the program's setpoint index, so the watched t column shows the feed.
 std::vector<int64_t> t_column(const Watched& w) {
   std::vector<int64_t> t;
-  for (size_t i = 0; i < w.values.size(); i += static_cast<size_t>(w.axes) + 3) t.push_back(w.values[i]);
+  for (size_t i = 0; i < w.values.size(); i += static_cast<size_t>(w.axes) + 4) t.push_back(w.values[i]);
   return t;
 }
 
@@ -227,13 +229,13 @@ TEST(Server, FeedOverrideAndReversalMidRun) {
   // Read until the path is seen going backwards, then go forward at half feed to the end.
   std::vector<int64_t> t;
   while (true) {
-    Watched more = watch(watcher, w.values.size() / 6, 20);
+    Watched more = watch(watcher, w.values.size() / 7, 20);
     w.values.insert(w.values.end(), more.values.begin(), more.values.end());
     t = t_column(w);
     if (t.size() >= 2 && t[t.size() - 1] < t[t.size() - 2]) break;
   }
   operator_panel.feed(500);
-  const Watched rest = watch(watcher, w.values.size() / 6);
+  const Watched rest = watch(watcher, w.values.size() / 7);
   w.values.insert(w.values.end(), rest.values.begin(), rest.values.end());
   t = t_column(w);
 
@@ -252,7 +254,7 @@ TEST(Server, FeedOverrideAndReversalMidRun) {
   // Every emitted row is the program's row at that index.
   for (size_t i = 0; i < t.size(); ++i) {
     const auto row = program.row(static_cast<size_t>(t[i]));
-    ASSERT_TRUE(std::equal(row.begin(), row.end(), w.values.begin() + static_cast<std::ptrdiff_t>(i * 6)));
+    ASSERT_TRUE(std::equal(row.begin(), row.end(), w.values.begin() + static_cast<std::ptrdiff_t>(i * 7)));
   }
   const Status st = operator_panel.status();
   EXPECT_EQ(st.state, ServerState::kFinished);
