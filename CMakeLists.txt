@@ -25,6 +25,11 @@ elseif(VEPRO_SANITIZE STREQUAL "thread")
 elseif(NOT VEPRO_SANITIZE STREQUAL "")
   message(FATAL_ERROR "VEPRO_SANITIZE must be empty, 'address' or 'thread'")
 endif()
+if(VEPRO_FUZZ)
+  # Every library gets libFuzzer's coverage instrumentation; only the fuzz_* targets link its main.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED)

@@ -10,7 +10,3 @@ add_executable(vepro_gen_cases gen_cases.cpp)
 target_link_libraries(vepro_gen_cases PRIVATE vepro_cases CLI11::CLI11)
 target_compile_definitions(vepro_gen_cases PRIVATE VEPRO_CASES_DRAWINGS="${PROJECT_SOURCE_DIR}/examples/cases")
 
-# Under fuzzing the library is instrumented too, so coverage guides fuzz_svg into the parser and sampler.
-if(VEPRO_FUZZ)
-  target_compile_options(vepro_cases PRIVATE -fsanitize=fuzzer-no-link,address,undefined)
-endif()

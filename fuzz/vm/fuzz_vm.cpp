@@ -31,7 +31,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   // First 4 words: the memory image (16 bytes at address 0); the rest: the code at 0x100.
   vepro::object::Program p;
   p.config.ncr = 8;
-  p.config.sil = 1 + data[0] % 64;
+  p.config.sil = 1u << 24;  // a segment of any length is at most 256 setpoints: no billion-step OUT
   p.memory.push_back({0, std::vector<uint32_t>(4)});
   std::memcpy(p.memory[0].words.data(), data, std::min<size_t>(size, 16));
   p.code_origin = p.entry = 0x100;

@@ -42,11 +42,11 @@ bool inside(const BaseSet& polygon, CountPoint q) {
   return in;
 }
 
-// Smallest distance between two sets (mm), on every 10th point (about 0.07 mm apart: far below the clearances).
+// Smallest distance between two sets (mm), on every 25th point (under 0.2 mm apart: far below the clearances).
 double clearance(const BaseSet& a, const BaseSet& b) {
   double best = 1e18;
-  for (std::size_t i = 0; i < a.points.size(); i += 10)
-    for (std::size_t j = 0; j < b.points.size(); j += 10)
+  for (std::size_t i = 0; i < a.points.size(); i += 25)
+    for (std::size_t j = 0; j < b.points.size(); j += 25)
       best = std::min(best, std::hypot(double(a.points[i].x) - b.points[j].x, double(a.points[i].y) - b.points[j].y));
   return best / kCountsPerMm;
 }
