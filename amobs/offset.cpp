@@ -26,6 +26,7 @@ struct BaseSet {
   int index;  // position in the caller's span
   std::vector<Point> points;
   bool closed;
+  bool reversed = false;  // an open set turning clockwise, walked backwards so that its right side is outer
 };
 
 // One raw offset loop: the right-hand offset of a cyclic path, before any trimming. Every loop runs with its
@@ -64,6 +65,14 @@ std::vector<BaseSet> clean(std::span<const Polyline> sets) {
     }
     if (set.closed)
       while (set.points.size() > 1 && set.points.back() == set.points.front()) set.points.pop_back();
+    // The outer side of an open set must not depend on its direction (GCO's "offset > 0 is outer" holds for a
+    // profile and for the same profile flipped): outer is away from the region its chord closes, which is the
+    // right of travel for a counter-clockwise turning path. A clockwise one is walked backwards and its
+    // results are turned back to its direction (Assembler).
+    if (!set.closed && set.points.size() >= 3 && signed_area(set.points) < 0) {
+      std::reverse(set.points.begin(), set.points.end());
+      set.reversed = true;
+    }
     if (!set.points.empty()) out.push_back(std::move(set));
   }
   return out;
@@ -467,6 +476,7 @@ struct Candidate {
   int set;
   std::uint64_t key;
   Polyline curve;
+  bool reversed = false;  // derives from a set walked backwards (BaseSet::reversed)
 };
 
 class Assembler {
@@ -527,6 +537,12 @@ class Assembler {
   std::vector<Polyline> take() {
     std::sort(candidates_.begin(), candidates_.end(),
               [](const Candidate& a, const Candidate& b) { return std::tie(a.set, a.key) < std::tie(b.set, b.key); });
+    // A backwards-walked set's results were ordered along the reversed walk: restore its travel order.
+    for (auto run = candidates_.begin(); run != candidates_.end();) {
+      auto end = std::find_if(run, candidates_.end(), [&](const Candidate& c) { return c.set != run->set; });
+      if (run->reversed) std::reverse(run, end);
+      run = end;
+    }
     std::vector<Polyline> out;
     for (Candidate& c : candidates_) out.push_back(std::move(c.curve));
     return out;
@@ -599,8 +615,9 @@ class Assembler {
     const std::uint64_t key = min_key(pts);
     std::vector<Point> curve;
     for (const CurvePoint& q : pts) curve.push_back(q.at);
-    if (mostly_left(pts)) std::reverse(curve.begin(), curve.end());
-    candidates_.push_back({sets_[set_of(key)].index, key, {std::move(curve), false}});
+    const BaseSet& base = sets_[set_of(key)];
+    if (mostly_left(pts) != base.reversed) std::reverse(curve.begin(), curve.end());
+    candidates_.push_back({base.index, key, {std::move(curve), false}, base.reversed});
   }
 
   const std::vector<BaseSet>& sets_;

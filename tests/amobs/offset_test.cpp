@@ -132,6 +132,27 @@ TEST(Offset, OpenCurvePositiveIsTheRightOfTravel) {
   EXPECT_NEAR(left[0].points.back().x, 10000, 1e-9);
 }
 
+// Table 5-3 flips its profile every pass: the side of an open curve must not depend on its direction.
+TEST(Offset, OpenProfileSideIsTheSameWhenFlipped) {
+  const double R = 50000;
+  Polyline arc{{}, false};
+  for (int k = 0; k <= 1000; ++k) {  // from +X over the top to -X (counter-clockwise about the origin)
+    const double a = 3.14159265358979323846 * k / 1000;
+    arc.points.push_back({R * std::cos(a), R * std::sin(a)});
+  }
+  Polyline flipped{{arc.points.rbegin(), arc.points.rend()}, false};
+  for (double r : {-7000.0, 3000.0}) {
+    const auto forward = offset(std::vector<Polyline>{arc}, r), backward = offset(std::vector<Polyline>{flipped}, r);
+    ASSERT_EQ(forward.size(), 1u) << r;
+    ASSERT_EQ(backward.size(), 1u) << r;
+    for (const auto* result : {&forward, &backward})
+      for (const Point& p : (*result)[0].points) EXPECT_NEAR(std::hypot(p.x, p.y), R + r, 1.0) << r;
+    // Each follows its own base's direction: the flipped profile's offset starts where the other ends.
+    EXPECT_NEAR(forward[0].points.front().x, R + r, 1.0);
+    EXPECT_NEAR(backward[0].points.front().x, -(R + r), 1.0);
+  }
+}
+
 TEST(Offset, OpenCurveCornersAndSelfCrossings) {
   // An L: the right side of a left turn rounds the corner, the left side is trimmed at the miter.
   const std::vector<Polyline> ell{{{{0, 0}, {10000, 0}, {10000, 10000}}, false}};
