@@ -5,5 +5,5 @@ cd "$(dirname "$0")/.."
 ./scripts/setup.sh
 jobs=${VEPRO_JOBS:-$(nproc)}
 cmake -S . -B build/release -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build build/release -j "$jobs" --target vepro
+cmake --build build/release -j "$jobs" --target vepro vepro_gen_cases
 exec ./examples/cases/run-all.sh --vepro build/release/cli/vepro --out out rabbit
