@@ -16,6 +16,10 @@ option(VEPRO_BENCH "Build the benchmarks" ON)
 option(VEPRO_TESTS "Build the tests" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+find_program(CCACHE ccache)
+if(CCACHE)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE})  # rebuilds of the four build flavours in scripts/test.sh
+endif()
 if(VEPRO_SANITIZE STREQUAL "address")
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)

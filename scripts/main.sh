@@ -4,6 +4,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/setup.sh
 jobs=${VEPRO_JOBS:-$(nproc)}
+export CCACHE_BASEDIR=$PWD   # cache hits across clones in different folders
 cmake -S . -B build/release -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build/release -j "$jobs" --target vepro vepro_gen_cases
 exec ./examples/cases/run-all.sh --vepro build/release/cli/vepro --out out rabbit

@@ -5,6 +5,7 @@ cd "$(dirname "$0")/.."
 ./scripts/setup.sh
 
 jobs=${VEPRO_JOBS:-$(nproc)}
+export CCACHE_BASEDIR=$PWD   # cache hits across clones in different folders
 fuzz_seconds=${VEPRO_FUZZ_SECONDS:-15}
 
 stage() { printf '\n=== %s ===\n' "$*"; }
@@ -22,14 +23,14 @@ ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:ha
 
 stage "ThreadSanitizer (tests labelled 'threads')"
 cmake -S . -B build/tsan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVEPRO_SANITIZE=thread -DVEPRO_BENCH=OFF >/dev/null
-cmake --build build/tsan -j "$jobs"
+cmake --build build/tsan -j "$jobs" --target threaded_tests
 TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 \
   ctest --test-dir build/tsan --output-on-failure -j "$jobs" -L threads --no-tests=ignore
 
 stage "libFuzzer, ${fuzz_seconds}s per target"
 CC=clang CXX=clang++ cmake -S . -B build/fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVEPRO_FUZZ=ON \
   -DVEPRO_TESTS=OFF -DVEPRO_BENCH=OFF >/dev/null
-cmake --build build/fuzz -j "$jobs"
+cmake --build build/fuzz -j "$jobs" --target fuzzers
 shopt -s nullglob
 for target in build/fuzz/fuzz/*/fuzz_*; do
   [ -x "$target" ] || continue

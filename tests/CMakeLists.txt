@@ -4,3 +4,11 @@ foreach(component isa object dy10 amobs assembler peripherals vm cases net cli)
     add_subdirectory(${component})
   endif()
 endforeach()
+
+# The multi-threaded suites (ctest label `threads`): the ThreadSanitizer build compiles only these.
+add_custom_target(threaded_tests)
+foreach(target vm_stress_tests peripherals_tmu_threads_tests test_net test_net_cli vepro)
+  if(TARGET ${target})
+    add_dependencies(threaded_tests ${target})
+  endif()
+endforeach()
