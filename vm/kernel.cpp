@@ -621,8 +621,8 @@ Kernel::Flow Kernel::exec_DDY_CM(const isa::Instruction& in) {
   return Flow::kNext;
 }
 
-Kernel::Flow Kernel::exec_GCO_CV(const isa::Instruction& in) {
-  Curve result = offset_curves(source(in.operands[0]), value(in.operands[1]));
+// GCO's results: the curves in C(0); several of them set OF and leave their start indices in C(1).
+Kernel::Flow Kernel::keep_offsets(Curve result) {
   bool several = result.piece_count() > 1;
   regs_->set_flag(Flag::OF, several);
   if (several) {
@@ -634,20 +634,15 @@ Kernel::Flow Kernel::exec_GCO_CV(const isa::Instruction& in) {
   return Flow::kNext;
 }
 
+Kernel::Flow Kernel::exec_GCO_CV(const isa::Instruction& in) {
+  return keep_offsets(offset_curves(source(in.operands[0]), value(in.operands[1])));
+}
+
 Kernel::Flow Kernel::exec_GCO_CIIV(const isa::Instruction& in) {
   const Curve& base = source(in.operands[0]);
   if (base.length() == 0) fail(FaultKind::kCurve, "elements of an empty curve");
   Curve part = base.slice(static_cast<size_t>(index_value(in.operands[1])), static_cast<size_t>(index_value(in.operands[2])));
-  Curve result = offset_curves(part, value(in.operands[3]));
-  bool several = result.piece_count() > 1;
-  regs_->set_flag(Flag::OF, several);
-  if (several) {
-    Curve starts;
-    starts.set_axis(1, std::vector<int32_t>(result.piece_starts().begin(), result.piece_starts().end()));
-    regs_->set_c(1, std::move(starts));
-  }
-  regs_->set_c(0, std::move(result));
-  return Flow::kNext;
+  return keep_offsets(offset_curves(part, value(in.operands[3])));
 }
 
 namespace {

@@ -70,6 +70,7 @@ class Kernel {
 
   Flow dispatch(const Slot& slot);
   Flow jump_if(bool condition, const Slot& slot);
+  Flow keep_offsets(periph::Curve result);
   [[noreturn]] void fail(FaultKind kind, const std::string& what) const;
   void master_only(const char* command) const;
   void dcu_only(const char* command) const;
