@@ -1,5 +1,5 @@
 # Bench of every component: one sub-folder per component, each with its own CMakeLists.txt.
-foreach(component isa object dy10 amobs assembler peripherals vm cases net cli)
+foreach(component ${VEPRO_COMPONENTS})  # the list lives in the top-level CMakeLists.txt
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${component}/CMakeLists.txt)
     add_subdirectory(${component})
   endif()
