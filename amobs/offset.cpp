@@ -56,6 +56,7 @@ std::vector<BaseSet> clean(std::span<const Polyline> sets) {
   std::vector<BaseSet> out;
   for (std::size_t s = 0; s < sets.size(); ++s) {
     BaseSet set{static_cast<int>(s), {}, sets[s].closed};
+    set.points.reserve(sets[s].points.size());
     for (std::size_t j = 0; j < sets[s].points.size(); ++j) {
       const Point p = sets[s].points[j];
       if (!std::isfinite(p.x) || !std::isfinite(p.y))
@@ -76,6 +77,83 @@ std::vector<BaseSet> clean(std::span<const Polyline> sets) {
     if (!set.points.empty()) out.push_back(std::move(set));
   }
   return out;
+}
+
+// Few points (greedy, one pass) such that every dropped point lies within `tolerance` of the chord between the
+// kept points around it; the ends are kept, and a closed set, walked from its first point round to it again,
+// keeps its first point. Each chord grows while some direction from its anchor passes within `tolerance` of
+// every point so far (a cone that narrows point by point); it ends at the last point inside the cone.
+std::vector<Point> simplified(const std::vector<Point>& points, bool closed, double tolerance) {
+  if (points.size() < 3) return points;
+  const std::size_t n = points.size() + (closed ? 1 : 0);
+  auto path = [&](std::size_t k) { return points[k % points.size()]; };
+  std::vector<Point> out{points.front()};
+  std::size_t anchor = 0;
+  while (anchor + 1 < n) {
+    const Point a = path(anchor);
+    Point lo{}, hi{};  // the cone's clockwise and counter-clockwise edges, unit vectors
+    bool cone = false;
+    double farthest = 0;
+    std::size_t end = anchor + 1;
+    // Looking at most kLookahead points past the last possible end keeps the pass linear on any input.
+    constexpr std::size_t kLookahead = 64;
+    for (std::size_t k = anchor + 1; k < n && k <= end + kLookahead; ++k) {
+      const Point d = path(k) - a;
+      const double dist = std::sqrt(dot(d, d));
+      // p_k can end the chord when every point before it lies within the tolerance of the chord: inside the
+      // cone, and no farther out than p_k (so that they project onto the chord, not beyond its end).
+      const bool inside = !cone || (cross(lo, d) >= 0 && cross(d, hi) >= 0);
+      if (dist >= farthest && (dist <= tolerance || inside)) end = k;
+      farthest = std::max(farthest, dist);
+      if (dist <= tolerance) continue;
+      // The directions that pass within the tolerance of p_k: its own, widened by asin(tolerance / dist).
+      const double s = tolerance / dist, c = std::sqrt(1 - s * s);
+      const Point u = (1 / dist) * d;
+      const Point wedge_lo{c * u.x + s * u.y, c * u.y - s * u.x}, wedge_hi{c * u.x - s * u.y, c * u.y + s * u.x};
+      if (!cone) {
+        lo = wedge_lo, hi = wedge_hi, cone = true;
+        continue;
+      }
+      // Both arcs are narrower than a half turn, so they overlap exactly when one holds the other's clockwise
+      // edge; the overlap runs from that edge to the first of the two counter-clockwise edges.
+      auto holds = [](Point from, Point to, Point v) { return cross(from, v) >= 0 && cross(v, to) >= 0; };
+      if (holds(lo, hi, wedge_lo)) {
+        lo = wedge_lo;
+      } else if (!holds(wedge_lo, wedge_hi, lo)) {
+        break;  // the cone is empty
+      }
+      if (holds(lo, hi, wedge_hi)) hi = wedge_hi;
+    }
+    out.push_back(path(end));
+    anchor = end;
+  }
+  if (closed) out.pop_back();
+  return out;
+}
+
+double length_of(const std::vector<Point>& points, bool closed) {
+  double length = 0;
+  for (std::size_t i = 0, n = points.size(); i + (closed ? 0 : 1) < n; ++i) {
+    const Point d = points[(i + 1) % n] - points[i];
+    length += std::sqrt(dot(d, d));
+  }
+  return length;
+}
+
+// The base points the offsets are built from; an offset moves no more than its base, so the offsets of the
+// chords stay within the chord tolerance of the samples'. Chords within ε/20 drop the points that carry no
+// shape (a finely sampled smooth curve) and keep the offsets exact even where two of them meet at a shallow
+// angle, which multiplies any error of the base along their bisector. When such chords still average less
+// than 16ε, the samples are noisy (rounded to whole counts, or measured): their directions are mostly noise,
+// which an offset multiplies by r, so that the raw offsets fold over themselves at nearly every point and the
+// crossings explode. Chords within 3ε/4 then absorb it (rounding to whole counts moves a point by up to √2/2).
+std::vector<Point> denoised(const std::vector<Point>& points, bool closed, double tolerance) {
+  constexpr double kExact = 1.0 / 20, kNoisy = 3.0 / 4, kNoisyChord = 16;
+  std::vector<Point> chords = simplified(points, closed, kExact * tolerance);
+  const std::size_t segments = chords.size() - (closed ? 0 : 1);
+  if (segments > 0 && length_of(chords, closed) < kNoisyChord * tolerance * static_cast<double>(segments))
+    chords = simplified(points, closed, kNoisy * tolerance);
+  return chords;
 }
 
 bool collinear(const std::vector<Point>& pts) {
@@ -482,8 +560,14 @@ struct Candidate {
 class Assembler {
  public:
   Assembler(const std::vector<BaseSet>& sets, const std::vector<RawLoop>& loops, const std::vector<Event>& events,
-            const SegmentGrid& grid, double radius)
-      : sets_(sets), loops_(loops), events_(events), grid_(grid), outside_(radius > 0) {}
+            const SegmentGrid& grid, double radius, double tolerance)
+      : sets_(sets),
+        loops_(loops),
+        events_(events),
+        grid_(grid),
+        outside_(radius > 0),
+        radius_(std::abs(radius)),
+        tolerance_(tolerance) {}
 
   // One closed boundary curve (a cycle of linked pieces): kept whole, in runs (open sets), or not at all.
   void add(const Cco& cco, const std::vector<int>& cycle) {
@@ -580,6 +664,17 @@ class Assembler {
     return balance > 0;
   }
 
+  // A loop narrower than the tolerance on average (twice its area over its perimeter) whose middle lies closer
+  // than |r| to the base holds no tool position: it is a sliver between raw offsets that touch within ε
+  // (near-tangential crossings, common at large radii on dense curves), not an offset curve. A genuine small
+  // loop (a pocket corner the tool just fits) has its middle at |r| or more and stays.
+  bool is_sliver(const std::vector<Point>& curve) const {
+    if (2 * std::abs(signed_area(curve)) >= tolerance_ * length_of(curve, true)) return false;
+    Point middle{0, 0};
+    for (Point q : curve) middle = middle + q;
+    return grid_.nearest((1.0 / static_cast<double>(curve.size())) * middle) < radius_;
+  }
+
   static std::uint64_t min_key(const std::vector<CurvePoint>& pts) {
     return std::min_element(pts.begin(), pts.end(), [](const CurvePoint& a, const CurvePoint& b) {
              return a.key < b.key;
@@ -593,6 +688,7 @@ class Assembler {
     std::vector<Point> curve;
     curve.reserve(pts.size());
     for (const CurvePoint& q : pts) curve.push_back(q.at);
+    if (is_sliver(curve)) return;
     bool reverse;
     if (side_of(key) == Side::kClosed) {
       const double base_area = signed_area(sets_[set].points);
@@ -625,6 +721,7 @@ class Assembler {
   const std::vector<Event>& events_;
   const SegmentGrid& grid_;
   bool outside_;
+  double radius_, tolerance_;
   bool inside_ = false;
   std::vector<Candidate> candidates_;
 };
@@ -659,12 +756,13 @@ SegmentGrid base_grid(std::span<const Polyline> base_sets, const Options& option
 
 std::vector<Polyline> offset(std::span<const Polyline> base_sets, double radius, const Options& options) {
   check_options(radius, options);
-  const std::vector<BaseSet> sets = clean(base_sets);
+  std::vector<BaseSet> sets = clean(base_sets);
   if (radius == 0) {
     std::vector<Polyline> same;
-    for (const BaseSet& s : sets) same.push_back({s.points, s.closed});
+    for (BaseSet& s : sets) same.push_back({std::move(s.points), s.closed});
     return same;
   }
+  for (BaseSet& s : sets) s.points = denoised(s.points, s.closed, options.tolerance);
   const double r = std::abs(radius);
   const SegmentGrid grid = grid_of(sets, options);
   const std::vector<RawLoop> loops =
@@ -677,7 +775,7 @@ std::vector<Polyline> offset(std::span<const Polyline> base_sets, double radius,
   cco.classify(grid, reach);
   cco.link(grid, reach);
 
-  Assembler assembler(sets, loops, events, grid, radius);
+  Assembler assembler(sets, loops, events, grid, radius, options.tolerance);
   // Every boundary curve is a cycle of linked pieces. A chain that does not close is discarded: it can only be
   // made of pieces misjudged within the tolerance (the tests compare loop counts with Clipper).
   std::vector<bool> done(cco.pieces.size(), false);

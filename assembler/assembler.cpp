@@ -147,7 +147,7 @@ class Assembler {
 
   std::vector<Symbol> symbols_;
   std::unordered_map<std::string_view, uint32_t> symbol_index_;
-  std::array<uint32_t, 6> declaration_{kNone, kNone, kNone, kNone, kNone, kNone};  // DIM DIO FPL NCR SIL WOR
+  std::array<uint32_t, 7> declaration_{kNone, kNone, kNone, kNone, kNone, kNone, kNone};  // DIM DIO FPL NCR SIL WOR SFZ
   bool loc_mode_ = false;
 
   object::Program program_;
@@ -247,7 +247,8 @@ class Assembler {
     const Statement& st = statements_[index];
     if (st.kind == StatementKind::directive) {
       switch (st.directive) {
-        case Directive::DIM: case Directive::DIO: case Directive::FPL: case Directive::NCR: case Directive::SIL: case Directive::WOR: {
+        case Directive::DIM: case Directive::DIO: case Directive::FPL: case Directive::NCR: case Directive::SIL: case Directive::WOR:
+        case Directive::SFZ: {
           uint32_t& first = declaration_[static_cast<size_t>(st.directive) - static_cast<size_t>(Directive::DIM)];
           if (first != kNone) error(index, st.mnemonic_column, std::string(st.mnemonic()) + " is declared twice (first at " + where(first) + ")");
           else first = index;
@@ -474,6 +475,39 @@ class Assembler {
     return static_cast<uint32_t>(*v);
   }
 
+  // SFZ R(i) or SFZ name (a DEF): the safe-Z register; 0 (none) when undeclared or wrong.
+  uint32_t safe_z_register() {
+    const uint32_t statement = declaration_[6];
+    if (statement == kNone) return 0;
+    const Statement& st = statements_[statement];
+    auto refuse = [&](uint32_t column, const std::string& why) {
+      error(statement, column, why);
+      return 0u;
+    };
+    const std::string usage = "SFZ takes one register, as in SFZ R(6) or SFZ Zup (a DEF name)";
+    auto ops = syntax_.operands_of(st);
+    if (ops.size() != 1) return refuse(st.mnemonic_column, usage);
+    const OperandSyntax& op = ops[0];
+    std::optional<int64_t> r;
+    if (op.kind == OperandKind::reg) {
+      r = evaluate(op.expr, statement, Context::value);
+    } else if (op.kind == OperandKind::value && op.expr.size == 1 && syntax_.nodes[op.expr.first].op == ExprOp::name) {
+      std::string_view name = syntax_.nodes[op.expr.first].name;
+      auto it = symbol_index_.find(name);
+      if (it == symbol_index_.end()) return refuse(op.column, "undefined name '" + std::string(name) + "'");
+      Symbol& s = symbols_[it->second];
+      s.used = true;
+      if (s.kind != object::SymbolKind::def) return refuse(op.column, "'" + std::string(name) + "' is not a DEF name; " + usage);
+      r = symbol_value(it->second);
+    } else {
+      return refuse(op.column, usage);
+    }
+    if (!r) return 0;
+    if (*r < 1 || *r >= isa::kStatusRegister)
+      return refuse(op.column, "SFZ register R(" + std::to_string(*r) + ") is outside R(1)..R(1022) (R(0) is the scratch register, R(1023) the status)");
+    return static_cast<uint32_t>(*r);
+  }
+
   void lay_out() {
     object::Config& c = program_.config;
     c.dim = config_value(0, c.dim, 1, isa::kMaxAxis, "");
@@ -482,6 +516,7 @@ class Assembler {
     c.ncr = config_value(3, c.ncr, 1, isa::kCurveCount, "");
     c.sil = config_value(4, c.sil, 1, UINT32_MAX, "");
     c.wor = config_value(5, c.wor, 4, 4, ": only 4-byte words are supported, the encoding and the VM use 32-bit words");
+    c.sfz = safe_z_register();
     if (options_.listing) placed_.resize(statements_.size());
     for (uint32_t k = 0; k < statements_.size(); ++k) {
       if (options_.listing) placed_[k].code_begin = static_cast<uint32_t>(program_.code.size());

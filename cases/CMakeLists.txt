@@ -1,8 +1,9 @@
-# vepro_cases: SVG import, the five thesis cases' data generators, stream plots, the size table, progress bars.
+# vepro_cases: SVG import, the five thesis cases' data generators, stream plots, G-code export, the size table,
+# progress bars.
 add_library(vepro_cases STATIC
   svg_path.cpp svg_document.cpp polyline.cpp svg_import.cpp
   pocketing.cpp finishing.cpp case_files.cpp
-  stream_csv.cpp plot.cpp png.cpp summary_table.cpp progress.cpp)
+  stream_csv.cpp gcode.cpp plot.cpp png.cpp summary_table.cpp progress.cpp)
 target_include_directories(vepro_cases PUBLIC ${PROJECT_SOURCE_DIR})
 
 # Writes every case's data files into one folder; finds the SVG drawings in examples/cases by default.

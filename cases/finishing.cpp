@@ -13,6 +13,7 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 constexpr double kClearanceMm = 5;  // safe height above the part for the initial position
+constexpr double kLinkZMm = 5;      // rapid moves between passes rise to this Z: the thesis' `MOV Zup,5` (Table 5-3)
 constexpr std::size_t kPasses = 100;
 
 using Row = std::vector<std::int64_t>;
@@ -35,8 +36,8 @@ CaseData semicircle_case(const char* name, double radius_mm, const std::function
   CaseTable offsets{"offsets", {"pass", "r"}, {}};
   for (std::size_t i = 0; i < kPasses; ++i)
     offsets.rows.push_back({static_cast<std::int64_t>(i), to_counts(section_radius(pass_y_mm(i)) - radius_mm)});
-  CaseTable initial{"initial", {"x0", "y0", "z0", "dy"},
-                    {{0, to_counts(pass_y_mm(0)), to_counts(radius_mm + kClearanceMm), to_counts(1)}}};
+  CaseTable initial{"initial", {"x0", "y0", "z0", "dy", "zup"},
+                    {{0, to_counts(pass_y_mm(0)), to_counts(radius_mm + kClearanceMm), to_counts(1), to_counts(kLinkZMm)}}};
   return {name, {semicircle_base(radius_mm), offsets, initial}};
 }
 
@@ -109,8 +110,8 @@ CaseData make_handset() {
     mean_x.rows.push_back({static_cast<std::int64_t>(i), sum / static_cast<std::int64_t>(curves[i].size())});
     offsets.rows.push_back({static_cast<std::int64_t>(i), 0});
   }
-  CaseTable initial{"initial", {"x0", "y0", "z0", "dy"},
-                    {{0, to_counts(spacing / 2), to_counts(kHeight + kClearanceMm), to_counts(spacing)}}};
+  CaseTable initial{"initial", {"x0", "y0", "z0", "dy", "zup"},
+                    {{0, to_counts(spacing / 2), to_counts(kHeight + kClearanceMm), to_counts(spacing), to_counts(kLinkZMm)}}};
   return {"handset", {base, offsets, initial, mean_x}};
 }
 

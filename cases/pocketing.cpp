@@ -109,19 +109,19 @@ CaseData make_pocketing_case(const std::string& name, std::vector<BaseSet> sets,
   const std::int32_t shift_x = (to_counts(kWorkpieceX) - max_x) / 2, shift_y = (to_counts(kWorkpieceY) - max_y) / 2;
   if (shift_x < 0 || shift_y < 0) throw std::invalid_argument(name + ": the drawing is larger than the workpiece");
 
+  // Both files repeat each (closed) set's first point at its end, as `vepro import` writes them; bcur.csv is
+  // the curve-register layout the VM loads (peripherals/curve.h): a row of separator words between sets.
   CaseTable base{"base", {"set", "x", "y"}, {}};
-  for (std::size_t i = 0; i < sets.size(); ++i)
-    for (CountPoint& p : sets[i].points) {
-      p = {p.x + shift_x, p.y + shift_y};
-      base.rows.push_back({static_cast<std::int64_t>(i), p.x, p.y});
-    }
-  // The same sets as the VM loads a curve register (peripherals/curve.h): each closed set repeats its first
-  // point, and a row of separator words ends every set but the last.
   CaseTable bcur{"bcur", {"x", "y"}, {}};
   for (std::size_t i = 0; i < sets.size(); ++i) {
     if (i > 0) bcur.rows.push_back({kSeparator, kSeparator});
-    for (const CountPoint& p : sets[i].points) bcur.rows.push_back({p.x, p.y});
-    bcur.rows.push_back({sets[i].points.front().x, sets[i].points.front().y});
+    for (CountPoint& p : sets[i].points) p = {p.x + shift_x, p.y + shift_y};
+    auto add_row = [&](const CountPoint& p) {
+      base.rows.push_back({static_cast<std::int64_t>(i), p.x, p.y});
+      bcur.rows.push_back({p.x, p.y});
+    };
+    for (const CountPoint& p : sets[i].points) add_row(p);
+    add_row(sets[i].points.front());
   }
   const PocketPlan plan = plan_pocketing(sequences, clearing_radius(sets), kWorkpieceZ);
   CaseTable offsets{"offsets", {"index", "r"}, {}};

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cstdio>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -45,14 +46,18 @@ std::string format_size_table(const std::vector<SizeRow>& rows) {
       {"Size of original tool trajectory (bytes)", {}},
   };
   const bool any_image = std::any_of(rows.begin(), rows.end(), [](const SizeRow& r) { return r.image_bytes.has_value(); });
+  const bool any_zstd = std::any_of(rows.begin(), rows.end(), [](const SizeRow& r) { return r.zstd_bytes.has_value(); });
+  if (any_zstd) lines.push_back({"Size of tool trajectory by zstd -19 (bytes)", {}});
   if (any_image) lines.push_back({"Size of VEPRO image (bytes)", {}});
   lines.push_back({"Image-to-stream ratio", {}});
+  const auto optional_cell = [](const std::optional<std::uint64_t>& v) { return v ? thousands(*v) : "-"; };
   for (const SizeRow& r : rows) {
     std::size_t i = 0;
     lines[i++].second.push_back(r.name);
     for (std::uint64_t v : {r.base_commands, r.base_bytes, r.compressed_base_bytes, r.stream_commands, r.stream_bytes})
       lines[i++].second.push_back(thousands(v));
-    if (any_image) lines[i++].second.push_back(r.image_bytes ? thousands(*r.image_bytes) : "-");
+    if (any_zstd) lines[i++].second.push_back(optional_cell(r.zstd_bytes));
+    if (any_image) lines[i++].second.push_back(optional_cell(r.image_bytes));
     char ratio[32];
     std::snprintf(ratio, sizeof ratio, "%.3f %%", 100 * image_to_stream_ratio(r));
     lines[i].second.push_back(ratio);
@@ -81,11 +86,17 @@ std::vector<SizeRow> read_size_rows(std::istream& in) {
   const auto header = split(line);
   const std::vector<std::string> required{"case", "base_commands", "base_bytes", "compressed_bytes",
                                           "stream_commands", "stream_bytes"};
-  const bool with_image = header.size() == required.size() + 1 && header.back() == "image_bytes";
-  if (!std::equal(required.begin(), required.end(), header.begin(), header.begin() + std::min(header.size(), required.size())) ||
-      (header.size() != required.size() && !with_image))
+  const std::vector<std::string> optional{"image_bytes", "zstd_bytes"};
+  const auto is_optional = [&](const std::string& name) {
+    return std::find(optional.begin(), optional.end(), name) != optional.end();
+  };
+  const bool header_ok =
+      header.size() >= required.size() && std::equal(required.begin(), required.end(), header.begin()) &&
+      std::all_of(header.begin() + static_cast<std::ptrdiff_t>(required.size()), header.end(), is_optional) &&
+      std::set<std::string>(header.begin(), header.end()).size() == header.size();
+  if (!header_ok)
     throw std::runtime_error("line 1: header must be case,base_commands,base_bytes,compressed_bytes,stream_commands,"
-                             "stream_bytes[,image_bytes]");
+                             "stream_bytes, then optionally image_bytes and zstd_bytes (once each)");
   std::vector<SizeRow> rows;
   for (std::size_t number = 2; std::getline(in, line); ++number) {
     if (line.empty()) continue;
@@ -101,8 +112,9 @@ std::vector<SizeRow> read_size_rows(std::istream& in) {
                                  "' is not a non-negative integer");
       values.push_back(v);
     }
-    SizeRow row{fields[0], values[0], values[1], values[2], values[3], values[4], std::nullopt};
-    if (with_image) row.image_bytes = values[5];
+    SizeRow row{fields[0], values[0], values[1], values[2], values[3], values[4], std::nullopt, std::nullopt};
+    for (std::size_t i = required.size(); i < header.size(); ++i)
+      (header[i] == "image_bytes" ? row.image_bytes : row.zstd_bytes) = values[i - 1];
     rows.push_back(row);
   }
   return rows;

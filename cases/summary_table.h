@@ -17,6 +17,7 @@ struct SizeRow {
   std::uint64_t stream_commands = 0;         // setpoints in the tool trajectory
   std::uint64_t stream_bytes = 0;            // its raw size
   std::optional<std::uint64_t> image_bytes;  // whole VEPRO image (program + compressed data), when known
+  std::optional<std::uint64_t> zstd_bytes;   // the raw stream compressed by zstd -19, when known
 };
 
 // Image size over raw stream size: image_bytes when given, else the compressed base curves (thesis eq. 5-1).
@@ -25,8 +26,8 @@ double image_to_stream_ratio(const SizeRow& row);
 // Rows = the quantities, one column per case, thousands separated; the ratio in percent.
 std::string format_size_table(const std::vector<SizeRow>& rows);
 
-// CSV with header case,base_commands,base_bytes,compressed_bytes,stream_commands,stream_bytes[,image_bytes];
-// throws std::runtime_error("line N: ...") on a malformed row.
+// CSV with header case,base_commands,base_bytes,compressed_bytes,stream_commands,stream_bytes followed by any
+// of the optional columns image_bytes, zstd_bytes; throws std::runtime_error("line N: ...") on a malformed row.
 std::vector<SizeRow> read_size_rows(std::istream& in);
 
 }  // namespace vepro::cases

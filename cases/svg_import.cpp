@@ -118,8 +118,11 @@ std::vector<BaseSet> import_svg(std::string_view svg, const ImportOptions& optio
 
 void write_base_csv(std::ostream& out, const std::vector<BaseSet>& sets) {
   out << "set,x,y\n";
-  for (std::size_t i = 0; i < sets.size(); ++i)
+  for (std::size_t i = 0; i < sets.size(); ++i) {
     for (const CountPoint& p : sets[i].points) out << i << ',' << p.x << ',' << p.y << '\n';
+    if (sets[i].closed && !sets[i].points.empty())
+      out << i << ',' << sets[i].points.front().x << ',' << sets[i].points.front().y << '\n';
+  }
 }
 
 }  // namespace vepro::cases

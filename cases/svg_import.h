@@ -22,7 +22,8 @@ struct CountPoint {
   bool operator==(const CountPoint&) const = default;
 };
 
-// One base set per subpath, in document order. A closed subpath (Z) does not repeat its first point.
+// One base set per subpath, in document order. In memory a closed subpath (Z) does not repeat its first point;
+// in files it does (write_base_csv).
 struct BaseSet {
   std::vector<CountPoint> points;
   bool closed = false;
@@ -34,7 +35,9 @@ struct BaseSet {
 // Throws std::invalid_argument for bad options, SvgError (position in `svg`) for a bad or unusable drawing.
 std::vector<BaseSet> import_svg(std::string_view svg, const ImportOptions& options);
 
-// CSV with header `set,x,y`, one row per point, set = 0-based base-set index.
+// CSV with header `set,x,y`, one row per point, set = 0-based base-set index. A closed set ends with its first
+// point again, so a set in the file is closed exactly when its last point equals its first (as GCO and
+// `vepro offset` read it).
 void write_base_csv(std::ostream& out, const std::vector<BaseSet>& sets);
 
 }  // namespace vepro::cases

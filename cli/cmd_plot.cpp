@@ -87,7 +87,7 @@ vepro::cli::RegisterCommand reg{65, [](CLI::App& app, int& rc) {
   sub->add_option("--height", args.options.height, "image height, pixels")->check(CLI::Range(64, 8192));
   sub->add_option("--table", args.table,
                   "print the size table of a CSV (case,base_commands,base_bytes,compressed_bytes,stream_commands,"
-                  "stream_bytes[,image_bytes]) instead of plotting");
+                  "stream_bytes[,image_bytes][,zstd_bytes]) instead of plotting");
   sub->callback([sub, &rc] {
     if (!args.table.empty()) {
       rc = print_table(args);

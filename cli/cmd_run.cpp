@@ -11,6 +11,7 @@
 #include <iostream>
 #include <iterator>
 
+#include "debugger/tracer.h"
 #include "object/vbin.h"
 #include "peripherals/feed.h"
 #include "peripherals/setpoint_io.h"
@@ -28,6 +29,7 @@ struct RunOptions {
   double feed = 1.0;
   std::string safe_z;
   bool serial = false;
+  std::string trace;  // one line per instruction, on the debugger's single-threaded schedule
 };
 
 // Progress on a terminal: setpoints so far, redrawn a few times a second.
@@ -65,7 +67,7 @@ int64_t feed_per_mille(double feed) {
   return f;
 }
 
-// --safe-z: a register number or a DEF name of the program.
+// --safe-z: a register number or a DEF name of the program (the machine checks the range).
 unsigned safe_z_register(const std::string& spec, const object::Program& program) {
   for (const object::Symbol& s : program.symbols)
     if (s.kind == object::SymbolKind::def && s.name == spec) return s.value;
@@ -120,6 +122,11 @@ int run(const RunOptions& o) {
 
   std::ofstream out(o.output, std::ios::binary | std::ios::trunc);
   if (!out) return input_error(o.output, "cannot open the output file");
+  std::ofstream trace;
+  if (!o.trace.empty()) {
+    trace.open(o.trace, std::ios::trunc);
+    if (!trace) return input_error(o.trace, "cannot open the trace file");
+  }
   const int dim = static_cast<int>(program->config.dim);
   periph::StreamWriter writer(out, format, dim);
   periph::MemorySink collected(dim);
@@ -129,8 +136,12 @@ int run(const RunOptions& o) {
   auto start = std::chrono::steady_clock::now();
   vm::RunResult result;
   try {
-    vm::Machine machine(std::move(*program), progress, options);
-    result = machine.run();
+    if (trace.is_open()) {
+      result = debugger::run_traced(std::move(*program), progress, options, trace);
+    } else {
+      vm::Machine machine(std::move(*program), progress, options);
+      result = machine.run();
+    }
   } catch (const std::invalid_argument& e) {
     progress.clear();
     return input_error(o.input, e.what());
@@ -168,8 +179,9 @@ RegisterCommand reg{40, [](CLI::App& app, int& rc) {
       ->check(CLI::Range(1, 16));
   sub->add_option("--max-steps", options.max_steps, "instruction limit per kernel (0: none)");
   sub->add_option("--feed", options.feed, "feedrate: fraction of f_max (-1..1) or per mille; negative runs backwards");
-  sub->add_option("--safe-z", options.safe_z, "register (number or DEF name) holding the absolute Z of rapid moves");
+  sub->add_option("--safe-z", options.safe_z, "register (number or DEF name) holding the absolute Z of rapid moves; overrides the program's SFZ declaration");
   sub->add_flag("--serial", options.serial, "run every kernel interleaved on one thread");
+  sub->add_option("--trace", options.trace, "write one line per executed instruction with what it changed (single-threaded)");
   sub->callback([&rc] {
     try {
       rc = run(options);

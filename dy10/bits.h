@@ -104,22 +104,18 @@ class BitReader {
     }
   }
 
-  // Direct access for the decoder's fast path: after refill() at least 33 bits are buffered unless the field
-  // ends sooner.
+ private:
+  // After refill() at least 33 bits are buffered unless the field ends sooner.
   void refill() {
     if (avail_ <= 32 && next_ < end_) {
       buf_ |= static_cast<uint64_t>(*next_++) << (32 - avail_);
       avail_ += 32;
     }
   }
-  uint64_t buffer() const { return buf_; }
-  int available() const { return avail_; }
   void consume(int count) {
     buf_ = count >= 64 ? 0 : buf_ << count;
     avail_ -= count;
   }
-
- private:
   void skip_within(int count) {
     if (count > avail_) count = avail_;
     consume(count);

@@ -93,6 +93,7 @@ inline constexpr Directive kDirectives[] = {
     {"NCR", "NCR n", "number of curve registers, 1..1024"},
     {"SIL", "SIL n", "largest linear-interpolation step in counts, >= 1"},
     {"WOR", "WOR n", "word length in bytes; only 4 is supported"},
+    {"SFZ", "SFZ R(i) | SFZ name", "the register (1..1022) holding the absolute Z that rapid moves rise to"},
     {"ORG", "ORG addr", "code address of the first instruction (once, before any instruction)"},
     {"ENTRY", "ENTRY label", "where the master kernel starts (default: the first instruction)"},
     {"DATA", "DATA addr, v1, v2, ...", "32-bit words into the memory image"},

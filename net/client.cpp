@@ -79,19 +79,23 @@ Frame Client::receive(std::optional<std::chrono::milliseconds> timeout) {
   }
 }
 
-void Client::expect_ok(MessageType request) {
+template <class Reply>
+Reply Client::expect() {
   const Frame frame = receive(timeout_);
   try {
     if (frame.type == MessageType::kError) {
       const auto error = decode<Error>(frame.payload);
       throw ServerError(error.code, error.message);
     }
-    if (frame.type != MessageType::kOk || decode<Ok>(frame.payload).request != request) {
-      throw ClientError("expected ok for " + to_string(request) + ", got " + to_string(frame.type));
-    }
+    if (frame.type != Reply::type) throw ClientError("expected " + to_string(Reply::type) + ", got " + to_string(frame.type));
+    return decode<Reply>(frame.payload);
   } catch (const ProtocolError& e) {
     throw ClientError(e.what());
   }
+}
+
+void Client::expect_ok(MessageType request) {
+  if (expect<Ok>().request != request) throw ClientError("expected ok for " + to_string(request) + ", got the ok of another request");
 }
 
 void Client::upload(std::span<const std::byte> image) {
@@ -109,25 +113,16 @@ void Client::run() {
   expect_ok(MessageType::kRun);
 }
 
-void Client::feed(int32_t permille) {
+FeedSet Client::feed(int32_t permille) {
   send(Feed{permille});
-  expect_ok(MessageType::kFeed);
+  return expect<FeedSet>();
 }
 
 Status Client::status() {
   send(StatusQuery{});
-  const Frame frame = receive(timeout_);
-  try {
-    if (frame.type == MessageType::kError) {
-      const auto error = decode<Error>(frame.payload);
-      throw ServerError(error.code, error.message);
-    }
-    if (frame.type != MessageType::kStatus) throw ClientError("expected status, got " + to_string(frame.type));
-    return decode<Status>(frame.payload);
-  } catch (const ProtocolError& e) {
-    throw ClientError(e.what());
-  }
+  return expect<Status>();
 }
+
 
 void Client::subscribe(uint32_t run, uint64_t from) {
   send(Subscribe{run, from});

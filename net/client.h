@@ -40,7 +40,8 @@ class Client {
   void upload(std::span<const std::byte> image);
   // Returns once the run has started streaming, or throws the runner's error.
   void run();
-  void feed(int32_t permille);
+  // Returns where the new feed takes effect.
+  FeedSet feed(int32_t permille);
   Status status();
   // Returns once subscribed; the run's StreamStart, Setpoints and RunEnd then arrive through next_event().
   void subscribe(uint32_t run, uint64_t from);
@@ -56,6 +57,8 @@ class Client {
   template <class M>
   void send(const M& message);
   void expect_ok(MessageType request);
+  template <class Reply>
+  Reply expect();
   template <class Start>
   size_t complete(Start start, std::optional<std::chrono::milliseconds> timeout, const std::string& what);
 

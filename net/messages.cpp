@@ -63,6 +63,12 @@ class Reader {
 
 bool valid_type(uint8_t t) { return t >= 1 && t <= kLastMessageType; }
 
+void check_feed(const Reader& r, int32_t permille) {
+  if (permille < -kFeedMax || permille > kFeedMax) {
+    r.fail("feed " + std::to_string(permille) + " per-mille outside -" + std::to_string(kFeedMax) + ".." + std::to_string(kFeedMax));
+  }
+}
+
 }  // namespace
 
 std::vector<std::byte> encode(const Hello& m) { return Writer().text(m.token).bytes; }
@@ -84,6 +90,7 @@ std::vector<std::byte> encode(const RunEnd& m) {
   return Writer().put(m.run).put(m.total).put(static_cast<uint8_t>(m.outcome)).text(m.message).bytes;
 }
 std::vector<std::byte> encode(const Feed& m) { return Writer().put(m.permille).bytes; }
+std::vector<std::byte> encode(const FeedSet& m) { return Writer().put(m.run).put(m.from).put(m.permille).bytes; }
 std::vector<std::byte> encode(const StatusQuery&) { return {}; }
 std::vector<std::byte> encode(const Status& m) {
   Writer w;
@@ -192,9 +199,19 @@ template <>
 Feed decode<Feed>(std::span<const std::byte> payload) {
   Reader r(payload, "feed");
   Feed m{r.get<int32_t>("feed")};
-  if (m.permille < -kFeedMax || m.permille > kFeedMax) {
-    r.fail("feed " + std::to_string(m.permille) + " per-mille outside -" + std::to_string(kFeedMax) + ".." + std::to_string(kFeedMax));
-  }
+  check_feed(r, m.permille);
+  r.end();
+  return m;
+}
+
+template <>
+FeedSet decode<FeedSet>(std::span<const std::byte> payload) {
+  Reader r(payload, "feed-set");
+  FeedSet m;
+  m.run = r.get<uint32_t>("run");
+  m.from = r.get<uint64_t>("from");
+  m.permille = r.get<int32_t>("feed");
+  check_feed(r, m.permille);
   r.end();
   return m;
 }

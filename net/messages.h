@@ -83,6 +83,14 @@ struct Feed {
   static constexpr MessageType type = MessageType::kFeed;
   int32_t permille = kFeedMax;
 };
+// The answer to Feed: setpoint `from` of run `run` is the first one interpolated at the new feed (its step from
+// the setpoint before it is taken at `permille`). Run 0: no run is streaming; the next run starts at this feed.
+struct FeedSet {
+  static constexpr MessageType type = MessageType::kFeedSet;
+  uint32_t run = 0;
+  uint64_t from = 0;
+  int32_t permille = kFeedMax;
+};
 struct StatusQuery {
   static constexpr MessageType type = MessageType::kStatusQuery;
 };
@@ -91,7 +99,7 @@ struct Status {
   ServerState state{};
   uint32_t run = 0;      // the latest run that streamed (0: none yet); the numbers below are its
   uint64_t emitted = 0;  // setpoints emitted so far by the run
-  uint64_t sample = 0;   // index of the program's setpoint the last tick came from
+  uint64_t sample = 0;   // the program's setpoint at or before the last tick's point on the path
   int32_t feed = kFeedMax;
   std::vector<int64_t> position;  // the axes of the last emitted setpoint
 };
@@ -109,6 +117,7 @@ std::vector<std::byte> encode(const StreamStart& m);
 std::vector<std::byte> encode(const Setpoints& m);
 std::vector<std::byte> encode(const RunEnd& m);
 std::vector<std::byte> encode(const Feed& m);
+std::vector<std::byte> encode(const FeedSet& m);
 std::vector<std::byte> encode(const StatusQuery& m);
 std::vector<std::byte> encode(const Status& m);
 std::vector<std::byte> encode(const Bye& m);

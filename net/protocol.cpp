@@ -87,6 +87,7 @@ std::string to_string(MessageType type) {
     case MessageType::kStatusQuery: return "status-query";
     case MessageType::kStatus: return "status";
     case MessageType::kBye: return "bye";
+    case MessageType::kFeedSet: return "feed-set";
   }
   return "type " + std::to_string(static_cast<unsigned>(type));
 }

@@ -31,8 +31,9 @@ enum class MessageType : uint8_t {
   kStatusQuery = 11, // client: ask for the status
   kStatus = 12,      // server: state, run, position, sample index, feed
   kBye = 13,         // either side: the connection ends
+  kFeedSet = 14,     // server: the answer to feed, with the sequence number from which the new feed applies
 };
-inline constexpr uint8_t kLastMessageType = 13;
+inline constexpr uint8_t kLastMessageType = 14;
 
 // A frame that breaks the protocol; the connection cannot continue after it.
 struct ProtocolError : std::runtime_error {

@@ -87,12 +87,12 @@ tcp::endpoint parse_listen(const std::string& listen) {
 
 class Session;
 
-// One run: its setpoints, the feed control walking them, the history ring and the pacer producing ticks.
+// One run: its setpoints, the feed interpolator walking them, the history ring and the pacer producing ticks.
 struct RunState {
   uint32_t id = 0;
   int axes = 0;
   std::shared_ptr<const SetpointTable> table;
-  std::unique_ptr<FeedControl> feed_control;
+  FeedInterpolator interpolator;
   History history;
   std::vector<int64_t> last_row;
   std::set<Session*> subscribers;
@@ -100,7 +100,7 @@ struct RunState {
   std::unique_ptr<Pacer> pacer;
 
   RunState(uint32_t id, std::shared_ptr<const SetpointTable> t, size_t history_rows)
-      : id(id), axes(t->axes), table(t), feed_control(std::make_unique<SampleRateFeed>(t)),
+      : id(id), axes(t->axes), table(t), interpolator(t),
         history(history_rows, t->width()) {}
   uint64_t produced() const { return history.end(); }
 };
@@ -418,9 +418,18 @@ class Session : public std::enable_shared_from_this<Session> {
 
   void set_feed(const Feed& m) {
     server_.feed = m.permille;
-    // An unpaced run paused at feed 0 goes on.
-    if (server_.current && server_.current->pacer) server_.current->pacer->resume();
-    send(Ok{MessageType::kFeed});
+    // Ticks run on this thread too, so the next one is the first at the new feed.
+    FeedSet reply{0, 0, m.permille};
+    const auto& run = server_.current;
+    if (run && !run->finished) {
+      reply.run = run->id;
+      reply.from = run->produced();
+      // An unpaced run paused at feed 0 (or at the start going back) goes on.
+      if (run->pacer) run->pacer->resume();
+    }
+    server_.log(name_ + ": feed " + std::to_string(m.permille) + " per mille" +
+                (reply.run ? " from setpoint " + std::to_string(reply.from) + " of run " + std::to_string(reply.run) : ""));
+    send(reply);
   }
 
   // Queues the next batch of setpoints, or the run's end once everything was sent.
@@ -533,13 +542,14 @@ void Server::Impl::accept() {
 Pacer::Tick Server::Impl::tick(RunState& run) {
   const bool unpaced = options.servo_hz == 0;
   if (unpaced) {
-    // Unpaced, the run waits for feed, and for its slowest subscriber rather than outrun the history.
-    if (feed == 0) return Pacer::Tick::kWait;
+    // Unpaced, a run that would only repeat its position waits for a feed that moves it, and it waits for its
+    // slowest subscriber rather than outrun the history.
+    if (run.interpolator.holds(feed)) return Pacer::Tick::kWait;
     for (Session* s : run.subscribers) {
       if (run.produced() - s->cursor() >= options.history) return Pacer::Tick::kWait;
     }
   }
-  if (!run.feed_control->next(feed, run.last_row)) {
+  if (!run.interpolator.next(feed, run.last_row)) {
     finish(run);
     return Pacer::Tick::kDone;
   }
@@ -614,7 +624,7 @@ Status Server::Impl::status() const {
   if (current) {
     s.run = current->id;
     s.emitted = current->produced();
-    s.sample = current->feed_control->sample();
+    s.sample = current->interpolator.sample();
     if (current->produced() > 0) {
       s.position.assign(current->last_row.begin() + 1, current->last_row.begin() + 1 + current->axes);
     }

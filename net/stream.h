@@ -1,5 +1,5 @@
-// What the server streams: a run's setpoint rows, the injected Runner that makes them, the feed control that
-// turns them into one setpoint per servo tick, and the CSV they are written as.
+// What the server streams: a run's setpoint rows, the injected Runner that makes them, the feed interpolator
+// that turns them into one setpoint per servo tick, and the CSV they are written as.
 #pragma once
 
 #include <cstdint>
@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "dy10/stream.h"
 #include "isa/expected.h"
 
 namespace vepro::net {
@@ -40,32 +41,36 @@ class Runner {
   virtual Expected<SetpointTable, std::string> run(std::span<const std::byte> image) = 0;
 };
 
-// Produces the setpoint of each servo tick from a run's setpoints under a live feed override (per-mille of
-// f_max, negative = backwards along the path). The interface lets the ΔY10 variable-rate interpolator replace
-// the sample-index rate below.
-class FeedControl {
+// Produces the setpoint of each servo tick from a run's setpoints under a live feed override, on the ΔY10
+// variable-rate interpolator (dy10::Interpolator, f_max = kFeedMax) with the row rules of `vepro run --feed`
+// (periph::resample), so a constant feed F > 0 gives exactly the stream `vepro run --feed F` writes:
+// - the first tick is the first setpoint; every later tick moves the phase by the feed of that tick, so the
+//   axes take the intermediate positions between the program's setpoints, and a negative feed goes back
+//   along the path; the phase stops at the first setpoint (the axes hold there) and the path ends when the
+//   phase reaches the last one;
+// - plc and the rapid flag come from the program setpoint whose arrival move the tick lies on (going back:
+//   the move it is retracing; holding: the last tick's);
+// - an event rides on the tick that reaches or passes its setpoint, in either direction, so retracing a
+//   setpoint fires its event again; a held tick carries none.
+class FeedInterpolator {
  public:
-  virtual ~FeedControl() = default;
-  // Writes the next tick's setpoint into `row` (width() values) and returns true, or returns false once the
-  // path has been run past its last setpoint.
-  virtual bool next(int32_t feed_permille, std::span<int64_t> row) = 0;
-  // Index of the program setpoint the last tick came from.
-  virtual uint64_t sample() const = 0;
-};
+  explicit FeedInterpolator(std::shared_ptr<const SetpointTable> table);
 
-// The feed as a rate on the sample index: a position in thousandths of a sample advances by the feed each tick
-// and the tick emits the program setpoint under it. At +f_max the output is the program's stream exactly; at
-// a lower feed setpoints repeat (the axes hold between them); going backwards stops at the first setpoint.
-class SampleRateFeed : public FeedControl {
- public:
-  explicit SampleRateFeed(std::shared_ptr<const SetpointTable> table) : table_(std::move(table)) {}
-  bool next(int32_t feed_permille, std::span<int64_t> row) override;
-  uint64_t sample() const override { return sample_; }
+  // Writes the next tick's setpoint into `row` (width() values, t = sample()) and returns true, or returns
+  // false once the last setpoint has been emitted. |feed_permille| <= kFeedMax.
+  bool next(int32_t feed_permille, std::span<int64_t> row);
+  // The next tick would repeat the current position: feed 0, or going back while at the first setpoint.
+  bool holds(int32_t feed_permille) const;
+  // The program setpoint at or before the last tick's point on the path.
+  uint64_t sample() const { return phase_ ? phase_->index() : 0; }
 
  private:
+  void put(std::optional<size_t> reached, std::span<int64_t> row) const;
+
   std::shared_ptr<const SetpointTable> table_;
-  int64_t position_ = 0;  // in 1/1000 samples
-  uint64_t sample_ = 0;
+  std::optional<dy10::Interpolator> phase_;  // none for an empty table
+  bool started_ = false;
+  size_t move_ = 0;  // the program setpoint whose arrival move the last tick lies on
 };
 
 // The setpoint CSV of `vepro run` (docs/vm.md): header t,x,y,z,...,plc,rapid,event; t is the row's number in the

@@ -7,7 +7,7 @@
 
 namespace vepro::object {
 
-// The declarations DIM DIO FPL NCR SIL WOR, with the values a program gets when it does not declare them.
+// The declarations DIM DIO FPL NCR SIL WOR SFZ, with the values a program gets when it does not declare them.
 struct Config {
   uint32_t dim = 3;     // axes, 1..15
   uint32_t dio = 0;     // digital I/O channels, 0..64
@@ -15,6 +15,7 @@ struct Config {
   uint32_t ncr = 1024;  // curve registers C(0)..C(ncr-1), 1..1024
   uint32_t sil = 1;     // largest linear-interpolation step in counts, >= 1
   uint32_t wor = 4;     // word length in bytes; 4 only
+  uint32_t sfz = 0;     // R(sfz) holds the absolute Z rapid moves rise to, 1..1022; 0: none (straight rapids)
   bool operator==(const Config&) const = default;
 };
 

@@ -15,7 +15,7 @@ constexpr std::array<std::array<char, 4>, 6> kSections = {{{'C', 'O', 'N', 'F'},
                                                            {'B', 'L', 'K', 'S'}, {'S', 'Y', 'M', 'S'}, {'L', 'I', 'N', 'E'}}};
 constexpr uint32_t kMaxName = 255;
 constexpr uint32_t kMaxDio = 64;
-constexpr size_t kEntryOffset = 20 + 8 + 7 * 4;  // header, CONF tag and length, the seven config fields before it
+constexpr size_t kEntryOffset = 20 + 8 + 8 * 4;  // header, CONF tag and length, the eight config fields before it
 
 std::string hex(uint64_t v) {
   char buf[24];
@@ -96,12 +96,12 @@ void check_header(In& in) {
   if (uint32_t v = in.u32("version"); v != kFormatVersion) in.fail(4, "format version " + std::to_string(v) + ", this reader knows version " + std::to_string(kFormatVersion));
   if (uint32_t w = in.u32("word size"); w != isa::kWordBytes) in.fail(8, "word size " + std::to_string(w) + ", expected 4");
   if (uint32_t e = in.u32("endianness probe"); e != kEndianProbe) in.fail(12, "endianness probe " + hex(e) + ", expected 0x1020304 (little-endian)");
-  if (uint32_t n = in.u32("section count"); n != kSections.size()) in.fail(16, "section count " + std::to_string(n) + ", version 1 has 6");
+  if (uint32_t n = in.u32("section count"); n != kSections.size()) in.fail(16, "section count " + std::to_string(n) + ", expected 6");
 }
 
 void dump_config(Out& out, const Program& p) {
   const Config& c = p.config;
-  for (uint32_t v : {c.dim, c.dio, c.fpl, c.ncr, c.sil, c.wor, p.code_origin, p.entry}) out.u32(v);
+  for (uint32_t v : {c.dim, c.dio, c.fpl, c.ncr, c.sil, c.wor, c.sfz, p.code_origin, p.entry}) out.u32(v);
 }
 
 void load_config(In& in, Program& p) {
@@ -117,6 +117,7 @@ void load_config(In& in, Program& p) {
   field(c.ncr, "NCR", 1, isa::kCurveCount);
   field(c.sil, "SIL", 1, UINT32_MAX);
   field(c.wor, "WOR", 4, 4);
+  field(c.sfz, "SFZ", 0, isa::kStatusRegister - 1);  // 0: none
   const size_t at = in.pos;
   p.code_origin = in.u32("code origin");
   if (p.code_origin % 4) in.fail(at, "code origin " + hex(p.code_origin) + " is not a multiple of 4");

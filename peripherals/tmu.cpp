@@ -13,14 +13,15 @@ Tmu::Tmu(int kernel_count) {
                                 std::to_string(kMaxKernels));
   slots_.resize(static_cast<size_t>(kernel_count));
   stop_ = std::vector<std::atomic<bool>>(static_cast<size_t>(kernel_count));
+  round_waiting_ = std::vector<std::condition_variable>(static_cast<size_t>(kernel_count));
 }
 
 const Tmu::Slot& Tmu::slot(int k) const { return slots_[static_cast<size_t>(k)]; }
 Tmu::Slot& Tmu::slot(int k) { return slots_[static_cast<size_t>(k)]; }
 
-void Tmu::notify() {
+void Tmu::changed_by_kernel() {
   ++generation_;
-  changed_.notify_all();
+  master_wakes_.notify_one();  // only the master sleeps in wait_change
 }
 
 uint64_t Tmu::generation() const {
@@ -30,7 +31,12 @@ uint64_t Tmu::generation() const {
 
 void Tmu::wait_change(uint64_t seen) {
   std::unique_lock lock(mutex_);
-  changed_.wait(lock, [&] { return generation_ != seen || shutdown_; });
+  master_wakes_.wait(lock, [&] { return generation_ != seen || shutdown_; });
+}
+
+void Tmu::wait_for_round(int k) {
+  std::unique_lock lock(mutex_);
+  round_waiting_[static_cast<size_t>(k)].wait(lock, [&] { return slot(k).pending_start || shutdown_; });
 }
 
 void Tmu::check_mask(uint32_t mask, const char* command) const {
@@ -68,7 +74,8 @@ void Tmu::start(int k, RegisterFile snapshot) {
   ++s.rounds;
   stop_[static_cast<size_t>(k)] = false;
   s.published.reset();
-  notify();
+  changed_by_master();
+  round_waiting_[static_cast<size_t>(k)].notify_one();
 }
 
 Tmu::WaitState Tmu::check_wait(uint32_t mask) const {
@@ -115,7 +122,7 @@ void Tmu::terminate(uint32_t mask) {
     stop_[static_cast<size_t>(k)] = true;
     if (s.pending_start) s.pending_start.reset(), s.running = false;
   }
-  notify();
+  changed_by_master();
 }
 
 const RegisterFile& Tmu::published(int k) const {
@@ -159,14 +166,14 @@ void Tmu::tic(int k, RegisterFile published) {
   if (s.ticked) fault(FaultKind::kKernel, kernel_name(k) + " TICs twice in one round");
   s.ticked = true;
   s.published = std::move(published);
-  notify();
+  changed_by_kernel();
 }
 
 void Tmu::end_round(int k) {
   std::lock_guard lock(mutex_);
   Slot& s = slot(k);
   s.running = s.live = false;
-  notify();
+  changed_by_kernel();
 }
 
 void Tmu::fail_round(int k, KernelFault f) {
@@ -174,7 +181,7 @@ void Tmu::fail_round(int k, KernelFault f) {
   Slot& s = slot(k);
   if (!s.terminated) s.fault = std::move(f);
   s.running = s.live = false;
-  notify();
+  changed_by_kernel();
 }
 
 bool Tmu::stop_requested(int k) const {
@@ -184,7 +191,9 @@ bool Tmu::stop_requested(int k) const {
 void Tmu::shutdown() {
   std::lock_guard lock(mutex_);
   shutdown_ = true;
-  notify();
+  ++generation_;
+  master_wakes_.notify_all();
+  for (std::condition_variable& cv : round_waiting_) cv.notify_all();
 }
 
 bool Tmu::is_shut_down() const { return shutdown_; }

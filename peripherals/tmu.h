@@ -35,8 +35,8 @@ class RelayedFault : public FaultError {
 };
 
 // Thread-safe: the master (kernel 0) and each auxiliary kernel call it from their own threads. Every query
-// is non-blocking so that a single-threaded scheduler can drive it too; `wait_until` blocks for the threaded
-// machine.
+// is non-blocking so that a single-threaded scheduler can drive it too; `wait_change` and `wait_for_round`
+// block for the threaded machine.
 class Tmu {
  public:
   explicit Tmu(int kernel_count);
@@ -75,9 +75,14 @@ class Tmu {
   bool stop_requested(int k) const;
   bool has_round(int k) const;  // a start is waiting to be taken
 
-  // --- threads: read the generation, check state, and if not ready sleep until the generation moves on.
+  // --- threads. Each sleeper has its own condition variable, so a transition wakes only the thread that
+  // can act on it: a round start wakes that kernel, an auxiliary kernel's TIC, END k or fault the master.
+  // Every transition bumps the generation; the master reads it, checks state, and if not ready sleeps until
+  // an auxiliary kernel (or shutdown) moves it on. Master-side transitions wake nobody: the master made them.
   uint64_t generation() const;
   void wait_change(uint64_t seen);
+  // An auxiliary kernel's sleep: until a round of k is waiting to be taken or the TMU shuts down.
+  void wait_for_round(int k);
   void shutdown();
   bool is_shut_down() const;
 
@@ -95,10 +100,13 @@ class Tmu {
   };
   const Slot& slot(int k) const;
   Slot& slot(int k);
-  void notify();
+  // Under the lock: bump the generation after a transition and wake the master, or nobody.
+  void changed_by_master() { ++generation_; }
+  void changed_by_kernel();
 
   mutable std::mutex mutex_;
-  std::condition_variable changed_;
+  std::condition_variable master_wakes_;
+  std::vector<std::condition_variable> round_waiting_;  // one per kernel: a start (or shutdown) is there
   uint64_t generation_ = 0;  // bumped by every transition
   std::vector<Slot> slots_;
   // Polled by every auxiliary instruction, hence lock-free.

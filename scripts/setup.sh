@@ -11,6 +11,7 @@ packages=(
   libpng-dev                        # PNG plots of setpoint streams
   libzstd-dev liblzma-dev zstd xz-utils   # benchmark-only comparison codecs
   libpolyclipping-dev               # test-only: Clipper cross-check of AMOBS
+  linuxcnc-uspace                   # test-only: LinuxCNC's rs274 reads the `vepro gcode` export
 )
 
 missing=()

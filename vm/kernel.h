@@ -46,6 +46,8 @@ class Kernel {
   size_t pc() const { return pc_; }  // instruction index; context.code.address(pc) is the code address
   const std::vector<size_t>& call_stack() const { return stack_; }
   const periph::RegisterFile& registers() const { return *regs_; }
+  // False for an auxiliary kernel before its first round: it has no registers yet.
+  bool has_registers() const { return regs_ != nullptr; }
   uint64_t steps() const { return steps_; }
   const std::optional<Fault>& fault() const { return fault_; }
   bool in_round() const { return in_round_; }

@@ -22,6 +22,7 @@ object::Program validated(object::Program p, const MachineOptions& o) {
     bad("kernel count " + std::to_string(o.kernels) + " is outside 1..16");
   if (o.safe_z_register && (*o.safe_z_register < 1 || *o.safe_z_register >= periph::kStatusRegister))
     bad("safe-Z register R(" + std::to_string(*o.safe_z_register) + ") is outside R(1)..R(1022)");
+  if (c.sfz >= periph::kStatusRegister) bad("SFZ R(" + std::to_string(c.sfz) + ") is outside R(1)..R(1022)");
   if (p.code.empty()) bad("the program has no code");
   return p;
 }
@@ -32,6 +33,13 @@ periph::MemoryImage memory_of(const object::Program& p) {
   return periph::MemoryImage(std::move(segments));
 }
 
+// The option overrides the program's SFZ declaration; SFZ 0 declares none.
+std::optional<unsigned> safe_z_register(const object::Program& p, const MachineOptions& o) {
+  if (o.safe_z_register) return o.safe_z_register;
+  if (p.config.sfz != 0) return p.config.sfz;
+  return std::nullopt;
+}
+
 }  // namespace
 
 Machine::Machine(object::Program program, periph::SetpointSink& sink, MachineOptions options)
@@ -40,8 +48,8 @@ Machine::Machine(object::Program program, periph::SetpointSink& sink, MachineOpt
       code_(program_),
       mmu_(memory_of(program_), static_cast<int>(program_.config.ncr)),
       tmu_(options.kernels),
-      dcu_({static_cast<int>(program_.config.dim), static_cast<int32_t>(program_.config.sil)}, sink) {
-  KernelContext context{code_, mmu_, tmu_, dcu_, program_.config.fpl, program_.config.dim, options_.safe_z_register,
+      dcu_({static_cast<int>(program_.config.dim), static_cast<int32_t>(program_.config.sil)}, sink, options.dcu_block_rows) {
+  KernelContext context{code_, mmu_, tmu_, dcu_, program_.config.fpl, program_.config.dim, safe_z_register(program_, options_),
                         options_.max_steps, options_.before_instruction};
   for (int k = 0; k < options_.kernels; ++k) kernels_.push_back(std::make_unique<Kernel>(k, context));
   kernels_[0]->begin_program();
@@ -107,16 +115,22 @@ RunResult Machine::run_serial() {
   return result();
 }
 
+bool Machine::run_round(int k) {
+  // Kernel k is touched only between taking the round and handing it back (END k, TER, fault): before and
+  // after, another thread may own it. So the loop goes by the returned status, not by k's state.
+  auto snapshot = tmu_.take_round(k);
+  if (!snapshot) return false;
+  kernels_[static_cast<size_t>(k)]->begin_round(std::move(*snapshot), *code_.block(k));  // STA needs a block
+  while (service(k, kSlice) == StepStatus::kRunning) continue;
+  return true;
+}
+
+// A kernel's thread touches its Kernel only inside a round it took, so the master may take one instead.
 void Machine::aux_thread(int k) {
-  const Kernel& kernel = *kernels_[static_cast<size_t>(k)];
   for (;;) {
-    uint64_t seen = tmu_.generation();
+    tmu_.wait_for_round(k);
     if (tmu_.is_shut_down()) return;
-    if (!kernel.in_round() && !tmu_.has_round(k)) {
-      tmu_.wait_change(seen);
-      continue;
-    }
-    service(k, kSlice);
+    run_round(k);
   }
 }
 
@@ -129,7 +143,12 @@ RunResult Machine::run_threaded() {
     s = kernels_[0]->run(uint64_t{1} << 20);
     if (s == StepStatus::kRunning) continue;
     if (s == StepStatus::kBlocked) {
-      tmu_.wait_change(seen);
+      // Rather than sleep until a kernel's thread wakes up and runs a round it has not yet taken, the master
+      // runs that round itself: the hand-off then costs nothing when wake-ups are slow (a busy machine). An
+      // auxiliary round never waits for the master, so this cannot deadlock.
+      bool helped = false;
+      for (int k = 1; k < kernel_count() && !helped; ++k) helped = run_round(k);
+      if (!helped) tmu_.wait_change(seen);
       continue;
     }
     break;

@@ -22,8 +22,10 @@ struct MachineOptions {
   int kernels = 1 + static_cast<int>(isa::kMaxKernel);  // kernel 0 plus the auxiliaries STA may start
   bool threaded = true;        // one OS thread per auxiliary kernel that has a block; false: all on one thread
   uint64_t max_steps = 0;      // instructions per kernel (over all its rounds); 0 = unlimited
-  std::optional<unsigned> safe_z_register;  // R(i) holding the absolute Z of rapid moves; none: straight rapids
+  // R(i) holding the absolute Z of rapid moves; overrides the program's SFZ. Neither: straight rapids.
+  std::optional<unsigned> safe_z_register;
   std::function<void(int kernel, size_t pc)> before_instruction;  // see KernelContext
+  size_t dcu_block_rows = 4096;  // setpoints the DCU gathers before writing them to the sink (the debugger: 1)
 };
 
 struct RunResult {
@@ -46,6 +48,9 @@ class Machine {
   // Single-threaded stepping for a debugger (do not mix with run()): one instruction of one kernel. An idle
   // auxiliary kernel with a round waiting takes it first; one with nothing to do returns kRoundEnded.
   StepStatus step(int kernel);
+  // For a debugger: an idle auxiliary kernel with a round waiting takes it (its registers become the STA
+  // snapshot, its PC the block) without executing an instruction.
+  void take_round(int kernel) { service(kernel, 0); }
   // Flushes the DCU once stepping is over (run() does this itself).
   void finish_output();
 
@@ -55,10 +60,15 @@ class Machine {
   const periph::Mmu& mmu() const { return mmu_; }
   const periph::Dcu& dcu() const { return dcu_; }
   const periph::Tmu& tmu() const { return tmu_; }
+  // The PLC register P (the Dcu hands out its Plc only non-const).
+  const periph::Plc& plc() { return dcu_.plc(); }
 
  private:
   // An auxiliary kernel's slice of work; nothing when it has no round to run.
   std::optional<StepStatus> service(int k, uint64_t budget);
+  // Takes a waiting round of kernel k and runs it to its end on the calling thread; false when none waits
+  // (or another thread took it first: the TMU hands each round to one taker).
+  bool run_round(int k);
   void aux_thread(int k);
   RunResult run_threaded();
   RunResult run_serial();

@@ -1,5 +1,6 @@
 // ΔY10 compression table: image size by order against zstd -19 and xz -9 of the same differences, and the entropy bound.
 #include "dy10/dy10.h"
+#include "project_cases.h"
 #include "trajectories.h"
 
 #include <fmt/format.h>
@@ -53,9 +54,12 @@ double entropy_bytes(const std::vector<int64_t>& d) {
 
 }  // namespace
 
-int main() {
+int main() try {
   constexpr int kShownOrders = 5;  // 0..4; higher orders only grow on these data
-  fmt::print("Sizes in bytes for 60 s of each trajectory, summed over its axes; raw = int32 samples.\n");
+  std::vector<vepro::dy10::bench::Trajectory> all = vepro::dy10::bench::project_cases(VEPRO_CASES_DRAWINGS);
+  for (auto& t : vepro::dy10::bench::all_trajectories(60)) all.push_back(std::move(t));
+  fmt::print("Sizes in bytes, summed over each trajectory's axes (the cases' base curves; 60 s of each synthetic\n"
+             "trajectory); raw = int32 samples.\n");
   fmt::print("zstd -19, xz -9 and the order-0 entropy bound H(D)*|D| are taken on D at the order ΔY10 picks (n*).\n\n");
   fmt::print("| trajectory | samples | raw int32 |");
   for (int n = 0; n < kShownOrders; ++n) fmt::print(" ΔY10 n={} |", n);
@@ -63,7 +67,7 @@ int main() {
   for (int n = 0; n < kShownOrders; ++n) fmt::print("---|");
   fmt::print("---|---|---|---|---|---|\n");
 
-  for (const auto& t : vepro::dy10::bench::all_trajectories(60)) {
+  for (const auto& t : all) {
     uint64_t samples = 0;
     std::array<uint64_t, kShownOrders> by_order{};
     uint64_t best_total = 0, zstd_total = 0, xz_total = 0;
@@ -84,10 +88,16 @@ int main() {
       bound += entropy_bytes(d);
     }
     std::string orders;
-    for (const auto& [n, count] : chosen) orders += (orders.empty() ? "" : "/") + std::to_string(n);
+    for (const auto& [n, count] : chosen) {
+      if (!orders.empty()) orders += '/';
+      orders += std::to_string(n);
+    }
     fmt::print("| {} | {} | {} |", t.name, samples, samples * 4);
     for (uint64_t size : by_order) fmt::print(" {} |", size);
     fmt::print(" {} | {} | {:.2f}% | {} | {} | {:.0f} |\n", orders, best_total, 100.0 * best_total / (samples * 4.0),
                zstd_total, xz_total, bound);
   }
+} catch (const std::exception& e) {
+  fmt::print(stderr, "bench_dy10_compression: error: {}\n", e.what());
+  return 1;
 }

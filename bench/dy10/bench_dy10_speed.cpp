@@ -1,11 +1,13 @@
 // ΔY10 speed: encode, decode+integrate, and zstd decoding of the same differenced data, per synthetic trajectory.
 #include "dy10/dy10.h"
 #include "dy10/image.h"
+#include "project_cases.h"
 #include "trajectories.h"
 
 #include <benchmark/benchmark.h>
 #include <zstd.h>
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace {
@@ -18,22 +20,24 @@ struct Case {
   int order;
   std::vector<uint32_t> image;
   std::vector<int32_t> ic;
-  std::vector<char> zstd;  // D as little-endian int32, zstd -19
+  std::vector<char> zstd;  // D as little-endian int32 (int64 when a value does not fit), zstd -19
   std::size_t d_count;
+  bool wide;
 };
 
 Case make_case(const bench::Trajectory& t) {
-  Case c{t.name, t.axes[0], 0, {}, {}, {}, 0};
+  Case c{t.name, t.axes[0], 0, {}, {}, {}, 0, false};
   c.image = encode_auto(c.samples);
   c.order = static_cast<int>(c.image[0] >> 28);
   for (int j = 0; j < c.order; ++j) c.ic.push_back(static_cast<int32_t>(c.image[kHeaderWords + j]));
   const std::vector<int64_t> d = differences(c.samples, c.order);
-  std::vector<int32_t> narrow(d.begin(), d.end());
-  for (std::size_t i = 0; i < d.size(); ++i)
-    if (narrow[i] != d[i]) throw std::runtime_error(t.name + ": D does not fit int32");
+  const std::vector<int32_t> narrow(d.begin(), d.end());
+  c.wide = !std::equal(d.begin(), d.end(), narrow.begin());
   c.d_count = d.size();
-  c.zstd.resize(ZSTD_compressBound(narrow.size() * 4));
-  c.zstd.resize(ZSTD_compress(c.zstd.data(), c.zstd.size(), narrow.data(), narrow.size() * 4, 19));
+  const void* raw = c.wide ? static_cast<const void*>(d.data()) : narrow.data();
+  const std::size_t bytes = d.size() * (c.wide ? 8 : 4);
+  c.zstd.resize(ZSTD_compressBound(bytes));
+  c.zstd.resize(ZSTD_compress(c.zstd.data(), c.zstd.size(), raw, bytes, 19));
   return c;
 }
 
@@ -63,11 +67,12 @@ void decode_into_bench(benchmark::State& state, const Case* c) {
 }
 
 // zstd decompression of D into a reused buffer, then the same n accumulators.
+template <typename Value>
 void zstd_bench(benchmark::State& state, const Case* c) {
-  std::vector<int32_t> d(c->d_count);
+  std::vector<Value> d(c->d_count);
   std::vector<int64_t> out(c->samples.size());
   for (auto _ : state) {
-    ZSTD_decompress(d.data(), d.size() * 4, c->zstd.data(), c->zstd.size());
+    ZSTD_decompress(d.data(), d.size() * sizeof(Value), c->zstd.data(), c->zstd.size());
     int64_t acc[kMaxOrder] = {};
     std::size_t k = 0;
     for (; k < static_cast<std::size_t>(c->order) && k < out.size(); ++k) {
@@ -75,7 +80,7 @@ void zstd_bench(benchmark::State& state, const Case* c) {
       for (std::size_t j = k; j-- > 0;) acc[j] += acc[j + 1];
       out[k] = acc[0];
     }
-    for (int32_t v : d) {
+    for (Value v : d) {
       int64_t carry = v;
       for (int j = c->order - 1; j >= 0; --j) carry = acc[j] += carry;
       out[k++] = carry;
@@ -90,13 +95,15 @@ void zstd_bench(benchmark::State& state, const Case* c) {
 
 int main(int argc, char** argv) {
   static std::vector<Case> cases;
+  for (const auto& t : bench::project_cases(VEPRO_CASES_DRAWINGS)) cases.push_back(make_case(t));
   for (const auto& t : bench::all_trajectories(60)) cases.push_back(make_case(t));
   for (const Case& c : cases) {
     const std::string tag = c.name + " n=" + std::to_string(c.order);
     benchmark::RegisterBenchmark(("encode/" + tag).c_str(), encode_bench, &c);
     benchmark::RegisterBenchmark(("decode/" + tag).c_str(), decode_bench, &c);
     benchmark::RegisterBenchmark(("decode_into/" + tag).c_str(), decode_into_bench, &c);
-    benchmark::RegisterBenchmark(("zstd19_decode+integrate/" + tag).c_str(), zstd_bench, &c);
+    benchmark::RegisterBenchmark(("zstd19_decode+integrate/" + tag).c_str(),
+                                 c.wide ? zstd_bench<int64_t> : zstd_bench<int32_t>, &c);
   }
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();

@@ -1,6 +1,7 @@
 // Synthetic CNC trajectories in encoder counts for the ΔY10 benchmarks: constant feed, ramps and contours.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <numbers>

@@ -1,7 +1,13 @@
-// VM speed: instructions/s of a scalar loop, setpoints/s of OUT into memory, Table 5-5 against Table 5-3.
+// VM speed: instructions/s of a scalar loop, setpoints/s of OUT into memory, Table 5-5 against Table 5-3
+// over base curves of 1000 and 5000 points.
 #include <benchmark/benchmark.h>
 
+#include <malloc.h>
+
+#include <cstdlib>
 #include <cstring>
+#include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 #include "assembler/assembler.h"
@@ -18,10 +24,15 @@ object::Program assemble(const std::string& source) {
   return *r.program;
 }
 
-object::Program thesis(const std::string& name, uint32_t sil) {
-  auto r = assembler::assemble_file(std::string(VEPRO_EXAMPLES) + "/thesis/" + name);
-  if (!r.ok()) throw std::runtime_error(name + " does not assemble");
-  object::Program p = vm::testing::with_thesis_memory(*r.program, 50);
+// A thesis listing over `points` base-curve points (see resized_thesis_source).
+object::Program thesis(const std::string& name, int points, uint32_t sil) {
+  std::ifstream in(std::string(VEPRO_EXAMPLES) + "/thesis/" + name);
+  std::stringstream text;
+  text << in.rdbuf();
+  if (!in) throw std::runtime_error(name + " is not readable");
+  auto r = assembler::assemble(vm::testing::resized_thesis_source(text.str(), points), name);
+  if (!r.ok()) throw std::runtime_error(name + " does not assemble for " + std::to_string(points) + " points");
+  object::Program p = vm::testing::with_thesis_memory(*r.program, 50, points);
   p.config.sil = sil;
   return p;
 }
@@ -101,23 +112,40 @@ Loop:   OUT C(2)                      ; a million unit steps, then one rapid bac
 }
 BENCHMARK(BM_OutStreaming)->Unit(benchmark::kMillisecond);
 
-// GCO dominates: SIL is coarse so that the DCU has little to do. Wall time: the parallel speed-up is the point.
+// GCO dominates: SIL is coarse so that the DCU has little to do, and the stream lands in a reused buffer.
+// Wall time: the parallel speed-up is the point. The argument is the number of base-curve points.
 void BM_Thesis(benchmark::State& state, const char* name, bool threaded) {
-  object::Program p = thesis(name, 20000);
+  object::Program p = thesis(name, static_cast<int>(state.range(0)), 20000);
   vm::MachineOptions options;
   options.threaded = threaded;
   options.safe_z_register = 6;
   for (auto _ : state) {
-    periph::MemorySink sink(3);
+    MemoryBuffer sink;
     vm::Machine machine(p, sink, options);
     vm::RunResult r = machine.run();
     if (r.fault) state.SkipWithError(r.fault->message().c_str());
-    benchmark::DoNotOptimize(sink.stream.size());
+    benchmark::DoNotOptimize(sink.rows);
   }
 }
-BENCHMARK_CAPTURE(BM_Thesis, table5_3_one_kernel, "table5-3.vasm", false)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(BM_Thesis, table5_5_five_kernels_threaded, "table5-5.vasm", true)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_Thesis, table5_3_one_kernel, "table5-3.vasm", false)
+    ->Arg(1000)->Arg(5000)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_Thesis, table5_5_five_kernels_threaded, "table5-5.vasm", true)
+    ->Arg(1000)->Arg(5000)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  // Keep freed memory in the process. By default glibc hands the top of the main thread's heap back to the
+  // kernel whenever AMOBS frees its segment grid, so every GCO on the main thread page-faults the grid in
+  // again, while GCOs on the auxiliary threads reuse their arenas: Table 5-3 against Table 5-5 would then
+  // measure the allocator, not the kernels (docs/vm.md gives both).
+  if (!std::getenv("VEPRO_BENCH_DEFAULT_MALLOC")) {
+    mallopt(M_TRIM_THRESHOLD, 1 << 30);
+    mallopt(M_MMAP_THRESHOLD, 1 << 25);
+  }
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

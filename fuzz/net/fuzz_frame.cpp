@@ -22,6 +22,7 @@ void decode_payload(const Frame& f) {
     case MessageType::kSetpoints: decode<Setpoints>(f.payload); break;
     case MessageType::kRunEnd: decode<RunEnd>(f.payload); break;
     case MessageType::kFeed: decode<Feed>(f.payload); break;
+    case MessageType::kFeedSet: decode<FeedSet>(f.payload); break;
     case MessageType::kStatusQuery: decode<StatusQuery>(f.payload); break;
     case MessageType::kStatus: decode<Status>(f.payload); break;
     case MessageType::kBye: decode<Bye>(f.payload); break;

@@ -9,6 +9,9 @@ foreach(name amobs_test amobs_thesis_test)
 endforeach()
 target_sources(amobs_test PRIVATE offset_test.cpp clipper_cross_test.cpp metrics_test.cpp)
 target_sources(amobs_thesis_test PRIVATE thesis_cases_test.cpp)
+target_link_libraries(amobs_thesis_test PRIVATE vepro_cases)
+target_compile_definitions(amobs_thesis_test PRIVATE
+  VEPRO_RABBIT_SVG="${PROJECT_SOURCE_DIR}/examples/cases/rabbit/rabbit.svg")
 gtest_discover_tests(amobs_test)
 # Clipper needs about a second per dense offset: too slow for the sanitizer runs.
 gtest_discover_tests(amobs_thesis_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS slow)

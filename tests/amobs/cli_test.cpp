@@ -69,6 +69,20 @@ TEST_F(OffsetCli, WritesCurvesPlotAndReport) {
   EXPECT_NE(r.out.find("e(j): min="), std::string::npos);
 }
 
+TEST_F(OffsetCli, ASetIsClosedWhenItsLastPointRepeatsItsFirst) {
+  // The same square, once closed by repeating its first point and once left open (three sides), side by side.
+  const fs::path base = write("sets.csv",
+                              "set,x,y\n0,0,0\n0,10000,0\n0,10000,10000\n0,0,10000\n0,0,0\n"
+                              "1,20000,0\n1,30000,0\n1,30000,10000\n1,20000,10000\n");
+  const CliRun r = vepro(base.string() + " --radius -1000 --report");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // Inside the closed square one closed loop; the open path gives one open curve on its inner side.
+  EXPECT_NE(r.err.find("r=-1000 curves=2 closed=1"), std::string::npos) << r.err;
+  const CliRun forced = vepro(base.string() + " --radius -1000 --report --closed");
+  ASSERT_EQ(forced.exit_code, 0) << forced.err;
+  EXPECT_NE(forced.err.find("r=-1000 curves=2 closed=2"), std::string::npos) << forced.err;
+}
+
 TEST_F(OffsetCli, ReportsBadCsvWithFileAndLine) {
   const fs::path bad = write("bad.csv", "set,x,y\n0,0,0\n0,1e3,oops\n");
   const CliRun r = vepro(bad.string() + " --radius 5");

@@ -1,5 +1,6 @@
 // Cross-check against Clipper 6's round offset: same number of closed loops, symmetric Hausdorff <= 10 µm.
 #include "amobs/amobs.h"
+#include "amobs/shapes.h"
 #include "reference.h"
 
 #include <gtest/gtest.h>
@@ -80,6 +81,18 @@ TEST(ClipperCross, NarrowNeckSplitsIntoSeveralLoops) {
   for (double r : {-500.0, -900.0, -1100.0, -3000.0, -7000.0, 2000.0, 8000.0})
     expect_matches_clipper({dumbbell}, r, "dumbbell");
   EXPECT_EQ(offset(std::vector{dumbbell}, -1100.0).size(), 3u);
+}
+
+TEST(ClipperCross, DenseQuantisedConcaveContourWithIslands) {
+  // A Rabbit-like pocket (issue 4): a dense contour with deep concave notches, sampled at ~40 µm and rounded to
+  // whole counts as imported drawings are, so segment directions carry rounding noise that large radii amplify
+  // into many tiny near-tangential self-crossings of the raw offsets. Islands, one of them in a notch.
+  std::vector<Polyline> sets{test::rounded(shapes::club(7000))};
+  sets.push_back(test::rounded(test::circle(-5000, 4000, 6000, 950, false)));
+  sets.push_back(test::rounded(test::circle(26000, -14000, 3500, 550, true)));
+  sets.push_back(test::rounded(test::circle(-22000, 14000, 2500, 400, false)));
+  for (double r : {1000.0, 5000.0, 9000.0, 12000.0})
+    for (double sign : {1.0, -1.0}) expect_matches_clipper(sets, sign * r, "dense pocket");
 }
 
 TEST(ClipperCross, ThinFeaturesVanishAndSharpSpikes) {

@@ -85,6 +85,12 @@ inline Polyline circle(double cx, double cy, double r, int n, bool ccw = true) {
   return c;
 }
 
+// The same curve with its coordinates rounded to whole counts, as imported drawings are.
+inline Polyline rounded(Polyline c) {
+  for (Point& p : c.points) p = {std::round(p.x), std::round(p.y)};
+  return c;
+}
+
 inline Polyline rectangle(double x0, double y0, double x1, double y1) {
   return {{{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}, true};
 }

@@ -88,6 +88,18 @@ TEST(RoundTrip, ThesisExamplesAssembleAndDisassembleIdentically) {
   EXPECT_EQ(examples, 3u);
 }
 
+TEST(RoundTrip, SafeZDeclarationIsStoredAndDisassembled) {
+  Result r = must_assemble("Zup DEF R(6)\n        SFZ Zup\n        END\n");
+  ASSERT_TRUE(r.ok());
+  EXPECT_EQ(r.program->config.sfz, 6u);
+  EXPECT_NE(disassemble(*r.program).find("SFZ R(6)\n"), std::string::npos);
+  expect_disassembly_reassembles(*r.program, "SFZ Zup");
+  Result none = must_assemble("        END\n");
+  ASSERT_TRUE(none.ok());
+  EXPECT_EQ(none.program->config.sfz, 0u);
+  EXPECT_EQ(disassemble(*none.program).find("SFZ"), std::string::npos);
+}
+
 TEST(RoundTrip, TableFiveFiveHasFourKernelBlocks) {
   Result r = assemble_file(std::string(VEPRO_EXAMPLES_DIR) + "/table5-5.vasm");
   ASSERT_TRUE(r.ok());
@@ -102,6 +114,7 @@ std::string random_program(std::mt19937& rng) {
   auto pick = [&](int n) { return static_cast<int>(rng() % static_cast<unsigned>(n)); };
   std::string s = kWideOpen;
   s += "        FPL " + std::to_string(pick(4)) + "\n";
+  if (pick(2)) s += "        SFZ R(" + std::to_string(1 + pick(1022)) + ")\n";
   const int equs = 1 + pick(5), defs = 1 + pick(5), labels = 1 + pick(6);
   for (int k = 0; k < equs; ++k) s += "E" + std::to_string(k) + " EQU " + std::to_string(0x40 * k) + "\n";
   for (int k = 0; k < defs; ++k) s += "D" + std::to_string(k) + " DEF R(" + std::to_string(1 + pick(900)) + ")\n";

@@ -1,7 +1,8 @@
-# Tests of vepro_cases: SVG path parsing and import, the case generators, plots, PNG, size table, progress bar;
-# and, in a separate executable that needs the whole `vepro` binary, the import and plot subcommands.
+# Tests of vepro_cases: SVG path parsing and import, the case generators, plots, PNG, G-code, size table, progress
+# bar; in separate executables that need the whole `vepro` binary, the import and plot subcommands, and the batch
+# driver with LinuxCNC's rs274 and HAL reading its outputs (skipped when linuxcnc-uspace is not installed).
 add_executable(vepro_cases_tests
-  svg_path_test.cpp svg_import_test.cpp cases_test.cpp plot_test.cpp table_progress_test.cpp)
+  svg_path_test.cpp svg_import_test.cpp cases_test.cpp plot_test.cpp gcode_test.cpp table_progress_test.cpp)
 target_link_libraries(vepro_cases_tests PRIVATE vepro_cases GTest::gtest_main)
 target_compile_definitions(vepro_cases_tests PRIVATE VEPRO_CASES_DRAWINGS="${PROJECT_SOURCE_DIR}/examples/cases")
 gtest_discover_tests(vepro_cases_tests DISCOVERY_TIMEOUT 60)
@@ -11,3 +12,11 @@ target_link_libraries(vepro_cases_cli_tests PRIVATE GTest::gtest_main)
 target_compile_definitions(vepro_cases_cli_tests PRIVATE VEPRO_EXECUTABLE="$<TARGET_FILE:vepro>")
 add_dependencies(vepro_cases_cli_tests vepro)
 gtest_discover_tests(vepro_cases_cli_tests DISCOVERY_TIMEOUT 60)
+
+add_executable(vepro_cases_linuxcnc_tests linuxcnc_test.cpp)
+target_link_libraries(vepro_cases_linuxcnc_tests PRIVATE GTest::gtest_main)
+target_compile_definitions(vepro_cases_linuxcnc_tests PRIVATE VEPRO_EXECUTABLE="$<TARGET_FILE:vepro>"
+                           VEPRO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(vepro_cases_linuxcnc_tests vepro vepro_gen_cases)
+# Each test runs the batch driver on one case (about 30 s on the loaded machine): slow.
+gtest_discover_tests(vepro_cases_linuxcnc_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS slow TIMEOUT 300)

@@ -141,7 +141,7 @@ TEST(Cases, PocketingCaseIsCentredOnTheWorkpieceWithAllTables) {
   EXPECT_EQ(max_set, 10);
   EXPECT_NEAR(static_cast<double>(min_x + max_x), 300000, 2);  // centred in 300 mm
   const CaseTable& bcur = data.tables[1];
-  EXPECT_EQ(bcur.rows.size(), base.rows.size() + 11 + 10);  // a closing repeat per set, a separator between sets
+  EXPECT_EQ(bcur.rows.size(), base.rows.size() + 10);  // base rows (closing repeats included), a separator between sets
   EXPECT_EQ(bcur.rows.front(), (std::vector<std::int64_t>{base.rows[0][1], base.rows[0][2]}));
   std::size_t separators = 0;
   for (std::size_t i = 1; i < bcur.rows.size(); ++i) {
@@ -175,7 +175,7 @@ TEST(Cases, SphereOffsetsFollowTheSectionRadius) {
     const double y = 0.5 + i - 50;  // mm from the centre
     EXPECT_EQ(offsets.rows[i][1], std::lround((std::sqrt(2500 - y * y) - 50) * 1000)) << i;
   }
-  EXPECT_EQ(table(sphere, "initial").rows[0], (std::vector<std::int64_t>{0, 500, 55000, 1000}));
+  EXPECT_EQ(table(sphere, "initial").rows[0], (std::vector<std::int64_t>{0, 500, 55000, 1000, 5000}));
 }
 
 TEST(Cases, BottleProfileStaysWithinItsMainRadius) {

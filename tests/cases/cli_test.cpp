@@ -53,7 +53,7 @@ TEST_F(CliTest, ImportWritesBaseSetCsv) {
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(read("out.csv"), "set,x,y\n0,0,1000\n0,250,1000\n0,500,1000\n0,750,1000\n0,1000,1000\n0,1000,750\n"
                              "0,1000,500\n0,1000,250\n0,1000,0\n0,750,0\n0,500,0\n0,250,0\n0,0,0\n0,0,250\n"
-                             "0,0,500\n0,0,750\n");
+                             "0,0,500\n0,0,750\n0,0,1000\n");  // ends with its first point: closed
 }
 
 TEST_F(CliTest, ImportErrorNamesFileLineAndColumn) {

@@ -120,10 +120,10 @@ TEST(SvgImport, RefusesBadOptionsAndTooManyPoints) {
   EXPECT_EQ(error_at(drawing, {100, 1000, 1, 1000}).column, 10u);  // at the subpath
 }
 
-TEST(SvgImport, CsvHasOneRowPerPointWithSetIndex) {
+TEST(SvgImport, CsvHasOneRowPerPointWithSetIndexAndRepeatsTheStartOfClosedSets) {
   std::ostringstream out;
-  write_base_csv(out, {{{{1, 2}, {3, 4}}, true}, {{{5, 6}}, false}});
-  EXPECT_EQ(out.str(), "set,x,y\n0,1,2\n0,3,4\n1,5,6\n");
+  write_base_csv(out, {{{{1, 2}, {3, 4}, {5, 2}}, true}, {{{5, 6}, {7, 8}}, false}});
+  EXPECT_EQ(out.str(), "set,x,y\n0,1,2\n0,3,4\n0,5,2\n0,1,2\n1,5,6\n1,7,8\n");
 }
 
 }  // namespace

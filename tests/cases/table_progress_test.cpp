@@ -11,16 +11,16 @@ namespace vepro::cases {
 namespace {
 
 TEST(SizeTable, RatioIsImageOverRawStream) {
-  SizeRow rabbit{"Rabbit", 220011, 1320066, 133433, 3907907, 31263256, std::nullopt};
+  SizeRow rabbit{"Rabbit", 220011, 1320066, 133433, 3907907, 31263256, std::nullopt, std::nullopt};
   EXPECT_NEAR(image_to_stream_ratio(rabbit), 133433.0 / 31263256, 1e-15);  // thesis eq. 5-1: 0.4 %
   rabbit.image_bytes = 150000;
   EXPECT_NEAR(image_to_stream_ratio(rabbit), 150000.0 / 31263256, 1e-15);
-  EXPECT_EQ(image_to_stream_ratio(SizeRow{"empty", 0, 0, 0, 0, 0, std::nullopt}), 0);
+  EXPECT_EQ(image_to_stream_ratio(SizeRow{"empty", 0, 0, 0, 0, 0, std::nullopt, std::nullopt}), 0);
 }
 
 TEST(SizeTable, FormatsThesisRowsWithThousandsSeparators) {
-  const std::string table = format_size_table({{"Rabbit", 220011, 1320066, 133433, 3907907, 31263256, std::nullopt},
-                                               {"Flower", 220022, 1320132, 128762, 4789165, 38313320, std::nullopt}});
+  const std::string table = format_size_table({{"Rabbit", 220011, 1320066, 133433, 3907907, 31263256, std::nullopt, std::nullopt},
+                                               {"Flower", 220022, 1320132, 128762, 4789165, 38313320, std::nullopt, std::nullopt}});
   EXPECT_NE(table.find("Rabbit"), std::string::npos);
   EXPECT_NE(table.find("31,263,256"), std::string::npos);
   EXPECT_NE(table.find("1,320,132"), std::string::npos);
@@ -56,6 +56,31 @@ TEST(SizeTable, ReadsRowsAndRejectsBadOnes) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("line 2"), std::string::npos);
   }
+}
+
+TEST(SizeTable, OptionalImageAndZstdColumnsInAnyOrder) {
+  std::istringstream both("case,base_commands,base_bytes,compressed_bytes,stream_commands,stream_bytes,zstd_bytes,image_bytes\n"
+                          "Rabbit,1,6,3,10,80,40,5\n");
+  const auto rows = read_size_rows(both);
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0].zstd_bytes, 40u);
+  EXPECT_EQ(rows[0].image_bytes, 5u);
+  const std::string table = format_size_table(rows);
+  const auto cell = [&](const std::string& label) {  // the last word of the row with this label
+    const std::size_t row = table.find(label), end = table.find('\n', row);
+    return row == std::string::npos ? "" : table.substr(table.rfind(' ', end) + 1, end - table.rfind(' ', end) - 1);
+  };
+  EXPECT_EQ(cell("Size of tool trajectory by zstd -19 (bytes)"), "40") << table;
+  EXPECT_EQ(cell("Size of VEPRO image (bytes)"), "5") << table;
+  std::istringstream zstd_only("case,base_commands,base_bytes,compressed_bytes,stream_commands,stream_bytes,zstd_bytes\n"
+                               "R,1,6,3,10,80,40\n");
+  const auto zstd_rows = read_size_rows(zstd_only);
+  EXPECT_EQ(zstd_rows[0].zstd_bytes, 40u);
+  EXPECT_FALSE(zstd_rows[0].image_bytes.has_value());
+  std::istringstream twice("case,base_commands,base_bytes,compressed_bytes,stream_commands,stream_bytes,zstd_bytes,zstd_bytes\n");
+  EXPECT_THROW(read_size_rows(twice), std::runtime_error);
+  std::istringstream unknown("case,base_commands,base_bytes,compressed_bytes,stream_commands,stream_bytes,xz_bytes\n");
+  EXPECT_THROW(read_size_rows(unknown), std::runtime_error);
 }
 
 std::string captured(std::FILE* f) {

@@ -5,6 +5,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <limits>
 #include <memory>
 #include <random>
@@ -191,6 +193,66 @@ TEST(Dy10Property, SmoothTrajectoriesAtLowOrdersMatchTheReference) {
     EXPECT_EQ(image, reference::encode(y, n)) << "order " << n;
     EXPECT_THAT(decode(image).samples, ElementsAreArray(y)) << "order " << n;
   }
+}
+
+// Zero runs of D of the lengths where the run-length field changes size (1, 2, 3, 2^k - 1, 2^k), at every
+// order: y is a non-zero sample s followed by n + z zeros, again and again, and ∇^n y is then s times the n + 1
+// binomial coefficients (never 0) followed by exactly z zeros.
+TEST(Dy10Property, ZeroRunsOfEveryLengthAtEveryOrder) {
+  const std::vector<uint32_t> runs = {1, 2, 3, 4, 7, 8, 15, 16, 31, 32, 255, 256, 1023, 1024};
+  for (int n = 0; n <= kMaxOrder; ++n) {
+    std::vector<int64_t> y;
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+      y.push_back((i % 2 ? -1 : 1) * (int64_t{1} << (i % 5)));
+      y.insert(y.end(), static_cast<std::size_t>(n) + runs[i], 0);
+    }
+    const std::vector<int64_t> d = differences(y, n);
+    std::vector<uint32_t> found;
+    for (std::size_t k = 0; k < d.size(); ++k) {
+      if (d[k] != 0) continue;
+      const std::size_t start = k;
+      while (k < d.size() && d[k] == 0) ++k;
+      found.push_back(static_cast<uint32_t>(k - start));
+    }
+    for (uint32_t run : runs)
+      EXPECT_NE(std::find(found.begin(), found.end(), run), found.end()) << "order " << n << " run " << run;
+    const std::vector<uint32_t> image = encode(y, n);
+    EXPECT_EQ(image, reference::encode(y, n)) << "order " << n;
+    EXPECT_THAT(decode(image).samples, ElementsAreArray(y)) << "order " << n;
+  }
+}
+
+// Long images of small differences go through the decoder's table-driven fast path; a flipped bit anywhere,
+// a truncation or a header that lies about L must be refused there exactly as on the general path: the
+// decoder either refuses or returns samples that re-encode to exactly the image's words.
+TEST(Dy10Refuses, CorruptionInLongImagesNeverPassesSilently) {
+  std::mt19937_64 rng(4242);
+  int refused = 0;
+  auto check = [&](const std::vector<uint32_t>& image) {
+    try {
+      const Decoded decoded = decode(image);
+      EXPECT_EQ(encode(decoded.samples, static_cast<int>(image[0] >> 28)),
+                std::vector<uint32_t>(image.begin(), image.begin() + decoded.words_used));
+    } catch (const Error&) {
+      ++refused;
+    }
+  };
+  for (int round = 0; round < 400; ++round) {
+    const int n = 1 + static_cast<int>(rng() % 3);
+    std::vector<int64_t> y;
+    const double radius = 1e5 + static_cast<double>(rng() % 400000), step = 1e-3 * (1 + rng() % 20);
+    for (int k = 0; k < 3000; ++k) y.push_back(std::llround(radius * std::cos(step * k)));
+    const std::vector<uint32_t> valid = encode(y, n);
+    ASSERT_THAT(decode(valid).samples, ElementsAreArray(y));
+    std::vector<uint32_t> image = valid;
+    image[rng() % image.size()] ^= uint32_t{1} << (rng() % 32);
+    check(image);
+    check(std::vector<uint32_t>(valid.begin(), valid.begin() + static_cast<std::ptrdiff_t>(rng() % valid.size())));
+    image = valid;
+    image[0] += rng() % 2 ? 1 : -1;  // L one more or one less
+    check(image);
+  }
+  EXPECT_GT(refused, 900);
 }
 
 TEST(Dy10Bounds, ExtremeValuesWhereTheOrderAllowsThem) {

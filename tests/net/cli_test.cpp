@@ -106,6 +106,25 @@ class ServeCli : public ::testing::Test {
     return "127.0.0.1:" + m[1].str();
   }
 
+  // Starts `vepro watch ADDRESS -o CSV` in the background, once it is subscribed to the next run.
+  void start_watch(const std::string& address, const std::string& csv) {
+    const std::string watch = std::string(VEPRO_EXECUTABLE) + " watch " + address + " -o " + path(csv) + " 2>" +
+                              path("watch.err") + "; echo $? >" + path("watch.rc");
+    const auto subscriptions = [&] {
+      const std::string log = slurp(dir_ / "serve.log");
+      const std::regex subscribed("subscribed to the next run");
+      return std::distance(std::sregex_iterator(log.begin(), log.end(), subscribed), std::sregex_iterator());
+    };
+    const auto before = subscriptions();
+    ASSERT_EQ(std::system(("sh -c '" + watch + "' &").c_str()), 0);
+    ASSERT_TRUE(wait_for([&] { return subscriptions() > before; }));
+  }
+  // The exit code of the watch, once it has ended.
+  std::string watch_rc() {
+    EXPECT_TRUE(wait_for([&] { return fs::exists(dir_ / "watch.rc") && !slurp(dir_ / "watch.rc").empty(); }));
+    return slurp(dir_ / "watch.rc");
+  }
+
   std::string assemble(const std::string& name, const char* source) {
     std::ofstream(dir_ / (name + ".vasm")) << source;
     EXPECT_EQ(vepro("asm " + path(name + ".vasm") + " -o " + path(name + ".vbin")), 0) << slurp(dir_ / "err.txt");
@@ -119,15 +138,10 @@ class ServeCli : public ::testing::Test {
 TEST_F(ServeCli, UploadRunWatchWritesTheVmStream) {
   const std::string vbin = assemble("prog", kProgram);
   const std::string address = serve("--listen 127.0.0.1:0 --servo-hz 2000");
-  const std::string watch = std::string(VEPRO_EXECUTABLE) + " watch " + address + " -o " + path("watched.csv") + " 2>" +
-                            path("watch.err") + "; echo $? >" + path("watch.rc");
-  ASSERT_EQ(std::system(("sh -c '" + watch + "' &").c_str()), 0);
-  ASSERT_TRUE(wait_for([&] { return slurp(dir_ / "serve.log").find("subscribed to the next run") != std::string::npos; }));
-
+  start_watch(address, "watched.csv");
   ASSERT_EQ(vepro("upload " + address + " " + vbin), 0) << slurp(dir_ / "err.txt");
   EXPECT_EQ(slurp(dir_ / "out.txt"), "run 1 started\n");
-  ASSERT_TRUE(wait_for([&] { return fs::exists(dir_ / "watch.rc") && !slurp(dir_ / "watch.rc").empty(); }));
-  EXPECT_EQ(slurp(dir_ / "watch.rc"), "0\n") << slurp(dir_ / "watch.err");
+  EXPECT_EQ(watch_rc(), "0\n") << slurp(dir_ / "watch.err");
   ASSERT_EQ(vepro("run " + vbin + " -o " + path("run.csv")), 0) << slurp(dir_ / "err.txt");
   const std::string csv = slurp(dir_ / "watched.csv");
   EXPECT_EQ(csv, slurp(dir_ / "run.csv"));
@@ -141,6 +155,24 @@ TEST_F(ServeCli, UploadRunWatchWritesTheVmStream) {
   EXPECT_EQ(slurp(dir_ / "out.txt"), "feed -0.250\n");
   ASSERT_EQ(vepro("status " + address), 0);
   EXPECT_NE(slurp(dir_ / "out.txt").find("feed -0.250\n"), std::string::npos);
+}
+
+// The feed override goes through the same interpolator as `vepro run --feed`: at a constant feed the files agree.
+TEST_F(ServeCli, AtAConstantFeedTheWatchedStreamIsVeproRunFeed) {
+  const std::string vbin = assemble("prog", kProgram);
+  const std::string address = serve("--listen 127.0.0.1:0 --servo-hz 0");
+  for (const std::string feed : {"0.37", "0.05"}) {
+    ASSERT_EQ(vepro("feed " + address + " " + feed), 0) << slurp(dir_ / "err.txt");
+    EXPECT_EQ(slurp(dir_ / "out.txt"), "feed " + feed + "0\n");
+    fs::remove(dir_ / "watch.rc");
+    start_watch(address, "watched.csv");
+    ASSERT_EQ(vepro("upload " + address + " " + vbin), 0) << slurp(dir_ / "err.txt");
+    EXPECT_EQ(watch_rc(), "0\n") << slurp(dir_ / "watch.err");
+    ASSERT_EQ(vepro("run " + vbin + " --feed " + feed + " -o " + path("run.csv")), 0) << slurp(dir_ / "err.txt");
+    const std::string csv = slurp(dir_ / "watched.csv");
+    EXPECT_EQ(csv, slurp(dir_ / "run.csv")) << "feed " << feed;
+    EXPECT_GT(std::count(csv.begin(), csv.end(), '\n'), 50);
+  }
 }
 
 TEST_F(ServeCli, ErrorsNameTheFileOrServer) {

@@ -132,6 +132,10 @@ TEST(Messages, RoundTrip) {
   EXPECT_EQ(end.outcome, RunOutcome::kFailed);
   EXPECT_EQ(end.message, "fault");
   EXPECT_EQ(round_trip(Feed{-250}).permille, -250);
+  const auto fs = round_trip(FeedSet{3, 123456789012ull, -700});
+  EXPECT_EQ(fs.run, 3u);
+  EXPECT_EQ(fs.from, 123456789012ull);
+  EXPECT_EQ(fs.permille, -700);
   const auto st = round_trip(Status{ServerState::kRunning, 4, 100, 90, 500, {1, 2, -3}});
   EXPECT_EQ(st.state, ServerState::kRunning);
   EXPECT_EQ(st.sample, 90u);
@@ -142,6 +146,8 @@ TEST(Messages, RoundTrip) {
 TEST(Messages, RefuseBadPayloads) {
   EXPECT_THROW(decode<Feed>(encode(Feed{1001})), ProtocolError);
   EXPECT_THROW(decode<Feed>(bytes({1, 2})), ProtocolError);
+  EXPECT_THROW(decode<FeedSet>(encode(FeedSet{1, 2, -1001})), ProtocolError);
+  EXPECT_THROW(decode<FeedSet>(bytes({1, 0, 0, 0})), ProtocolError);
   EXPECT_THROW(decode<net::Run>(bytes({0})), ProtocolError);
   EXPECT_THROW(decode<Subscribe>(bytes({1, 0, 0, 0})), ProtocolError);
   EXPECT_THROW(decode<UploadChunk>(encode(UploadChunk{2, 0, bytes({1, 2, 3})})), ProtocolError);

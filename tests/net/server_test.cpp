@@ -2,6 +2,7 @@
 #include "net/client.h"
 #include "net/protocol.h"
 #include "net/server.h"
+#include "net/stream.h"
 
 #include <gtest/gtest.h>
 
@@ -209,60 +210,123 @@ TEST(Server, HistoryPolicyRefusesWhatIsNoLongerHeld) {
   EXPECT_EQ(tail.values, std::vector<int64_t>(all.end() - 16 * 5, all.end()));
 }
 
-// The t column of the fake stream is the program's setpoint index, so the watched t column shows the feed.
-std::vector<int64_t> t_column(const Watched& w) {
-  std::vector<int64_t> t;
-  for (size_t i = 0; i < w.values.size(); i += static_cast<size_t>(w.axes) + 4) t.push_back(w.values[i]);
-  return t;
+// What the server must have streamed: the run's rows through the feed interpolator, each row at the feed in
+// effect for it (a FeedSet applies from its `from`).
+std::vector<int64_t> replay(const SetpointTable& program, int32_t initial_feed, const std::vector<FeedSet>& changes, size_t rows) {
+  FeedInterpolator interpolator(std::make_shared<const SetpointTable>(program));
+  std::vector<int64_t> row(program.width()), out;
+  int32_t feed = initial_feed;
+  for (uint64_t k = 0; k < rows; ++k) {
+    for (const FeedSet& c : changes) {
+      if (c.from == k) feed = c.permille;
+    }
+    if (!interpolator.next(feed, row)) break;
+    out.insert(out.end(), row.begin(), row.end());
+  }
+  return out;
 }
 
-TEST(Server, FeedOverrideAndReversalMidRun) {
+std::vector<int64_t> watched_row(const Watched& w, size_t i) {
+  const size_t width = static_cast<size_t>(w.axes) + 4;
+  return {w.values.begin() + static_cast<std::ptrdiff_t>(i * width), w.values.begin() + static_cast<std::ptrdiff_t>((i + 1) * width)};
+}
+
+// Reads on until the last `count` rows are all at the program's first setpoint.
+void watch_until_held_at_start(Client& watcher, Watched& w, const SetpointTable& program, size_t count) {
+  const size_t width = program.width();
+  const auto held = [&] {
+    const size_t rows = w.values.size() / width;
+    if (rows < count) return false;
+    for (size_t i = rows - count; i < rows; ++i) {
+      const auto r = watched_row(w, i);
+      if (!std::equal(r.begin() + 1, r.begin() + 1 + program.axes, program.row(0).begin() + 1)) return false;
+    }
+    return true;
+  };
+  while (!held()) {
+    const Watched more = watch(watcher, w.values.size() / width, 1);
+    ASSERT_FALSE(more.end) << "the run ended instead of stopping at its start";
+    w.values.insert(w.values.end(), more.values.begin(), more.values.end());
+  }
+}
+
+TEST(Server, FeedHoldOverrideAndReversalMidRunAreReproducibleFromWhereTheyTookEffect) {
   Serving s(options(4000));
+  Client operator_panel(s.address(), "");
+  const FeedSet hold = operator_panel.feed(0);  // the run starts held
+  EXPECT_EQ(hold.run, 0u);
   Client watcher(s.address(), "");
   watcher.subscribe(0, 0);
   wait_subscribed_then_run(s.address(), "FAKE 2000 3");
-  Client operator_panel(s.address(), "");
-
-  Watched w = watch(watcher, 0, 300);
-  operator_panel.feed(-1000);
-  EXPECT_EQ(operator_panel.status().feed, -1000);
-  // Read until the path is seen going backwards, then go forward at half feed to the end.
-  std::vector<int64_t> t;
-  while (true) {
-    Watched more = watch(watcher, w.values.size() / 7, 20);
-    w.values.insert(w.values.end(), more.values.begin(), more.values.end());
-    t = t_column(w);
-    if (t.size() >= 2 && t[t.size() - 1] < t[t.size() - 2]) break;
-  }
-  operator_panel.feed(500);
-  const Watched rest = watch(watcher, w.values.size() / 7);
-  w.values.insert(w.values.end(), rest.values.begin(), rest.values.end());
-  t = t_column(w);
-
   const auto program = FakeRunner::expected(2000, 3);
-  bool backwards = false, held = false;
-  for (size_t i = 1; i < t.size(); ++i) {
-    const int64_t step = t[i] - t[i - 1];
-    ASSERT_TRUE(step >= -1 && step <= 1) << "tick " << i << " jumps from " << t[i - 1] << " to " << t[i];
-    backwards |= step == -1;
-    held |= step == 0;
+
+  Watched w = watch(watcher, 0, 50);
+  std::vector<FeedSet> changes;
+  // Slowly forwards (the end is 5 s away), back at 0.7 until the axes stand at the start, then full feed to the end.
+  changes.push_back(operator_panel.feed(100));
+  {
+    const Watched more = watch(watcher, w.values.size() / 7, changes.back().from + 300 - w.values.size() / 7);
+    w.values.insert(w.values.end(), more.values.begin(), more.values.end());
   }
-  EXPECT_TRUE(backwards);
-  EXPECT_TRUE(held);  // half feed holds each setpoint for two ticks
-  EXPECT_EQ(t.front(), 0);
-  EXPECT_EQ(t.back(), 1999);
-  // Every emitted row is the program's row at that index.
-  for (size_t i = 0; i < t.size(); ++i) {
-    const auto row = program.row(static_cast<size_t>(t[i]));
-    ASSERT_TRUE(std::equal(row.begin(), row.end(), w.values.begin() + static_cast<std::ptrdiff_t>(i * 7)));
+  changes.push_back(operator_panel.feed(-700));
+  watch_until_held_at_start(watcher, w, program, 20);
+  changes.push_back(operator_panel.feed(1000));
+  const Watched rest = watch(watcher, w.values.size() / 7);
+  ASSERT_TRUE(rest.end);
+  w.values.insert(w.values.end(), rest.values.begin(), rest.values.end());
+
+  const size_t rows = w.values.size() / 7;
+  EXPECT_EQ(rest.end->total, rows);
+  uint64_t previous = 0;
+  for (const FeedSet& c : changes) {
+    EXPECT_EQ(c.run, 1u);
+    EXPECT_GT(c.from, previous);
+    previous = c.from;
   }
+  EXPECT_EQ(w.values, replay(program, 0, changes, rows + 1));
+  // Held at feed 0: every row before the first change is the first setpoint.
+  for (uint64_t i = 0; i < changes[0].from; ++i) ASSERT_EQ(watched_row(w, i), std::vector<int64_t>(program.row(0).begin(), program.row(0).end()));
+  // Going back reached the start and held there: the feed must have been reversed, not stopped.
+  EXPECT_LT(watched_row(w, changes[1].from + 10)[1], watched_row(w, changes[1].from - 1)[1] - 6);
+
   const Status st = operator_panel.status();
   EXPECT_EQ(st.state, ServerState::kFinished);
-  EXPECT_EQ(st.emitted, t.size());
+  EXPECT_EQ(st.emitted, rows);
   EXPECT_EQ(st.sample, 1999u);
-  EXPECT_EQ(st.feed, 500);
+  EXPECT_EQ(st.feed, 1000);
   const auto last = program.row(1999);
   EXPECT_EQ(st.position, std::vector<int64_t>(last.begin() + 1, last.begin() + 4));
+}
+
+TEST(Server, ConstantFeedStreamsTheInterpolatedPath) {
+  Serving s(options(0));
+  Client operator_panel(s.address(), "");
+  operator_panel.feed(370);
+  Client watcher(s.address(), "");
+  watcher.subscribe(0, 0);
+  wait_subscribed_then_run(s.address(), "FAKE 1500 2");
+  const Watched w = watch(watcher);
+  ASSERT_TRUE(w.end);
+  const auto program = FakeRunner::expected(1500, 2);
+  EXPECT_EQ(w.end->total, 1 + (1499 * 1000 + 369) / 370);  // one tick per 0.37 setpoints, the last one clamped
+  EXPECT_EQ(w.values, replay(program, 370, {}, w.end->total));
+}
+
+TEST(Server, UnpacedRunWaitsAtFeedZero) {
+  Serving s(options(0));
+  Client operator_panel(s.address(), "");
+  operator_panel.feed(0);
+  Client watcher(s.address(), "");
+  watcher.subscribe(0, 0);
+  wait_subscribed_then_run(s.address(), "FAKE 500 1");
+  Watched w = watch(watcher, 0, 1);
+  std::this_thread::sleep_for(100ms);
+  EXPECT_EQ(operator_panel.status().emitted, 1u) << "an unpaced run at feed 0 must wait, not repeat its position";
+  const FeedSet go = operator_panel.feed(1000);
+  EXPECT_EQ(go.from, 1u);
+  const Watched rest = watch(watcher, 1);
+  w.values.insert(w.values.end(), rest.values.begin(), rest.values.end());
+  EXPECT_EQ(w.values, FakeRunner::expected(500, 1).values);
 }
 
 TEST(Server, RunFailureReachesTheRequesterAndTheWatchers) {

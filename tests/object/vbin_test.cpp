@@ -13,7 +13,7 @@ using isa::Operand;
 
 Program sample_program() {
   Program p;
-  p.config = {3, 0, 0, 3, 1, 4};
+  p.config = {3, 0, 0, 3, 1, 4, 6};
   p.code_origin = 0x2018;
   p.entry = 0x2018;
   isa::encode({isa::Op::SLI, 0, {}}, p.code);
@@ -49,6 +49,17 @@ TEST(Vbin, HeaderStartsWithMagicAndLittleEndianProbe) {
   EXPECT_EQ(std::to_integer<int>(bytes[15]), 0x01);
 }
 
+TEST(Vbin, OtherFormatVersionsAreRefused) {
+  auto bytes = write(sample_program());
+  bytes[4] = std::byte{1};  // version 1 had no SFZ in CONF
+  uint32_t crc = crc32(view(bytes).first(bytes.size() - 4));
+  for (int k = 0; k < 4; ++k) bytes[bytes.size() - 4 + k] = std::byte{static_cast<unsigned char>(crc >> (8 * k))};
+  auto r = read(bytes);
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().offset, 4u);
+  EXPECT_NE(r.error().reason.find("format version 1, this reader knows version 2"), std::string::npos) << r.error().message();
+}
+
 TEST(Vbin, EveryTruncationIsRefused) {
   auto bytes = write(sample_program());
   for (size_t n = 0; n < bytes.size(); ++n) {
@@ -77,6 +88,7 @@ TEST(Vbin, InconsistentProgramsAreRefusedWithTheReason) {
   } cases[] = {
       {"DIM", [](Program& p) { p.config.dim = 0; }},
       {"WOR", [](Program& p) { p.config.wor = 2; }},
+      {"SFZ 1023 is outside 0..1022", [](Program& p) { p.config.sfz = 1023; }},
       {"no code", [](Program& p) { p.code.clear(); }},
       {"code address 0x201C", [](Program& p) { p.code[1] = 0xFF000000u; }},
       {"entry address", [](Program& p) { p.entry = 0x201C + 4; }},

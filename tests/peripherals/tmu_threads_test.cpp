@@ -15,16 +15,14 @@ TEST(TmuThreads, RoundsHandOverSnapshotsAndResults) {
   for (int k = 1; k <= kAux; ++k)
     threads.emplace_back([&tmu, k] {
       for (;;) {
-        uint64_t seen = tmu.generation();
+        tmu.wait_for_round(k);
         if (tmu.is_shut_down()) return;
-        if (auto round = tmu.take_round(k)) {
-          RegisterFile mine = std::move(*round);
-          mine.set_r(5, mine.r(4) * 10 + k);
-          tmu.tic(k, mine.share());
-          tmu.end_round(k);
-        } else {
-          tmu.wait_change(seen);
-        }
+        auto round = tmu.take_round(k);
+        ASSERT_TRUE(round) << "kernel " << k << " woke without a round";
+        RegisterFile mine = std::move(*round);
+        mine.set_r(5, mine.r(4) * 10 + k);
+        tmu.tic(k, mine.share());
+        tmu.end_round(k);
       }
     });
   for (int round = 0; round < kRounds; ++round) {

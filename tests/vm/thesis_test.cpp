@@ -2,7 +2,9 @@
 // setpoints of Table 5-3, threaded or not.
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <set>
+#include <sstream>
 
 #include "thesis_data.h"
 #include "vm_test_util.h"
@@ -20,10 +22,10 @@ object::Program thesis(const std::string& name) {
   return p;
 }
 
+// No safe-Z option: the programs declare SFZ Zup.
 vm::MachineOptions options(bool threaded) {
   vm::MachineOptions o;
   o.threaded = threaded;
-  o.safe_z_register = 6;  // Zup
   return o;
 }
 
@@ -51,6 +53,27 @@ TEST(Thesis, Table53RunsAndCutsOneCurvePerY) {
   EXPECT_EQ(*cut_y.begin(), 0);
   EXPECT_EQ(*cut_y.rbegin(), 99000);
   EXPECT_GT(rapid, 100u);
+  bool at_zup = false;  // MOV Zup,5: the rapid moves between passes rise to Z = 5 (SFZ Zup)
+  for (size_t i = 0; i < s.size() && !at_zup; ++i) at_zup = s.rapid(i) && s.row(i)[2] == 5;
+  EXPECT_TRUE(at_zup);
+}
+
+// The same over a base curve of 4000 points (the benchmark's rewrite of the listings): the streams agree.
+TEST(Thesis, Table55GivesTheSetpointsOfTable53OnADenseCurve) {
+  auto dense = [](const char* name) {
+    std::ifstream in(std::string(VEPRO_EXAMPLES) + "/thesis/" + name);
+    std::stringstream text;
+    text << in.rdbuf();
+    object::Program p = with_thesis_memory(assemble_or_fail(resized_thesis_source(text.str(), 4000), name), 50, 4000);
+    p.config.sil = 4000;
+    return p;
+  };
+  VmRun sequential = run_program(dense("table5-3.vasm"), options(false));
+  ASSERT_FALSE(sequential.result.fault) << sequential.fault_text();
+  ASSERT_GT(sequential.stream().size(), 100u * 2000);  // the dense curve is used: 1000 points give ~76000
+  VmRun parallel = run_program(dense("table5-5.vasm"), options(true));
+  ASSERT_FALSE(parallel.result.fault) << parallel.fault_text();
+  EXPECT_EQ(parallel.stream(), sequential.stream());
 }
 
 TEST(Thesis, Table55GivesTheSetpointsOfTable53) {

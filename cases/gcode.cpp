@@ -1,0 +1,151 @@
+// Setpoint stream CSV to G-code, streamed row by row: integer counts in, millimetres with enough decimals out.
+#include "gcode.h"
+
+#include "stream_csv.h"
+
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace vepro::cases {
+namespace {
+
+std::vector<std::string_view> split(std::string_view line) {
+  if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+  std::vector<std::string_view> fields;
+  for (std::size_t start = 0;;) {
+    const auto comma = line.find(',', start);
+    fields.push_back(line.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start));
+    if (comma == std::string_view::npos) return fields;
+    start = comma + 1;
+  }
+}
+
+// Where each known column is in the header; every column must be known, so no axis is dropped unseen.
+struct Columns {
+  std::array<std::ptrdiff_t, 3> axis{-1, -1, -1};  // x, y, z
+  std::ptrdiff_t plc = -1, rapid = -1, event = -1;
+  std::size_t count = 0;
+};
+
+Columns read_header(const std::string& line) {
+  Columns c;
+  const auto names = split(line);
+  c.count = names.size();
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    const std::string_view n = names[i];
+    if (n == "t") continue;
+    std::ptrdiff_t* slot = n == "x" ? &c.axis[0] : n == "y" ? &c.axis[1] : n == "z" ? &c.axis[2]
+                         : n == "plc" ? &c.plc : n == "rapid" ? &c.rapid : n == "event" ? &c.event : nullptr;
+    if (!slot) throw StreamCsvError(1, "column '" + std::string(n) + "': only the axes x, y, z (and t, plc, rapid, event) can be exported");
+    if (*slot >= 0) throw StreamCsvError(1, "column '" + std::string(n) + "' appears twice");
+    *slot = static_cast<std::ptrdiff_t>(i);
+  }
+  using Required = std::pair<std::ptrdiff_t, const char*>;
+  for (auto [slot, name] : {Required{c.axis[0], "x"}, Required{c.axis[1], "y"}, Required{c.rapid, "rapid"}})
+    if (slot < 0) throw StreamCsvError(1, std::string("header has no '") + name + "' column");
+  return c;
+}
+
+std::int64_t integer(std::string_view field, const char* column, std::size_t line, std::int64_t lo, std::int64_t hi) {
+  std::int64_t v = 0;
+  const auto r = std::from_chars(field.data(), field.data() + field.size(), v);
+  if (r.ec != std::errc() || r.ptr != field.data() + field.size() || v < lo || v > hi)
+    throw StreamCsvError(line, std::string("column ") + column + ": '" + std::string(field) + "' is not an integer in " +
+                                   std::to_string(lo) + ".." + std::to_string(hi));
+  return v;
+}
+
+class Writer {
+ public:
+  Writer(std::ostream& out, const GcodeOptions& o) : out_(out), cpm_(o.counts_per_mm), decimals_(gcode_decimals(o.counts_per_mm)) {}
+
+  // One G0/G1 line to the point, the axes that changed only (all of them on the first line).
+  void move(bool rapid, const std::array<std::int64_t, 3>& p, bool has_z) {
+    std::string line = rapid ? "G0" : "G1";
+    static constexpr char kLetter[3] = {'X', 'Y', 'Z'};
+    for (int a = 0; a < (has_z ? 3 : 2); ++a)
+      if (!last_ || (*last_)[a] != p[a]) line += std::string(" ") + kLetter[a] + mm(p[a]);
+    out_ << line << '\n';
+    last_ = p;
+  }
+  bool moves_to(const std::array<std::int64_t, 3>& p) const { return !last_ || *last_ != p; }
+
+ private:
+  // counts / cpm with trailing zeros removed: 12.5, 7, -0.001.
+  std::string mm(std::int64_t counts) const {
+    char text[64];
+    std::snprintf(text, sizeof text, "%.*f", decimals_, static_cast<double>(counts) / cpm_);
+    std::string s = text;
+    if (s.find('.') != std::string::npos) {
+      s.erase(s.find_last_not_of('0') + 1);
+      if (s.back() == '.') s.pop_back();
+    }
+    return s == "-0" ? "0" : s;
+  }
+
+  std::ostream& out_;
+  double cpm_;
+  int decimals_;
+  std::optional<std::array<std::int64_t, 3>> last_;
+};
+
+}  // namespace
+
+int gcode_decimals(double counts_per_mm) {
+  if (!(counts_per_mm >= 1 && counts_per_mm <= 1e9))
+    throw std::invalid_argument("counts per mm must be in 1..1e9, got " + std::to_string(counts_per_mm));
+  const double digits = std::log10(counts_per_mm);
+  const double whole = std::round(digits);
+  if (std::pow(10.0, whole) == counts_per_mm) return static_cast<int>(whole);
+  return static_cast<int>(std::ceil(digits)) + 1;
+}
+
+void write_gcode(std::istream& in, std::ostream& out, const GcodeOptions& options) {
+  if (!(options.feed_mm_per_min > 0 && std::isfinite(options.feed_mm_per_min)))
+    throw std::invalid_argument("feed must be a positive number of mm/min");
+  Writer writer(out, options);
+  std::string line;
+  if (!std::getline(in, line)) throw StreamCsvError(1, "empty file: expected a header t,x,y,z,...,plc,rapid");
+  const Columns columns = read_header(line);
+  const bool has_z = columns.axis[2] >= 0;
+  char feed[64];
+  std::snprintf(feed, sizeof feed, "F%g", options.feed_mm_per_min);
+  out << "(VEPRO setpoint stream, " << options.counts_per_mm << " counts/mm: G0 rapid, G1 cutting moves)\n"
+      << "G17 G21 G90 G94\n" << feed << '\n';
+  std::optional<std::int64_t> plc;
+  std::size_t number = 1, setpoints = 0;
+  while (std::getline(in, line)) {
+    ++number;
+    if (line.empty() || line == "\r") continue;
+    const auto fields = split(line);
+    if (fields.size() != columns.count)
+      throw StreamCsvError(number, "expected " + std::to_string(columns.count) + " fields, found " + std::to_string(fields.size()));
+    const auto field = [&](std::ptrdiff_t c) { return fields[static_cast<std::size_t>(c)]; };
+    std::array<std::int64_t, 3> p{0, 0, 0};
+    static constexpr const char* kName[3] = {"x", "y", "z"};
+    for (int a = 0; a < (has_z ? 3 : 2); ++a) p[a] = integer(field(columns.axis[a]), kName[a], number, INT32_MIN, INT32_MAX);
+    const bool rapid = integer(field(columns.rapid), "rapid", number, 0, 1) == 1;
+    if (columns.plc >= 0) {
+      const std::int64_t word = integer(field(columns.plc), "plc", number, 0, UINT32_MAX);
+      if (word != plc.value_or(0)) out << "(PLC " << word << ")\n";
+      plc = word;
+    }
+    // The first setpoint is where the tool is when the stream starts: a positioning move, not a cut.
+    if (writer.moves_to(p)) writer.move(rapid || setpoints == 0, p, has_z);
+    if (columns.event >= 0 && !field(columns.event).empty())
+      out << "(EVENT " << integer(field(columns.event), "event", number, INT32_MIN, INT32_MAX) << ")\n";
+    ++setpoints;
+  }
+  if (setpoints == 0) throw StreamCsvError(number, "the stream has no setpoints");
+  out << "M2\n";
+}
+
+}  // namespace vepro::cases

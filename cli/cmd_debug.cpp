@@ -1,0 +1,118 @@
+// `vepro debug`: the step-through debugger, interactive (line editing, history) or from a script (diff-able).
+#include "command.h"
+
+#include <unistd.h>
+
+#include <atomic>
+#include <csignal>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <iterator>
+
+#include "debugger/commands.h"
+#include "debugger/line_reader.h"
+#include "object/vbin.h"
+
+namespace vepro::cli {
+namespace {
+
+struct DebugOptions {
+  std::string input;
+  std::string script;
+  int kernels = 1 + static_cast<int>(isa::kMaxKernel);
+  uint64_t max_steps = 1'000'000'000;
+  std::string safe_z;
+  std::vector<std::string> source_dirs;
+};
+
+std::atomic<bool> interrupted{false};
+extern "C" void on_interrupt(int) { interrupted = true; }
+
+// An empty line repeats the previous command (step, next), as in GDB; Ctrl-C stops a running command.
+void run_interactive(debugger::Debugger& debugger, debugger::Session& session) {
+  std::signal(SIGINT, on_interrupt);
+  session.set_interrupt(&interrupted);
+  debugger::LineReader reader("(vdb) ");
+  std::string previous;
+  while (auto line = reader.read()) {
+    std::string command = line->find_first_not_of(" \t") == std::string::npos ? previous : *line;
+    previous = command;
+    interrupted = false;
+    bool more = debugger.execute(command, std::cout);
+    std::cout.flush();
+    if (!more) break;
+  }
+  session.set_interrupt(nullptr);
+}
+
+int debug(const DebugOptions& o) {
+  auto input_error = [&](const std::string& file, const std::string& what) {
+    std::cerr << "vepro debug: error: " << file << ": " << what << '\n';
+    return kExitInputError;
+  };
+  std::ifstream in(o.input, std::ios::binary);
+  if (!in) return input_error(o.input, "cannot open the object file");
+  std::vector<char> raw{std::istreambuf_iterator<char>(in), {}};
+  std::vector<std::byte> bytes(raw.size());
+  std::memcpy(bytes.data(), raw.data(), raw.size());
+  auto program = object::read(bytes);
+  if (!program) return input_error(o.input, program.error().message());
+
+  debugger::SessionOptions options;
+  options.machine.kernels = o.kernels;
+  options.machine.max_steps = o.max_steps;
+  options.source_dirs = o.source_dirs;
+  options.source_dirs.push_back(std::filesystem::path(o.input).parent_path().string());
+  try {
+    if (!o.safe_z.empty()) options.machine.safe_z_register = debugger::Symbols(*program, {}).register_index(o.safe_z);
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "vepro debug: error: --safe-z: " << e.what() << '\n';
+    return kExitUsage;
+  }
+  std::optional<debugger::Session> session;
+  try {
+    session.emplace(std::move(*program), options);
+  } catch (const std::invalid_argument& e) {
+    return input_error(o.input, e.what());
+  }
+  std::ifstream script;
+  if (!o.script.empty()) {
+    script.open(o.script);
+    if (!script) return input_error(o.script, "cannot open the script");
+  }
+  debugger::Debugger debugger(*session);
+  std::cout << debugger::banner(*session);
+  if (script.is_open()) {
+    debugger.run_script(script, std::cout);
+  } else if (isatty(STDIN_FILENO) == 0) {
+    debugger.run_script(std::cin, std::cout);
+  } else {
+    run_interactive(debugger, *session);
+  }
+  return kExitOk;
+}
+
+RegisterCommand reg{45, [](CLI::App& app, int& rc) {
+  static DebugOptions options;
+  auto* sub = app.add_subcommand("debug", "Step through a VEPRO object file (.vbin): breakpoints, watches, backstep, views");
+  sub->add_option("program", options.input, "object file")->required();
+  sub->add_option("--script", options.script, "run the commands of FILE (as does a non-terminal stdin), echoing each");
+  sub->add_option("--kernels", options.kernels, "kernels of the machine, the master included (1..16)")
+      ->check(CLI::Range(1, 16));
+  sub->add_option("--max-steps", options.max_steps, "instruction limit per kernel (0: none)");
+  sub->add_option("--safe-z", options.safe_z, "register (number or DEF name) holding the absolute Z of rapid moves");
+  sub->add_option("--source-dir", options.source_dirs, "where to look for the source files (after the .vbin's folder)");
+  sub->callback([&rc] {
+    try {
+      rc = debug(options);
+    } catch (const std::exception& e) {
+      std::cerr << "vepro debug: error: " << options.input << ": " << e.what() << '\n';
+      rc = kExitInternal;
+    }
+  });
+}};
+
+}  // namespace
+}  // namespace vepro::cli

@@ -1,0 +1,62 @@
+// `vepro gcode`: exports the setpoint stream CSV of `vepro run` as G-code (G0 rapid, G1 cutting moves, mm).
+#include "command.h"
+
+#include "cases/gcode.h"
+#include "cases/stream_csv.h"
+
+#include <fstream>
+#include <iostream>
+
+namespace {
+
+struct GcodeArgs {
+  std::string stream, output;
+  vepro::cases::GcodeOptions options;
+};
+
+int export_gcode(const GcodeArgs& args) {
+  using namespace vepro::cli;
+  std::ifstream in(args.stream, std::ios::binary);
+  if (!in) {
+    std::cerr << "vepro gcode: error: " << args.stream << ": cannot open for reading\n";
+    return kExitInputError;
+  }
+  std::ofstream out(args.output, std::ios::binary);
+  if (!out) {
+    std::cerr << "vepro gcode: error: " << args.output << ": cannot write\n";
+    return kExitInputError;
+  }
+  try {
+    vepro::cases::write_gcode(in, out, args.options);
+  } catch (const vepro::cases::StreamCsvError& e) {
+    std::cerr << "vepro gcode: error: " << args.stream << ":" << e.line << ": " << e.what() << '\n';
+    return kExitInputError;
+  }
+  out.close();
+  if (!out) {
+    std::cerr << "vepro gcode: error: " << args.output << ": cannot write\n";
+    return kExitInputError;
+  }
+  return kExitOk;
+}
+
+vepro::cli::RegisterCommand reg{67, [](CLI::App& app, int& rc) {
+  static GcodeArgs args;
+  auto* sub = app.add_subcommand("gcode", "Export a setpoint stream CSV (of `vepro run`) as G-code: G0 rapid, G1 cutting moves, mm");
+  sub->add_option("stream", args.stream, "setpoint stream CSV (t,x,y,z,plc,rapid,event)")->required();
+  sub->add_option("-o,--output", args.output, "output G-code file (.ngc)")->required();
+  sub->add_option("--cpm", args.options.counts_per_mm, "encoder counts per mm of the stream (the cases: 1000)")
+      ->check(CLI::Range(1.0, 1e9));
+  sub->add_option("--feed", args.options.feed_mm_per_min, "feed rate F of the G1 moves, mm/min (default 1000)")
+      ->check(CLI::PositiveNumber);
+  sub->callback([&rc] {
+    try {
+      rc = export_gcode(args);
+    } catch (const std::exception& e) {  // e.g. out of memory
+      std::cerr << "vepro gcode: error: " << args.stream << ": " << e.what() << '\n';
+      rc = vepro::cli::kExitInputError;
+    }
+  });
+}};
+
+}  // namespace

@@ -1,0 +1,233 @@
+// Run control of a debugging session: the scheduler loop with breakpoints and watches, and undo by replay.
+#include "debugger/session.h"
+
+#include <cstdio>
+#include <functional>
+#include <stdexcept>
+
+namespace vepro::debugger {
+
+struct Session::Goal {
+  std::optional<uint32_t> until;     // stop before the selected kernel executes this code address
+  std::function<bool(int k)> done;   // after an instruction of kernel k: has the command done its work?
+};
+
+Session::Session(object::Program program, SessionOptions options)
+    : program_(std::make_unique<const object::Program>(std::move(program))),
+      options_(std::move(options)),
+      symbols_(*program_, options_.source_dirs),
+      sink_(static_cast<int>(program_->config.dim)),
+      tracer_(symbols_) {
+  rebuild();
+  remember_registers();
+}
+
+void Session::rebuild() {
+  sink_.stream.clear();
+  stepper_ = std::make_unique<Stepper>(*program_, sink_, options_.machine);
+}
+
+void Session::select_kernel(int k) {
+  if (k < 0 || k >= machine().kernel_count())
+    throw std::invalid_argument("kernel " + std::to_string(k) + " does not exist: the machine has kernels 0.." +
+                                std::to_string(machine().kernel_count() - 1));
+  kernel_ = k;
+}
+
+void Session::remember_registers() {
+  previous_.clear();
+  for (int k = 0; k < machine().kernel_count(); ++k) {
+    if (!machine().kernel(k).has_registers()) {
+      previous_.emplace_back(periph::kRegisterCount, 0);
+      continue;
+    }
+    auto r = machine().kernel(k).registers().r_values(0, periph::kRegisterCount);
+    previous_.emplace_back(r.begin(), r.end());
+  }
+}
+
+bool Session::at_resume_point(int k) const {
+  const auto& [steps, upcoming] = resume_[static_cast<size_t>(k)];
+  return stepper_->machine().kernel(k).steps() == steps && stepper_->upcoming(k) == upcoming;
+}
+
+const Breakpoint* Session::breakpoint_at(int k, size_t pc, std::vector<std::string>& notes) {
+  const uint32_t address = machine().code().address(pc);
+  for (Breakpoint& b : breakpoints_) {
+    if (b.address && *b.address != address) continue;
+    if (b.condition) {
+      try {
+        if (!b.condition->evaluate(context(k))) continue;
+      } catch (const std::exception& e) {
+        notes.push_back("breakpoint " + std::to_string(b.id) + ": its condition cannot be evaluated in kernel " +
+                        std::to_string(k) + ": " + e.what());
+      }
+    }
+    ++b.hits;
+    return &b;
+  }
+  return nullptr;
+}
+
+void Session::read_watch(Watch& w) {
+  try {
+    if (const auto* e = std::get_if<Expression>(&w.target)) {
+      w.value = std::to_string(e->evaluate(context(w.kernel)));
+      return;
+    }
+    const CurveName& c = std::get<CurveName>(w.target);
+    const periph::RegisterFile& regs = registers_of(machine(), c.kernel.value_or(w.kernel));
+    if (c.index >= regs.curve_count()) throw std::invalid_argument("C(" + std::to_string(c.index) + ") is beyond NCR");
+    w.value = curve_summary(regs.c(c.index));
+    w.print = curve_fingerprint(regs.c(c.index));
+  } catch (const std::exception& e) {
+    w.value = std::string("(") + e.what() + ")";
+  }
+}
+
+Stop Session::run(Goal& goal) {
+  remember_registers();
+  resume_.clear();
+  for (int k = 0; k < machine().kernel_count(); ++k) resume_.emplace_back(machine().kernel(k).steps(), stepper_->upcoming(k));
+  for (;;) {
+    if (stepper_->finished()) return Stop{Stop::Reason::kEnded, 0, {}};
+    if (interrupt_ && interrupt_->exchange(false)) return Stop{Stop::Reason::kInterrupted, kernel_, {"interrupted"}};
+    bool ran = false;
+    for (int k : stepper_->order(kernel_)) {
+      std::optional<size_t> pc = stepper_->upcoming(k);
+      if (!pc) continue;
+      if (!at_resume_point(k)) {
+        if (goal.until && k == kernel_ && machine().code().address(*pc) == *goal.until)
+          return Stop{Stop::Reason::kUntil, k, {}};
+        std::vector<std::string> notes;
+        if (const Breakpoint* b = breakpoint_at(k, *pc, notes)) {
+          notes.push_back("breakpoint " + std::to_string(b->id) + " (" + b->spec + ") hit by kernel " + std::to_string(k));
+          return Stop{Stop::Reason::kBreakpoint, k, notes};
+        }
+      }
+      if (trace_.is_open()) tracer_.before(machine(), k, *pc, sink_.stream.size());
+      if (!stepper_->try_step(k)) continue;
+      history_.push_back(static_cast<uint8_t>(k));
+      ran = true;
+      if (trace_.is_open()) {
+        std::span<const int32_t> last;
+        if (sink_.stream.size()) last = sink_.stream.row(sink_.stream.size() - 1);
+        trace_ << tracer_.line(machine(), history_.size(), sink_.stream.size(), last) << '\n';
+      }
+      if (machine().kernel(k).fault()) return Stop{Stop::Reason::kFault, k, {}};
+      Stop watched{Stop::Reason::kWatch, k, {}};
+      for (Watch& w : watches_) {
+        std::string before = w.value;
+        uint64_t print = w.print;
+        read_watch(w);
+        if (w.value == before && w.print == print) continue;
+        watched.notes.push_back("watch " + std::to_string(w.id) + " (" + w.spec + " in kernel " + std::to_string(w.kernel) +
+                                "): " + before + " -> " + w.value);
+      }
+      if (!watched.notes.empty()) return watched;
+      if (goal.done && goal.done(k)) return Stop{Stop::Reason::kDone, kernel_, {}};
+      break;
+    }
+    if (!ran) return Stop{Stop::Reason::kStuck, kernel_, {"no kernel can run: kernel " + std::to_string(kernel_) +
+                                                            " waits for a kernel that never gets a round"}};
+  }
+}
+
+Stop Session::step(uint64_t count) {
+  uint64_t left = count;
+  Goal goal{std::nullopt, [&](int k) { return k == kernel_ && --left == 0; }};
+  if (count == 0) return Stop{Stop::Reason::kDone, kernel_, {}};
+  return run(goal);
+}
+
+Stop Session::next(uint64_t count) {
+  if (count == 0) return Stop{Stop::Reason::kDone, kernel_, {}};
+  uint64_t left = count;
+  size_t depth = machine().kernel(kernel_).call_stack().size();
+  Goal goal{std::nullopt, [&](int k) {
+              if (k != kernel_) return false;
+              size_t now = machine().kernel(k).call_stack().size();
+              if (now > depth) return false;  // inside a subroutine the JSR entered
+              depth = now;
+              return --left == 0;
+            }};
+  return run(goal);
+}
+
+Stop Session::resume() {
+  Goal goal;
+  return run(goal);
+}
+
+Stop Session::until(uint32_t address) {
+  if (!machine().code().index_of(address)) {
+    char text[16];
+    std::snprintf(text, sizeof text, "0x%08x", address);
+    throw std::invalid_argument(std::string(text) + " is not the address of an instruction");
+  }
+  Goal goal{address, {}};
+  return run(goal);
+}
+
+uint64_t Session::backstep(uint64_t count) {
+  remember_registers();
+  size_t keep = history_.size();
+  uint64_t undone = 0;
+  while (undone < count && keep > 0)
+    if (history_[--keep] == kernel_) ++undone;
+  if (undone < count) keep = 0;  // fewer instructions than asked: back to the start
+  history_.resize(keep);
+  rebuild();
+  for (uint8_t k : history_)
+    if (!stepper_->try_step(k)) throw std::logic_error("backstep: the replay diverged from the recorded schedule");
+  for (Watch& w : watches_) read_watch(w);
+  if (trace_.is_open()) trace_ << "# backstep: back to instruction " << history_.size() << '\n';
+  return undone;
+}
+
+void Session::restart() {
+  remember_registers();
+  history_.clear();
+  rebuild();
+  for (Watch& w : watches_) read_watch(w);
+  if (trace_.is_open()) trace_ << "# restart\n";
+}
+
+const Breakpoint& Session::add_breakpoint(std::optional<uint32_t> address, std::optional<Expression> condition,
+                                          std::string spec) {
+  if (address && !machine().code().index_of(*address))
+    throw std::invalid_argument(spec + " is not the address of an instruction");
+  breakpoints_.push_back(Breakpoint{next_id_++, address, std::move(condition), std::move(spec), 0});
+  return breakpoints_.back();
+}
+
+const Watch& Session::add_watch(int kernel, std::variant<Expression, CurveName> target, std::string spec) {
+  Watch w{next_id_++, kernel, std::move(target), std::move(spec), "", 0};
+  read_watch(w);
+  watches_.push_back(std::move(w));
+  return watches_.back();
+}
+
+bool Session::remove(int id) {
+  auto erase = [id](auto& list) { return std::erase_if(list, [id](const auto& item) { return item.id == id; }) > 0; };
+  return erase(breakpoints_) || erase(watches_);
+}
+
+void Session::remove_all() {
+  breakpoints_.clear();
+  watches_.clear();
+}
+
+void Session::trace_on(const std::string& path) {
+  trace_off();
+  trace_.open(path, std::ios::trunc);
+  if (!trace_) throw std::invalid_argument("cannot write the trace file " + path);
+  trace_path_ = path;
+}
+
+void Session::trace_off() {
+  if (trace_.is_open()) trace_.close();
+  trace_path_.clear();
+}
+
+}  // namespace vepro::debugger

@@ -1,0 +1,122 @@
+// A debugging session: a program on the debugger's schedule, breakpoints, watches, undo by replay, tracing.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <fstream>
+#include <memory>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "debugger/expression.h"
+#include "debugger/stepper.h"
+#include "debugger/symbols.h"
+#include "debugger/tracer.h"
+
+namespace vepro::debugger {
+
+struct SessionOptions {
+  vm::MachineOptions machine;            // kernels, max_steps, safe-Z register (threaded is ignored)
+  std::vector<std::string> source_dirs;  // where to look for the source files of the line table
+};
+
+struct Breakpoint {
+  int id = 0;
+  std::optional<uint32_t> address;       // none: a condition checked before every instruction
+  std::optional<Expression> condition;   // evaluated in the kernel about to execute
+  std::string spec;                      // as typed, for the list
+  uint64_t hits = 0;
+};
+
+struct Watch {
+  int id = 0;
+  int kernel = 0;                                // whose registers
+  std::variant<Expression, CurveName> target;    // a value (register, flag, memory word) or a curve register
+  std::string spec;
+  std::string value;                             // as last seen
+  uint64_t print = 0;                            // a curve's fingerprint: a change of values the summary hides
+};
+
+// Why a run command returned, and what to tell the user about it.
+struct Stop {
+  enum class Reason { kDone, kBreakpoint, kWatch, kUntil, kFault, kEnded, kStuck, kInterrupted };
+  Reason reason = Reason::kDone;
+  int kernel = 0;                  // the kernel the stop is about (its next instruction is shown)
+  std::vector<std::string> notes;  // "breakpoint 1 (Loop) hit by kernel 0", "watch 2 K2 Y: 0 -> 1000", ...
+};
+
+class Session {
+ public:
+  Session(object::Program program, SessionOptions options);
+
+  const object::Program& program() const { return *program_; }
+  const Symbols& symbols() const { return symbols_; }
+  vm::Machine& machine() { return stepper_->machine(); }
+  Stepper& stepper() { return *stepper_; }
+  const periph::SetpointBlock& output() const { return sink_.stream; }
+  uint64_t executed() const { return history_.size(); }  // instructions of every kernel since the start
+  bool ended() { return stepper_->finished(); }
+
+  int kernel() const { return kernel_; }
+  void select_kernel(int k);  // throws std::invalid_argument beyond the machine's kernels
+  EvalContext context(int kernel) { return {machine(), symbols_, kernel}; }
+  EvalContext context() { return context(kernel_); }
+
+  // Run commands; the selected kernel is the one stepped (the others run while it cannot).
+  Stop step(uint64_t count);
+  Stop next(uint64_t count);  // as step, but a JSR runs to its return
+  Stop resume();              // `continue`
+  Stop until(uint32_t address);
+  // Undoes the selected kernel's last `count` instructions (and whatever any kernel did after the first of
+  // them) by replaying the rest from the start. Returns how many of its instructions were undone.
+  uint64_t backstep(uint64_t count);
+  void restart();
+
+  // Throws std::invalid_argument when the spec is not an instruction address or the expression is wrong.
+  const Breakpoint& add_breakpoint(std::optional<uint32_t> address, std::optional<Expression> condition, std::string spec);
+  const Watch& add_watch(int kernel, std::variant<Expression, CurveName> target, std::string spec);
+  bool remove(int id);
+  void remove_all();
+  const std::vector<Breakpoint>& breakpoints() const { return breakpoints_; }
+  const std::vector<Watch>& watches() const { return watches_; }
+
+  // Throws std::invalid_argument when the file cannot be written.
+  void trace_on(const std::string& path);
+  void trace_off();
+  const std::string& trace_path() const { return trace_path_; }
+
+  // Kernel k's R registers at the previous stop, to mark what the last command changed.
+  const std::vector<int32_t>& previous_registers(int k) const { return previous_[static_cast<size_t>(k)]; }
+  // Polled by run commands (Ctrl-C in the interactive mode).
+  void set_interrupt(std::atomic<bool>* flag) { interrupt_ = flag; }
+
+ private:
+  void read_watch(Watch& watch);
+  struct Goal;
+  Stop run(Goal& goal);
+  void rebuild();
+  void remember_registers();
+  bool at_resume_point(int k) const;
+  const Breakpoint* breakpoint_at(int k, size_t pc, std::vector<std::string>& notes);
+
+  std::unique_ptr<const object::Program> program_;  // stable address: Symbols refer to it
+  SessionOptions options_;
+  Symbols symbols_;
+  periph::MemorySink sink_;
+  std::unique_ptr<Stepper> stepper_;
+  std::vector<uint8_t> history_;  // the kernel of every executed instruction, in order
+  int kernel_ = 0;
+  std::vector<Breakpoint> breakpoints_;
+  std::vector<Watch> watches_;
+  int next_id_ = 1;
+  std::vector<std::vector<int32_t>> previous_;
+  std::vector<std::pair<uint64_t, std::optional<size_t>>> resume_;  // each kernel's (steps, upcoming) at the run's start
+  std::ofstream trace_;
+  std::string trace_path_;
+  Tracer tracer_;
+  std::atomic<bool>* interrupt_ = nullptr;
+};
+
+}  // namespace vepro::debugger

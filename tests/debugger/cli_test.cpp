@@ -1,0 +1,170 @@
+// `vepro debug` and `vepro run --trace` as a user runs them: a script file, a pipe, and a person typing at a
+// pseudo-terminal (line editing, history recall), each checked against what the session must print.
+#include <gtest/gtest.h>
+
+#include <fcntl.h>
+#include <poll.h>
+#include <pty.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+
+#include "debugger/tracer.h"
+#include "object/vbin.h"
+#include "programs.h"
+
+using namespace vepro;
+using namespace vepro::debugger::testing;
+
+namespace {
+
+const std::string kWork = ::testing::TempDir() + "vepro_debugger_cli/";
+
+// The frozen Table 5-5 with the thesis data, as a .vbin file.
+std::string thesis_vbin() {
+  std::filesystem::create_directories(kWork);
+  const std::string path = kWork + "table5-5.vbin";
+  std::vector<std::byte> bytes = object::write(program("table5-5"));
+  std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  return path;
+}
+
+// Runs a shell command; its stdout, and the exit status in `status`.
+std::string run(const std::string& command, int& status) {
+  FILE* pipe = popen(command.c_str(), "r");
+  EXPECT_NE(pipe, nullptr);
+  std::string out;
+  char buf[4096];
+  for (size_t n; (n = fread(buf, 1, sizeof buf, pipe)) > 0;) out.append(buf, n);
+  status = pclose(pipe);
+  return out;
+}
+
+TEST(DebugCli, ScriptFileAndPipeGiveTheExpectedTranscript) {
+  const std::string vbin = thesis_vbin();
+  const std::string expected = read_text(kScripts + "/thesis.expected");
+  const std::string debug = std::string(VEPRO) + " debug " + vbin + " --source-dir " + kPrograms;
+  int status = -1;
+  EXPECT_EQ(run("cd " + kWork + " && " + debug + " --script " + kScripts + "/thesis.dbg", status), expected);
+  EXPECT_EQ(status, 0);
+  EXPECT_EQ(run("cd " + kWork + " && " + debug + " < " + kScripts + "/thesis.dbg", status), expected);
+  EXPECT_EQ(status, 0);
+}
+
+TEST(DebugCli, UnreadableInputIsAnInputError) {
+  int status = -1;
+  run(std::string(VEPRO) + " debug /nonexistent.vbin 2>/dev/null", status);
+  EXPECT_EQ(WEXITSTATUS(status), 1);
+  run(std::string(VEPRO) + " debug " + thesis_vbin() + " --script /nonexistent.dbg 2>/dev/null", status);
+  EXPECT_EQ(WEXITSTATUS(status), 1);
+}
+
+TEST(RunCli, TraceIsTheDebuggersAndTheStreamIsUnchanged) {
+  const std::string vbin = thesis_vbin();
+  int status = -1;
+  run(std::string(VEPRO) + " run " + vbin + " -o " + kWork + "plain.csv 2>/dev/null", status);
+  ASSERT_EQ(status, 0);
+  run(std::string(VEPRO) + " run " + vbin + " -o " + kWork + "traced.csv --trace " + kWork + "run-trace.txt 2>/dev/null", status);
+  ASSERT_EQ(status, 0);
+  EXPECT_EQ(read_text(kWork + "traced.csv"), read_text(kWork + "plain.csv"));
+  std::ostringstream trace;
+  periph::MemorySink sink(3);
+  debugger::run_traced(program("table5-5"), sink, {}, trace);
+  EXPECT_EQ(read_text(kWork + "run-trace.txt"), trace.str());
+  run(std::string(VEPRO) + " run " + vbin + " -o " + kWork + "x.csv --trace /nonexistent/dir/t.txt 2>/dev/null", status);
+  EXPECT_EQ(WEXITSTATUS(status), 1);
+}
+
+// A terminal with `vepro debug` in it: type keys, read what the screen shows.
+class Terminal {
+ public:
+  explicit Terminal(const std::string& vbin) {
+    pid_ = forkpty(&fd_, nullptr, nullptr, nullptr);
+    if (pid_ == 0) {
+      setenv("TERM", "xterm", 1);
+      execl(VEPRO, "vepro", "debug", vbin.c_str(), "--source-dir", kPrograms.c_str(), static_cast<char*>(nullptr));
+      _exit(127);
+    }
+  }
+  ~Terminal() {
+    if (pid_ > 0 && !exited_) {
+      kill(pid_, SIGKILL);
+      waitpid(pid_, nullptr, 0);
+    }
+    if (fd_ >= 0) close(fd_);
+  }
+  bool started() const { return pid_ > 0; }
+  void type(const std::string& keys) { ASSERT_EQ(write(fd_, keys.data(), keys.size()), static_cast<ssize_t>(keys.size())); }
+  // Reads until `text` has appeared on the screen since the last call; false if the program stops first. The
+  // generous limit only keeps a broken build from hanging the suite.
+  bool wait_for(const std::string& text) {
+    auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+    while (screen_.find(text, seen_) == std::string::npos) {
+      if (std::chrono::steady_clock::now() > give_up) return false;
+      pollfd p{fd_, POLLIN, 0};
+      if (poll(&p, 1, 200) <= 0) continue;
+      char buf[4096];
+      ssize_t n = read(fd_, buf, sizeof buf);
+      if (n <= 0) return false;
+      screen_.append(buf, static_cast<size_t>(n));
+    }
+    seen_ = screen_.find(text, seen_) + text.size();
+    return true;
+  }
+  int exit_status() {
+    int status = -1;
+    waitpid(pid_, &status, 0);
+    exited_ = true;
+    return status;
+  }
+  const std::string& screen() const { return screen_; }
+
+ private:
+  int fd_ = -1;
+  pid_t pid_ = -1;
+  bool exited_ = false;
+  std::string screen_;
+  size_t seen_ = 0;
+};
+
+TEST(DebugCli, APersonTypesASessionAtATerminal) {
+  Terminal t(thesis_vbin());
+  ASSERT_TRUE(t.started());
+  ASSERT_TRUE(t.wait_for("(vdb) ")) << t.screen();
+  // A typo mended with backspace: "brek" -> "bre" -> "break ...".
+  t.type("brek\x7f" "ak table5-5.vasm:94\r");
+  ASSERT_TRUE(t.wait_for("breakpoint 1 at 0x")) << t.screen();
+  t.type("continue\r");
+  ASSERT_TRUE(t.wait_for("breakpoint 1 (table5-5.vasm:94) hit by kernel 2")) << t.screen();
+  t.type("kernel 2\r");
+  ASSERT_TRUE(t.wait_for("kernel 2 at")) << t.screen();
+  t.type("watch Y\r");
+  ASSERT_TRUE(t.wait_for("watch 2: Y in kernel 2 = ")) << t.screen();
+  t.type("step 3\r");  // ADD Y,DeltaY*2 is three instructions: R(0) := DeltaY, R(0) *= 2, Y += R(0)
+  ASSERT_TRUE(t.wait_for("watch 2 (Y in kernel 2): 0 -> 2000")) << t.screen();
+  t.type("delete 2\r");
+  ASSERT_TRUE(t.wait_for("deleted 2")) << t.screen();
+  // Up-arrow twice recalls "step 3" from the history: the three instructions of `MOV r,K0.C(1.1),i-2`.
+  t.type("\x1b[A\x1b[A\r");
+  ASSERT_TRUE(t.wait_for("GCO C(2),r")) << t.screen();
+  t.type("step\r");
+  ASSERT_TRUE(t.wait_for("TIC 2")) << t.screen();
+  t.type("curve C(0)\r");
+  ASSERT_TRUE(t.wait_for("C(0) of kernel 2: x,z ")) << t.screen();
+  t.type("backstep\r");
+  ASSERT_TRUE(t.wait_for("undid 1 instruction of kernel 2")) << t.screen();
+  t.type("curve C(0)\r");
+  ASSERT_TRUE(t.wait_for("C(0) of kernel 2: empty")) << t.screen();
+  // An empty line repeats the last command.
+  t.type("\r");
+  ASSERT_TRUE(t.wait_for("C(0) of kernel 2: empty")) << t.screen();
+  t.type("regs\r");
+  ASSERT_TRUE(t.wait_for("LI=1 OE=1")) << t.screen();
+  t.type("quit\r");
+  EXPECT_EQ(t.exit_status(), 0) << t.screen();
+}
+
+}  // namespace
