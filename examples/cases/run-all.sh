@@ -130,7 +130,7 @@ for name in "${cases[@]}"; do
     *) finishing_layout "$name" "$dir" "$data" ;;
   esac
   "$vepro" asm "$program" -I "$dir" -o "$dir/$name.vbin" -l "$dir/$name.lst"
-  "$vepro" run "$dir/$name.vbin" -o "$dir/stream.csv" --safe-z Zup --kernels 1
+  "$vepro" run "$dir/$name.vbin" -o "$dir/stream.csv" --kernels 1
   "$vepro" plot "$dir/stream.csv" -o "$dir/$name" --png
 
   # The raw stream the image is measured against: every setpoint as three little-endian int32 (x, y, z).

@@ -20,3 +20,10 @@ target_compile_definitions(vepro_cases_linuxcnc_tests PRIVATE VEPRO_EXECUTABLE="
 add_dependencies(vepro_cases_linuxcnc_tests vepro vepro_gen_cases)
 # Each test runs the batch driver on one case (about 30 s on the loaded machine): slow.
 gtest_discover_tests(vepro_cases_linuxcnc_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS slow TIMEOUT 300)
+
+# The `hal` stream through LinuxCNC HAL (streamer -> sampler at 1 kHz under halrun, as an unprivileged user): every
+# sample back once and unchanged. About 5 s of it is the 1 kHz replay; slow because it needs halrun. Exit 77: skipped.
+add_test(NAME LinuxCnc.HalReplay
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hal_replay.sh $<TARGET_FILE:vepro> ${CMAKE_CURRENT_BINARY_DIR}/hal_replay)
+set_tests_properties(LinuxCnc.HalReplay PROPERTIES LABELS slow SKIP_RETURN_CODE 77 TIMEOUT 300
+                     RESOURCE_LOCK linuxcnc_hal)
