@@ -413,9 +413,29 @@ std::vector<Event> intersections(const std::vector<RawLoop>& loops) {
   return events;
 }
 
+struct Box {
+  Point lo, hi;
+};
+Box box_of(const std::vector<Point>& pts) {
+  Box b{pts[0], pts[0]};
+  for (Point p : pts)
+    b.lo = {std::min(b.lo.x, p.x), std::min(b.lo.y, p.y)}, b.hi = {std::max(b.hi.x, p.x), std::max(b.hi.y, p.y)};
+  return b;
+}
+
+// Could an offset of open set `open` at distance r come within r of `closed`? Only where the two sets' bounding
+// boxes lie within 2r of each other.
+bool within_two_radii(const BaseSet& open, const BaseSet& closed, double r) {
+  const Box a = box_of(open.points), b = box_of(closed.points);
+  return a.lo.x - 2 * r <= b.hi.x && b.lo.x <= a.hi.x + 2 * r && a.lo.y - 2 * r <= b.hi.y && b.lo.y <= a.hi.y + 2 * r;
+}
+
 // A closed set that crosses neither itself nor another closed set has the material region on one side all
 // along, and only the raw loop on the requested side can yield curves on that side (a valid offset point is
-// reached from its base point without crossing a base curve). Skipping the other halves the work.
+// reached from its base point without crossing a base curve). Skipping the other halves the work. An open
+// set's offsets, though, also run on the other side of M, where the closed set's other raw loop is what trims
+// them (a path passing 15 counts outside a quadrilateral at r = -37 kept a corner there): a closed set that
+// an open set's offsets can reach keeps both sides.
 std::vector<Sides> sides_needed(const std::vector<BaseSet>& sets, const SegmentGrid& grid, double radius) {
   std::vector<RawLoop> closed;
   std::vector<std::size_t> index;
@@ -428,8 +448,11 @@ std::vector<Sides> sides_needed(const std::vector<BaseSet>& sets, const SegmentG
   for (const Event& e : intersections(closed)) crossed[e.port[0].loop] = crossed[e.port[1].loop] = true;
   std::vector<Sides> sides(sets.size(), kBothSides);
   for (std::size_t c = 0; c < closed.size(); ++c) {
-    if (crossed[c]) continue;
     const BaseSet& set = sets[index[c]];
+    const bool reached_by_open = std::any_of(sets.begin(), sets.end(), [&](const BaseSet& other) {
+      return !other.closed && other.points.size() >= 2 && within_two_radii(other, set, std::abs(radius));
+    });
+    if (crossed[c] || reached_by_open) continue;
     // Material lies left of the set when its inside (counter-clockwise) or its outside (clockwise) is
     // material, which the other sets decide by parity at any of its points.
     const bool left_is_material =

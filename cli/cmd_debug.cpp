@@ -90,8 +90,10 @@ int debug(const DebugOptions& o) {
     debugger.run_script(std::cin, std::cout);
   } else {
     run_interactive(debugger, *session);
+    return kExitOk;
   }
-  return kExitOk;
+  // A script runs to its end whatever fails; automation still learns that some command was refused.
+  return debugger.errors() == 0 ? kExitOk : kExitInputError;
 }
 
 RegisterCommand reg{45, [](CLI::App& app, int& rc) {

@@ -114,12 +114,14 @@ bool Debugger::execute(const std::string& line, std::ostream& out) {
   auto it = std::find_if(table().begin(), table().end(), [&](const Command& c) { return c.name == name || c.alias == name; });
   if (it == table().end()) {
     out << "error: unknown command '" << name << "' (help lists them)\n";
+    ++errors_;
     return true;
   }
   try {
     (this->*it->run)(args, out);
   } catch (const std::exception& e) {  // a bad argument, a fault reading memory, a number out of range
     out << "error: " << it->name << ": " << e.what() << '\n';
+    ++errors_;
   }
   return !quitting_;
 }

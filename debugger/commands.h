@@ -24,6 +24,8 @@ class Debugger {
   // Batch mode: every non-blank line of `in`, echoed after the prompt "(vdb) " so that the transcript reads like
   // the session a person would see; stops at `quit`.
   void run_script(std::istream& in, std::ostream& out);
+  // Commands refused so far (unknown, bad arguments): batch mode's exit status reports them.
+  size_t errors() const { return errors_; }
 
   struct Command {
     std::string_view name;
@@ -57,6 +59,7 @@ class Debugger {
   void quit(const std::string& args, std::ostream& out);
 
   static const std::vector<Command>& table();
+  size_t errors_ = 0;
   void report(const Stop& stop, std::ostream& out);
   uint32_t location(const std::string& spec) const;
 

@@ -23,14 +23,19 @@ mkdir -p "$work_root"
 work=$(mktemp -d "$work_root/hal_replay.XXXXXX")
 chmod 0777 "$work"  # the HAL user writes the sampled rows and rtapi_app's FIFO (in HOME) here
 # Every HAL command runs as the HAL user with HOME in the work dir, where rtapi_app binds $HOME/.rtapi_fifo.
-hal() { "${as_hal_user[@]}" env HOME="$work" "$@"; }
-# halrun -U stops rtapi_app and frees HAL's shared memory; a killed halrun leaves both behind.
-cleanup() { timeout -k 5 30 "${as_hal_user[@]}" env HOME="$work" halrun -U >/dev/null 2>&1 || true; rm -rf "$work"; }
+as_hal_user+=(env HOME="$work")
+hal_started=false
+# halrun -U stops rtapi_app and frees HAL's shared memory, which a killed halrun leaves behind; only after our own
+# halrun, never someone else's session.
+cleanup() {
+  if $hal_started; then timeout -k 5 30 "${as_hal_user[@]}" halrun -U >/dev/null 2>&1 || true; fi
+  rm -rf "$work"
+}
 trap cleanup EXIT
 
 # HAL keeps one instance per machine (fixed shared-memory keys): a live rtapi_app of someone else is not ours to stop.
 others=$( (ps -C rtapi_app -o pid=,stat= || true) | awk '$2 !~ /^Z/ { printf "%s ", $1 }')  # zombies hold nothing
-[[ -z $others ]] || skip_test "another LinuxCNC HAL session is running (rtapi_app pid $others; a leftover one is stopped by `halrun -U` as its user)"
+[[ -z $others ]] || skip_test "another LinuxCNC HAL session is running (rtapi_app pid $others; a leftover one is stopped by halrun -U as its user)"
 
 "$vepro" asm "$source_dir/hal_replay.vasm" -o "$work/replay.vbin" || fail "vepro asm failed"
 "$vepro" run "$work/replay.vbin" -o "$work/input.txt" --format hal 2>"$work/run.log" || fail "vepro run failed: $(cat "$work/run.log")"
@@ -72,7 +77,8 @@ EOF
 limit=$(( rows / 1000 * 4 + 60 ))
 start_time=$SECONDS
 status=0
-timeout -k 10 "$limit" "${as_hal_user[@]}" env HOME="$work" halrun -f "$work/replay.hal" \
+hal_started=true
+timeout -k 10 "$limit" "${as_hal_user[@]}" halrun -f "$work/replay.hal" \
   </dev/null >"$work/halrun.log" 2>&1 || status=$?
 elapsed=$(( SECONDS - start_time ))
 if (( status == 124 || status == 137 )); then

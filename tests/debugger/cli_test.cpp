@@ -54,6 +54,15 @@ TEST(DebugCli, ScriptFileAndPipeGiveTheExpectedTranscript) {
   EXPECT_EQ(status, 0);
 }
 
+TEST(DebugCli, AScriptRunsOnPastARefusedCommandAndExitsWithAnInputError) {
+  int status = -1;
+  const std::string transcript =
+      run("printf 'bogus\\nstep 3\\n' | " + std::string(VEPRO) + " debug " + thesis_vbin() + " 2>/dev/null", status);
+  EXPECT_NE(transcript.find("error: unknown command 'bogus'"), std::string::npos) << transcript;
+  EXPECT_NE(transcript.find("(vdb) step 3"), std::string::npos) << transcript;
+  EXPECT_EQ(WEXITSTATUS(status), 1);
+}
+
 TEST(DebugCli, UnreadableInputIsAnInputError) {
   int status = -1;
   run(std::string(VEPRO) + " debug /nonexistent.vbin 2>/dev/null", status);
