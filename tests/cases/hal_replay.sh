@@ -81,6 +81,10 @@ hal_started=true
 timeout -k 10 "$limit" "${as_hal_user[@]}" halrun -f "$work/replay.hal" \
   </dev/null >"$work/halrun.log" 2>&1 || status=$?
 elapsed=$(( SECONDS - start_time ))
+if grep -q "Realtime already running" "$work/halrun.log"; then
+  hal_started=false  # someone else's session started between the check above and ours: leave it alone
+  skip_test "another LinuxCNC HAL session is running: $(cat "$work/halrun.log")"
+fi
 if (( status == 124 || status == 137 )); then
   fail "no complete replay within $limit s: $(wc -l <"$work/sampled.txt" 2>/dev/null || echo 0) of $rows rows sampled; halrun log:
 $(cat "$work/halrun.log")"
