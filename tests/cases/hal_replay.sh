@@ -4,6 +4,7 @@
 # Usage: hal_replay.sh VEPRO_EXECUTABLE WORK_DIR   (exit 0 pass, 1 fail, 77 skip)
 set -euo pipefail
 
+(( $# == 2 )) || { echo "usage: hal_replay.sh VEPRO_EXECUTABLE WORK_DIR" >&2; exit 2; }
 readonly vepro=$1 work_root=$2
 readonly source_dir=$(cd "$(dirname "$0")" && pwd)
 readonly skip=77
