@@ -62,14 +62,7 @@ RegisterCommand reg{10, [](CLI::App& app, int& rc) {
   sub->add_option("-o,--output", options.output, "object file (default: the source name with .vbin)");
   sub->add_option("-l,--listing", options.listing, "write a listing: address, encoding words, source line");
   sub->add_option("-I,--include", options.include_dirs, "directory searched by INCLUDE, DATAFILE and DY10FILE");
-  sub->callback([&rc] {
-    try {
-      rc = run(options);
-    } catch (const std::exception& e) {
-      std::cerr << "vepro asm: error: " << options.input << ": " << e.what() << '\n';
-      rc = kExitInternal;
-    }
-  });
+  sub->callback(guarded("asm", options.input, rc, [] { return run(options); }));
 }};
 
 }  // namespace

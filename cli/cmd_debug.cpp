@@ -106,14 +106,7 @@ RegisterCommand reg{45, [](CLI::App& app, int& rc) {
   sub->add_option("--max-steps", options.max_steps, "instruction limit per kernel (0: none)");
   sub->add_option("--safe-z", options.safe_z, "register (number or DEF name) holding the absolute Z of rapid moves");
   sub->add_option("--source-dir", options.source_dirs, "where to look for the source files (after the .vbin's folder)");
-  sub->callback([&rc] {
-    try {
-      rc = debug(options);
-    } catch (const std::exception& e) {
-      std::cerr << "vepro debug: error: " << options.input << ": " << e.what() << '\n';
-      rc = kExitInternal;
-    }
-  });
+  sub->callback(guarded("debug", options.input, rc, [] { return debug(options); }));
 }};
 
 }  // namespace

@@ -46,14 +46,7 @@ RegisterCommand reg{20, [](CLI::App& app, int& rc) {
   auto* sub = app.add_subcommand("disasm", "Disassemble an object file (.vbin) into source that reassembles identically");
   sub->add_option("object", options.input, "object file")->required();
   sub->add_option("-o,--output", options.output, "source file to write (default: standard output)");
-  sub->callback([&rc] {
-    try {
-      rc = run(options);
-    } catch (const std::exception& e) {
-      std::cerr << "vepro disasm: error: " << options.input << ": " << e.what() << '\n';
-      rc = kExitInternal;
-    }
-  });
+  sub->callback(guarded("disasm", options.input, rc, [] { return run(options); }));
 }};
 
 }  // namespace

@@ -182,14 +182,7 @@ RegisterCommand reg{40, [](CLI::App& app, int& rc) {
   sub->add_option("--safe-z", options.safe_z, "register (number or DEF name) holding the absolute Z of rapid moves; overrides the program's SFZ declaration");
   sub->add_flag("--serial", options.serial, "run every kernel interleaved on one thread");
   sub->add_option("--trace", options.trace, "write one line per executed instruction with what it changed (single-threaded)");
-  sub->callback([&rc] {
-    try {
-      rc = run(options);
-    } catch (const std::exception& e) {
-      std::cerr << "vepro run: error: " << options.input << ": " << e.what() << '\n';
-      rc = kExitInternal;
-    }
-  });
+  sub->callback(guarded("run", options.input, rc, [] { return run(options); }));
 }};
 
 }  // namespace

@@ -112,14 +112,7 @@ RegisterCommand reg{60, [](CLI::App& app, int& rc) {
   sub->add_option("--max-steps", options.max_steps, "instructions per kernel before a run is stopped (0: no limit)")
       ->capture_default_str();
   sub->add_option("--max-setpoints", options.max_setpoints, "setpoints a run may emit")->capture_default_str();
-  sub->callback([&rc] {
-    try {
-      rc = serve(options);
-    } catch (const std::exception& e) {
-      std::cerr << "vepro serve: error: " << options.server.listen << ": " << e.what() << '\n';
-      rc = kExitInternal;
-    }
-  });
+  sub->callback(guarded("serve", options.server.listen, rc, [] { return serve(options); }));
 }};
 
 }  // namespace

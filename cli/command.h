@@ -3,7 +3,9 @@
 
 #include <CLI/CLI.hpp>
 
+#include <exception>
 #include <functional>
+#include <iostream>
 #include <string>
 #include <vector>
 
@@ -27,6 +29,21 @@ struct Command {
 };
 
 std::vector<Command>& command_registry();
+
+// A subcommand's callback around `body`, which returns the exit code and reports every error it expects. An
+// exception escaping it is a bug in vepro: printed as `vepro <name>: error: <where>: <what>`, exit kExitInternal.
+// `where` (usually the input file option) is read when the callback runs, after parsing.
+template <class Body>
+std::function<void()> guarded(std::string name, const std::string& where, int& exit_code, Body body) {
+  return [name = std::move(name), &where, &exit_code, body] {
+    try {
+      exit_code = body();
+    } catch (const std::exception& e) {
+      std::cerr << "vepro " << name << ": error: " << where << ": " << e.what() << '\n';
+      exit_code = kExitInternal;
+    }
+  };
+}
 
 struct RegisterCommand {
   RegisterCommand(int order, std::function<void(CLI::App&, int&)> add) {
