@@ -1,15 +1,14 @@
 // `vepro debug`: the step-through debugger, interactive (line editing, history) or from a script (diff-able).
 #include "command.h"
+#include "program_file.h"
 
 #include <unistd.h>
 
 #include <atomic>
 #include <csignal>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <iterator>
 
 #include "debugger/commands.h"
 #include "debugger/line_reader.h"
@@ -52,13 +51,8 @@ int debug(const DebugOptions& o) {
     std::cerr << "vepro debug: error: " << file << ": " << what << '\n';
     return kExitInputError;
   };
-  std::ifstream in(o.input, std::ios::binary);
-  if (!in) return input_error(o.input, "cannot open the object file");
-  std::vector<char> raw{std::istreambuf_iterator<char>(in), {}};
-  std::vector<std::byte> bytes(raw.size());
-  std::memcpy(bytes.data(), raw.data(), raw.size());
-  auto program = object::read(bytes);
-  if (!program) return input_error(o.input, program.error().message());
+  std::optional<object::Program> program = load_program("debug", o.input);
+  if (!program) return kExitInputError;
 
   debugger::SessionOptions options;
   options.machine.kernels = o.kernels;
@@ -66,9 +60,9 @@ int debug(const DebugOptions& o) {
   options.source_dirs = o.source_dirs;
   options.source_dirs.push_back(std::filesystem::path(o.input).parent_path().string());
   try {
-    if (!o.safe_z.empty()) options.machine.safe_z_register = debugger::Symbols(*program, {}).register_index(o.safe_z);
+    if (!o.safe_z.empty()) options.machine.safe_z_register = safe_z_register(o.safe_z, *program);
   } catch (const std::invalid_argument& e) {
-    std::cerr << "vepro debug: error: --safe-z: " << e.what() << '\n';
+    std::cerr << "vepro debug: error: " << e.what() << '\n';
     return kExitUsage;
   }
   std::optional<debugger::Session> session;

@@ -1,5 +1,6 @@
 // `vepro disasm`: prints a .vbin object file as source that reassembles to the identical file.
 #include "command.h"
+#include "program_file.h"
 
 #include "assembler/assembler.h"
 #include "assembler/disassembler.h"
@@ -17,16 +18,8 @@ struct DisasmOptions {
 };
 
 int run(const DisasmOptions& o) {
-  auto bytes = assembler::read_whole_file(o.input);
-  if (!bytes) {
-    std::cerr << "vepro disasm: error: " << o.input << ": cannot read the file\n";
-    return kExitInputError;
-  }
-  auto program = object::read(std::as_bytes(std::span(bytes->data(), bytes->size())));
-  if (!program) {
-    std::cerr << "vepro disasm: error: " << o.input << ": " << program.error().message() << '\n';
-    return kExitInputError;
-  }
+  std::optional<object::Program> program = load_program("disasm", o.input);
+  if (!program) return kExitInputError;
   const std::string text = assembler::disassemble(*program);
   if (o.output.empty()) {
     std::cout << text;

@@ -1,15 +1,14 @@
 // `vepro run`: runs a .vbin on the VM and writes its setpoint stream (csv, hal or bin), with a summary.
 #include "command.h"
+#include "program_file.h"
 
 #include <unistd.h>
 
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <fstream>
 #include <iostream>
-#include <iterator>
 
 #include "debugger/tracer.h"
 #include "object/vbin.h"
@@ -67,23 +66,6 @@ int64_t feed_per_mille(double feed) {
   return f;
 }
 
-// --safe-z: a register number or a DEF name of the program (the machine checks the range).
-unsigned safe_z_register(const std::string& spec, const object::Program& program) {
-  for (const object::Symbol& s : program.symbols)
-    if (s.kind == object::SymbolKind::def && s.name == spec) return s.value;
-  std::string digits = spec.rfind("R(", 0) == 0 && spec.back() == ')' ? spec.substr(2, spec.size() - 3) : spec;
-  size_t used = 0;
-  unsigned long r = 0;
-  try {
-    r = std::stoul(digits, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != digits.size())
-    throw std::invalid_argument("--safe-z " + spec + " is neither a register number nor a DEF name of the program");
-  return static_cast<unsigned>(r);
-}
-
 int exit_code_of(const vm::Fault& f) {
   switch (f.kind) {
     case periph::FaultKind::kStepLimit: return kExitStepLimit;
@@ -97,13 +79,8 @@ int run(const RunOptions& o) {
     std::cerr << "vepro run: error: " << file << ": " << what << '\n';
     return kExitInputError;
   };
-  std::ifstream in(o.input, std::ios::binary);
-  if (!in) return input_error(o.input, "cannot open the object file");
-  std::vector<char> raw{std::istreambuf_iterator<char>(in), {}};
-  std::vector<std::byte> bytes(raw.size());
-  std::memcpy(bytes.data(), raw.data(), raw.size());
-  auto program = object::read(bytes);
-  if (!program) return input_error(o.input, program.error().message());
+  std::optional<object::Program> program = load_program("run", o.input);
+  if (!program) return kExitInputError;
 
   periph::StreamFormat format;
   int64_t feed;

@@ -1,0 +1,40 @@
+// Loading the .vbin named on the command line, shared by the subcommands that run or show a program.
+#pragma once
+
+#include <iostream>
+#include <optional>
+#include <span>
+#include <stdexcept>
+#include <string>
+
+#include "assembler/assembler.h"
+#include "debugger/symbols.h"
+#include "object/vbin.h"
+
+namespace vepro::cli {
+
+// The checked program in `path`, or nothing after printing `vepro <command>: error: <path>: <why>`.
+inline std::optional<object::Program> load_program(const char* command, const std::string& path) {
+  const std::optional<std::string> bytes = assembler::read_whole_file(path);
+  if (!bytes) {
+    std::cerr << "vepro " << command << ": error: " << path << ": cannot read the object file\n";
+    return std::nullopt;
+  }
+  auto program = object::read(std::as_bytes(std::span(bytes->data(), bytes->size())));
+  if (!program) {
+    std::cerr << "vepro " << command << ": error: " << path << ": " << program.error().message() << '\n';
+    return std::nullopt;
+  }
+  return std::move(*program);
+}
+
+// --safe-z: a register number, R(i) or a DEF name of the program (the machine checks the range).
+inline unsigned safe_z_register(const std::string& spec, const object::Program& program) {
+  try {
+    return debugger::Symbols(program, {}).register_index(spec);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("--safe-z: ") + e.what());
+  }
+}
+
+}  // namespace vepro::cli
