@@ -1,6 +1,8 @@
 // The `vepro` command: one binary, one subcommand per tool (asm, disasm, run, debug, dy10, offset, ...).
 #include "command.h"
 
+#include "amobs/keep_memory.h"
+
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -16,6 +18,7 @@ std::vector<Command>& command_registry() {
 
 int main(int argc, char** argv) {
   using namespace vepro::cli;
+  vepro::amobs::keep_freed_memory();  // GCOs and offsets reuse their working memory (amobs/keep_memory.h)
   CLI::App app{"vepro: VEPRO motion-command toolchain (assembler, VM, ΔY10 codec, AMOBS offsets)"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "vepro 0.1.0");

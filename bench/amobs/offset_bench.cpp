@@ -1,6 +1,7 @@
 // AMOBS offset time and peak heap vs base points K (Club-like contour, r = 5 mm), the Rabbit pocket (thesis Table
 // 5-10 scale) at large radii, and Clipper 6's round offset of the same contours. Run: amobs_bench [--benchmark_filter=...]
 #include "amobs/amobs.h"
+#include "amobs/keep_memory.h"
 #include "amobs/shapes.h"
 #include "cases/svg_import.h"
 
@@ -13,7 +14,6 @@
 #include <fstream>
 #include <iostream>
 #include <sstream>
-#include <malloc.h>
 #include <map>
 #include <new>
 #include <vector>
@@ -157,10 +157,9 @@ BENCHMARK(BM_ClipperRabbit)->Arg(-5000)->Unit(benchmark::kMillisecond)->Iteratio
 }  // namespace
 
 int main(int argc, char** argv) {
-  // Keep freed memory in the process, as the long-running VM does: otherwise every call of a large offset pays
-  // the kernel's page faults for fresh pages again, which on this VM costs more than the offset itself.
-  mallopt(M_MMAP_MAX, 0);
-  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  // As the vepro command does: otherwise every call of a large offset pays the kernel's page faults for fresh
+  // pages again, which on this VM costs more than the offset itself.
+  vepro::amobs::keep_freed_memory();
   if (!std::ifstream(VEPRO_RABBIT_SVG)) {
     std::cerr << "amobs_bench: error: " << VEPRO_RABBIT_SVG << ": cannot open the Rabbit drawing\n";
     return 1;

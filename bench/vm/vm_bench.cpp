@@ -1,8 +1,6 @@
-// VM speed: instructions/s of a scalar loop, setpoints/s of OUT into memory, Table 5-5 against Table 5-3
-// over base curves of 1000 and 5000 points.
+// VM speed: instructions/s of a scalar loop, setpoints/s of OUT into memory, the parallel rewrites of Table
+// 5-3 against it over base curves of 1000 and 5000 points.
 #include <benchmark/benchmark.h>
-
-#include <malloc.h>
 
 #include <cstdlib>
 #include <cstring>
@@ -10,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "amobs/keep_memory.h"
 #include "assembler/assembler.h"
 #include "thesis_data.h"
 #include "vm/machine.h"
@@ -25,14 +24,14 @@ object::Program assemble(const std::string& source) {
 }
 
 // A thesis listing over `points` base-curve points (see resized_thesis_source).
-object::Program thesis(const std::string& name, int points, uint32_t sil) {
+object::Program thesis(const std::string& name, int points, uint32_t sil, vm::testing::OffsetTable table) {
   std::ifstream in(std::string(VEPRO_EXAMPLES) + "/thesis/" + name);
   std::stringstream text;
   text << in.rdbuf();
   if (!in) throw std::runtime_error(name + " is not readable");
   auto r = assembler::assemble(vm::testing::resized_thesis_source(text.str(), points), name);
   if (!r.ok()) throw std::runtime_error(name + " does not assemble for " + std::to_string(points) + " points");
-  object::Program p = vm::testing::with_thesis_memory(*r.program, 50, points);
+  object::Program p = vm::testing::with_thesis_memory(*r.program, 50, points, table);
   p.config.sil = sil;
   return p;
 }
@@ -113,9 +112,12 @@ Loop:   OUT C(2)                      ; a million unit steps, then one rapid bac
 BENCHMARK(BM_OutStreaming)->Unit(benchmark::kMillisecond);
 
 // GCO dominates: SIL is coarse so that the DCU has little to do, and the stream lands in a reused buffer.
-// Wall time: the parallel speed-up is the point. The argument is the number of base-curve points.
+// Wall time: the parallel speed-up is the point. Arguments: base-curve points; offset table (0 sawtooth,
+// 1 ramp: vm::testing::OffsetTable). Each round of a parallel program lasts as long as its dearest GCO, and
+// a GCO's cost grows with its radius (0.02 to 4 ms over the sawtooth's 0..300 counts at 5000 points).
 void BM_Thesis(benchmark::State& state, const char* name, bool threaded) {
-  object::Program p = thesis(name, static_cast<int>(state.range(0)), 20000);
+  auto table = state.range(1) ? vm::testing::OffsetTable::kRamp : vm::testing::OffsetTable::kSawtooth;
+  object::Program p = thesis(name, static_cast<int>(state.range(0)), 20000, table);
   vm::MachineOptions options;
   options.threaded = threaded;
   options.safe_z_register = 6;
@@ -127,22 +129,23 @@ void BM_Thesis(benchmark::State& state, const char* name, bool threaded) {
     benchmark::DoNotOptimize(sink.rows);
   }
 }
-BENCHMARK_CAPTURE(BM_Thesis, table5_3_one_kernel, "table5-3.vasm", false)
-    ->Arg(1000)->Arg(5000)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(BM_Thesis, table5_5_five_kernels_threaded, "table5-5.vasm", true)
-    ->Arg(1000)->Arg(5000)->Unit(benchmark::kMillisecond)->UseRealTime();
+void thesis_arguments(benchmark::internal::Benchmark* b) {
+  b->ArgNames({"points", "ramp"});
+  for (int ramp : {1, 0})
+    for (int points : {1000, 5000}) b->Args({points, ramp});
+  b->Unit(benchmark::kMillisecond)->UseRealTime();
+}
+BENCHMARK_CAPTURE(BM_Thesis, table5_3_one_kernel, "table5-3.vasm", false)->Apply(thesis_arguments);
+BENCHMARK_CAPTURE(BM_Thesis, table5_5_five_kernels, "table5-5.vasm", true)->Apply(thesis_arguments);
+BENCHMARK_CAPTURE(BM_Thesis, two_kernels, "table5-5-two-kernels.vasm", true)->Apply(thesis_arguments);
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  // Keep freed memory in the process. By default glibc hands the top of the main thread's heap back to the
-  // kernel whenever AMOBS frees its segment grid, so every GCO on the main thread page-faults the grid in
-  // again, while GCOs on the auxiliary threads reuse their arenas: Table 5-3 against Table 5-5 would then
-  // measure the allocator, not the kernels (docs/vm.md gives both).
-  if (!std::getenv("VEPRO_BENCH_DEFAULT_MALLOC")) {
-    mallopt(M_TRIM_THRESHOLD, 1 << 30);
-    mallopt(M_MMAP_THRESHOLD, 1 << 25);
-  }
+  // As the vepro command does (amobs/keep_memory.h): with glibc's defaults every GCO on the main thread
+  // page-faults its working memory in afresh while the auxiliary threads' arenas keep theirs, and Table 5-3
+  // against Table 5-5 would measure the allocator. VEPRO_BENCH_DEFAULT_MALLOC=1 keeps the defaults.
+  if (!std::getenv("VEPRO_BENCH_DEFAULT_MALLOC")) amobs::keep_freed_memory();
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();

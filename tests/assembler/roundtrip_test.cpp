@@ -85,7 +85,7 @@ TEST(RoundTrip, ThesisExamplesAssembleAndDisassembleIdentically) {
     ASSERT_TRUE(back) << back.error().message();
     EXPECT_EQ(*back, *r.program);
   }
-  EXPECT_EQ(examples, 3u);
+  EXPECT_EQ(examples, 4u);  // Tables 5-3, 5-5, 5-9 and the two-kernel cut of 5-5
 }
 
 TEST(RoundTrip, SafeZDeclarationIsStoredAndDisassembled) {

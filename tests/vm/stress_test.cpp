@@ -1,5 +1,5 @@
-// Determinism under thread timing: Table 5-5 on four auxiliary threads with random yields injected before
-// instructions gives a bit-identical stream in every run, equal to Table 5-3's.
+// Determinism under thread timing: Table 5-5 (four auxiliary threads) and its two-kernel cut, with random yields
+// injected before instructions, give a bit-identical stream in every run, equal to Table 5-3's.
 #include <gtest/gtest.h>
 
 #include <random>
@@ -27,8 +27,10 @@ object::Program thesis(const std::string& name) {
 }
 }  // namespace
 
-TEST(Determinism, Table55IsBitIdenticalUnderRandomYields) {
-  object::Program sequential = thesis("table5-3.vasm"), parallel = thesis("table5-5.vasm");
+class Determinism : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(Determinism, BitIdenticalToTable53UnderRandomYields) {
+  object::Program sequential = thesis("table5-3.vasm"), parallel = thesis(GetParam());
   vm::MachineOptions options;
   options.safe_z_register = 6;
   options.threaded = false;
@@ -53,3 +55,6 @@ TEST(Determinism, Table55IsBitIdenticalUnderRandomYields) {
     ASSERT_EQ(run.stream(), reference.stream()) << "run " << round << " differs";
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(ParallelRewrites, Determinism, ::testing::Values("table5-5.vasm", "table5-5-two-kernels.vasm"),
+                         [](const auto& info) { return std::string(info.param[8] == '-' ? "TwoKernels" : "Table55"); });

@@ -14,15 +14,22 @@ namespace vepro::vm::testing {
 
 inline constexpr int kThesisPoints = 1000;  // the base curve length the listings are written for
 
+// How the 100 offsets of the table vary from pass to pass, over the same range 0..6*step counts.
+// kSawtooth: offset i is step * (i % 7), neighbouring passes differ most (0 gives the Handset's all-zero
+// table, the base curve itself every pass, when step is 0). kRamp: step * 6 * i / 99 rounded down: smooth
+// from pass to pass like the Sphere's and the Bottle's tables, so neighbouring passes cost about the same.
+enum class OffsetTable { kSawtooth, kRamp };
+
 // The memory layout of examples/thesis/table5-3.vasm: X0 Y0 Z0 DeltaY at 0x0..0xC, 100 offsets at 0x10,
-// the base curve's X then Z words at 0x1A0 (a half circle of radius 20 mm in X/Z, `points` points). Offset
-// i is offset_step * (i % 7) counts; 0 gives the Handset's all-zero table (the base curve itself, every pass).
-inline object::Segment thesis_memory(int offset_step = 50, int points = kThesisPoints) {
+// the base curve's X then Z words at 0x1A0 (a half circle of radius 20 mm in X/Z, `points` points).
+inline object::Segment thesis_memory(int offset_step = 50, int points = kThesisPoints,
+                                     OffsetTable table = OffsetTable::kSawtooth) {
   object::Segment s;
   s.address = 0;
   auto word = [](int64_t v) { return static_cast<uint32_t>(static_cast<int32_t>(v)); };
   s.words = {word(1000), word(0), word(30000), word(1000)};
-  for (int i = 0; i < 100; ++i) s.words.push_back(word(offset_step * (i % 7)));
+  for (int i = 0; i < 100; ++i)
+    s.words.push_back(word(table == OffsetTable::kSawtooth ? offset_step * (i % 7) : offset_step * 6 * i / 99));
   std::vector<uint32_t> x, z;
   for (int k = 0; k < points; ++k) {
     double t = std::numbers::pi * k / (points - 1);
@@ -34,8 +41,9 @@ inline object::Segment thesis_memory(int offset_step = 50, int points = kThesisP
   return s;
 }
 
-inline object::Program with_thesis_memory(object::Program p, int offset_step = 50, int points = kThesisPoints) {
-  p.memory.insert(p.memory.begin(), thesis_memory(offset_step, points));
+inline object::Program with_thesis_memory(object::Program p, int offset_step = 50, int points = kThesisPoints,
+                                          OffsetTable table = OffsetTable::kSawtooth) {
+  p.memory.insert(p.memory.begin(), thesis_memory(offset_step, points, table));
   return p;
 }
 

@@ -1,5 +1,5 @@
-// The thesis programs run to completion on small data; Table 5-5's four-kernel rewrite gives exactly the
-// setpoints of Table 5-3, threaded or not.
+// The thesis programs run to completion on small data; Table 5-5's four-kernel rewrite and its two-kernel
+// cut give exactly the setpoints of Table 5-3, threaded or not.
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -14,10 +14,10 @@ using namespace vepro::vm::testing;
 
 namespace {
 
-object::Program thesis(const std::string& name) {
+object::Program thesis(const std::string& name, OffsetTable table = OffsetTable::kSawtooth) {
   auto r = assembler::assemble_file(std::string(VEPRO_EXAMPLES) + "/thesis/" + name);
   EXPECT_TRUE(r.ok()) << name << " does not assemble";
-  object::Program p = with_thesis_memory(*r.program);
+  object::Program p = with_thesis_memory(*r.program, 50, kThesisPoints, table);
   p.config.sil = 40;  // coarser interpolation than the default 1 count keeps the streams (and the test) small
   return p;
 }
@@ -88,6 +88,21 @@ TEST(Thesis, Table55GivesTheSetpointsOfTable53) {
     for (int k = 1; k <= 4; ++k) EXPECT_GT(parallel.result.instructions[k], 20u * 6) << "kernel " << k << ": 20 rounds";
   }
   EXPECT_EQ(counts[0], counts[1]);
+}
+
+// The benchmark's parallel program for two cores: the master offsets the even passes, kernel 1 the odd ones.
+TEST(Thesis, TwoKernelCutGivesTheSetpointsOfTable53) {
+  for (OffsetTable table : {OffsetTable::kSawtooth, OffsetTable::kRamp}) {
+    VmRun sequential = run_program(thesis("table5-3.vasm", table), options(false));
+    ASSERT_FALSE(sequential.result.fault) << sequential.fault_text();
+    for (bool threaded : {false, true}) {
+      VmRun parallel = run_program(thesis("table5-5-two-kernels.vasm", table), options(threaded));
+      ASSERT_FALSE(parallel.result.fault) << parallel.fault_text();
+      EXPECT_EQ(parallel.stream(), sequential.stream()) << (threaded ? "threaded" : "single-threaded");
+      EXPECT_GT(parallel.result.instructions[1], 50u * 5) << "kernel 1: 50 rounds";
+      for (size_t k = 2; k < parallel.result.instructions.size(); ++k) EXPECT_EQ(parallel.result.instructions[k], 0u);
+    }
+  }
 }
 
 TEST(Thesis, Table59Assembles) {
