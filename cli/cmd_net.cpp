@@ -1,4 +1,4 @@
-// The clients of `vepro serve`: upload (and run), watch (setpoints to CSV), feed (override) and status.
+// The clients of `vepro serve`: upload (and run), watch (setpoints to CSV), feed (override), status and stop.
 #include "command.h"
 
 #include "net/client.h"
@@ -181,6 +181,16 @@ int status(const Connection& o) {
   });
 }
 
+int stop(const Connection& o) {
+  return with_client("stop", o.address, [&] {
+    net::Client client(o.address, o.token);
+    client.stop();
+    std::cout << "stop requested: watchers get the run's end (outcome stopped) after the setpoints produced so far\n";
+    client.bye();
+    return int(kExitOk);
+  });
+}
+
 RegisterCommand reg_upload{61, [](CLI::App& app, int& rc) {
   static UploadOptions options;
   auto* sub = app.add_subcommand("upload", "Upload a .vbin program to `vepro serve` and run it");
@@ -213,6 +223,13 @@ RegisterCommand reg_status{64, [](CLI::App& app, int& rc) {
   auto* sub = app.add_subcommand("status", "Show the state, run, sample index, feed and position of `vepro serve`");
   add_connection(sub, options);
   sub->callback([&rc] { rc = status(options); });
+}};
+
+RegisterCommand reg_stop{66, [](CLI::App& app, int& rc) {
+  static Connection options;
+  auto* sub = app.add_subcommand("stop", "End the run `vepro serve` is streaming (or computing) where it is");
+  add_connection(sub, options);
+  sub->callback([&rc] { rc = stop(options); });
 }};
 
 }  // namespace

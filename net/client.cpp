@@ -123,6 +123,11 @@ Status Client::status() {
   return expect<Status>();
 }
 
+void Client::stop() {
+  send(Stop{});
+  expect_ok(MessageType::kStop);
+}
+
 
 void Client::subscribe(uint32_t run, uint64_t from) {
   send(Subscribe{run, from});

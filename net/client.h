@@ -43,6 +43,8 @@ class Client {
   // Returns where the new feed takes effect.
   FeedSet feed(int32_t permille);
   Status status();
+  // Ends the run in progress (or the one being computed); returns once the server accepted the request.
+  void stop();
   // Returns once subscribed; the run's StreamStart, Setpoints and RunEnd then arrive through next_event().
   void subscribe(uint32_t run, uint64_t from);
   // Waits without limit unless a timeout is given.

@@ -100,6 +100,7 @@ std::vector<std::byte> encode(const Status& m) {
   return std::move(w.bytes);
 }
 std::vector<std::byte> encode(const Bye&) { return {}; }
+std::vector<std::byte> encode(const Stop&) { return {}; }
 
 template <>
 Hello decode<Hello>(std::span<const std::byte> payload) {
@@ -227,7 +228,7 @@ Status decode<Status>(std::span<const std::byte> payload) {
   Reader r(payload, "status");
   Status m;
   const auto state = r.get<uint8_t>("state");
-  if (state > static_cast<uint8_t>(ServerState::kFailed)) r.fail("unknown state " + std::to_string(state));
+  if (state > static_cast<uint8_t>(ServerState::kStopped)) r.fail("unknown state " + std::to_string(state));
   m.state = static_cast<ServerState>(state);
   m.run = r.get<uint32_t>("run");
   m.emitted = r.get<uint64_t>("emitted");
@@ -244,6 +245,12 @@ Status decode<Status>(std::span<const std::byte> payload) {
 template <>
 Bye decode<Bye>(std::span<const std::byte> payload) {
   Reader(payload, "bye").end();
+  return {};
+}
+
+template <>
+Stop decode<Stop>(std::span<const std::byte> payload) {
+  Reader(payload, "stop").end();
   return {};
 }
 
@@ -270,6 +277,7 @@ std::string to_string(ServerState state) {
     case ServerState::kRunning: return "running";
     case ServerState::kFinished: return "finished";
     case ServerState::kFailed: return "failed";
+    case ServerState::kStopped: return "stopped";
   }
   return "state " + std::to_string(static_cast<unsigned>(state));
 }

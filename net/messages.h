@@ -27,7 +27,9 @@ enum class ErrorCode : uint16_t {
 };
 
 enum class RunOutcome : uint8_t { kCompleted = 1, kFailed = 2, kStopped = 3 };
-enum class ServerState : uint8_t { kIdle = 0, kLoaded = 1, kStarting = 2, kRunning = 3, kFinished = 4, kFailed = 5 };
+enum class ServerState : uint8_t {
+  kIdle = 0, kLoaded = 1, kStarting = 2, kRunning = 3, kFinished = 4, kFailed = 5, kStopped = 6
+};
 
 struct Hello {
   static constexpr MessageType type = MessageType::kHello;
@@ -106,6 +108,9 @@ struct Status {
 struct Bye {
   static constexpr MessageType type = MessageType::kBye;
 };
+struct Stop {
+  static constexpr MessageType type = MessageType::kStop;
+};
 
 std::vector<std::byte> encode(const Hello& m);
 std::vector<std::byte> encode(const Ok& m);
@@ -121,6 +126,7 @@ std::vector<std::byte> encode(const FeedSet& m);
 std::vector<std::byte> encode(const StatusQuery& m);
 std::vector<std::byte> encode(const Status& m);
 std::vector<std::byte> encode(const Bye& m);
+std::vector<std::byte> encode(const Stop& m);
 
 // Decodes the payload of a frame of M's type; throws ProtocolError naming the message and field.
 template <class M>

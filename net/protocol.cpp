@@ -88,6 +88,7 @@ std::string to_string(MessageType type) {
     case MessageType::kStatus: return "status";
     case MessageType::kBye: return "bye";
     case MessageType::kFeedSet: return "feed-set";
+    case MessageType::kStop: return "stop";
   }
   return "type " + std::to_string(static_cast<unsigned>(type));
 }

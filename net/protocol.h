@@ -32,8 +32,9 @@ enum class MessageType : uint8_t {
   kStatus = 12,      // server: state, run, position, sample index, feed
   kBye = 13,         // either side: the connection ends
   kFeedSet = 14,     // server: the answer to feed, with the sequence number from which the new feed applies
+  kStop = 15,        // client: end the run in progress (or the one being computed) where it is
 };
-inline constexpr uint8_t kLastMessageType = 14;
+inline constexpr uint8_t kLastMessageType = 15;
 
 // A frame that breaks the protocol; the connection cannot continue after it.
 struct ProtocolError : std::runtime_error {

@@ -17,6 +17,7 @@
 #include <deque>
 #include <set>
 #include <stdexcept>
+#include <utility>
 
 namespace vepro::net {
 namespace asio = boost::asio;
@@ -97,6 +98,8 @@ struct RunState {
   std::vector<int64_t> last_row;
   std::set<Session*> subscribers;
   bool finished = false;
+  RunOutcome outcome = RunOutcome::kCompleted;  // once finished
+  std::string end_message;
   std::unique_ptr<Pacer> pacer;
 
   RunState(uint32_t id, std::shared_ptr<const SetpointTable> t, size_t history_rows)
@@ -114,8 +117,10 @@ struct Server::Impl {
     if (options.log) options.log(line);
   }
   Pacer::Tick tick(RunState& run);
-  void finish(RunState& run);
+  void finish(RunState& run, RunOutcome outcome = RunOutcome::kCompleted, std::string message = "");
   void start_run(std::weak_ptr<Session> requester);
+  // Empty when the run in progress (or being computed) ends as stopped, else why there is none to stop.
+  std::optional<std::string> stop_run(const std::string& who);
   void run_ready(uint32_t id, std::weak_ptr<Session> requester, Expected<SetpointTable, std::string> result);
   Status status() const;
 
@@ -131,6 +136,7 @@ struct Server::Impl {
   uint32_t last_run_id = 0;
   std::shared_ptr<RunState> current;            // the latest run that produced setpoints
   std::set<Session*> waiting;                   // subscribers of the next run
+  std::optional<std::string> stop_pending;      // who stopped the run being computed
   int32_t feed = kFeedMax;
   size_t flush_rows = 1;                        // a subscriber is sent a batch once this many rows are waiting
   asio::thread_pool worker{1};                  // where the Runner runs
@@ -178,10 +184,10 @@ class Session : public std::enable_shared_from_this<Session> {
     send(StreamStart{run_->id, static_cast<uint16_t>(run_->axes)});
   }
 
-  // The run this session waited for could not start.
-  void run_failed(uint32_t id, const std::string& message) {
+  // The run this session waited for could not start (failed) or was stopped before it streamed.
+  void run_ended(uint32_t id, RunOutcome outcome, const std::string& message) {
     server_.waiting.erase(this);
-    send(RunEnd{id, 0, RunOutcome::kFailed, message});
+    send(RunEnd{id, 0, outcome, message});
   }
 
   uint64_t cursor() const { return cursor_; }
@@ -323,6 +329,7 @@ class Session : public std::enable_shared_from_this<Session> {
       case MessageType::kSubscribe: return subscribe(decode<Subscribe>(frame.payload));
       case MessageType::kFeed: return set_feed(decode<Feed>(frame.payload));
       case MessageType::kStatusQuery: decode<StatusQuery>(frame.payload); return send(server_.status());
+      case MessageType::kStop: return stop(decode<Stop>(frame.payload));
       case MessageType::kBye:
         decode<Bye>(frame.payload);
         closing_ = true;
@@ -432,6 +439,11 @@ class Session : public std::enable_shared_from_this<Session> {
     send(reply);
   }
 
+  void stop(const Stop&) {
+    if (auto error = server_.stop_run(name_)) return bad_request(*error);
+    send(Ok{MessageType::kStop});
+  }
+
   // Queues the next batch of setpoints, or the run's end once everything was sent.
   void next_stream_frame() {
     if (!run_) return;
@@ -449,7 +461,7 @@ class Session : public std::enable_shared_from_this<Session> {
     const uint64_t available = run.produced() - cursor_;
     if (available == 0) {
       if (run.finished) {
-        const RunEnd end{run.id, run.produced(), RunOutcome::kCompleted, ""};
+        const RunEnd end{run.id, run.produced(), run.outcome, run.end_message};
         detach();
         queue(end);
       }
@@ -558,10 +570,14 @@ Pacer::Tick Server::Impl::tick(RunState& run) {
   return Pacer::Tick::kContinue;
 }
 
-void Server::Impl::finish(RunState& run) {
+void Server::Impl::finish(RunState& run, RunOutcome outcome, std::string message) {
   run.finished = true;
-  if (current.get() == &run && state == ServerState::kRunning) state = ServerState::kFinished;
-  log("run " + std::to_string(run.id) + ": completed, " + std::to_string(run.produced()) + " setpoints");
+  run.outcome = outcome;
+  run.end_message = std::move(message);
+  if (current.get() == &run && state == ServerState::kRunning)
+    state = outcome == RunOutcome::kStopped ? ServerState::kStopped : ServerState::kFinished;
+  log("run " + std::to_string(run.id) + ": " + to_string(outcome) + ", " + std::to_string(run.produced()) + " setpoints" +
+      (run.end_message.empty() ? "" : " (" + run.end_message + ")"));
   for (Session* s : std::vector<Session*>(run.subscribers.begin(), run.subscribers.end())) s->pump();
 }
 
@@ -590,7 +606,28 @@ void Server::Impl::start_run(std::weak_ptr<Session> requester) {
   });
 }
 
+std::optional<std::string> Server::Impl::stop_run(const std::string& who) {
+  if (state == ServerState::kStarting) {
+    // The runner cannot be interrupted; its setpoints are dropped when they arrive.
+    stop_pending = "by " + who + " before it streamed";
+    log("run " + std::to_string(last_run_id) + ": stop requested by " + who + " while it is computed");
+    return std::nullopt;
+  }
+  if (!current || current->finished) return "no run is in progress";
+  current->pacer->stop();
+  finish(*current, RunOutcome::kStopped, "by " + who);
+  return std::nullopt;
+}
+
 void Server::Impl::run_ready(uint32_t id, std::weak_ptr<Session> requester, Expected<SetpointTable, std::string> result) {
+  if (stop_pending) {
+    const std::string message = *std::exchange(stop_pending, std::nullopt);
+    state = ServerState::kStopped;
+    log("run " + std::to_string(id) + ": stopped, 0 setpoints (" + message + ")");
+    for (Session* s : std::vector<Session*>(waiting.begin(), waiting.end())) s->run_ended(id, RunOutcome::kStopped, message);
+    if (auto s = requester.lock()) s->run_reply("run " + std::to_string(id) + " was stopped " + message);
+    return;
+  }
   std::optional<std::string> error;
   if (!result) {
     error = result.error();
@@ -601,7 +638,7 @@ void Server::Impl::run_ready(uint32_t id, std::weak_ptr<Session> requester, Expe
   if (error) {
     state = ServerState::kFailed;
     log("run " + std::to_string(id) + ": failed: " + *error);
-    for (Session* s : waiters) s->run_failed(id, *error);
+    for (Session* s : waiters) s->run_ended(id, RunOutcome::kFailed, *error);
     if (auto s = requester.lock()) s->run_reply(error);
     return;
   }

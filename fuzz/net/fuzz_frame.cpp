@@ -26,6 +26,7 @@ void decode_payload(const Frame& f) {
     case MessageType::kStatusQuery: decode<StatusQuery>(f.payload); break;
     case MessageType::kStatus: decode<Status>(f.payload); break;
     case MessageType::kBye: decode<Bye>(f.payload); break;
+    case MessageType::kStop: decode<Stop>(f.payload); break;
   }
 }
 

@@ -175,6 +175,22 @@ TEST_F(ServeCli, AtAConstantFeedTheWatchedStreamIsVeproRunFeed) {
   }
 }
 
+TEST_F(ServeCli, StopEndsTheRunTheWatcherFollows) {
+  const std::string vbin = assemble("prog", kProgram);
+  const std::string address = serve("--listen 127.0.0.1:0 --servo-hz 2000");
+  EXPECT_EQ(vepro("stop " + address), 1);
+  EXPECT_EQ(slurp(dir_ / "err.txt"), "vepro stop: error: " + address + ": bad request: no run is in progress\n");
+  ASSERT_EQ(vepro("feed " + address + " 0"), 0) << slurp(dir_ / "err.txt");  // held: it would never end
+  start_watch(address, "watched.csv");
+  ASSERT_EQ(vepro("upload " + address + " " + vbin), 0) << slurp(dir_ / "err.txt");
+  ASSERT_EQ(vepro("stop " + address), 0) << slurp(dir_ / "err.txt");
+  EXPECT_EQ(watch_rc(), "3\n");
+  EXPECT_NE(slurp(dir_ / "watch.err").find("run 1 stopped: by client 127.0.0.1:"), std::string::npos)
+      << slurp(dir_ / "watch.err");
+  ASSERT_EQ(vepro("status " + address), 0);
+  EXPECT_NE(slurp(dir_ / "out.txt").find("state stopped\nrun 1\n"), std::string::npos) << slurp(dir_ / "out.txt");
+}
+
 TEST_F(ServeCli, ErrorsNameTheFileOrServer) {
   const std::string faulty = assemble("faulty", kFaulty);
   const std::string address = serve("--listen 127.0.0.1:0 --token s3cret");

@@ -6,7 +6,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
+#include <optional>
 #include <random>
 #include <sstream>
 #include <thread>
@@ -16,8 +18,8 @@ namespace {
 
 using namespace std::chrono_literals;
 
-// Accepts images "FAKE <rows> <axes>" and "FAIL <message>"; the stream is a known function of the row index,
-// with rapid moves and events.
+// Accepts images "FAKE <rows> <axes> [<milliseconds to compute>]" and "FAIL <message>"; the stream is a known
+// function of the row index, with rapid moves and events.
 class FakeRunner : public Runner {
  public:
   static std::vector<std::byte> image(const std::string& text) {
@@ -48,8 +50,9 @@ class FakeRunner : public Runner {
     in >> kind;
     if (kind == "FAIL") return unexpected(std::string(in.str().substr(5)));
     size_t rows = 0;
-    int axes = 0;
-    in >> rows >> axes;
+    int axes = 0, milliseconds = 0;
+    in >> rows >> axes >> milliseconds;
+    std::this_thread::sleep_for(std::chrono::milliseconds(milliseconds));
     return expected(rows, axes);
   }
 
@@ -327,6 +330,81 @@ TEST(Server, UnpacedRunWaitsAtFeedZero) {
   const Watched rest = watch(watcher, 1);
   w.values.insert(w.values.end(), rest.values.begin(), rest.values.end());
   EXPECT_EQ(w.values, FakeRunner::expected(500, 1).values);
+}
+
+TEST(Server, StopEndsAHeldRunWhereItIsAndTheNextRunStreams) {
+  Serving s(options(2000));
+  Client operator_panel(s.address(), "");
+  try {
+    operator_panel.stop();
+    FAIL() << "nothing runs yet";
+  } catch (const ServerError& e) {
+    EXPECT_EQ(e.code, ErrorCode::kBadRequest);
+    EXPECT_NE(std::string(e.what()).find("no run is in progress"), std::string::npos);
+  }
+  Client watcher(s.address(), "");
+  watcher.subscribe(0, 0);
+  wait_subscribed_then_run(s.address(), "FAKE 5000 2");
+  Watched w = watch(watcher, 0, 200);
+  operator_panel.feed(0);  // held: without a stop the run would never end
+  operator_panel.stop();
+  const Watched rest = watch(watcher, w.values.size() / (2 + 4));
+  w.values.insert(w.values.end(), rest.values.begin(), rest.values.end());
+  ASSERT_TRUE(rest.end);
+  EXPECT_EQ(rest.end->outcome, RunOutcome::kStopped);
+  EXPECT_EQ(rest.end->message.rfind("by client 127.0.0.1:", 0), 0u) << rest.end->message;
+  const Status status = operator_panel.status();
+  EXPECT_EQ(status.state, ServerState::kStopped);
+  EXPECT_EQ(rest.end->total, status.emitted) << "every setpoint produced before the stop reaches the watcher";
+  EXPECT_EQ(w.values.size(), status.emitted * (2 + 4));
+  EXPECT_LT(status.emitted, 5000u);
+  const auto full = FakeRunner::expected(5000, 2).values;
+  const size_t moved = 200 * (2 + 4);  // the rows before the hold are the program's own
+  EXPECT_TRUE(std::equal(w.values.begin(), w.values.begin() + moved, full.begin()));
+  try {
+    operator_panel.stop();
+    FAIL() << "the run is over";
+  } catch (const ServerError& e) {
+    EXPECT_EQ(e.code, ErrorCode::kBadRequest);
+  }
+
+  operator_panel.feed(1000);
+  Client next(s.address(), "");
+  next.subscribe(0, 0);
+  wait_subscribed_then_run(s.address(), "FAKE 300 1");
+  const Watched second = watch(next);
+  ASSERT_TRUE(second.end);
+  EXPECT_EQ(second.run, 2u);
+  EXPECT_EQ(second.end->outcome, RunOutcome::kCompleted);
+  EXPECT_EQ(second.values, FakeRunner::expected(300, 1).values);
+}
+
+TEST(Server, StopWhileTheRunIsComputedEndsItBeforeItStreams) {
+  Serving s(options(1000));
+  Client watcher(s.address(), "");
+  watcher.subscribe(0, 0);
+  Client uploader(s.address(), "");
+  uploader.upload(FakeRunner::image("FAKE 100 1 400"));
+  std::optional<std::string> refused;
+  std::thread requester([&] {
+    try {
+      uploader.run();
+    } catch (const ServerError& e) {
+      refused = e.what();
+    }
+  });
+  Client operator_panel(s.address(), "");
+  while (operator_panel.status().state != ServerState::kStarting) std::this_thread::sleep_for(1ms);
+  operator_panel.stop();
+  requester.join();
+  ASSERT_TRUE(refused) << "the run request must not succeed";
+  EXPECT_NE(refused->find("was stopped by client"), std::string::npos) << *refused;
+  const Watched w = watch(watcher);
+  ASSERT_TRUE(w.end);
+  EXPECT_EQ(w.end->outcome, RunOutcome::kStopped);
+  EXPECT_EQ(w.end->total, 0u);
+  EXPECT_TRUE(w.values.empty());
+  EXPECT_EQ(operator_panel.status().state, ServerState::kStopped);
 }
 
 TEST(Server, RunFailureReachesTheRequesterAndTheWatchers) {
