@@ -33,15 +33,19 @@ void BM_RabbitAssembleAndRun(benchmark::State& state) {
     return;
   }
   const std::string program = std::string(VEPRO_SOURCE_DIR) + "/examples/pocketing/pocketing.vasm";
+  assembler::Options assembly;
+  assembly.include_dirs = {dir};
+  vm::MachineOptions one_kernel;
+  one_kernel.kernels = 1;
   uint64_t setpoints = 0;
   for (auto _ : state) {
-    assembler::Result assembled = assembler::assemble_file(program, {.include_dirs = {dir}});
+    assembler::Result assembled = assembler::assemble_file(program, assembly);
     if (!assembled.ok()) {
       state.SkipWithError("the Rabbit program does not assemble: run vepro asm on it to see why");
       return;
     }
     CountingSink sink;
-    vm::Machine machine(std::move(*assembled.program), sink, {.kernels = 1});
+    vm::Machine machine(std::move(*assembled.program), sink, one_kernel);
     const vm::RunResult result = machine.run();
     if (result.fault) {
       state.SkipWithError("the Rabbit program faulted: run it with vepro run to see why");
