@@ -33,7 +33,9 @@ extern "C" void on_interrupt(int) { interrupted = true; }
 void run_interactive(debugger::Debugger& debugger, debugger::Session& session) {
   std::signal(SIGINT, on_interrupt);
   session.set_interrupt(&interrupted);
-  debugger::LineReader reader("(vdb) ");
+  debugger::LineReader reader("(vdb) ", [&debugger](const std::string& line, size_t word_start) {
+    return debugger.completions(line, word_start);
+  });
   std::string previous;
   while (auto line = reader.read()) {
     std::string command = line->find_first_not_of(" \t") == std::string::npos ? previous : *line;

@@ -90,6 +90,23 @@ const std::vector<Debugger::Command>& Debugger::table() {
   return commands;
 }
 
+std::vector<std::string> Debugger::completions(const std::string& line, size_t word_start) const {
+  word_start = std::min(word_start, line.size());
+  const std::string word = line.substr(word_start);
+  std::vector<std::string> words;
+  if (line.find_first_not_of(" \t") >= word_start) {
+    for (const Command& c : table()) words.emplace_back(c.name);
+  } else {
+    for (const object::Symbol& s : session_.program().symbols) words.push_back(s.name);
+    for (const char* w : {"EF", "LT", "ZF", "GT", "OF", "UF", "LI", "OE", "P", "S", "all", "if", "on", "off", "plot", "--json"})
+      words.emplace_back(w);
+  }
+  std::erase_if(words, [&](const std::string& w) { return w.compare(0, word.size(), word) != 0; });
+  std::sort(words.begin(), words.end());
+  words.erase(std::unique(words.begin(), words.end()), words.end());
+  return words;
+}
+
 std::string banner(Session& session) {
   const object::Program& p = session.program();
   return "vepro debug: " + std::to_string(session.machine().code().size()) + " instructions, " +

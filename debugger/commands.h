@@ -24,6 +24,9 @@ class Debugger {
   // Batch mode: every non-blank line of `in`, echoed after the prompt "(vdb) " so that the transcript reads like
   // the session a person would see; stops at `quit`.
   void run_script(std::istream& in, std::ostream& out);
+  // Tab completion: the command names (first word) or the program's names, flags and keywords (later words)
+  // that begin with the word starting at `word_start` of `line`, sorted.
+  std::vector<std::string> completions(const std::string& line, size_t word_start) const;
   // Commands refused so far (unknown, bad arguments): batch mode's exit status reports them.
   size_t errors() const { return errors_; }
 

@@ -1,15 +1,42 @@
-// LineReader over libedit's readline interface.
+// LineReader over libedit's readline interface; Tab asks the reader's Completer.
 #include "debugger/line_reader.h"
 
+#include <algorithm>
 #include <cstdlib>
+#include <cstring>
 #include <memory>
 
 #include <editline/readline.h>
 
 namespace vepro::debugger {
 
+namespace {
+
+// readline's callbacks are plain functions: they reach the reader that is reading through these.
+const LineReader::Completer* active_completer = nullptr;
+std::vector<std::string> candidates;
+
+char* next_candidate(const char*, int state) {
+  static size_t next = 0;
+  if (state == 0) next = 0;
+  return next < candidates.size() ? strdup(candidates[next++].c_str()) : nullptr;
+}
+
+char** complete(const char* text, int start, int end) {
+  rl_attempted_completion_over = 1;  // no file names when nothing matches: no command takes one but trace
+  const std::string before(rl_line_buffer, static_cast<size_t>(std::max(end, 0)));
+  candidates = (*active_completer)(before, static_cast<size_t>(std::max(start, 0)));
+  if (candidates.empty()) return nullptr;
+  return rl_completion_matches(text, next_candidate);
+}
+
+}  // namespace
+
 std::optional<std::string> LineReader::read() {
+  active_completer = completer_ ? &completer_ : nullptr;
+  rl_attempted_completion_function = completer_ ? complete : nullptr;
   std::unique_ptr<char, decltype(&std::free)> line(readline(prompt_.c_str()), &std::free);
+  active_completer = nullptr;
   if (!line) return std::nullopt;
   std::string text(line.get());
   if (text.find_first_not_of(" \t") != std::string::npos) add_history(line.get());

@@ -146,7 +146,7 @@ TEST(DebugCli, APersonTypesASessionAtATerminal) {
   // A typo mended with backspace: "brek" -> "bre" -> "break ...".
   t.type("brek\x7f" "ak table5-5.vasm:94\r");
   ASSERT_TRUE(t.wait_for("breakpoint 1 at 0x")) << t.screen();
-  t.type("continue\r");
+  t.type("cont\t\r");  // Tab completes the only command that begins so
   ASSERT_TRUE(t.wait_for("breakpoint 1 (table5-5.vasm:94) hit by kernel 2")) << t.screen();
   t.type("kernel 2\r");
   ASSERT_TRUE(t.wait_for("kernel 2 at")) << t.screen();

@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "debugger/commands.h"
 #include "programs.h"
 
 using namespace vepro::debugger::testing;
@@ -28,3 +29,18 @@ TEST_P(Transcript, MatchesTheExpectedOneEveryTime) {
 INSTANTIATE_TEST_SUITE_P(Scripts, Transcript, ::testing::Values("thesis", "calls", "fault", "errors"));
 
 }  // namespace
+
+// Tab completion: command names for the first word, the program's names, flags and keywords after it.
+TEST(Completion, OffersCommandsThenNames) {
+  vepro::debugger::Session session(program("calls"), options());
+  vepro::debugger::Debugger debugger(session);
+  using Words = std::vector<std::string>;
+  EXPECT_EQ(debugger.completions("br", 0), Words{"break"});
+  EXPECT_EQ(debugger.completions("  c", 2), (Words{"continue", "curve"}));
+  EXPECT_EQ(debugger.completions("print de", 6), Words{"depth"});
+  EXPECT_EQ(debugger.completions("break L", 6), (Words{"LI", "LT", "Lift", "Loop"}));
+  EXPECT_EQ(debugger.completions("watch Z", 6), Words{"ZF"});
+  EXPECT_EQ(debugger.completions("regs --j", 5), Words{"--json"});
+  EXPECT_TRUE(debugger.completions("frobnicate", 0).empty());
+  EXPECT_TRUE(debugger.completions("print qq", 6).empty());
+}
