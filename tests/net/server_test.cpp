@@ -118,6 +118,19 @@ void wait_subscribed_then_run(const std::string& address, const std::string& pro
   uploader.run();
 }
 
+// A request the server must refuse with `code`; returns the error's text ("" when it was not refused).
+template <class Request>
+std::string refused(Request&& request, ErrorCode code) {
+  try {
+    request();
+  } catch (const ServerError& e) {
+    EXPECT_EQ(e.code, code) << e.what();
+    return e.what();
+  }
+  ADD_FAILURE() << "the request was not refused";
+  return "";
+}
+
 TEST(Server, UploadRunWatchGivesExactlyTheRunnersStream) {
   for (uint32_t hz : {0u, 20000u}) {
     Serving s(options(hz));
@@ -199,13 +212,7 @@ TEST(Server, HistoryPolicyRefusesWhatIsNoLongerHeld) {
   wait_subscribed_then_run(s.address(), "FAKE 100 1");  // nobody watches: the run completes at once
   Client probe(s.address(), "");
   while (probe.status().state != ServerState::kFinished) std::this_thread::sleep_for(1ms);
-  try {
-    probe.subscribe(1, 0);
-    FAIL() << "subscribed to setpoints that are gone";
-  } catch (const ServerError& e) {
-    EXPECT_EQ(e.code, ErrorCode::kLagged);
-    EXPECT_NE(std::string(e.what()).find("the oldest held is 84"), std::string::npos) << e.what();
-  }
+  EXPECT_NE(refused([&] { probe.subscribe(1, 0); }, ErrorCode::kLagged).find("the oldest held is 84"), std::string::npos);
   probe.subscribe(1, 84);
   const Watched tail = watch(probe, 84);
   ASSERT_TRUE(tail.end);
@@ -335,13 +342,8 @@ TEST(Server, UnpacedRunWaitsAtFeedZero) {
 TEST(Server, StopEndsAHeldRunWhereItIsAndTheNextRunStreams) {
   Serving s(options(2000));
   Client operator_panel(s.address(), "");
-  try {
-    operator_panel.stop();
-    FAIL() << "nothing runs yet";
-  } catch (const ServerError& e) {
-    EXPECT_EQ(e.code, ErrorCode::kBadRequest);
-    EXPECT_NE(std::string(e.what()).find("no run is in progress"), std::string::npos);
-  }
+  const std::string idle = refused([&] { operator_panel.stop(); }, ErrorCode::kBadRequest);
+  EXPECT_NE(idle.find("no run is in progress"), std::string::npos) << idle;
   Client watcher(s.address(), "");
   watcher.subscribe(0, 0);
   wait_subscribed_then_run(s.address(), "FAKE 5000 2");
@@ -361,12 +363,7 @@ TEST(Server, StopEndsAHeldRunWhereItIsAndTheNextRunStreams) {
   const auto full = FakeRunner::expected(5000, 2).values;
   const size_t moved = 200 * (2 + 4);  // the rows before the hold are the program's own
   EXPECT_TRUE(std::equal(w.values.begin(), w.values.begin() + moved, full.begin()));
-  try {
-    operator_panel.stop();
-    FAIL() << "the run is over";
-  } catch (const ServerError& e) {
-    EXPECT_EQ(e.code, ErrorCode::kBadRequest);
-  }
+  refused([&] { operator_panel.stop(); }, ErrorCode::kBadRequest);  // the run is over
 
   operator_panel.feed(1000);
   Client next(s.address(), "");
@@ -413,13 +410,7 @@ TEST(Server, RunFailureReachesTheRequesterAndTheWatchers) {
   watcher.subscribe(0, 0);
   Client uploader(s.address(), "");
   uploader.upload(FakeRunner::image("FAIL kernel 0 at 0x2018: bad address"));
-  try {
-    uploader.run();
-    FAIL() << "the run should have failed";
-  } catch (const ServerError& e) {
-    EXPECT_EQ(e.code, ErrorCode::kRunFailed);
-    EXPECT_NE(std::string(e.what()).find("bad address"), std::string::npos);
-  }
+  EXPECT_NE(refused([&] { uploader.run(); }, ErrorCode::kRunFailed).find("bad address"), std::string::npos);
   const Watched w = watch(watcher);
   ASSERT_TRUE(w.end);
   EXPECT_EQ(w.end->outcome, RunOutcome::kFailed);
@@ -430,28 +421,13 @@ TEST(Server, RunFailureReachesTheRequesterAndTheWatchers) {
 TEST(Server, RequestsOutOfTurn) {
   Serving s(options(1000));
   Client c(s.address(), "");
-  try {
-    c.run();
-    FAIL();
-  } catch (const ServerError& e) {
-    EXPECT_EQ(e.code, ErrorCode::kBadRequest);
-  }
-  try {
-    c.upload(FakeRunner::image("garbage"));
-    FAIL();
-  } catch (const ServerError& e) {
-    EXPECT_EQ(e.code, ErrorCode::kImageRejected);
-    EXPECT_NE(std::string(e.what()).find("not a fake program"), std::string::npos);
-  }
+  refused([&] { c.run(); }, ErrorCode::kBadRequest);
+  const std::string rejected = refused([&] { c.upload(FakeRunner::image("garbage")); }, ErrorCode::kImageRejected);
+  EXPECT_NE(rejected.find("not a fake program"), std::string::npos);
   EXPECT_EQ(c.status().state, ServerState::kIdle);  // the connection survives refused requests
   c.upload(FakeRunner::image("FAKE 100000 1"));
   c.run();
-  try {
-    c.run();
-    FAIL();
-  } catch (const ServerError& e) {
-    EXPECT_EQ(e.code, ErrorCode::kBusy);
-  }
+  refused([&] { c.run(); }, ErrorCode::kBusy);
 }
 
 TEST(Server, ImagesAreUploadedInChunksAndLimited) {
@@ -465,12 +441,7 @@ TEST(Server, ImagesAreUploadedInChunksAndLimited) {
   c.run();
   EXPECT_NE(c.status().state, ServerState::kIdle);
   Client d(s.address(), "");
-  try {
-    d.upload(std::vector<std::byte>(100'001));
-    FAIL();
-  } catch (const ServerError& e) {
-    EXPECT_EQ(e.code, ErrorCode::kLimit);
-  }
+  refused([&] { d.upload(std::vector<std::byte>(100'001)); }, ErrorCode::kLimit);
 }
 
 TEST(Server, UploadChunksMustContinueTheUploadAndGetOneAnswer) {
@@ -499,13 +470,7 @@ TEST(Server, TokenIsRequiredAndChecked) {
   ServerOptions o = options(1000);
   o.token = "s3cret";
   Serving s(o);
-  try {
-    Client c(s.address(), "wrong");
-    FAIL();
-  } catch (const ServerError& e) {
-    EXPECT_EQ(e.code, ErrorCode::kUnauthorized);
-    EXPECT_NE(std::string(e.what()).find("wrong token"), std::string::npos);
-  }
+  EXPECT_NE(refused([&] { Client(s.address(), "wrong"); }, ErrorCode::kUnauthorized).find("wrong token"), std::string::npos);
   EXPECT_THROW(Client(s.address(), ""), ServerError);
   Client ok(s.address(), "s3cret");
   EXPECT_EQ(ok.status().state, ServerState::kIdle);
@@ -594,12 +559,7 @@ TEST(Server, TooManyClientsAreTurnedAway) {
   Serving s(o);
   Client a(s.address(), "");
   Client b(s.address(), "");
-  try {
-    Client c(s.address(), "");
-    FAIL();
-  } catch (const ServerError& e) {
-    EXPECT_EQ(e.code, ErrorCode::kBusy);
-  }
+  refused([&] { Client(s.address(), ""); }, ErrorCode::kBusy);
 }
 
 TEST(Server, IdleClientsAreDisconnected) {
