@@ -1,4 +1,4 @@
-// The setpoint table check, the feed interpolator and the setpoint CSV.
+// The setpoint table check, the feed interpolator's rows in the table layout and the setpoint CSV.
 #include "net/stream.h"
 
 #include "net/messages.h"
@@ -15,53 +15,33 @@ std::optional<std::string> SetpointTable::check() const {
 }
 
 FeedInterpolator::FeedInterpolator(std::shared_ptr<const SetpointTable> table) : table_(std::move(table)) {
-  if (table_->rows() > 0) phase_.emplace(table_->rows(), kFeedMax);
+  if (table_->rows() > 0) point_.emplace(table_->rows());
 }
 
 bool FeedInterpolator::holds(int32_t feed_permille) const {
-  return started_ && (feed_permille == 0 || (feed_permille < 0 && phase_->at_start()));
+  return started_ && (feed_permille == 0 || (feed_permille < 0 && point_->at_start()));
 }
 
 bool FeedInterpolator::next(int32_t feed_permille, std::span<int64_t> row) {
-  if (!phase_) return false;
-  if (!started_) {
-    started_ = true;
-    put(0, row);
-    return true;
+  if (!point_) return false;
+  if (started_) {
+    if (point_->at_end()) return false;
+    point_->tick(feed_permille);
   }
-  if (phase_->at_end()) return false;
-  const auto phase_of = [](const dy10::Interpolator& p) { return static_cast<int64_t>(p.index()) * p.f_max() + p.fraction(); };
-  const int64_t before = phase_of(*phase_);
-  phase_->tick(feed_permille);
-  const int64_t after = phase_of(*phase_);
-  const size_t index = phase_->index();
-  const bool on_sample = phase_->fraction() == 0;
-  // |feed| <= f_max, so a tick reaches at most one setpoint: the one in (before, after] going forwards, in
-  // [after, before) going back.
-  std::optional<size_t> reached;
-  if (after > before) {
-    move_ = on_sample ? index : index + 1;
-    if (static_cast<int64_t>(index) * kFeedMax > before) reached = index;
-  } else if (after < before) {
-    move_ = index + 1;
-    const size_t ahead = on_sample ? index : index + 1;  // the first setpoint at or after `after`
-    if (static_cast<int64_t>(ahead) * kFeedMax < before) reached = ahead;
-  }
-  put(reached, row);
+  started_ = true;
+  put(row);
   return true;
 }
 
-void FeedInterpolator::put(std::optional<size_t> reached, std::span<int64_t> row) const {
-  const size_t index = phase_->index();
-  const auto here = table_->row(index);
+void FeedInterpolator::put(std::span<int64_t> row) const {
   const size_t axes = static_cast<size_t>(table_->axes);
-  row[0] = static_cast<int64_t>(index);
-  for (size_t a = 1; a <= axes; ++a) {
-    // At the last setpoint the fraction is 0 and the row after it is not read.
-    row[a] = phase_->fraction() == 0 ? here[a] : phase_->interpolate(here[a], table_->row(index + 1)[a]);
-  }
-  const auto move = table_->row(move_);
+  const auto here = table_->row(point_->index());
+  const auto next = table_->row(point_->next_index());
+  row[0] = static_cast<int64_t>(point_->index());
+  for (size_t a = 1; a <= axes; ++a) row[a] = point_->axis(here[a], next[a]);
+  const auto move = table_->row(point_->move());
   row[axes + 1] = move[axes + 1];
+  const auto& reached = point_->reached();
   const bool event = reached && (table_->row(*reached)[axes + 2] & kEventFlag);
   row[axes + 2] = (move[axes + 2] & kRapidFlag) | (event ? kEventFlag : 0);
   row[axes + 3] = event ? table_->row(*reached)[axes + 3] : 0;

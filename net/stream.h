@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "dy10/stream.h"
 #include "isa/expected.h"
+#include "peripherals/feed.h"
 
 namespace vepro::net {
 
@@ -41,17 +41,10 @@ class Runner {
   virtual Expected<SetpointTable, std::string> run(std::span<const std::byte> image) = 0;
 };
 
-// Produces the setpoint of each servo tick from a run's setpoints under a live feed override, on the ΔY10
-// variable-rate interpolator (dy10::Interpolator, f_max = kFeedMax) with the row rules of `vepro run --feed`
-// (periph::resample), so a constant feed F > 0 gives exactly the stream `vepro run --feed F` writes:
-// - the first tick is the first setpoint; every later tick moves the phase by the feed of that tick, so the
-//   axes take the intermediate positions between the program's setpoints, and a negative feed goes back
-//   along the path; the phase stops at the first setpoint (the axes hold there) and the path ends when the
-//   phase reaches the last one;
-// - plc and the rapid flag come from the program setpoint whose arrival move the tick lies on (going back:
-//   the move it is retracing; holding: the last tick's);
-// - an event rides on the tick that reaches or passes its setpoint, in either direction, so retracing a
-//   setpoint fires its event again; a held tick carries none.
+// The setpoint of each servo tick from a run's setpoints under a live feed override: periph::FeedInterpolator
+// (peripherals/feed.h, where the row rules are) over the table's rows, starting at the first setpoint, so a
+// constant feed F > 0 gives exactly the stream `vepro run --feed F` writes. A run does not end when going back
+// stops at the first setpoint (the axes hold there); it ends when the phase reaches the last one.
 class FeedInterpolator {
  public:
   explicit FeedInterpolator(std::shared_ptr<const SetpointTable> table);
@@ -62,15 +55,14 @@ class FeedInterpolator {
   // The next tick would repeat the current position: feed 0, or going back while at the first setpoint.
   bool holds(int32_t feed_permille) const;
   // The program setpoint at or before the last tick's point on the path.
-  uint64_t sample() const { return phase_ ? phase_->index() : 0; }
+  uint64_t sample() const { return point_ ? point_->index() : 0; }
 
  private:
-  void put(std::optional<size_t> reached, std::span<int64_t> row) const;
+  void put(std::span<int64_t> row) const;
 
   std::shared_ptr<const SetpointTable> table_;
-  std::optional<dy10::Interpolator> phase_;  // none for an empty table
+  std::optional<periph::FeedInterpolator> point_;  // none for an empty table
   bool started_ = false;
-  size_t move_ = 0;  // the program setpoint whose arrival move the last tick lies on
 };
 
 // The setpoint CSV of `vepro run` (docs/vm.md): header t,x,y,z,...,plc,rapid,event; t is the row's number in the

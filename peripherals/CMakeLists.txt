@@ -10,4 +10,4 @@ add_library(vepro_peripherals
   tmu.cpp
 )
 target_include_directories(vepro_peripherals PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(vepro_peripherals PUBLIC Threads::Threads PRIVATE vepro_dy10)
+target_link_libraries(vepro_peripherals PUBLIC Threads::Threads vepro_dy10)  # feed.h includes dy10/stream.h

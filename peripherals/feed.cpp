@@ -1,58 +1,68 @@
-// Constant-feed replay of a setpoint stream on dy10::Interpolator; no second interpolator is written here.
+// The feed rule on dy10::Interpolator (no second interpolator is written here) and its constant-feed replay.
 #include "feed.h"
 
 #include <stdexcept>
 #include <string>
 
-#include "dy10/stream.h"
-
 namespace vepro::periph {
+
+namespace {
+dy10::Interpolator start_phase(size_t setpoints, bool from_end) {
+  if (setpoints == 0) throw std::invalid_argument("feed interpolator: the stream has no setpoints");
+  dy10::Interpolator phase(setpoints, kFeedMax);
+  if (from_end) phase.seek(setpoints - 1);
+  return phase;
+}
+}  // namespace
+
+FeedInterpolator::FeedInterpolator(size_t setpoints, bool from_end)
+    : phase_(start_phase(setpoints, from_end)), index_(phase_.index()), fraction_(phase_.fraction()),
+      move_(index_), reached_(index_) {}
+
+void FeedInterpolator::tick(int64_t feed) {
+  const int64_t before = static_cast<int64_t>(index_) * kFeedMax + fraction_;
+  phase_.tick(feed);
+  index_ = phase_.index();
+  fraction_ = phase_.fraction();
+  const int64_t after = static_cast<int64_t>(index_) * kFeedMax + fraction_;
+  const size_t i = index_;
+  const bool on_sample = fraction_ == 0;
+  reached_.reset();
+  // |feed| <= f_max, so a tick reaches at most one setpoint: the one in (before, after] going forwards, in
+  // [after, before) going back. A tick that does not move keeps the move.
+  if (after > before) {
+    move_ = on_sample ? i : i + 1;
+    if (static_cast<int64_t>(i) * kFeedMax > before) reached_ = i;
+  } else if (after < before) {
+    move_ = i + 1;
+    const size_t ahead = on_sample ? i : i + 1;  // the first setpoint at or after `after`
+    if (static_cast<int64_t>(ahead) * kFeedMax < before) reached_ = ahead;
+  }
+}
 
 SetpointBlock resample(const SetpointBlock& in, int64_t feed) {
   if (feed == 0 || feed < -kFeedMax || feed > kFeedMax)
     throw std::invalid_argument("feed " + std::to_string(feed) + " per-mille is outside -1000..1000 or zero");
   SetpointBlock out;
   out.dim = in.dim;
-  const size_t n = in.size();
-  if (n == 0) return out;
+  if (in.size() == 0) return out;
   const bool backwards = feed < 0;
   const size_t dim = static_cast<size_t>(in.dim);
-  dy10::Interpolator phase(n, kFeedMax);
-  if (backwards) phase.seek(n - 1);
-
-  // `move` is the setpoint whose arrival move the row lies on; `reached` the setpoint passed or hit, if any.
-  auto put = [&](size_t move, std::optional<size_t> reached) {
-    size_t i = phase.index();
-    int64_t fraction = phase.fraction();
-    for (size_t k = 0; k < dim; ++k) {
-      int64_t here = in.axes[i * dim + k];
-      int64_t v = fraction == 0 ? here : phase.interpolate(here, in.axes[(i + 1) * dim + k]);
-      out.axes.push_back(static_cast<int32_t>(v));
-    }
+  FeedInterpolator point(in.size(), backwards);
+  for (;;) {
+    const int32_t* here = in.axes.data() + point.index() * dim;
+    const int32_t* next = in.axes.data() + point.next_index() * dim;
+    for (size_t k = 0; k < dim; ++k) out.axes.push_back(static_cast<int32_t>(point.axis(here[k], next[k])));
+    const size_t move = point.move();
     out.plc.push_back(in.plc[move]);
     uint8_t flags = in.flags[move] & kRapid;
     int32_t event = 0;
+    const auto& reached = point.reached();
     if (reached && (in.flags[*reached] & kEvent)) flags |= kEvent, event = in.event[*reached];
     out.flags.push_back(flags);
     out.event.push_back(event);
-  };
-
-  put(phase.index(), phase.index());
-  while (backwards ? !phase.at_start() : !phase.at_end()) {
-    size_t before = phase.index();
-    bool before_on_sample = phase.fraction() == 0;
-    phase.tick(feed);
-    size_t i = phase.index();
-    bool on_sample = phase.fraction() == 0;
-    if (!backwards) {
-      size_t move = on_sample ? i : i + 1;
-      put(move, i > before ? std::optional<size_t>(i) : std::nullopt);
-    } else {
-      // |feed| <= f_max: at most one setpoint is reached per tick.
-      size_t candidate = before_on_sample ? before - 1 : before;
-      bool reached = i < candidate || (i == candidate && on_sample);
-      put(i + 1, reached ? std::optional<size_t>(candidate) : std::nullopt);
-    }
+    if (backwards ? point.at_start() : point.at_end()) break;
+    point.tick(feed);
   }
   return out;
 }

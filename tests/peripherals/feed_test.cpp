@@ -1,4 +1,5 @@
-// Feedrate control: exact at full feed, reversible, slower feeds hit every setpoint and keep events.
+// Feedrate control: the per-tick rule at both ends and on turning back, and the constant-feed replay: exact at full
+// feed, reversible, slower feeds hit every setpoint and keep events.
 #include "peripherals/feed.h"
 
 #include <gtest/gtest.h>
@@ -60,4 +61,49 @@ TEST(Feed, BadFeedIsRefused) {
   EXPECT_THROW(resample(line(3), 0), std::invalid_argument);
   EXPECT_THROW(resample(line(3), 1001), std::invalid_argument);
   EXPECT_EQ(resample(SetpointBlock{}, 500).size(), 0u);
+}
+
+TEST(FeedInterpolator, StartsAtEitherEndTurnsBackAndStopsAtBoth) {
+  FeedInterpolator p(3, true);
+  EXPECT_TRUE(p.at_end());
+  EXPECT_EQ(p.index(), 2u);
+  EXPECT_EQ(p.move(), 2u);
+  EXPECT_EQ(p.reached(), 2u);  // the starting setpoint's event rides on the first tick
+  p.tick(-1000);
+  EXPECT_EQ(p.index(), 1u);
+  EXPECT_EQ(p.next_index(), 1u);
+  EXPECT_EQ(p.move(), 2u);  // retracing the move into setpoint 2
+  EXPECT_EQ(p.reached(), 1u);
+  p.tick(-600);
+  EXPECT_EQ(p.index(), 0u);
+  EXPECT_EQ(p.next_index(), 1u);
+  EXPECT_EQ(p.axis(10, 20), 14);
+  EXPECT_EQ(p.move(), 1u);
+  EXPECT_EQ(p.reached(), std::nullopt);  // setpoint 1 was reached by the tick before
+  p.tick(-1000);
+  EXPECT_TRUE(p.at_start());
+  EXPECT_EQ(p.reached(), 0u);
+  p.tick(-1000);  // held at the start: the move stays, no event
+  EXPECT_TRUE(p.at_start());
+  EXPECT_EQ(p.move(), 1u);
+  EXPECT_EQ(p.reached(), std::nullopt);
+  p.tick(500);
+  EXPECT_EQ(p.axis(10, 20), 15);
+  EXPECT_EQ(p.move(), 1u);
+  EXPECT_EQ(p.reached(), std::nullopt);
+  p.tick(500);
+  EXPECT_EQ(p.reached(), 1u);  // forwards again, setpoint 1 fires again
+  p.tick(1000);
+  p.tick(1000);
+  EXPECT_TRUE(p.at_end());
+  EXPECT_EQ(p.index(), 2u);
+  EXPECT_EQ(p.move(), 2u);
+}
+
+TEST(FeedInterpolator, NeedsASetpointAndAFeedInRange) {
+  EXPECT_THROW(FeedInterpolator(0), std::invalid_argument);
+  FeedInterpolator one(1);
+  EXPECT_TRUE(one.at_start() && one.at_end());
+  EXPECT_EQ(one.reached(), 0u);
+  EXPECT_THROW(one.tick(kFeedMax + 1), vepro::dy10::Error);
 }
