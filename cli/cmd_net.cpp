@@ -225,7 +225,7 @@ RegisterCommand reg_status{64, [](CLI::App& app, int& rc) {
   sub->callback([&rc] { rc = status(options); });
 }};
 
-RegisterCommand reg_stop{66, [](CLI::App& app, int& rc) {
+RegisterCommand reg_stop{65, [](CLI::App& app, int& rc) {
   static Connection options;
   auto* sub = app.add_subcommand("stop", "End the run `vepro serve` is streaming (or computing) where it is");
   add_connection(sub, options);

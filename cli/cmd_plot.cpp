@@ -77,7 +77,7 @@ int plot_stream(const PlotArgs& args) {
   return kExitOk;
 }
 
-vepro::cli::RegisterCommand reg{65, [](CLI::App& app, int& rc) {
+vepro::cli::RegisterCommand reg{66, [](CLI::App& app, int& rc) {
   static PlotArgs args;
   auto* sub = app.add_subcommand("plot", "plot a setpoint stream (top/iso/front, cutting red, rapid blue) or print a size table");
   sub->add_option("stream", args.stream, "setpoint stream CSV (t,x,y,z,...,plc,rapid)");

@@ -97,7 +97,7 @@ int serve(ServeOptions& o) {
 
 RegisterCommand reg{60, [](CLI::App& app, int& rc) {
   static ServeOptions options;
-  auto* sub = app.add_subcommand("serve", "Serve the VM on the network: upload, run, stream setpoints, feed override, status");
+  auto* sub = app.add_subcommand("serve", "Serve the VM on the network: upload, run, stream setpoints, feed override, status, stop");
   sub->add_option("--listen", options.server.listen, "IP:PORT to listen on (a non-loopback address needs --token)")
       ->capture_default_str();
   sub->add_option("--token", options.server.token, "token clients must present")->envname("VEPRO_TOKEN");
