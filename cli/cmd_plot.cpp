@@ -79,7 +79,7 @@ int plot_stream(const PlotArgs& args) {
 
 vepro::cli::RegisterCommand reg{66, [](CLI::App& app, int& rc) {
   static PlotArgs args;
-  auto* sub = app.add_subcommand("plot", "plot a setpoint stream (top/iso/front, cutting red, rapid blue) or print a size table");
+  auto* sub = app.add_subcommand("plot", "Plot a setpoint stream (top/iso/front, cutting red, rapid blue) or print a size table");
   sub->add_option("stream", args.stream, "setpoint stream CSV (t,x,y,z,...,plc,rapid)");
   sub->add_option("-o,--output", args.prefix, "output prefix: writes <prefix>-top|iso|front.svg");
   sub->add_flag("--png", args.png, "also write PNG images");
