@@ -7,10 +7,13 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <numbers>
 #include <stdexcept>
 #include <string>
 #include <tuple>
+#include <unordered_map>
+#include <utility>
 
 namespace vepro::amobs {
 namespace {
@@ -35,6 +38,8 @@ struct RawLoop {
   int set;
   std::vector<Point> points;
   std::vector<Side> sides;
+  int twin = -1;                 // another set whose identical raw loop was merged into this one (merge_coincident)
+  std::vector<Side> twin_sides;  // and its side at each of this loop's points
 };
 
 Point operator-(Point a, Point b) { return {a.x - b.x, a.y - b.y}; }
@@ -50,6 +55,114 @@ double signed_area(const std::vector<Point>& pts) {
   double twice = 0;
   for (std::size_t i = 0, n = pts.size(); i < n; ++i) twice += cross(pts[i], pts[(i + 1) % n]);
   return twice / 2;
+}
+
+// ---- exact duplicates: cyclic point sequences compared up to rotation ----
+
+bool lex_less(Point a, Point b) { return a.x < b.x || (a.x == b.x && a.y < b.y); }
+
+// Start of the lexicographically least rotation of a cyclic sequence (two-pointer minimum expression, O(n)).
+std::size_t least_rotation(const std::vector<Point>& s) {
+  const std::size_t n = s.size();
+  std::size_t i = 0, j = 1, k = 0;
+  while (i < n && j < n && k < n) {
+    const Point a = s[(i + k) % n], b = s[(j + k) % n];
+    if (a == b) {
+      ++k;
+      continue;
+    }
+    (lex_less(b, a) ? i : j) += k + 1;
+    if (i == j) ++j;
+    k = 0;
+  }
+  return std::min(i, j);
+}
+
+// a rotated to start at ra equals b rotated to start at rb (same size).
+bool same_rotation(const std::vector<Point>& a, std::size_t ra, const std::vector<Point>& b, std::size_t rb) {
+  const std::size_t n = a.size();
+  for (std::size_t i = 0; i < n; ++i)
+    if (!(a[(ra + i) % n] == b[(rb + i) % n])) return false;
+  return true;
+}
+
+// Same points in the same cyclic order, whatever the start.
+bool same_cycle(const std::vector<Point>& a, const std::vector<Point>& b) {
+  return a.size() == b.size() && same_rotation(a, least_rotation(a), b, least_rotation(b));
+}
+
+// Depends on the points as a multiset only, so rotated and reversed copies of a cycle agree.
+std::uint64_t fingerprint(const std::vector<Point>& pts, bool closed) {
+  auto mix = [](std::uint64_t h) {  // splitmix64's finaliser
+    h = (h ^ (h >> 30)) * 0xbf58476d1ce4e5b9u;
+    h = (h ^ (h >> 27)) * 0x94d049bb133111ebu;
+    return h ^ (h >> 31);
+  };
+  auto bits = [](double v) {
+    v += 0.0;  // -0 and +0 compare equal, so they must hash alike
+    std::uint64_t b;
+    std::memcpy(&b, &v, sizeof b);
+    return b;
+  };
+  std::uint64_t sum = mix(pts.size() * 2 + (closed ? 1 : 0));
+  for (Point p : pts) sum += mix(bits(p.x) ^ mix(bits(p.y)));
+  return sum;
+}
+
+// Fingerprints of point sequences, hashed in full only where another sequence has the same size and kind (a
+// 220k-point contour alone need not be hashed).
+std::vector<std::uint64_t> fingerprints(std::size_t count, auto&& points_of, auto&& closed_of) {
+  std::unordered_map<std::uint64_t, int> kinds;
+  auto kind = [&](std::size_t i) { return std::uint64_t{points_of(i).size()} * 2 + (closed_of(i) ? 1 : 0); };
+  for (std::size_t i = 0; i < count; ++i) ++kinds[kind(i)];
+  std::vector<std::uint64_t> prints;
+  for (std::size_t i = 0; i < count; ++i)
+    prints.push_back(kinds[kind(i)] > 1 ? fingerprint(points_of(i), closed_of(i)) : kind(i));
+  return prints;
+}
+
+// Which items equal an item visited before them (visiting in `order`); items are compared only when their
+// fingerprints agree, so this stays linear in the input for distinct sets.
+template <class Same>
+std::vector<int> first_equal(const std::vector<std::uint64_t>& prints, const std::vector<std::size_t>& order,
+                             Same same) {
+  std::vector<int> twin(prints.size(), -1);
+  std::unordered_map<std::uint64_t, std::vector<std::size_t>> kept;
+  for (std::size_t i : order) {
+    std::vector<std::size_t>& bucket = kept[prints[i]];
+    const auto hit = std::find_if(bucket.begin(), bucket.end(), [&](std::size_t j) { return same(j, i); });
+    if (hit != bucket.end()) {
+      twin[i] = static_cast<int>(*hit);
+    } else {
+      bucket.push_back(i);
+    }
+  }
+  return twin;
+}
+
+// Exact duplicates count once (docs/amobs.md, "Side convention"): a closed set repeated with the same points,
+// in either direction and from any start, and an open set repeated with the same points (after the clockwise
+// ones are reversed). Strict even-odd would let two copies of a closed set cancel, and a CNC user who gives
+// the same drill point twice means one hole. The first copy stays.
+void drop_duplicates(std::vector<BaseSet>& sets) {
+  const std::vector<std::uint64_t> prints = fingerprints(
+      sets.size(), [&](std::size_t s) -> const std::vector<Point>& { return sets[s].points; },
+      [&](std::size_t s) { return sets[s].closed; });
+  std::vector<std::size_t> order(sets.size());
+  for (std::size_t s = 0; s < sets.size(); ++s) order[s] = s;
+  const std::vector<int> twin = first_equal(prints, order, [&](std::size_t a, std::size_t b) {
+    const BaseSet &x = sets[a], &y = sets[b];
+    if (x.closed != y.closed || x.points.size() != y.points.size()) return false;
+    if (!x.closed)
+      return std::equal(x.points.begin(), x.points.end(), y.points.begin(), [](Point p, Point q) { return p == q; });
+    if (same_cycle(x.points, y.points)) return true;
+    const std::vector<Point> backwards(y.points.rbegin(), y.points.rend());
+    return same_cycle(x.points, backwards);
+  });
+  std::size_t w = 0;
+  for (std::size_t s = 0; s < sets.size(); ++s)
+    if (twin[s] < 0 && w++ != s) sets[w - 1] = std::move(sets[s]);
+  sets.resize(w);
 }
 
 std::vector<BaseSet> clean(std::span<const Polyline> sets) {
@@ -76,6 +189,7 @@ std::vector<BaseSet> clean(std::span<const Polyline> sets) {
     }
     if (!set.points.empty()) out.push_back(std::move(set));
   }
+  drop_duplicates(out);
   return out;
 }
 
@@ -169,6 +283,23 @@ bool collinear(const std::vector<Point>& pts) {
   return std::all_of(pts.begin(), pts.end(), [&](Point p) { return std::abs(cross(p - pts[0], u)) <= slack; });
 }
 
+// A closed set on one line covers exactly the segment between its two extreme points, however often it runs
+// back and forth, and bounds no area: it is that slot, kept from its first point (p0, one end, the other end).
+// Walked as given, its raw loop would run over itself along the retraced stretches, overlapping without
+// proper crossings (a point on the base survived at r = 37).
+std::vector<Point> slot_of(const std::vector<Point>& pts) {
+  std::size_t far = 0;
+  for (std::size_t i = 1; i < pts.size(); ++i)
+    if (dot(pts[i] - pts[0], pts[i] - pts[0]) > dot(pts[far] - pts[0], pts[far] - pts[0])) far = i;
+  if (far == 0) return {pts[0]};
+  const Point u = pts[far] - pts[0];
+  std::size_t back = 0;
+  for (std::size_t i = 1; i < pts.size(); ++i)
+    if (dot(pts[i] - pts[0], u) < dot(pts[back] - pts[0], u)) back = i;
+  if (dot(pts[back] - pts[0], u) >= 0) return {pts[0], pts[far]};
+  return {pts[0], pts[far], pts[back]};
+}
+
 class RawBuilder {
  public:
   RawBuilder(double radius, double sagitta) : r_(radius) {
@@ -181,7 +312,7 @@ class RawBuilder {
   // segment k runs point(k) -> point(k+1) and is labelled side(k); turnaround(k) vertices get cap arcs.
   template <class PointAt, class SideOf, class Turnaround>
   RawLoop loop(int set, std::size_t m, PointAt point, SideOf side, Turnaround turnaround) const {
-    RawLoop out{set, {}, {}};
+    RawLoop out{set, {}, {}, -1, {}};
     out.points.reserve(m + m / 2);
     out.sides.reserve(m + m / 2);
     if (m == 1) {
@@ -222,7 +353,7 @@ class RawBuilder {
   void circle(Point c, Side side, RawLoop& out) const {
     const int n = std::max(8, static_cast<int>(std::ceil(2 * std::numbers::pi / step_)));
     for (int i = 0; i < n; ++i) {
-      const double a = -2 * std::numbers::pi * i / n;  // clockwise keeps the base point on the left
+      const double a = 2 * std::numbers::pi * i / n;  // counter-clockwise keeps the base point on the left
       emit({c.x + r_ * std::cos(a), c.y + r_ * std::sin(a)}, side, out);
     }
   }
@@ -272,6 +403,47 @@ class RawBuilder {
   double r_, step_, cos_step_;
 };
 
+// Raw loops that coincide exactly overlap without proper crossings, which the CCO cannot resolve (the pieces
+// between touching vertices link arbitrarily: a hole lost or doubled, and seconds on nine copies). They arise
+// from different sets that share their offsets: a one-point open set on a drilled hole, a two-point open set
+// on a slot, an open path and its reverse when neither turns (a straight line given both ways). One copy is
+// kept, a closed set's first (its curve is whole, so the material test sees it), and takes the other's sides
+// as its twin: each point then stands for whichever of the two sets keeps it, and a curve both keep is output
+// once, for the closed (else the first) set.
+void merge_coincident(std::vector<RawLoop>& loops) {
+  const std::vector<std::uint64_t> prints = fingerprints(
+      loops.size(), [&](std::size_t l) -> const std::vector<Point>& { return loops[l].points; },
+      [](std::size_t) { return true; });
+  std::vector<std::size_t> order;
+  for (std::size_t l = 0; l < loops.size(); ++l)
+    if (loops[l].sides[0] == Side::kClosed) order.push_back(l);
+  for (std::size_t l = 0; l < loops.size(); ++l)
+    if (loops[l].sides[0] != Side::kClosed) order.push_back(l);
+  constexpr std::size_t kUnknown = ~std::size_t{0};
+  std::vector<std::size_t> start(loops.size(), kUnknown);  // least rotations, of compared loops only
+  auto start_of = [&](std::size_t l) {
+    if (start[l] == kUnknown) start[l] = least_rotation(loops[l].points);
+    return start[l];
+  };
+  const std::vector<int> twin = first_equal(prints, order, [&](std::size_t a, std::size_t b) {
+    return loops[a].points.size() == loops[b].points.size() &&
+           same_rotation(loops[a].points, start_of(a), loops[b].points, start_of(b));
+  });
+  for (std::size_t l = 0; l < loops.size(); ++l) {
+    if (twin[l] < 0) continue;
+    RawLoop& kept = loops[static_cast<std::size_t>(twin[l])];
+    // A third set with the same raw loop would repeat one of the two (exact duplicates are gone).
+    if (kept.twin >= 0) continue;
+    const std::size_t n = kept.points.size(), shift = start_of(l) + n - start_of(twin[l]);
+    kept.twin = loops[l].set;
+    for (std::size_t v = 0; v < n; ++v) kept.twin_sides.push_back(loops[l].sides[(v + shift) % n]);
+  }
+  std::size_t w = 0;
+  for (std::size_t l = 0; l < loops.size(); ++l)
+    if (twin[l] < 0 && w++ != l) loops[w - 1] = std::move(loops[l]);
+  loops.resize(w);
+}
+
 // Which raw loops of a closed set are built: its right side (walking its points in order) and/or its left.
 enum Sides : std::uint8_t { kRightSide = 1, kLeftSide = 2, kBothSides = 3 };
 
@@ -303,6 +475,7 @@ std::vector<RawLoop> raw_loops(const std::vector<BaseSet>& sets, const std::vect
     }
   }
   std::erase_if(loops, [](const RawLoop& l) { return l.points.size() < 3; });
+  merge_coincident(loops);
   return loops;
 }
 
@@ -318,6 +491,9 @@ struct Chain {
 struct Port {
   std::uint32_t loop, seg;
   double t;
+  // How t moves under the shift of left_of, in ε1 and ε2: it orders crossings at the same t (a vertex of one
+  // loop on collinear chords of two others, as drill holes in a row give).
+  double dt1 = 0, dt2 = 0;
 };
 
 struct Event {
@@ -326,8 +502,6 @@ struct Event {
   int entering;  // the port whose incoming piece lies outside the other loop's left side: at a valid crossing
                  // the curve arrives on it and leaves on the other port
 };
-
-bool lex_less(Point a, Point b) { return a.x < b.x || (a.x == b.x && a.y < b.y); }
 
 std::vector<Chain> monotone_chains(const std::vector<RawLoop>& loops) {
   constexpr std::uint32_t kMaxChain = 32;  // short chains keep the bounding boxes tight
@@ -353,15 +527,34 @@ std::vector<Chain> monotone_chains(const std::vector<RawLoop>& loops) {
   return chains;
 }
 
-// Proper crossing of segments ab and cd; an orientation of exactly zero counts as positive, so a crossing
-// through a shared vertex is found once, on one of the two segments that meet there.
-bool crossing(Point a, Point b, Point c, Point d, double& t, double& u) {
+// Is a point at orientation o against the line ab (cross(b - a, p - a)) on its left? A zero is decided as if
+// the point's loop were shifted by shift · (ε1 (0, 1) + ε2 (1, 0)) against ab's, with ε2 ≪ ε1 infinitesimal
+// (simulation of simplicity): loop l lies at l times that shift, so `shift` is the point's loop minus ab's.
+// Two raw loops that touch at a vertex or overlap along collinear segments (integer base points with
+// symmetric arcs, e.g. two drill holes one count apart diagonally) then cross where one shifted copy would
+// cross the other, consistently for every segment through the same point; collinear overlaps never cross.
+// Within one loop (shift 0) a zero counts as positive.
+bool left_of(double o, Point a, Point b, double shift) {
+  if (o != 0 || shift == 0) return o >= 0;
+  const double first = b.x - a.x;  // cross(b - a, (0, 1)), then cross(b - a, (1, 0)) when ab is vertical
+  return (first != 0 ? first : a.y - b.y) * shift > 0;
+}
+
+// Proper crossing of segment ab and segment cd of a loop `shift` (its index minus ab's) away, at
+// ab's parameter ta.t and cd's tc.t; a crossing through a shared vertex is found once, on one of the two
+// segments that meet there. `entering` tells whether a lies outside cd's left side.
+bool crossing(Point a, Point b, Point c, Point d, double shift, Port& ta, Port& tc, bool& entering) {
   const double o1 = cross(b - a, c - a), o2 = cross(b - a, d - a);
-  if ((o1 >= 0) == (o2 >= 0)) return false;
+  if (left_of(o1, a, b, shift) == left_of(o2, a, b, shift)) return false;
   const double o3 = cross(d - c, a - c), o4 = cross(d - c, b - c);
-  if ((o3 >= 0) == (o4 >= 0)) return false;
-  t = o3 / (o3 - o4);
-  u = o1 / (o1 - o2);
+  const bool a_left = left_of(o3, c, d, -shift);
+  if (a_left == left_of(o4, c, d, -shift)) return false;
+  ta.t = o3 / (o3 - o4);
+  tc.t = o1 / (o1 - o2);
+  // Shifting cd by w = shift (ε2, ε1) lowers o3 and o4 by cross(d - c, w), and raises o1 and o2 by cross(b - a, w).
+  ta.dt1 = -shift * (d - c).x / (o3 - o4), ta.dt2 = shift * (d - c).y / (o3 - o4);
+  tc.dt1 = shift * (b - a).x / (o1 - o2), tc.dt2 = -shift * (b - a).y / (o1 - o2);
+  entering = !a_left;
   return true;
 }
 
@@ -380,6 +573,7 @@ void chain_pair_crossings(const std::vector<RawLoop>& loops, const Chain& ca, co
     return std::max(p[s].x, p[(s + 1) % n].x);
   };
   const bool same_loop = ca.loop == cb.loop;
+  const double shift = static_cast<double>(cb.loop) - static_cast<double>(ca.loop);
   std::uint32_t lo = 0;
   for (std::uint32_t ka = 0; ka < ca.count; ++ka) {
     const std::uint32_t sa = seg(ca, ka, na);
@@ -393,9 +587,10 @@ void chain_pair_crossings(const std::vector<RawLoop>& loops, const Chain& ca, co
       if (same_loop && (sa == sb || (sa + 1) % na == sb || (sb + 1) % na == sa)) continue;
       const Point c = pb[sb], d = pb[(sb + 1) % nb];
       if (std::max(c.y, d.y) < ay0 || std::min(c.y, d.y) > ay1) continue;
-      double t, u;
-      if (crossing(a, b, c, d, t, u))
-        events.push_back({a + t * (b - a), {{ca.loop, sa, t}, {cb.loop, sb, u}}, cross(d - c, a - c) < 0 ? 0 : 1});
+      Port ta{ca.loop, sa, 0}, tc{cb.loop, sb, 0};
+      bool entering;
+      if (crossing(a, b, c, d, shift, ta, tc, entering))
+        events.push_back({a + ta.t * (b - a), {ta, tc}, entering ? 0 : 1});
     }
   }
 }
@@ -441,7 +636,7 @@ std::vector<Sides> sides_needed(const std::vector<BaseSet>& sets, const SegmentG
   std::vector<std::size_t> index;
   for (std::size_t s = 0; s < sets.size(); ++s)
     if (sets[s].closed && sets[s].points.size() >= 3 && !collinear(sets[s].points)) {
-      closed.push_back({static_cast<int>(s), sets[s].points, {}});
+      closed.push_back({static_cast<int>(s), sets[s].points, {}, -1, {}});
       index.push_back(s);
     }
   std::vector<bool> crossed(closed.size(), false);
@@ -494,7 +689,7 @@ struct Cco {
       }
       auto key = [&](const std::pair<int, int>& ep) {
         const Port& p = events[ep.first].port[ep.second];
-        return std::make_tuple(p.seg, p.t, ep.first, ep.second);
+        return std::make_tuple(p.seg, p.t, p.dt1, p.dt2, ep.first, ep.second);
       };
       std::sort(ports.begin(), ports.end(), [&](const auto& a, const auto& b) { return key(a) < key(b); });
       for (std::size_t i = 0; i < ports.size(); ++i) {
@@ -539,7 +734,10 @@ struct Cco {
         votes += grid.any_within(s, reach) ? -1 : 1;
         if (q == (count + 1) / 2) p.probe = s;
       }
-      p.valid = votes > 0;
+      // A loop that crosses nothing is a boundary curve only if it is clear all round: it can touch a base
+      // set's reach without crossing the other raw loops (a hole's circle inscribed in a slot's outline touches
+      // it at two points, which a symmetric circle's quartile probes hit exactly).
+      p.valid = p.from_event < 0 ? votes == count : votes > 0;
     }
   }
 
@@ -613,7 +811,7 @@ class Assembler {
       }
       for (std::uint32_t i = 0; i < p.vertices; ++i) {
         const std::uint32_t v = (p.first_vertex + i) % n;
-        pts.push_back({loop.points[v], keep_side(loop.sides[v]), key_of(p.loop, v)});
+        pts.push_back({loop.points[v], keep_side(side_of(key_of(p.loop, v))), key_of(p.loop, v)});
       }
     }
     std::erase_if(pts, [&, prev = Point{NAN, NAN}](const CurvePoint& q) mutable {
@@ -673,12 +871,22 @@ class Assembler {
     return false;
   }
   bool segment_keep(const Port& p) const {
-    const auto& sides = loops_[p.loop].sides;
-    return keep_side(sides[p.seg]) && keep_side(sides[(p.seg + 1) % sides.size()]);
+    const std::uint32_t n = static_cast<std::uint32_t>(loops_[p.loop].points.size());
+    return keep_side(side_of(key_of(p.loop, p.seg))) && keep_side(side_of(key_of(p.loop, (p.seg + 1) % n)));
   }
 
-  int set_of(std::uint64_t key) const { return loops_[key >> 32].set; }
-  Side side_of(std::uint64_t key) const { return loops_[key >> 32].sides[key & 0xffffffffu]; }
+  // The set and side a raw point stands for: its loop's own, or a merged twin's where only the twin keeps it
+  // (a straight path given both ways: each side belongs to the set it is the kept side of; a two-point open
+  // set on a slot keeps its inner side where the slot has none).
+  std::pair<int, Side> owner(std::uint64_t key) const {
+    const RawLoop& loop = loops_[key >> 32];
+    const std::uint32_t v = key & 0xffffffffu;
+    if (loop.twin >= 0 && !keep_side(loop.sides[v]) && keep_side(loop.twin_sides[v]))
+      return {loop.twin, loop.twin_sides[v]};
+    return {loop.set, loop.sides[v]};
+  }
+  int set_of(std::uint64_t key) const { return owner(key).first; }
+  Side side_of(std::uint64_t key) const { return owner(key).second; }
 
   // Open sets' left-side points were generated walking back; they are reversed to follow the travel direction.
   bool mostly_left(const std::vector<CurvePoint>& pts) const {
@@ -782,10 +990,19 @@ std::vector<Polyline> offset(std::span<const Polyline> base_sets, double radius,
   std::vector<BaseSet> sets = clean(base_sets);
   if (radius == 0) {
     std::vector<Polyline> same;
-    for (BaseSet& s : sets) same.push_back({std::move(s.points), s.closed});
+    for (BaseSet& s : sets) {
+      if (s.reversed) std::reverse(s.points.begin(), s.points.end());  // back to the caller's direction
+      same.push_back({std::move(s.points), s.closed});
+    }
     return same;
   }
-  for (BaseSet& s : sets) s.points = denoised(s.points, s.closed, options.tolerance);
+  for (BaseSet& s : sets) {
+    s.points = denoised(s.points, s.closed, options.tolerance);
+    if (s.closed && s.points.size() > 2 && collinear(s.points)) s.points = slot_of(s.points);
+  }
+  // Copies that differ only in points the chords drop (a contour given twice, once with a collinear extra
+  // point) are the same boundary now, and count once as exact copies do.
+  drop_duplicates(sets);
   const double r = std::abs(radius);
   const SegmentGrid grid = grid_of(sets, options);
   const std::vector<RawLoop> loops =

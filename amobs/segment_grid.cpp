@@ -83,9 +83,38 @@ double SegmentGrid::cell_distance_squared(Point q, int cx, int cy) const {
   return dx * dx + dy * dy;
 }
 
+// Calls visit(cx, cy) for the cells of ring k around (qx, qy) (Chebyshev distance k) that lie in the grid; false
+// when the ring lies wholly outside it, so no later ring can hold a cell either. Clipping keeps a query on a
+// flat grid (one row: collinear base points) at its cells, not at (2k + 1)² candidates per ring.
+template <class Visit>
+bool SegmentGrid::ring(int qx, int qy, int k, Visit&& visit) const {
+  if (qx - k < 0 && qx + k >= nx_ && qy - k < 0 && qy + k >= ny_) return false;
+  const int x0 = std::max(qx - k, 0), x1 = std::min(qx + k, nx_ - 1);
+  for (int cy : {qy - k, qy + k}) {
+    if (cy < 0 || cy >= ny_) continue;
+    for (int cx = x0; cx <= x1; ++cx)
+      if (visit(cx, cy)) return true;
+    if (k == 0) break;
+  }
+  const int y0 = std::max(qy - k + 1, 0), y1 = std::min(qy + k - 1, ny_ - 1);
+  for (int cx : {qx - k, qx + k}) {
+    if (cx < 0 || cx >= nx_) continue;
+    for (int cy = y0; cy <= y1; ++cy)
+      if (visit(cx, cy)) return true;
+    if (k == 0) break;
+  }
+  return true;
+}
+
 bool SegmentGrid::any_within(Point q, double reach) const {
   if (reach <= 0 || segments_.empty()) return false;
   const double reach2 = reach * reach;
+  // A reach of many cells can visit far more cells than there are segments (few base points, a large
+  // radius): then every segment is tested directly. An empty cell costs a few times less than a distance.
+  const double span = std::min(reach * inverse_cell_ * 2 + 3, static_cast<double>(std::max(nx_, ny_)));
+  if (4 * static_cast<double>(segments_.size()) <= span * span)
+    return std::any_of(segments_.begin(), segments_.end(),
+                       [&](const Segment& s) { return distance_squared(q, s) < reach2; });
   auto hit = [&](int cx, int cy) {
     if (cx < 0 || cy < 0 || cx >= nx_ || cy >= ny_) return false;
     const int c = cy * nx_ + cx;
@@ -97,42 +126,33 @@ bool SegmentGrid::any_within(Point q, double reach) const {
   // Nearest cells first: an interfering segment is usually close, and the search stops there.
   const int qx = column(q.x), qy = row(q.y);
   const int rings = std::min(static_cast<int>(std::ceil(reach * inverse_cell_)) + 1, std::max(nx_, ny_));
-  if (hit(qx, qy)) return true;
-  for (int k = 1; k <= rings; ++k) {
-    for (int cx = qx - k; cx <= qx + k; ++cx)
-      if (hit(cx, qy - k) || hit(cx, qy + k)) return true;
-    for (int cy = qy - k + 1; cy <= qy + k - 1; ++cy)
-      if (hit(qx - k, cy) || hit(qx + k, cy)) return true;
-  }
-  return false;
+  bool found = false;
+  for (int k = 0; k <= rings && !found; ++k)
+    if (!ring(qx, qy, k, [&](int cx, int cy) { return found = hit(cx, cy); })) break;
+  return found;
 }
 
 double SegmentGrid::nearest(Point q) const {
   double best2 = std::numeric_limits<double>::infinity();
+  // Few segments: testing them all is cheaper than rings that may have to run across the whole grid.
+  constexpr std::size_t kDirect = 64;
+  if (segments_.size() <= kDirect) {
+    for (const Segment& s : segments_) best2 = std::min(best2, distance_squared(q, s));
+    return std::sqrt(best2);
+  }
   auto visit = [&](int cx, int cy) {
-    if (cx < 0 || cy < 0 || cx >= nx_ || cy >= ny_) return;
     const int c = cy * nx_ + cx;
-    if (cell_start_[c] == cell_start_[c + 1] || cell_distance_squared(q, cx, cy) >= best2) return;
+    if (cell_start_[c] == cell_start_[c + 1] || cell_distance_squared(q, cx, cy) >= best2) return false;
     for (std::uint32_t e = cell_start_[c]; e < cell_start_[c + 1]; ++e)
       best2 = std::min(best2, distance_squared(q, segments_[entries_[e]]));
+    return false;
   };
   const int qx = column(q.x), qy = row(q.y);
   // Ring k holds the cells at Chebyshev distance k from q's (clamped) cell, all at least (k-1) cells away.
   for (int k = 0; k <= std::max(nx_, ny_); ++k) {
     const double bound = (k - 1) * cell_;
     if (bound > 0 && best2 <= bound * bound) break;
-    if (k == 0) {
-      visit(qx, qy);
-      continue;
-    }
-    for (int cx = qx - k; cx <= qx + k; ++cx) {
-      visit(cx, qy - k);
-      visit(cx, qy + k);
-    }
-    for (int cy = qy - k + 1; cy <= qy + k - 1; ++cy) {
-      visit(qx - k, cy);
-      visit(qx + k, cy);
-    }
+    if (!ring(qx, qy, k, visit)) break;
   }
   return std::sqrt(best2);
 }

@@ -33,6 +33,8 @@ class SegmentGrid {
   int column(double x) const;
   int row(double y) const;
   double cell_distance_squared(Point q, int cx, int cy) const;
+  template <class Visit>
+  bool ring(int qx, int qy, int k, Visit&& visit) const;
 
   std::vector<Segment> segments_;
   double x0_ = 0, y0_ = 0, cell_ = 1, inverse_cell_ = 1;

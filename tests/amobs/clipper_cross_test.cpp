@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <string>
 
 namespace vepro::amobs {
@@ -81,6 +82,63 @@ TEST(ClipperCross, NarrowNeckSplitsIntoSeveralLoops) {
   for (double r : {-500.0, -900.0, -1100.0, -3000.0, -7000.0, 2000.0, 8000.0})
     expect_matches_clipper({dumbbell}, r, "dumbbell");
   EXPECT_EQ(offset(std::vector{dumbbell}, -1100.0).size(), 3u);
+}
+
+// Clipper's round offset of drill points (one-point paths): the union of the discs, as closed loops.
+std::vector<Polyline> clipper_discs(const std::vector<Polyline>& holes, double radius) {
+  constexpr double kScale = 16;
+  ClipperLib::Paths paths;
+  for (const Polyline& h : holes)
+    paths.push_back({{std::llround(h.points[0].x * kScale), std::llround(h.points[0].y * kScale)}});
+  ClipperLib::ClipperOffset offsetter(2.0, 0.2 * kScale);
+  offsetter.AddPaths(paths, ClipperLib::jtRound, ClipperLib::etOpenRound);
+  ClipperLib::Paths solution;
+  offsetter.Execute(solution, radius * kScale);
+  std::vector<Polyline> out;
+  for (const auto& path : solution) {
+    Polyline c{{}, true};
+    for (const auto& p : path) c.points.push_back({p.X / kScale, p.Y / kScale});
+    out.push_back(c);
+  }
+  return out;
+}
+
+TEST(ClipperCross, OverlappingDrillHoles) {
+  // Drill points a few counts apart, also diagonally: the raw circles then have collinear overlapping chords
+  // (they are translates along a chord direction), and the holes once gave no curve at all.
+  for (const Point step : {Point{1, 0}, Point{1, 1}, Point{0, 3}, Point{10, 3}, Point{30, 30}, Point{60, 60}})
+    for (int count : {2, 3, 9})
+      for (double r : {37.0, 100.0, 1000.0}) {
+        std::vector<Polyline> holes;
+        for (int i = 0; i < count; ++i) holes.push_back({{{4095 + i * step.x, 4080 + i * step.y}}, true});
+        const auto ours = offset(holes, r);
+        const auto reference = clipper_discs(holes, r);
+        const std::string what = std::to_string(count) + " holes " + std::to_string(step.x) + "," +
+                                 std::to_string(step.y) + " apart, r = " + std::to_string(r);
+        EXPECT_EQ(ours.size(), reference.size()) << what;
+        for (const Polyline& c : ours) EXPECT_TRUE(c.closed) << what;
+        EXPECT_LE(test::hausdorff(ours, reference), 10.0) << what;
+      }
+}
+
+TEST(ClipperCross, TouchingAndDuplicateContours) {
+  // Two squares sharing an edge: their outer raw offsets touch along collinear segments.
+  const std::vector<Polyline> pair{test::rectangle(0, 0, 1000, 1000), test::rectangle(1000, 0, 2000, 1000)};
+  for (double r : {37.0, 400.0, 3000.0}) expect_matches_clipper(pair, r, "squares sharing an edge");
+  // A contour given twice counts once; Clipper gets one copy (even-odd would cancel two).
+  std::mt19937 rng(5);
+  for (int shape = 0; shape < 4; ++shape) {
+    const Polyline star = test::random_star(rng, 12 + shape, 4000, 15000);
+    Polyline copy = star;
+    std::reverse(copy.points.begin(), copy.points.end());
+    std::rotate(copy.points.begin(), copy.points.begin() + shape, copy.points.end());
+    for (double r : {-2000.0, -300.0, 300.0, 2000.0}) {
+      const auto ours = offset(std::vector{star, copy}, r);
+      const auto reference = test::clipper_offset({star}, r);
+      EXPECT_EQ(ours.size(), reference.size()) << "star " << shape << ", r = " << r;
+      EXPECT_LE(test::hausdorff(ours, reference), 10.0) << "star " << shape << ", r = " << r;
+    }
+  }
 }
 
 TEST(ClipperCross, DenseQuantisedConcaveContourWithIslands) {

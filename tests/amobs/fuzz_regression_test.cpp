@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -40,6 +41,51 @@ void expect_fuzz_band(const std::string& hex) {
 TEST(FuzzRegression, SelfCrossingOpenPathNextToQuadrilateral) {
   expect_fuzz_band(
       "ffd5371b005c01a47e7319614e6d824ebc4f3f70e98ffe7758deecf13ed64497d913b52a9c4315d1847caffcf2ace5782cf03db120791d96f86a");
+}
+
+TEST(FuzzRegression, NineCoincidentOnePointSets) {
+  // Seven open points and a drilled hole at one spot, one open point 256 counts away, r = 3478: coincident raw
+  // circles took 3.7 s (-O2) and gave nothing. Now one copy of the circle is kept: the hole's, trimmed where
+  // the other point is closer than r, which leaves one open arc.
+  const std::string hex = "5efffffffffffffffffffffffffffffffffffffffffffffeffffffffffffffff6d";
+  const FuzzCase c = decode(hex);
+  ASSERT_EQ(c.sets.size(), 9u);
+  const std::vector<Polyline> curves = offset(c.sets, c.radius);
+  ASSERT_EQ(curves.size(), 1u);
+  EXPECT_FALSE(curves[0].closed);
+  expect_fuzz_band(hex);
+}
+
+TEST(FuzzRegression, CollinearClosedSetRunningBackAndForth) {
+  // A closed set on one line, (2002, 0) (0, 0) (2816, 0) (0, 0), next to two holes, r = 37: its raw loop ran over
+  // itself along the retraced stretch and kept a point on the base (e(j) = -37). It is the slot from 0 to 2816.
+  const std::string hex =
+      "010007d064f3d165f7d2000000000000000000000000000000000000000000000000000000001b0000000000000000000000a966";
+  const FuzzCase c = decode(hex);
+  const std::vector<Polyline> curves = offset(c.sets, c.radius);
+  ASSERT_EQ(curves.size(), 3u);
+  for (const Polyline& curve : curves) EXPECT_TRUE(curve.closed);
+  // The slot's outline: from x = -37 to 2853, y within ±37.
+  double x0 = 1e9, x1 = -1e9, y0 = 1e9, y1 = -1e9;
+  for (Point p : curves[2].points)
+    x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y), y1 = std::max(y1, p.y);
+  EXPECT_NEAR(x0, -37, 0.5);
+  EXPECT_NEAR(x1, 2853, 0.5);
+  EXPECT_NEAR(y0, -37, 0.5);
+  EXPECT_NEAR(y1, 37, 0.5);
+  expect_fuzz_band(hex);
+}
+
+TEST(FuzzRegression, HoleOnASlotAxis) {
+  // A drill point on a slot's axis, r = 185: its circle crosses nothing but touches the slot's outline at its top
+  // and bottom, exactly where the quartile probes of a symmetric circle fall, and was kept whole inside the
+  // slot's reach (e(j) = -175). The hole adds nothing; the slot (and the two other sets) give 2 curves.
+  const std::string hex = "05000000000000000000ffffffff2dffff7effffffbfffffff0000000000000000006406276406";
+  const FuzzCase c = decode(hex);
+  EXPECT_EQ(offset(c.sets, c.radius).size(), 2u);
+  const std::vector<Polyline> slot_and_hole{{{{4095, 4080}, {3583, 4080}}, true}, {{{4031, 4080}}, true}};
+  EXPECT_EQ(offset(slot_and_hole, 185).size(), 1u);
+  expect_fuzz_band(hex);
 }
 
 }  // namespace

@@ -5,7 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <stdexcept>
+#include <string>
 
 namespace vepro::amobs {
 namespace {
@@ -188,6 +190,94 @@ TEST(Offset, TinyBaseSets) {
   ASSERT_EQ(around.size(), 1u);
   expect_in_band(slot, around, 500, 1);
   EXPECT_TRUE(offset(std::vector<Polyline>{}, 5).empty());
+}
+
+// Same curves, same bits.
+void expect_same_curves(const std::vector<Polyline>& a, const std::vector<Polyline>& b, const std::string& what) {
+  ASSERT_EQ(a.size(), b.size()) << what;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].closed, b[i].closed) << what << ", curve " << i;
+    ASSERT_EQ(a[i].points.size(), b[i].points.size()) << what << ", curve " << i;
+    for (std::size_t j = 0; j < a[i].points.size(); ++j) {
+      EXPECT_EQ(a[i].points[j].x, b[i].points[j].x) << what << ", curve " << i << " point " << j;
+      EXPECT_EQ(a[i].points[j].y, b[i].points[j].y) << what << ", curve " << i << " point " << j;
+    }
+  }
+}
+
+TEST(Offset, DuplicateSetsCountOnce) {
+  // A drill point given twice or three times is one hole, not two that cancel (even-odd) or two circles.
+  const Polyline hole{{{100, 100}}, true};
+  for (double r : {37.0, -37.0, 3478.0}) {
+    const auto once = offset(std::vector{hole}, r);
+    ASSERT_EQ(once.size(), r > 0 ? 1u : 0u);
+    expect_same_curves(offset(std::vector{hole, hole}, r), once, "hole twice");
+    expect_same_curves(offset(std::vector{hole, hole, hole}, r), once, "hole three times");
+  }
+  // A closed contour repeated: the same, reversed, from another start, or with a collinear extra point that the
+  // simplification drops. The region is the contour's, so the results are those of one copy.
+  const Polyline square = test::rectangle(0, 0, 1000, 1000);
+  Polyline reversed = square, rotated{{{1000, 1000}, {0, 1000}, {0, 0}, {1000, 0}}, true};
+  std::reverse(reversed.points.begin(), reversed.points.end());
+  const Polyline extra{{{0, 0}, {500, 0}, {1000, 0}, {1000, 1000}, {0, 1000}}, true};
+  for (double r : {37.0, -37.0, 300.0, -300.0, -600.0}) {
+    const auto once = offset(std::vector{square}, r);
+    ASSERT_EQ(once.size(), r > -500 ? 1u : 0u) << "r = " << r;
+    for (const Polyline& copy : {square, reversed, rotated, extra})
+      expect_same_curves(offset(std::vector{square, copy}, r), once, "square and a copy, r = " + std::to_string(r));
+  }
+  // Open paths repeated, also one given clockwise (it is walked backwards) and one given counter-clockwise.
+  const Polyline path{{{0, 0}, {1000, 0}, {1000, 1000}}, false};
+  Polyline backwards = path;
+  std::reverse(backwards.points.begin(), backwards.points.end());
+  for (double r : {37.0, -37.0}) {
+    const auto once = offset(std::vector{path}, r);
+    ASSERT_EQ(once.size(), 1u);
+    expect_same_curves(offset(std::vector{path, path}, r), once, "path twice");
+    expect_same_curves(offset(std::vector{path, backwards}, r), once, "path and its reverse");
+  }
+  // r = 0 returns one copy too, in the direction it was given (a clockwise path is walked backwards inside).
+  EXPECT_EQ(offset(std::vector{square, rotated, hole, hole}, 0).size(), 2u);
+  const auto given = offset(std::vector{backwards, path}, 0);
+  ASSERT_EQ(given.size(), 1u);
+  EXPECT_EQ(given[0].points.front().x, backwards.points.front().x);
+  EXPECT_EQ(given[0].points.front().y, backwards.points.front().y);
+}
+
+TEST(Offset, CoincidentRawLoopsOfDifferentSets) {
+  // An open point on a drilled hole has the hole's circle as its raw offset: the hole gives its circle, the open
+  // point (which gives nothing alone) adds nothing, also twice (docs/amobs.md, "Side convention").
+  const Polyline hole{{{100, 100}}, true}, point{{{100, 100}}, false};
+  const auto circle = offset(std::vector{hole}, 37);
+  ASSERT_EQ(circle.size(), 1u);
+  expect_same_curves(offset(std::vector{hole, point}, 37), circle, "hole and open point");
+  expect_same_curves(offset(std::vector{point, hole, point}, 37), circle, "open points around a hole");
+  EXPECT_TRUE(offset(std::vector{hole, point}, -37).empty());
+  EXPECT_TRUE(offset(std::vector{point, point}, 37).empty());
+  // A two-point open set on a slot: outside, the slot's outline (its side of the segment is on it); inside the
+  // slot, which has no inside, the open set's own offset.
+  const Polyline slot{{{0, 0}, {1000, 0}}, true}, segment{{{0, 0}, {1000, 0}}, false};
+  expect_same_curves(offset(std::vector{slot, segment}, 37), offset(std::vector{slot}, 37), "slot and segment, r > 0");
+  const auto inner = offset(std::vector{slot, segment}, -37);
+  ASSERT_EQ(inner.size(), 1u);
+  EXPECT_FALSE(inner[0].closed);
+  EXPECT_NEAR(inner[0].points.front().y, 37, 1e-9);
+  EXPECT_NEAR(inner[0].points.back().x, 1000, 1e-9);
+  // A straight path given both ways (neither turns, so neither is walked backwards): each gives its right side
+  // outwards, its left side inwards, in its own direction, ordered by set.
+  const Polyline there{{{0, 0}, {1000, 0}}, false}, back{{{1000, 0}, {0, 0}}, false};
+  for (double r : {37.0, -37.0}) {
+    const auto both = offset(std::vector{there, back}, r);
+    ASSERT_EQ(both.size(), 2u) << "r = " << r;
+    const double side = r > 0 ? -37 : 37;  // the first set's offset: its right side is y < 0
+    EXPECT_NEAR(both[0].points.front().x, 0, 1e-9);
+    EXPECT_NEAR(both[0].points.front().y, side, 1e-9);
+    EXPECT_NEAR(both[0].points.back().x, 1000, 1e-9);
+    EXPECT_NEAR(both[1].points.front().x, 1000, 1e-9);
+    EXPECT_NEAR(both[1].points.front().y, -side, 1e-9);
+    EXPECT_NEAR(both[1].points.back().x, 0, 1e-9);
+    expect_in_band({there, back}, both, r, 1);
+  }
 }
 
 TEST(Offset, ThesisAccuracyBandOnClubAndDoodle) {
