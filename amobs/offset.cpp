@@ -977,6 +977,46 @@ SegmentGrid grid_of(const std::vector<BaseSet>& sets, const Options& options) {
   return SegmentGrid(std::move(segments), options.grid);
 }
 
+// The last check of every output point against the base sets, by the rule the pieces were judged by: a point
+// closer than `reach` splits its curve there, and the runs of valid points stay as open curves. The pieces are
+// judged by three probes each, which some inputs defeat: a set that runs back over itself along a line gives
+// a raw loop lying on itself, judged as one piece, and a sliver's nearly parallel raw offsets can leave a
+// piece whose probes are valid and whose other points are not (docs/amobs.md, "Open limits"). With this no
+// output point lies closer than `reach` to a base set, whatever the pieces' votes said: a tool path never
+// cuts into the base. It costs a full distance query per output point (docs/amobs.md, "Speed").
+std::vector<Polyline> without_interference(std::vector<Polyline> curves, const SegmentGrid& grid, double reach) {
+  std::vector<Polyline> out;
+  out.reserve(curves.size());
+  for (Polyline& curve : curves) {
+    const std::size_t n = curve.points.size();
+    std::vector<bool> too_close(n);
+    std::size_t first = n;
+    for (std::size_t i = 0; i < n; ++i)
+      if ((too_close[i] = grid.any_within(curve.points[i], reach)) && first == n) first = i;
+    if (first == n) {
+      out.push_back(std::move(curve));
+      continue;
+    }
+    // A closed curve's run of valid points may go on across its start, so its walk begins after a bad point.
+    const std::size_t start = curve.closed ? first + 1 : 0;
+    Polyline run{{}, false};
+    auto keep_run = [&] {
+      if (run.points.size() >= 2) out.push_back(std::move(run));
+      run = Polyline{{}, false};
+    };
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::size_t i = (start + k) % n;
+      if (too_close[i]) {
+        keep_run();
+      } else {
+        run.points.push_back(curve.points[i]);
+      }
+    }
+    keep_run();
+  }
+  return out;
+}
+
 }  // namespace
 
 namespace detail {
@@ -1030,7 +1070,7 @@ std::vector<Polyline> offset(std::span<const Polyline> base_sets, double radius,
     }
     if (at == static_cast<int>(start)) assembler.add(cco, chain);
   }
-  return assembler.take();
+  return without_interference(assembler.take(), grid, reach);
 }
 
 }  // namespace vepro::amobs

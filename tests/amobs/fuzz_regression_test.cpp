@@ -88,5 +88,17 @@ TEST(FuzzRegression, HoleOnASlotAxis) {
   expect_fuzz_band(hex);
 }
 
+// Sets that run back over part of themselves along a line: their raw loop lies on itself there and the pieces'
+// votes kept offset points inside the reach; the last check of every output point splits such curves instead.
+TEST(FuzzRegression, RetracedSetsCutNothing) {
+  // A hole beside a closed set running 56 -> 2104 along y = 896 over its own edge, r = 37 (e(j) was -35).
+  expect_fuzz_band("010007d064f7d23838383838389c003838383838383838383838383838383838383866");
+  // An open path 31 -> 1536 -> 0 -> 214 -> 2048 -> 0 on y = 0, r = -4699 (e(j) was -512).
+  expect_fuzz_band("8103201f00e6000000000000000000000000000000000020d600280000000000000000");
+  // An open path 1493 -> 3029 -> 1493 -> 1485 -> 1493 along y = 3408, r = 37 (e(j) was -37).
+  expect_fuzz_band(
+      "010310004113e800ade8000000d5d5d5d5d5d5d5d5d5d5d5d5d5d5d5d5d5d5d5d5d5d5dbd5d5d5d5d5d5cdd5d5d5d5d5d5d5002d");
+}
+
 }  // namespace
 }  // namespace vepro::amobs
