@@ -25,7 +25,8 @@ struct Options {
 
 // Offset curves at signed distance `radius` from all base sets together (docs/amobs.md, "Side convention"):
 // radius > 0 is the outside of the material region, radius < 0 its inside; the region is the even-odd
-// interior of all closed sets, so an island inside an outer boundary is a hole whatever the point order.
+// interior of all closed sets, so an island inside an outer boundary is a hole whatever the point order;
+// exact duplicate sets count once (the same drill point twice is one hole).
 // For open sets radius > 0 is the right-hand side of the travel direction. Closed results are oriented like
 // the base set they derive from and start next to its first point; open ones follow its travel direction.
 // Results are ordered by base set, then by where they begin along its offset. Empty when nothing remains;
