@@ -86,21 +86,9 @@ TEST(ClipperCross, NarrowNeckSplitsIntoSeveralLoops) {
 
 // Clipper's round offset of drill points (one-point paths): the union of the discs, as closed loops.
 std::vector<Polyline> clipper_discs(const std::vector<Polyline>& holes, double radius) {
-  constexpr double kScale = 16;
   ClipperLib::Paths paths;
-  for (const Polyline& h : holes)
-    paths.push_back({{std::llround(h.points[0].x * kScale), std::llround(h.points[0].y * kScale)}});
-  ClipperLib::ClipperOffset offsetter(2.0, 0.2 * kScale);
-  offsetter.AddPaths(paths, ClipperLib::jtRound, ClipperLib::etOpenRound);
-  ClipperLib::Paths solution;
-  offsetter.Execute(solution, radius * kScale);
-  std::vector<Polyline> out;
-  for (const auto& path : solution) {
-    Polyline c{{}, true};
-    for (const auto& p : path) c.points.push_back({p.X / kScale, p.Y / kScale});
-    out.push_back(c);
-  }
-  return out;
+  for (const Polyline& h : holes) paths.push_back(test::clipper_path({{h.points[0]}, true}));
+  return test::clipper_round(paths, ClipperLib::etOpenRound, radius);
 }
 
 TEST(ClipperCross, OverlappingDrillHoles) {

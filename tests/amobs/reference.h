@@ -16,29 +16,38 @@
 
 namespace vepro::amobs::test {
 
-// Clipper's offset of the even-odd region of `sets` (all closed): simplified first, so that self-intersecting
-// and nested inputs mean the same region as in the engine. Clipper works on integers, so coordinates are
-// scaled by 16 to keep its rounding (amplified where two offsets cross at a shallow angle) well below 1 count.
-inline std::vector<Polyline> clipper_offset(const std::vector<Polyline>& sets, double radius) {
-  constexpr double kScale = 16;
-  ClipperLib::Paths paths;
-  for (const Polyline& s : sets) {
-    ClipperLib::Path path;
-    for (Point p : s.points) path.push_back({std::llround(p.x * kScale), std::llround(p.y * kScale)});
-    paths.push_back(path);
-  }
-  ClipperLib::SimplifyPolygons(paths, ClipperLib::pftEvenOdd);
-  ClipperLib::ClipperOffset offsetter(2.0, 0.2 * kScale);
-  offsetter.AddPaths(paths, ClipperLib::jtRound, ClipperLib::etClosedPolygon);
+// Clipper works on integers, so coordinates are scaled by 16 to keep its rounding (amplified where two offsets
+// cross at a shallow angle) well below 1 count.
+inline constexpr double kClipperScale = 16;
+
+inline ClipperLib::Path clipper_path(const Polyline& s) {
+  ClipperLib::Path path;
+  for (Point p : s.points) path.push_back({std::llround(p.x * kClipperScale), std::llround(p.y * kClipperScale)});
+  return path;
+}
+
+// Clipper's round offset of scaled paths with the given ends, back in counts as closed loops.
+inline std::vector<Polyline> clipper_round(const ClipperLib::Paths& paths, ClipperLib::EndType ends, double radius) {
+  ClipperLib::ClipperOffset offsetter(2.0, 0.2 * kClipperScale);
+  offsetter.AddPaths(paths, ClipperLib::jtRound, ends);
   ClipperLib::Paths solution;
-  offsetter.Execute(solution, radius * kScale);
+  offsetter.Execute(solution, radius * kClipperScale);
   std::vector<Polyline> out;
   for (const auto& path : solution) {
     Polyline c{{}, true};
-    for (const auto& p : path) c.points.push_back({p.X / kScale, p.Y / kScale});
+    for (const auto& p : path) c.points.push_back({p.X / kClipperScale, p.Y / kClipperScale});
     out.push_back(c);
   }
   return out;
+}
+
+// Clipper's offset of the even-odd region of `sets` (all closed): simplified first, so that self-intersecting
+// and nested inputs mean the same region as in the engine.
+inline std::vector<Polyline> clipper_offset(const std::vector<Polyline>& sets, double radius) {
+  ClipperLib::Paths paths;
+  for (const Polyline& s : sets) paths.push_back(clipper_path(s));
+  ClipperLib::SimplifyPolygons(paths, ClipperLib::pftEvenOdd);
+  return clipper_round(paths, ClipperLib::etClosedPolygon, radius);
 }
 
 inline std::vector<detail::Segment> segments_of(const std::vector<Polyline>& curves) {
