@@ -115,8 +115,7 @@ bool SegmentGrid::any_within(Point q, double reach) const {
   if (4 * static_cast<double>(segments_.size()) <= span * span)
     return std::any_of(segments_.begin(), segments_.end(),
                        [&](const Segment& s) { return distance_squared(q, s) < reach2; });
-  auto hit = [&](int cx, int cy) {
-    if (cx < 0 || cy < 0 || cx >= nx_ || cy >= ny_) return false;
+  auto hit = [&](int cx, int cy) {  // ring() visits only cells inside the grid
     const int c = cy * nx_ + cx;
     if (cell_start_[c] == cell_start_[c + 1] || cell_distance_squared(q, cx, cy) >= reach2) return false;
     for (std::uint32_t e = cell_start_[c]; e < cell_start_[c + 1]; ++e)
