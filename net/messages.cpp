@@ -102,6 +102,13 @@ std::vector<std::byte> encode(const Status& m) {
 std::vector<std::byte> encode(const Bye&) { return {}; }
 std::vector<std::byte> encode(const Stop&) { return {}; }
 
+// Run, status-query, bye and stop carry no fields: their payload must be empty.
+template <class M>
+M fieldless(std::span<const std::byte> payload, const char* name) {
+  Reader(payload, name).end();
+  return {};
+}
+
 template <>
 Hello decode<Hello>(std::span<const std::byte> payload) {
   Reader r(payload, "hello");
@@ -139,10 +146,7 @@ UploadChunk decode<UploadChunk>(std::span<const std::byte> payload) {
 }
 
 template <>
-Run decode<Run>(std::span<const std::byte> payload) {
-  Reader(payload, "run").end();
-  return {};
-}
+Run decode<Run>(std::span<const std::byte> payload) { return fieldless<Run>(payload, "run"); }
 
 template <>
 Subscribe decode<Subscribe>(std::span<const std::byte> payload) {
@@ -218,10 +222,7 @@ FeedSet decode<FeedSet>(std::span<const std::byte> payload) {
 }
 
 template <>
-StatusQuery decode<StatusQuery>(std::span<const std::byte> payload) {
-  Reader(payload, "status-query").end();
-  return {};
-}
+StatusQuery decode<StatusQuery>(std::span<const std::byte> payload) { return fieldless<StatusQuery>(payload, "status-query"); }
 
 template <>
 Status decode<Status>(std::span<const std::byte> payload) {
@@ -243,16 +244,10 @@ Status decode<Status>(std::span<const std::byte> payload) {
 }
 
 template <>
-Bye decode<Bye>(std::span<const std::byte> payload) {
-  Reader(payload, "bye").end();
-  return {};
-}
+Bye decode<Bye>(std::span<const std::byte> payload) { return fieldless<Bye>(payload, "bye"); }
 
 template <>
-Stop decode<Stop>(std::span<const std::byte> payload) {
-  Reader(payload, "stop").end();
-  return {};
-}
+Stop decode<Stop>(std::span<const std::byte> payload) { return fieldless<Stop>(payload, "stop"); }
 
 std::string to_string(ErrorCode code) {
   switch (code) {
