@@ -964,7 +964,7 @@ void check_options(double radius, const Options& options) {
   if (options.grid < 1 || options.grid > 65536) throw std::invalid_argument("grid must be 1..65536 cells per side");
 }
 
-SegmentGrid grid_of(const std::vector<BaseSet>& sets, const Options& options) {
+SegmentGrid grid_of(const std::vector<BaseSet>& sets, int cells_per_side) {
   std::vector<Segment> segments;
   for (std::int32_t id = 0; id < static_cast<std::int32_t>(sets.size()); ++id) {
     const BaseSet& s = sets[id];
@@ -974,16 +974,16 @@ SegmentGrid grid_of(const std::vector<BaseSet>& sets, const Options& options) {
     for (std::size_t i = 0; i < count; ++i) segments.push_back({s.points[i], s.points[(i + 1) % n], id, s.closed});
     if (s.closed && n == 2) segments.push_back({s.points[1], s.points[0], id, true});
   }
-  return SegmentGrid(std::move(segments), options.grid);
+  return SegmentGrid(std::move(segments), cells_per_side);
 }
 
 // The last check of every output point against the base sets, by the rule the pieces were judged by: a point
 // closer than `reach` splits its curve there, and the runs of valid points stay as open curves. The pieces are
-// judged by three probes each, which cannot see one case: a set that runs back over itself along a line gives
-// a raw loop lying on itself, whose overlapping stretch is judged as one piece (docs/amobs.md, "Open limits").
-// With this no output point of such an offset lies closer than `reach` to a base set. It costs a full distance
-// query per output point, up to twice a whole offset on the Rabbit's pockets, so it runs only when a set runs
-// over itself (SegmentGrid::any_self_overlap, about 0.2 ms on 25k points).
+// judged by three probes each, which some inputs defeat: a set that runs back over itself along a line gives
+// a raw loop lying on itself, judged as one piece, and a sliver's nearly parallel raw offsets can leave a
+// piece whose probes are valid and whose other points are not (docs/amobs.md, "Open limits"). With this no
+// output point lies closer than `reach` to a base set, whatever the votes said: a tool path never cuts into
+// the base. It runs on a grid of cells about as wide as the reach (docs/amobs.md, "Speed").
 std::vector<Polyline> without_interference(std::vector<Polyline> curves, const SegmentGrid& grid, double reach) {
   std::vector<Polyline> out;
   out.reserve(curves.size());
@@ -1021,7 +1021,7 @@ std::vector<Polyline> without_interference(std::vector<Polyline> curves, const S
 
 namespace detail {
 SegmentGrid base_grid(std::span<const Polyline> base_sets, const Options& options) {
-  return grid_of(clean(base_sets), options);
+  return grid_of(clean(base_sets), options.grid);
 }
 }  // namespace detail
 
@@ -1044,7 +1044,7 @@ std::vector<Polyline> offset(std::span<const Polyline> base_sets, double radius,
   // point) are the same boundary now, and count once as exact copies do.
   drop_duplicates(sets);
   const double r = std::abs(radius);
-  const SegmentGrid grid = grid_of(sets, options);
+  const SegmentGrid grid = grid_of(sets, options.grid);
   const std::vector<RawLoop> loops =
       raw_loops(sets, sides_needed(sets, grid, radius), RawBuilder(r, options.tolerance / 4));
   const std::vector<Event> events = intersections(loops);
@@ -1070,12 +1070,14 @@ std::vector<Polyline> offset(std::span<const Polyline> base_sets, double radius,
     }
     if (at == static_cast<int>(start)) assembler.add(cco, chain);
   }
-  std::vector<Polyline> curves = assembler.take();
-  // A closed two-point set is a slot, its two segments on top of each other by design (slot_of).
-  std::vector<bool> slots(sets.size());
-  for (std::size_t i = 0; i < sets.size(); ++i) slots[i] = sets[i].closed && sets[i].points.size() == 2;
-  if (grid.any_self_overlap(slots)) return without_interference(std::move(curves), grid, reach);
-  return curves;
+  // Cells about as wide as the reach: a point's check then visits a few cells, not the thousands of small ones
+  // a large radius spans on the engine's grid.
+  double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
+  for (const BaseSet& set : sets)
+    for (Point p : set.points) x0 = std::min(x0, p.x), y0 = std::min(y0, p.y), x1 = std::max(x1, p.x), y1 = std::max(y1, p.y);
+  const double extent = std::max(x1 - x0, y1 - y0);
+  const int cells = static_cast<int>(std::clamp(std::ceil(extent / reach), 1.0, static_cast<double>(options.grid)));
+  return without_interference(assembler.take(), grid_of(sets, cells), reach);
 }
 
 }  // namespace vepro::amobs

@@ -173,35 +173,4 @@ bool SegmentGrid::inside(Point q, std::int32_t except) const {
   return in;
 }
 
-namespace {
-
-// t lies on s's line (within 1e-9 of |s| from it) and shares a stretch of it with s.
-bool overlap_along_line(const Segment& s, const Segment& t) {
-  const double dx = s.b.x - s.a.x, dy = s.b.y - s.a.y;
-  const double len2 = dx * dx + dy * dy;
-  if (len2 == 0) return false;
-  const double tdx = t.b.x - t.a.x, tdy = t.b.y - t.a.y;
-  if (std::abs(dx * tdy - dy * tdx) > 1e-9 * len2 + 1e-9 * (tdx * tdx + tdy * tdy)) return false;  // not parallel
-  if (std::abs(dx * (t.a.y - s.a.y) - dy * (t.a.x - s.a.x)) > 1e-9 * len2) return false;            // another line
-  double u0 = (dx * (t.a.x - s.a.x) + dy * (t.a.y - s.a.y)) / len2, u1 = u0 + (dx * tdx + dy * tdy) / len2;
-  if (u0 > u1) std::swap(u0, u1);
-  return std::min(1.0, u1) - std::max(0.0, u0) > 1e-9;
-}
-
-}  // namespace
-
-// Two overlapping segments pass through a common cell, so only the segments of one cell are paired.
-bool SegmentGrid::any_self_overlap(const std::vector<bool>& ignored) const {
-  for (std::size_t c = 0; c + 1 < cell_start_.size(); ++c)
-    for (std::uint32_t e = cell_start_[c]; e < cell_start_[c + 1]; ++e) {
-      const Segment& s = segments_[entries_[e]];
-      if (ignored[static_cast<std::size_t>(s.set)]) continue;
-      for (std::uint32_t f = e + 1; f < cell_start_[c + 1]; ++f) {
-        const Segment& t = segments_[entries_[f]];
-        if (t.set == s.set && overlap_along_line(s, t)) return true;
-      }
-    }
-  return false;
-}
-
 }  // namespace vepro::amobs::detail

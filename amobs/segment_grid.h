@@ -28,9 +28,6 @@ class SegmentGrid {
   double nearest(Point q) const;
   // Even-odd: is q inside the region bounded by the closed sets' segments (ignoring set `except`)?
   bool inside(Point q, std::int32_t except = -1) const;
-  // True when two segments of one set lie on one line and overlap there for a positive length (the set runs
-  // over itself), the sets marked in `ignored` aside.
-  bool any_self_overlap(const std::vector<bool>& ignored) const;
 
  private:
   int column(double x) const;

@@ -100,5 +100,14 @@ TEST(FuzzRegression, RetracedSetsCutNothing) {
       "010310004113e800ade8000000d5d5d5d5d5d5d5d5d5d5d5d5d5d5d5d5d5d5d5d5d5d5dbd5d5d5d5d5d5cdd5d5d5d5d5d5d5002d");
 }
 
+// Slivers the pieces' votes misjudged, kept in the band by the check of every output point: a thin triangle
+// beside a set that retraces along y = 0, r = 37 (e(j) was -2.91), and a triangle one count wide with
+// duplicated holes, r = 185 (points on the base: e(j) was -184.8).
+TEST(FuzzRegression, SliversCutNothing) {
+  expect_fuzz_band(
+      "01000779d064f3d165f7d2000000000000000000000000000000000000003f000000000200000000f01b0000f0000000000000000200a966");
+  expect_fuzz_band("05000001000000000000ffffffff2dffff7effffffbfffffff000000000000000000ffffffffffffffffffffffffffffffffffff6406");
+}
+
 }  // namespace
 }  // namespace vepro::amobs
