@@ -1,5 +1,6 @@
 // `vepro debug`: the step-through debugger, interactive (line editing, history) or from a script (diff-able).
 #include "command.h"
+#include "step_limit.h"
 #include "program_file.h"
 
 #include <unistd.h>
@@ -99,7 +100,8 @@ RegisterCommand reg{45, [](CLI::App& app, int& rc) {
   sub->add_option("--script", options.script, "run the commands of FILE (as does a non-terminal stdin), echoing each");
   sub->add_option("--kernels", options.kernels, "kernels of the machine, the master included (1..16)")
       ->check(CLI::Range(1, 16));
-  sub->add_option("--max-steps", options.max_steps, "instruction limit per kernel (0: none)");
+  sub->add_option("--max-steps", options.max_steps, "instruction limit per kernel, 0..2^63-1 (0: none; default 1000000000)")
+      ->check(CLI::Validator(check_max_steps, "0..2^63-1"));
   sub->add_option("--safe-z", options.safe_z, "register (number or DEF name) holding the absolute Z of rapid moves");
   sub->add_option("--source-dir", options.source_dirs, "where to look for the source files (after the .vbin's folder)");
   sub->callback(guarded("debug", options.input, rc, [] { return debug(options); }));

@@ -1,5 +1,6 @@
 // `vepro dy10 encode|decode|info`: CSV trajectories to ΔY10 images and containers, back, and their statistics.
 #include "command.h"
+#include "output_file.h"
 #include "dy10/container.h"
 #include "dy10/dy10.h"
 #include "dy10/stream.h"
@@ -74,11 +75,20 @@ std::vector<dy::Axis> read_csv(const std::string& path) {
   return columns;
 }
 
-void write_text(const std::string& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throw InputError(fmt::format("{}: cannot open for writing", path));
-  out << text;
-  if (!out.flush()) throw InputError(fmt::format("{}: write error", path));
+// To the file, or to standard output for "-".
+void write_text(const std::string& path, std::string_view text) {
+  OutputFile out(path);
+  if (!out.is_open()) throw InputError(fmt::format("{}: cannot open for writing", path));
+  out.stream().write(text.data(), static_cast<std::streamsize>(text.size()));
+  if (!out.finish()) throw InputError(fmt::format("{}: write error", out.name()));
+}
+
+// Little-endian 32-bit words, as dy10::write_word_file writes them.
+void write_words(const std::string& path, std::span<const uint32_t> words) {
+  std::string bytes(words.size() * 4, '\0');
+  for (std::size_t i = 0; i < words.size(); ++i)
+    for (int b = 0; b < 4; ++b) bytes[4 * i + b] = static_cast<char>(words[i] >> (8 * b) & 0xFF);
+  write_text(path, bytes);
 }
 
 std::optional<int> parse_order(const std::string& text) {
@@ -95,6 +105,7 @@ struct EncodeOptions {
 };
 
 void encode_file(const EncodeOptions& o) {
+  if (!is_stdout(o.output) && same_file(o.output, o.input)) throw UsageError(fmt::format("-o {} would overwrite the input", o.output));
   const std::optional<int> order = parse_order(o.order);
   std::vector<dy::Axis> columns = read_csv(o.input);
   if (!o.axis.empty()) {
@@ -113,7 +124,7 @@ void encode_file(const EncodeOptions& o) {
   } catch (const dy::Error& e) {
     throw InputError(fmt::format("{}: {}", o.input, e.what()));
   }
-  dy::write_word_file(o.output, words);
+  write_words(o.output, words);
 }
 
 // The axes of a bare image (named "y") or of a container.
@@ -144,6 +155,9 @@ struct DecodeOptions {
 };
 
 void decode_file(const DecodeOptions& o) {
+  for (const std::string* in : {&o.input, &o.feed_profile})
+    if (!in->empty() && !is_stdout(o.output) && same_file(o.output, *in))
+      throw UsageError(fmt::format("-o {} would overwrite the input {}", o.output, *in));
   const std::vector<uint32_t> words = dy::read_word_file(o.input);
   const std::vector<dy::ContainerAxis> axes = read_axes(o.input, words);
   std::string csv;
@@ -274,7 +288,7 @@ RegisterCommand reg{40, [](CLI::App& app, int& rc) {
   static EncodeOptions enc;
   auto* e = dy10->add_subcommand("encode", "CSV (header row, one column per axis) to a ΔY10 image or container");
   e->add_option("input", enc.input, "CSV file")->required();
-  e->add_option("-o,--output", enc.output, "output .dy10 file")->required();
+  e->add_option("-o,--output", enc.output, "output .dy10 file (- for standard output)")->required();
   e->add_option("--order", enc.order, "difference order 0..15 or auto (smallest image per axis)");
   e->add_option("--axis", enc.axis, "encode only this column, as one bare image");
   e->callback([&rc] { rc = guarded("encode", enc.input, [] { encode_file(enc); }); });
@@ -282,7 +296,7 @@ RegisterCommand reg{40, [](CLI::App& app, int& rc) {
   static DecodeOptions dec;
   auto* d = dy10->add_subcommand("decode", "ΔY10 image or container to CSV, optionally interpolated at a feedrate");
   d->add_option("input", dec.input, "ΔY10 file")->required();
-  d->add_option("-o,--output", dec.output, "output CSV file")->required();
+  d->add_option("-o,--output", dec.output, "output CSV file (- for standard output)")->required();
   auto* fc = d->add_option("--feed-const", dec.feed_const, "constant feedrate F in [-f_max, f_max], F != 0");
   auto* fp = d->add_option("--feed", dec.feed_profile, "CSV with one column: the feedrate of each tick");
   fc->excludes(fp);

@@ -1,5 +1,6 @@
 // `vepro gcode`: exports the setpoint stream CSV of `vepro run` as G-code (G0 rapid, G1 cutting moves, mm).
 #include "command.h"
+#include "output_file.h"
 
 #include "cases/gcode.h"
 #include "cases/stream_csv.h"
@@ -24,22 +25,22 @@ int export_gcode(const GcodeArgs& args) {
     std::cerr << "vepro gcode: error: " << args.stream << ": cannot open for reading\n";
     return kExitInputError;
   }
-  std::ofstream out(args.output, std::ios::binary);
-  if (!out) {
+  if (!output_spares_inputs("gcode", "-o", args.output, {&args.stream})) return kExitUsage;
+  OutputFile out(args.output);
+  if (!out.is_open()) {
     std::cerr << "vepro gcode: error: " << args.output << ": cannot write\n";
     return kExitInputError;
   }
   try {
     vepro::cases::GcodeOptions options = args.options;
     if (!std::isnan(args.clearance_z)) options.clearance_z = std::llround(args.clearance_z * options.counts_per_mm);
-    vepro::cases::write_gcode(in, out, options);
+    vepro::cases::write_gcode(in, out.stream(), options);
   } catch (const vepro::cases::StreamCsvError& e) {
     std::cerr << "vepro gcode: error: " << args.stream << ":" << e.line << ": " << e.what() << '\n';
     return kExitInputError;
   }
-  out.close();
-  if (!out) {
-    std::cerr << "vepro gcode: error: " << args.output << ": cannot write\n";
+  if (!out.finish()) {
+    std::cerr << "vepro gcode: error: " << out.name() << ": cannot write\n";
     return kExitInputError;
   }
   return kExitOk;
@@ -49,7 +50,7 @@ vepro::cli::RegisterCommand reg{67, [](CLI::App& app, int& rc) {
   static GcodeArgs args;
   auto* sub = app.add_subcommand("gcode", "Export a setpoint stream CSV (of `vepro run`) as G-code: G0 rapid, G1 cutting moves, mm");
   sub->add_option("stream", args.stream, "setpoint stream CSV (t,x,y,z,plc,rapid,event)")->required();
-  sub->add_option("-o,--output", args.output, "output G-code file (.ngc)")->required();
+  sub->add_option("-o,--output", args.output, "output G-code file (.ngc; - for standard output)")->required();
   sub->add_option("--cpm", args.options.counts_per_mm, "encoder counts per mm of the stream (the cases: 1000)")
       ->check(CLI::Range(1.0, 1e9));
   sub->add_option("--feed", args.options.feed_mm_per_min, "feed rate F of the G1 moves, mm/min (default 1000)")

@@ -1,5 +1,6 @@
 // `vepro import`: an SVG drawing's filled region to AMOBS base sets in counts (CSV set,x,y), see docs/cases.md.
 #include "command.h"
+#include "output_file.h"
 
 #include "cases/svg_import.h"
 
@@ -17,6 +18,7 @@ struct ImportArgs {
 
 int run_import(ImportArgs& args) {
   using namespace vepro::cli;
+  if (!output_spares_inputs("import", "-o", args.output, {&args.input})) return kExitUsage;
   std::ifstream in(args.input, std::ios::binary);
   if (!in) {
     std::cerr << "vepro import: error: " << args.input << ": cannot open for reading\n";
@@ -29,11 +31,10 @@ int run_import(ImportArgs& args) {
   };
   try {
     const auto sets = vepro::cases::import_svg(text.str(), args.options);
-    std::ofstream out(args.output, std::ios::binary);
-    vepro::cases::write_base_csv(out, sets);
-    out.close();
-    if (!out) {
-      std::cerr << "vepro import: error: " << args.output << ": cannot write\n";
+    OutputFile out(args.output);
+    if (out.is_open()) vepro::cases::write_base_csv(out.stream(), sets);
+    if (!out.is_open() || !out.finish()) {
+      std::cerr << "vepro import: error: " << out.name() << ": cannot write\n";
       return kExitInputError;
     }
   } catch (const vepro::cases::SvgError& e) {
@@ -64,7 +65,7 @@ vepro::cli::RegisterCommand reg{60, [](CLI::App& app, int& rc) {
       ->default_str("outline");
   sub->add_option("--cpm", args.options.counts_per_mm, "encoder counts per mm")->required();
   sub->add_option("--step", args.options.step_um, "arc-length sampling step, micrometres")->required();
-  sub->add_option("-o,--output", args.output, "output CSV (set,x,y)")->required();
+  sub->add_option("-o,--output", args.output, "output CSV (set,x,y; - for standard output)")->required();
   sub->callback([&rc] { rc = run_import(args); });
 }};
 

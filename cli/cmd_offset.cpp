@@ -1,5 +1,6 @@
 // `vepro offset`: AMOBS curve offsets of base sets read from CSV, written as CSV, SVG and an e(j) report.
 #include "command.h"
+#include "output_file.h"
 
 #include "amobs/amobs.h"
 #include "amobs/svg.h"
@@ -106,16 +107,21 @@ void write_curves(std::ostream& out, double radius, const std::vector<amobs::Pol
 }
 
 int run(const OffsetOptions& o) {
+  if (!output_spares_inputs("offset", "-o", o.output, {&o.input}) ||
+      !output_spares_inputs("offset", "--plot", o.plot, {&o.input, &o.output}))
+    return kExitUsage;
   try {
     const std::vector<amobs::Polyline> base = read_base_sets(o);
     const amobs::Options options{.tolerance = o.tolerance, .grid = o.grid};
+    // Without -o (or with "-") the CSV is standard output, so the report goes to standard error.
+    const bool to_stdout = o.output.empty() || is_stdout(o.output);
     std::ofstream file;
-    if (!o.output.empty()) {
+    if (!to_stdout) {
       file.open(o.output);
       if (!file) throw InputError(o.output + ": cannot open for writing");
     }
-    std::ostream& csv = o.output.empty() ? std::cout : file;
-    std::ostream& report = o.output.empty() ? std::cerr : std::cout;
+    std::ostream& csv = to_stdout ? std::cout : file;
+    std::ostream& report = to_stdout ? std::cerr : std::cout;
     csv << "radius,curve,x,y\n";
     std::vector<amobs::OffsetFamily> families;
     for (double r : o.radii) {
@@ -144,7 +150,7 @@ int run(const OffsetOptions& o) {
       std::ofstream svg(o.plot);
       if (!svg || !(svg << amobs::svg_plot(base, families))) throw InputError(o.plot + ": cannot write");
     }
-    if (!csv.flush()) throw InputError((o.output.empty() ? "stdout" : o.output) + ": write failed");
+    if (!csv.flush()) throw InputError((to_stdout ? "standard output" : o.output) + ": write failed");
     return kExitOk;
   } catch (const InputError& e) {
     std::cerr << "vepro offset: error: " << e.what() << '\n';
@@ -163,7 +169,7 @@ RegisterCommand reg{60, [](CLI::App& app, int& rc) {
       ->required()
       ->delimiter(',')
       ->allow_extra_args(false);
-  sub->add_option("-o,--output", o.output, "output CSV radius,curve,x,y (default: stdout)");
+  sub->add_option("-o,--output", o.output, "output CSV radius,curve,x,y (default, or -: standard output; the report then goes to standard error)");
   sub->add_option("--plot", o.plot, "write an SVG plot of the base sets and all offsets");
   sub->add_flag("--report", o.report, "print e(j) (3-25) min/max/mean/std and the run time per radius");
   sub->add_flag("--closed", o.closed, "treat every set as closed (default: closed when its last point repeats the first)");

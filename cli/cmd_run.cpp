@@ -1,6 +1,7 @@
 // `vepro run`: runs a .vbin on the VM and writes its setpoint stream (csv, hal or bin), with a summary.
 #include "command.h"
 #include "output_file.h"
+#include "step_limit.h"
 #include "program_file.h"
 
 #include <unistd.h>
@@ -85,20 +86,6 @@ int64_t feed_per_mille(const std::string& feed, const std::string& per_mille) {
   const int64_t rounded = std::llround(f);
   if (rounded == 0) throw std::invalid_argument(option + " is zero (or rounds to 0 per mille): the tool would not move");
   return rounded;
-}
-
-// --max-steps: decimal digits only, 0..2^63-1 (CLI11 would wrap -1 and saturate 2^64 and 1e23 into a limit that
-// never comes).
-uint64_t parse_max_steps(const std::string& text) {
-  constexpr uint64_t kMax = static_cast<uint64_t>(INT64_MAX);
-  uint64_t v = 0;
-  bool ok = !text.empty() && text.size() <= 19;
-  for (char c : text) {
-    if (c < '0' || c > '9') ok = false;
-    else if (ok) v = v * 10 + static_cast<uint64_t>(c - '0');
-  }
-  if (!ok || v > kMax) throw std::invalid_argument("--max-steps " + text + " is not a whole number in 0..9223372036854775807 (0: no limit)");
-  return v;
 }
 
 int exit_code_of(const vm::Fault& f) {
@@ -200,7 +187,8 @@ RegisterCommand reg{40, [](CLI::App& app, int& rc) {
       ->check(CLI::IsMember({"csv", "hal", "bin"}));
   sub->add_option("--kernels", options.kernels, "kernels of the machine, the master included (1..16)")
       ->check(CLI::Range(1, 16));
-  sub->add_option("--max-steps", options.max_steps, "instruction limit per kernel, 0..2^63-1 (0: none; default 1000000000)");
+  sub->add_option("--max-steps", options.max_steps, "instruction limit per kernel, 0..2^63-1 (0: none; default 1000000000)")
+      ->check(CLI::Validator(check_max_steps, "0..2^63-1"));
   sub->add_option("--feed", options.feed, "feedrate: a fraction of f_max in -1..1 (0.5 = half speed), or per mille with a \u2030 suffix (500\u2030); negative runs backwards");
   sub->add_option("--feed-per-mille", options.feed_per_mille, "feedrate in per mille of f_max, -1000..1000 (500 = half speed)");
   sub->add_option("--safe-z", options.safe_z, "register (number or DEF name) holding the absolute Z of rapid moves; overrides the program's SFZ declaration");

@@ -1,5 +1,6 @@
 // `vepro serve`: the VEPRO hardware on the network; uploaded .vbin programs run on the VM, their setpoints stream out.
 #include "command.h"
+#include "step_limit.h"
 
 #include "net/messages.h"
 #include "net/server.h"
@@ -165,8 +166,8 @@ RegisterCommand reg{60, [](CLI::App& app, int& rc) {
       ->capture_default_str()->check(CLI::Range(0.001, 86400.0));
   sub->add_option("--history", options.server.history, "setpoints kept per run for slow and resuming watchers")
       ->capture_default_str()->check(CLI::PositiveNumber);
-  sub->add_option("--max-steps", options.max_steps, "instructions per kernel before a run is stopped (0: no limit)")
-      ->capture_default_str();
+  sub->add_option("--max-steps", options.max_steps, "instructions per kernel before a run is stopped, 0..2^63-1 (0: no limit)")
+      ->capture_default_str()->check(CLI::Validator(check_max_steps, "0..2^63-1"));
   sub->add_option("--max-setpoints", options.max_setpoints, "setpoints a run may emit")->capture_default_str();
   sub->callback(guarded("serve", options.server.listen, rc, [] { return serve(options); }));
 }};

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <filesystem>
+#include <fstream>
 #include <initializer_list>
 #include <iostream>
 #include <string>
@@ -32,5 +33,27 @@ inline bool output_spares_inputs(const char* command, const char* option, const 
     }
   return true;
 }
+
+// The stream behind an output option: standard output for "-", else the named file (truncated).
+class OutputFile {
+ public:
+  explicit OutputFile(const std::string& path) : path_(path) {
+    if (!is_stdout(path_)) file_.open(path_, std::ios::binary | std::ios::trunc);
+  }
+  bool is_open() const { return is_stdout(path_) || file_.is_open(); }
+  std::ostream& stream() { return is_stdout(path_) ? std::cout : file_; }
+  // For messages: the file's name, or "standard output".
+  std::string name() const { return is_stdout(path_) ? "standard output" : path_; }
+  // Flushes (and closes a file); false when some of it could not be written.
+  bool finish() {
+    if (is_stdout(path_)) return static_cast<bool>(std::cout.flush());
+    file_.close();
+    return !file_.fail();
+  }
+
+ private:
+  std::string path_;
+  std::ofstream file_;
+};
 
 }  // namespace vepro::cli

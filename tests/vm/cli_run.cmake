@@ -67,9 +67,18 @@ endforeach()
 # Bad options exit 2, whatever is wrong with them: --max-steps outside 0..2^63-1, --safe-z outside R(1)..R(1022).
 foreach(steps -1 -100000 18446744073709551616 9223372036854775808 1e23 12x)
   vepro(2 run ${OUT}/circle.vbin -o ${OUT}/x.csv --max-steps=${steps})
-  if(NOT last_err MATCHES "--max-steps .*is not a whole number in 0..9223372036854775807")
+  if(NOT last_err MATCHES "--max-steps: .*is not a whole number in 0..9223372036854775807")
     message(FATAL_ERROR "--max-steps ${steps}: ${last_err}")
   endif()
+endforeach()
+# The debugger and the server read --max-steps by the same rule (they took -1 as 2^64-1 and ran forever).
+foreach(command debug serve)
+  foreach(steps -1 18446744073709551616 1e23)
+    vepro(2 ${command} ${OUT}/circle.vbin --max-steps=${steps})
+    if(NOT last_err MATCHES "--max-steps.*is not a whole number in 0..9223372036854775807")
+      message(FATAL_ERROR "${command} --max-steps ${steps}: ${last_err}")
+    endif()
+  endforeach()
 endforeach()
 vepro(0 run ${OUT}/circle.vbin -o ${OUT}/x.csv --max-steps 9223372036854775807)
 vepro(4 run ${OUT}/circle.vbin -o ${OUT}/x.csv --max-steps 3)
@@ -152,4 +161,53 @@ vepro(3 run ${OUT}/stream_rules.vbin -o ${OUT}/stream_rules.bin --format bin)
 file(READ ${OUT}/stream_rules.bin header LIMIT 20 HEX)
 if(NOT header STREQUAL "5653505401000000020000000a00000000000000")  # VSPT, version 1, DIM 2, 10 rows
   message(FATAL_ERROR "bin header of a partial stream: ${header}")
+endif()
+
+# "-o -" is standard output for every command that writes a stream or a file (it wrote a file named "-").
+execute_process(COMMAND ${VEPRO} run ${OUT}/circle.vbin -o - WORKING_DIRECTORY ${OUT} RESULT_VARIABLE rc
+                OUTPUT_VARIABLE piped ERROR_QUIET)
+if(NOT rc EQUAL 0 OR NOT piped STREQUAL named)
+  message(FATAL_ERROR "vepro run -o -: exit ${rc}, standard output differs from the file")
+endif()
+file(WRITE ${OUT}/axis.csv "y\n0\n10\n25\n45\n70\n")
+file(WRITE ${OUT}/square.csv "set,x,y\n0,0,0\n0,10000,0\n0,10000,10000\n0,0,10000\n0,0,0\n")
+file(WRITE ${OUT}/square.svg "<svg xmlns='http://www.w3.org/2000/svg' width='10mm' height='10mm' viewBox='0 0 10 10'><rect width='10' height='10'/></svg>")
+vepro(0 dy10 encode ${OUT}/axis.csv -o ${OUT}/axis.dy10)
+set(to_file_and_stdout
+    "dy10|encode|${OUT}/axis.csv|${OUT}/axis2.dy10"
+    "dy10|decode|${OUT}/axis.dy10|${OUT}/axis2.csv"
+    "offset|${OUT}/square.csv|-r|-1|${OUT}/square-off.csv"
+    "import|${OUT}/square.svg|--cpm|1000|--step|100|${OUT}/square-import.csv"
+    "gcode|${OUT}/circle.csv|${OUT}/circle.ngc")
+file(REMOVE ${OUT}/-)
+foreach(spec IN LISTS to_file_and_stdout)
+  string(REPLACE "|" ";" args "${spec}")
+  list(POP_BACK args file)
+  vepro(0 ${args} -o ${file})
+  execute_process(COMMAND ${VEPRO} ${args} -o - WORKING_DIRECTORY ${OUT} RESULT_VARIABLE rc
+                  OUTPUT_FILE ${OUT}/piped.out ERROR_VARIABLE err)
+  execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${OUT}/piped.out ${file} RESULT_VARIABLE differ)
+  if(NOT rc EQUAL 0 OR NOT differ EQUAL 0)
+    message(FATAL_ERROR "vepro ${args} -o -: exit ${rc}, standard output differs from -o ${file}\n${err}")
+  endif()
+  # An output naming the input is refused before anything is written.
+  # The input is the first argument that names an existing file in ${OUT}.
+  foreach(a IN LISTS args)
+    if(a MATCHES "^${OUT}/" AND EXISTS "${a}")
+      set(input "${a}")
+      break()
+    endif()
+  endforeach()
+  file(READ ${input} before)
+  vepro(2 ${args} -o ${input})
+  if(NOT last_err MATCHES "would overwrite the input")
+    message(FATAL_ERROR "vepro ${args} -o ${input}: ${last_err}")
+  endif()
+  file(READ ${input} after)
+  if(NOT before STREQUAL after)
+    message(FATAL_ERROR "vepro ${args} -o ${input} changed its input")
+  endif()
+endforeach()
+if(EXISTS ${OUT}/-)
+  message(FATAL_ERROR "a command wrote a file named '-'")
 endif()
