@@ -111,7 +111,9 @@ vepro::cli::RegisterCommand reg{63, [](CLI::App& app, int& rc) {
   a.plan.safe_z = std::numeric_limits<double>::quiet_NaN();
   auto* sub = app.add_subcommand("finish", "Finish a surface: an XZ profile swept along Y in zig-zag passes, to a safe job folder");
   sub->add_option("profile", a.input, "the profile: CSV with header x,z in mm, or an SVG whose first open set (a stroked path, --strokes centerline) is it, y up = z")->required();
-  sub->add_option("-o,--output", a.output, "job folder (created): job.vasm, layout.vasm, job.vbin, stream.csv, job.ngc, plots, summary.txt")->required();
+  sub->add_option("-o,--output", a.output, "job folder (created): job.vasm, layout.vasm, job.vbin, stream.csv, job.ngc, plots, summary.txt")
+      ->required()
+      ->check(CLI::Validator([](const std::string& s) { return s == "-" ? std::string("a job is a folder, not standard output") : std::string(); }, "FOLDER"));
   sub->add_option("--tool-diameter", a.plan.tool_diameter, "tool diameter, mm")->required();
   sub->add_option("--tool", a.shape, "ball (the centre path is the profile offset by the radius) or flat")->capture_default_str();
   sub->add_option("--length", a.plan.length, "length of the sweep along Y, mm")->required();

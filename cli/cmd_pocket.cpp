@@ -100,7 +100,9 @@ vepro::cli::RegisterCommand reg{62, [](CLI::App& app, int& rc) {
   a.plan.safe_z = std::numeric_limits<double>::quiet_NaN();
   auto* sub = app.add_subcommand("pocket", "Pocket a drawing's filled regions: an SVG to a safe job folder (stream, G-code, plots)");
   sub->add_option("drawing", a.input, "SVG drawing; its filled regions are pocketed")->required();
-  sub->add_option("-o,--output", a.output, "job folder (created): job.vasm, layout.vasm, job.vbin, stream.csv, job.ngc, plots, summary.txt")->required();
+  sub->add_option("-o,--output", a.output, "job folder (created): job.vasm, layout.vasm, job.vbin, stream.csv, job.ngc, plots, summary.txt")
+      ->required()
+      ->check(CLI::Validator([](const std::string& s) { return s == "-" ? std::string("a job is a folder, not standard output") : std::string(); }, "FOLDER"));
   sub->add_option("--tool-diameter", a.plan.tool_diameter, "end mill diameter, mm")->required();
   sub->add_option("--depth", a.plan.depth, "pocket depth below the stock top, mm")->required();
   sub->add_option("--step-down", a.plan.step_down, "depth per level, mm (default: the whole depth)");
