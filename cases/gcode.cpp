@@ -66,12 +66,17 @@ class Writer {
   // One G0/G1 line to the point, the axes that changed only (all of them on the first line); `feed` (the
   // F word of a G1) is empty for G0.
   void move(bool rapid, const std::array<std::int64_t, 3>& p, bool has_z, const std::string& feed) {
-    std::string line = rapid ? "G0" : "G1";
+    line_.assign(rapid ? "G0" : "G1");
     static constexpr char kLetter[3] = {'X', 'Y', 'Z'};
     for (int a = 0; a < (has_z ? 3 : 2); ++a)
-      if (!last_ || (*last_)[a] != p[a]) line += std::string(" ") + kLetter[a] + mm(p[a]);
-    if (!rapid) line += " " + feed;
-    out_ << line << '\n';
+      if (!last_ || (*last_)[a] != p[a]) {
+        line_ += ' ';
+        line_ += kLetter[a];
+        append_mm(line_, p[a]);
+      }
+    if (!rapid) line_ += ' ', line_ += feed;
+    line_ += '\n';
+    out_.write(line_.data(), static_cast<std::streamsize>(line_.size()));
     last_ = p;
   }
   const std::optional<std::array<std::int64_t, 3>>& last() const { return last_; }
@@ -79,27 +84,32 @@ class Writer {
  private:
   // counts / cpm with trailing zeros removed: 12.5, 7, -0.001. Exact integer digits when cpm is a power of ten
   // (every case: 1000), which is also far faster than printf on million-line programs.
-  std::string mm(std::int64_t counts) const {
+  void append_mm(std::string& text, std::int64_t counts) const {
     if (power_of_ten_) {
       const std::uint64_t magnitude = counts < 0 ? 0 - static_cast<std::uint64_t>(counts) : static_cast<std::uint64_t>(counts);
-      std::string s = (counts < 0 ? "-" : "") + std::to_string(magnitude / scale_);
+      if (counts < 0) text += '-';
+      char digits[24];
+      text.append(digits, std::to_chars(digits, digits + sizeof digits, magnitude / scale_).ptr);
       std::uint64_t fraction = magnitude % scale_;
       if (fraction != 0) {
-        std::string digits = std::to_string(fraction);
-        digits.insert(0, static_cast<std::size_t>(decimals_) - digits.size(), '0');
-        digits.erase(digits.find_last_not_of('0') + 1);
-        s += '.' + digits;
+        // The fraction's decimals, leading zeros kept and trailing zeros dropped.
+        int width = decimals_;
+        while (fraction % 10 == 0) fraction /= 10, --width;
+        char* end = std::to_chars(digits, digits + sizeof digits, fraction).ptr;
+        text += '.';
+        text.append(static_cast<std::size_t>(width - (end - digits)), '0');
+        text.append(digits, static_cast<std::size_t>(end - digits));
       }
-      return s;
+      return;
     }
-    char text[64];
-    std::snprintf(text, sizeof text, "%.*f", decimals_, static_cast<double>(counts) / cpm_);
-    std::string s = text;
+    char buffer[64];
+    std::snprintf(buffer, sizeof buffer, "%.*f", decimals_, static_cast<double>(counts) / cpm_);
+    std::string s = buffer;
     if (s.find('.') != std::string::npos) {
       s.erase(s.find_last_not_of('0') + 1);
       if (s.back() == '.') s.pop_back();
     }
-    return s == "-0" ? "0" : s;
+    text += s == "-0" ? "0" : s;
   }
 
   std::ostream& out_;
@@ -108,6 +118,7 @@ class Writer {
   bool power_of_ten_ = false;
   std::uint64_t scale_ = 1;
   std::optional<std::array<std::int64_t, 3>> last_;
+  std::string line_;  // reused for every line
 };
 
 // b lies on the straight way from a to c (within one count), so a rapid line a -> c also passes b.
@@ -131,34 +142,112 @@ int gcode_decimals(double counts_per_mm) {
   return static_cast<int>(std::ceil(digits)) + 1;
 }
 
+namespace {
+
+// One setpoint as the G-code writer needs it; plc and event are absent when the stream has no such column
+// (or, for the event, no event at this setpoint).
+struct Row {
+  std::array<std::int64_t, 3> p{0, 0, 0};
+  bool rapid = false;
+  std::optional<std::int64_t> plc, event;
+};
+
+// The program: the preamble on construction, a line per moving setpoint (rapid runs merged), the machine words
+// of PLC changes, and the end. Both the CSV reader and the in-memory stream feed it rows.
+class Program {
+ public:
+  Program(std::ostream& out, const GcodeOptions& options, bool has_z)
+      : out_(out), options_(options), has_z_(has_z), writer_(out, options) {
+    if (!(options.feed_mm_per_min > 0 && std::isfinite(options.feed_mm_per_min)))
+      throw std::invalid_argument("feed must be a positive number of mm/min");
+    if (!(options.plunge_feed_mm_per_min >= 0 && std::isfinite(options.plunge_feed_mm_per_min)))
+      throw std::invalid_argument("plunge feed must be a positive number of mm/min");
+    feed_ = f_word(options.feed_mm_per_min);
+    plunge_ = options.plunge_feed_mm_per_min > 0 ? f_word(options.plunge_feed_mm_per_min) : feed_;
+    out << "(VEPRO setpoint stream, " << options.counts_per_mm << " counts/mm: G0 rapid, G1 cutting moves)\n"
+        << "G17 G21 G90 G94\n" << feed_ << '\n';
+  }
+
+  void row(const Row& r) {
+    const std::array<std::int64_t, 3>& p = r.p;
+    if (r.plc) {
+      if (*r.plc != plc_.value_or(0)) {
+        flush();
+        out_ << "(PLC " << *r.plc << ")\n";
+        const periph::PlcState next = periph::decode_plc(static_cast<std::uint32_t>(*r.plc));
+        if (next.tool != machine_.tool && next.tool != 0) out_ << "T" << next.tool << " M6\n";
+        if (next.spindle_rpm != 0 && (next.spindle_rpm != machine_.spindle_rpm || next.clockwise != machine_.clockwise))
+          out_ << "S" << next.spindle_rpm << (next.clockwise ? " M3" : " M4") << '\n';
+        if (next.spindle_rpm == 0 && machine_.spindle_rpm != 0) out_ << "M5\n";
+        if (next.coolant != machine_.coolant) out_ << (next.coolant ? "M8\n" : "M9\n");
+        machine_ = next;
+      }
+      plc_ = r.plc;
+    }
+    // The first setpoint is where the tool is when the stream starts: a positioning move, not a cut, unless it
+    // lies below the clearance plane. G0 only where the whole move lies at or above the plane.
+    const std::optional<std::array<std::int64_t, 3>> previous = pending_ ? pending_ : writer_.last();
+    if (!previous || *previous != p) {
+      bool g0 = r.rapid || setpoints_ == 0;
+      if (g0 && options_.clearance_z && has_z_)
+        g0 = p[2] >= *options_.clearance_z && (!previous || (*previous)[2] >= *options_.clearance_z);
+      if (g0) {
+        if (!(pending_ && writer_.last() && on_the_way(*writer_.last(), *pending_, p))) flush();
+        pending_ = p;
+      } else {
+        flush();
+        const bool descends = previous && has_z_ && (p[2] < (*previous)[2] || (p[0] == (*previous)[0] && p[1] == (*previous)[1]));
+        writer_.move(false, p, has_z_, descends ? plunge_ : feed_);
+      }
+    }
+    if (r.event) {
+      flush();
+      out_ << "(EVENT " << *r.event << ")\n";
+    }
+    ++setpoints_;
+  }
+
+  std::size_t setpoints() const { return setpoints_; }
+
+  void end() {
+    flush();
+    if (machine_.spindle_rpm != 0) out_ << "M5\n";
+    if (machine_.coolant) out_ << "M9\n";
+    out_ << "M2\n";
+  }
+
+ private:
+  static std::string f_word(double f) {
+    char text[64];
+    std::snprintf(text, sizeof text, "F%g", f);
+    return text;
+  }
+  // The DCU splits a rapid move into SIL steps; a straight run of rapid rows becomes one G0 line.
+  void flush() {
+    if (pending_) writer_.move(true, *pending_, has_z_, "");
+    pending_.reset();
+  }
+
+  std::ostream& out_;
+  const GcodeOptions& options_;
+  bool has_z_;
+  Writer writer_;
+  std::string feed_, plunge_;
+  std::optional<std::int64_t> plc_;
+  periph::PlcState machine_;  // what the G-code has switched on so far
+  std::optional<std::array<std::int64_t, 3>> pending_;
+  std::size_t setpoints_ = 0;
+};
+
+}  // namespace
+
 void write_gcode(std::istream& in, std::ostream& out, const GcodeOptions& options) {
-  if (!(options.feed_mm_per_min > 0 && std::isfinite(options.feed_mm_per_min)))
-    throw std::invalid_argument("feed must be a positive number of mm/min");
-  if (!(options.plunge_feed_mm_per_min >= 0 && std::isfinite(options.plunge_feed_mm_per_min)))
-    throw std::invalid_argument("plunge feed must be a positive number of mm/min");
-  Writer writer(out, options);
   std::string line;
   if (!std::getline(in, line)) throw StreamCsvError(1, "empty file: expected a header t,x,y,z,...,plc,rapid");
   const Columns columns = read_header(line);
   const bool has_z = columns.axis[2] >= 0;
-  auto f_word = [](double f) {
-    char text[64];
-    std::snprintf(text, sizeof text, "F%g", f);
-    return std::string(text);
-  };
-  const std::string feed = f_word(options.feed_mm_per_min);
-  const std::string plunge = options.plunge_feed_mm_per_min > 0 ? f_word(options.plunge_feed_mm_per_min) : feed;
-  out << "(VEPRO setpoint stream, " << options.counts_per_mm << " counts/mm: G0 rapid, G1 cutting moves)\n"
-      << "G17 G21 G90 G94\n" << feed << '\n';
-  std::optional<std::int64_t> plc;
-  periph::PlcState machine;  // what the G-code has switched on so far
-  // The DCU splits a rapid move into SIL steps; a straight run of rapid rows becomes one G0 line.
-  std::optional<std::array<std::int64_t, 3>> pending;
-  auto flush = [&] {
-    if (pending) writer.move(true, *pending, has_z, "");
-    pending.reset();
-  };
-  std::size_t number = 1, setpoints = 0;
+  Program program(out, options, has_z);
+  std::size_t number = 1;
   while (std::getline(in, line)) {
     ++number;
     if (line.empty() || line == "\r") continue;
@@ -166,50 +255,32 @@ void write_gcode(std::istream& in, std::ostream& out, const GcodeOptions& option
     if (fields.size() != columns.count)
       throw StreamCsvError(number, "expected " + std::to_string(columns.count) + " fields, found " + std::to_string(fields.size()));
     const auto field = [&](std::ptrdiff_t c) { return fields[static_cast<std::size_t>(c)]; };
-    std::array<std::int64_t, 3> p{0, 0, 0};
+    Row r;
     static constexpr const char* kName[3] = {"x", "y", "z"};
-    for (int a = 0; a < (has_z ? 3 : 2); ++a) p[a] = integer(field(columns.axis[a]), kName[a], number, INT32_MIN, INT32_MAX);
-    const bool rapid = integer(field(columns.rapid), "rapid", number, 0, 1) == 1;
-    if (columns.plc >= 0) {
-      const std::int64_t word = integer(field(columns.plc), "plc", number, 0, UINT32_MAX);
-      if (word != plc.value_or(0)) {
-        flush();
-        out << "(PLC " << word << ")\n";
-        const periph::PlcState next = periph::decode_plc(static_cast<std::uint32_t>(word));
-        if (next.tool != machine.tool && next.tool != 0) out << "T" << next.tool << " M6\n";
-        if (next.spindle_rpm != 0 && (next.spindle_rpm != machine.spindle_rpm || next.clockwise != machine.clockwise))
-          out << "S" << next.spindle_rpm << (next.clockwise ? " M3" : " M4") << '\n';
-        if (next.spindle_rpm == 0 && machine.spindle_rpm != 0) out << "M5\n";
-        if (next.coolant != machine.coolant) out << (next.coolant ? "M8\n" : "M9\n");
-        machine = next;
-      }
-      plc = word;
-    }
-    // The first setpoint is where the tool is when the stream starts: a positioning move, not a cut, unless it
-    // lies below the clearance plane. G0 only where the whole move lies at or above the plane.
-    const std::optional<std::array<std::int64_t, 3>> previous = pending ? pending : writer.last();
-    if (!previous || *previous != p) {
-      bool g0 = rapid || setpoints == 0;
-      if (g0 && options.clearance_z && has_z) g0 = p[2] >= *options.clearance_z && (!previous || (*previous)[2] >= *options.clearance_z);
-      if (g0) {
-        if (!(pending && writer.last() && on_the_way(*writer.last(), *pending, p))) flush();
-        pending = p;
-      } else {
-        flush();
-        const bool descends = previous && has_z && (p[2] < (*previous)[2] || (p[0] == (*previous)[0] && p[1] == (*previous)[1]));
-        writer.move(false, p, has_z, descends ? plunge : feed);
-      }
-    }
-    if (columns.event >= 0 && !field(columns.event).empty()) flush();
-    if (columns.event >= 0 && !field(columns.event).empty())
-      out << "(EVENT " << integer(field(columns.event), "event", number, INT32_MIN, INT32_MAX) << ")\n";
-    ++setpoints;
+    for (int a = 0; a < (has_z ? 3 : 2); ++a) r.p[a] = integer(field(columns.axis[a]), kName[a], number, INT32_MIN, INT32_MAX);
+    r.rapid = integer(field(columns.rapid), "rapid", number, 0, 1) == 1;
+    if (columns.plc >= 0) r.plc = integer(field(columns.plc), "plc", number, 0, UINT32_MAX);
+    if (columns.event >= 0 && !field(columns.event).empty()) r.event = integer(field(columns.event), "event", number, INT32_MIN, INT32_MAX);
+    program.row(r);
   }
-  if (setpoints == 0) throw StreamCsvError(number, "the stream has no setpoints");
-  flush();
-  if (machine.spindle_rpm != 0) out << "M5\n";
-  if (machine.coolant) out << "M9\n";
-  out << "M2\n";
+  if (program.setpoints() == 0) throw StreamCsvError(number, "the stream has no setpoints");
+  program.end();
+}
+
+void write_gcode(const periph::SetpointBlock& stream, std::ostream& out, const GcodeOptions& options) {
+  if (stream.dim < 2 || stream.dim > 3) throw std::invalid_argument("G-code needs a stream of 2 or 3 axes, not " + std::to_string(stream.dim));
+  if (stream.size() == 0) throw std::invalid_argument("the stream has no setpoints");
+  Program program(out, options, stream.dim == 3);
+  for (std::size_t i = 0; i < stream.size(); ++i) {
+    Row r;
+    const auto row = stream.row(i);
+    for (int a = 0; a < stream.dim; ++a) r.p[a] = row[a];
+    r.rapid = stream.rapid(i);
+    r.plc = stream.plc[i];
+    if (stream.flags[i] & periph::kEvent) r.event = stream.event[i];
+    program.row(r);
+  }
+  program.end();
 }
 
 }  // namespace vepro::cases

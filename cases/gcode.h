@@ -6,6 +6,8 @@
 #include <optional>
 #include <ostream>
 
+#include "peripherals/setpoint.h"
+
 namespace vepro::cases {
 
 struct GcodeOptions {
@@ -29,5 +31,9 @@ int gcode_decimals(double counts_per_mm);
 // coolant; the program ends with M5 M9 where needed and M2. Every event becomes a comment. Throws StreamCsvError (cases/stream_csv.h) naming the line for
 // a malformed row, an axis column other than x y z, or an empty stream; std::invalid_argument for bad options.
 void write_gcode(std::istream& stream_csv, std::ostream& out, const GcodeOptions& options);
+
+// The same program from the stream in memory (2 or 3 axes; its PLC words and events as the CSV would carry
+// them), without writing and parsing the CSV. Throws std::invalid_argument for an empty stream or bad options.
+void write_gcode(const periph::SetpointBlock& stream, std::ostream& out, const GcodeOptions& options);
 
 }  // namespace vepro::cases

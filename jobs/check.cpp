@@ -12,6 +12,7 @@ namespace {
 
 constexpr std::size_t kMaxListed = 20;
 constexpr double kWallTolerance = 10;  // counts (µm)
+constexpr double kCheckReach = 2000;   // counts beyond the tool radius a wall query looks (µm): the disc it answers for
 
 }  // namespace
 
@@ -72,6 +73,7 @@ CheckReport check_stream(std::span<const Setpoint> s, const CheckOptions& o) {
   if (s.front().rapid && s.front().z < clear) violation(0, "a rapid move below the clearance plane " + mm(clear));
   const double radius = o.tool_diameter / 2 * cpm;
   const bool walls = o.walls && !o.walls->empty() && radius > 0;
+  double slack = 0, anchor_x = 0, anchor_y = 0;
   for (std::size_t i = 0; i < s.size(); ++i) {
     const Setpoint& b = s[i];
     if (i > 0) {
@@ -86,10 +88,19 @@ CheckReport check_stream(std::span<const Setpoint> s, const CheckOptions& o) {
         violation(i, "a move above the clearance plane flagged as cutting (Z " + mm(b.z) + ")");
     }
     if (walls && !b.rapid && b.z < top) {
+      // A wall query answers for a disc: a point within `slack` of the last one queried is as far inside and
+      // no nearer to a wall than the tool radius allows (its clearance is at least the queried one less the
+      // distance), so most setpoints of a pass need no query of their own.
+      if (slack > 0 && std::hypot(double(b.x) - anchor_x, double(b.y) - anchor_y) < slack) continue;
+      slack = 0;
+      const double allowed = radius - kWallTolerance;
+      const double clearance = o.walls->clearance(b.x, b.y, allowed + kCheckReach);
       if (!o.walls->inside(b.x, b.y))
         violation(i, "a cut outside the pocket at (" + mm(b.x) + ", " + mm(b.y) + ")");
-      else if (o.walls->any_closer(b.x, b.y, radius - kWallTolerance))
+      else if (clearance < allowed)
         violation(i, "a gouge: the tool centre at (" + mm(b.x) + ", " + mm(b.y) + ") is nearer than the tool radius to a wall");
+      else
+        slack = clearance - allowed, anchor_x = b.x, anchor_y = b.y;
     }
   }
   return report;

@@ -121,6 +121,15 @@ bool Walls::any_closer(double x, double y, double distance) const {
   return found;
 }
 
+double Walls::clearance(double x, double y, double cap) const {
+  double best = cap;
+  visit_cells(x - cap, y - cap, x + cap, y + cap, [&](const Edge& e) {
+    best = std::min(best, point_segment(x, y, e.ax, e.ay, e.bx, e.by));
+    return best > 0;
+  });
+  return best;
+}
+
 double Walls::segment_clearance(double ax, double ay, double bx, double by, double cap) const {
   double best = cap;
   visit_cells(std::min(ax, bx) - cap, std::min(ay, by) - cap, std::max(ax, bx) + cap, std::max(ay, by) + cap,

@@ -35,6 +35,8 @@ class Walls {
   explicit Walls(std::span<const BaseSet> sets, double cell_counts = 0);
   // True when some wall lies closer than `distance` to the point.
   bool any_closer(double x, double y, double distance) const;
+  // Distance from the point to the nearest wall, capped at `cap` (the search only looks that far).
+  double clearance(double x, double y, double cap) const;
   // Distance from the segment to the nearest wall, capped at `cap` (the search only looks that far).
   double segment_clearance(double ax, double ay, double bx, double by, double cap) const;
   bool inside(double x, double y) const;

@@ -12,6 +12,7 @@
 #include "vm/machine.h"
 
 #include <climits>
+#include <ctime>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -134,6 +135,11 @@ JobResult run_job_folder(const JobFolder& folder, const JobSettings& settings, s
   namespace fs = std::filesystem;
   const fs::path& dir = settings.dir;
   JobResult result;
+  auto lap = [&result, start = std::clock()](const char* stage) mutable {
+    const std::clock_t now = std::clock();
+    result.stage_seconds.emplace_back(stage, double(now - start) / CLOCKS_PER_SEC);
+    start = now;
+  };
   result.base_points = folder.base_points;
   result.base_bytes = 8 * folder.base_points;
   result.compressed_bytes = folder.compressed_bytes;
@@ -168,16 +174,19 @@ JobResult run_job_folder(const JobFolder& folder, const JobSettings& settings, s
     closed(listing, dir / "job.lst");
   }
   result.image_bytes = image.size();
+  lap("assemble");
 
   periph::MemorySink sink(3);
   vm::MachineOptions machine_options;
   machine_options.kernels = 1;
+  machine_options.offsets = folder.offsets;
   vm::RunResult run;
   {
     vm::Machine machine(std::move(*assembled.program), sink, machine_options);
     run = machine.run();
   }
   if (run.fault) throw std::runtime_error("the job program faulted: " + run.fault->message());
+  lap("run");
   const periph::SetpointBlock& stream = sink.stream;
   result.stream_setpoints = stream.size();
   {
@@ -187,6 +196,7 @@ JobResult run_job_folder(const JobFolder& folder, const JobSettings& settings, s
     writer.finish();
     closed(out, dir / "stream.csv");
   }
+  lap("stream.csv");
 
   std::vector<Setpoint> points(stream.size());
   for (std::size_t i = 0; i < stream.size(); ++i) {
@@ -194,18 +204,19 @@ JobResult run_job_folder(const JobFolder& folder, const JobSettings& settings, s
     points[i] = {row[0], row[1], row[2], stream.rapid(i)};
   }
   result.check = check_stream(points, folder.check);
+  lap("check");
 
   {
-    std::ifstream in(dir / "stream.csv");
     auto out = open_out(dir / "job.ngc");
     cases::GcodeOptions g;
     g.counts_per_mm = folder.check.counts_per_mm;
     g.feed_mm_per_min = settings.feed;
     g.plunge_feed_mm_per_min = settings.plunge_feed;
     g.clearance_z = std::llround((folder.check.stock_top + folder.check.clearance) * folder.check.counts_per_mm);
-    cases::write_gcode(in, out, g);
+    cases::write_gcode(stream, out, g);  // as `vepro gcode stream.csv` writes it (tests/cases/gcode_test.cpp)
     closed(out, dir / "job.ngc");
   }
+  lap("gcode");
 
   // Time at the feeds: descents at the plunge feed, the other cuts at the feed, rapids at the rapid rate.
   double plunge_mm = 0;
@@ -232,6 +243,8 @@ JobResult run_job_folder(const JobFolder& folder, const JobSettings& settings, s
     }
   }
 
+  if (settings.plots) lap("plots");
+
   std::ostringstream summary;
   summary.setf(std::ios::fixed);
   summary.precision(1);
@@ -256,7 +269,9 @@ JobResult run_job_folder(const JobFolder& folder, const JobSettings& settings, s
 JobResult write_pocket_job(const PocketPlan& plan, const PocketOptions& options, const JobSettings& settings,
                            std::ostream& log) {
   JobFolder folder;
+  const std::clock_t start = std::clock();
   const Files files = write_base("y", pocket_sets(plan), settings.dir);
+  const double base_seconds = double(std::clock() - start) / CLOCKS_PER_SEC;
   folder.program = kPocketingProgram;
   folder.layout = layout_text(plan, spindle_word(settings), files.image_bytes[0], files.image_bytes[1]);
   const Walls walls(pocket_sets(plan), options.tool_diameter / 2 * options.counts_per_mm);
@@ -275,7 +290,10 @@ JobResult write_pocket_job(const PocketPlan& plan, const PocketOptions& options,
   folder.notes = plan.notes;
   folder.base_points = files.base_points;
   folder.compressed_bytes = files.image_bytes[0] + files.image_bytes[1];
-  return run_job_folder(folder, settings, log);
+  folder.offsets = plan.offsets.get();
+  JobResult result = run_job_folder(folder, settings, log);
+  result.stage_seconds.insert(result.stage_seconds.begin(), {"base+walls", base_seconds});
+  return result;
 }
 
 }  // namespace vepro::jobs

@@ -8,6 +8,8 @@
 #include <filesystem>
 #include <ostream>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace vepro::jobs {
 
@@ -26,6 +28,7 @@ struct JobResult {
   CheckReport check;
   std::size_t base_points = 0, base_bytes = 0, compressed_bytes = 0, image_bytes = 0, stream_setpoints = 0;
   double minutes = 0;  // estimated machining time at the feeds
+  std::vector<std::pair<std::string, double>> stage_seconds;  // CPU time of each stage, for the benchmark
 };
 
 // What a job folder runs: the generic program, its layout, the check of its stream and the head of its summary.
@@ -35,6 +38,7 @@ struct JobFolder {
   std::string summary;       // first lines of summary.txt
   std::vector<std::string> notes;
   std::size_t base_points = 0, compressed_bytes = 0;
+  vm::OffsetMemo* offsets = nullptr;  // the planner's offsets, handed to the VM (none: it computes them)
 };
 
 // Writes layout.vasm and job.vasm into settings.dir, assembles them in process (job.vbin, job.lst), runs the

@@ -149,6 +149,7 @@ PocketPlan plan_pocket(std::vector<BaseSet> sets, const PocketOptions& o) {
   const double cpm = o.counts_per_mm;
 
   PocketPlan plan;
+  plan.offsets = std::make_shared<vm::OffsetMemo>();
   plan.safe_z = counts(safe_mm, cpm);
   plan.clearance_z = counts(o.stock_top + o.clearance, cpm);
   plan.ramp_per_mille =
@@ -182,7 +183,7 @@ PocketPlan plan_pocket(std::vector<BaseSet> sets, const PocketOptions& o) {
     p.region.box = bounding_box(sets_of_region);
     p.region.sets = std::move(sets_of_region);
     const periph::Curve base = base_curve(p.region.sets);
-    auto offset_at = [&](double r) { return vm::offset_curves(base, static_cast<std::int32_t>(std::lround(r))); };
+    auto offset_at = [&](double r) { return plan.offsets->offset(base, static_cast<std::int32_t>(std::lround(r))); };
     for (std::size_t k = 0; k < kMaxPasses; ++k) {
       const double r = -(radius + allowance + static_cast<double>(k) * stepover);
       periph::Curve c = offset_at(r);

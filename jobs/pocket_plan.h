@@ -2,8 +2,10 @@
 #pragma once
 
 #include "geometry.h"
+#include "vm/offset_memo.h"
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -52,6 +54,8 @@ struct PocketPlan {
   std::vector<std::int32_t> levels;  // cutting levels, counts, top down
   std::int32_t x0 = 0, y0 = 0, safe_z = 0, clearance_z = 0, ramp_per_mille = 0;
   std::vector<std::string> notes;  // what the planner dropped or changed, for stderr and summary.txt
+  // Every offset the planner computed, so the VM running the job (job_files) does not compute them again.
+  std::shared_ptr<vm::OffsetMemo> offsets;
 };
 
 // Splits the closed sets into connected regions (an even-depth contour with the odd-depth contours directly

@@ -1,6 +1,7 @@
 // Text and binary writers of the setpoint stream; every number is written in full, nothing is rounded.
 #include "setpoint_io.h"
 
+#include <charconv>
 #include <stdexcept>
 #include <string>
 
@@ -16,6 +17,12 @@ void put_u32(std::ostream& out, uint32_t v) {
 void put_u64(std::ostream& out, uint64_t v) {
   put_u32(out, static_cast<uint32_t>(v));
   put_u32(out, static_cast<uint32_t>(v >> 32));
+}
+template <class Int>
+void append_number(std::string& text, Int v) {
+  char digits[24];
+  const auto end = std::to_chars(digits, digits + sizeof digits, v).ptr;
+  text.append(digits, end);
 }
 }  // namespace
 
@@ -47,25 +54,28 @@ StreamWriter::StreamWriter(std::ostream& out, StreamFormat format, int dim) : ou
 }
 
 void StreamWriter::write(const SetpointBlock& block) {
-  std::string line;
+  // Text rows are formatted with to_chars into one buffer per block: a stream of a million rows spent most of
+  // its time in the temporaries of string concatenation.
+  std::string text;
+  if (format_ != StreamFormat::kBin) text.reserve(block.size() * (8 + 12 * static_cast<size_t>(dim_)));
   for (size_t i = 0; i < block.size(); ++i, ++rows_) {
     auto row = block.row(i);
     bool event = block.flags[i] & kEvent;
     switch (format_) {
       case StreamFormat::kCsv:
-        line = std::to_string(rows_);
-        for (int32_t v : row) line += ',' + std::to_string(v);
-        line += ',' + std::to_string(block.plc[i]) + ',' + (block.rapid(i) ? '1' : '0') + ',';
-        if (event) line += std::to_string(block.event[i]);
-        line += '\n';
-        out_ << line;
+        append_number(text, rows_);
+        for (int32_t v : row) text += ',', append_number(text, v);
+        text += ',', append_number(text, block.plc[i]);
+        text += block.rapid(i) ? ",1," : ",0,";
+        if (event) append_number(text, block.event[i]);
+        text += '\n';
         break;
       case StreamFormat::kHal:
-        line.clear();
-        for (int32_t v : row) line += std::to_string(v) + ' ';
-        line += std::to_string(block.plc[i]) + ' ' + (block.rapid(i) ? '1' : '0') + ' ' +
-                std::to_string(event ? block.event[i] : 0) + '\n';
-        out_ << line;
+        for (int32_t v : row) append_number(text, v), text += ' ';
+        append_number(text, block.plc[i]);
+        text += block.rapid(i) ? " 1 " : " 0 ";
+        append_number(text, event ? block.event[i] : 0);
+        text += '\n';
         break;
       case StreamFormat::kBin:
         for (int32_t v : row) put_u32(out_, static_cast<uint32_t>(v));
@@ -75,6 +85,7 @@ void StreamWriter::write(const SetpointBlock& block) {
         break;
     }
   }
+  out_.write(text.data(), static_cast<std::streamsize>(text.size()));
 }
 
 void StreamWriter::finish() {

@@ -642,15 +642,19 @@ Kernel::Flow Kernel::keep_offsets(Curve result) {
   return Flow::kNext;
 }
 
+Curve Kernel::offset_of(const Curve& base, int32_t radius) {
+  return ctx_.offsets ? ctx_.offsets->offset(base, radius) : offset_curves(base, radius);
+}
+
 Kernel::Flow Kernel::exec_GCO_CV(const isa::Instruction& in) {
-  return keep_offsets(offset_curves(source(in.operands[0]), value(in.operands[1])));
+  return keep_offsets(offset_of(source(in.operands[0]), value(in.operands[1])));
 }
 
 Kernel::Flow Kernel::exec_GCO_CIIV(const isa::Instruction& in) {
   const Curve& base = source(in.operands[0]);
   if (base.length() == 0) fail(FaultKind::kCurve, "elements of an empty curve");
   Curve part = base.slice(static_cast<size_t>(index_value(in.operands[1])), static_cast<size_t>(index_value(in.operands[2])));
-  return keep_offsets(offset_curves(part, value(in.operands[3])));
+  return keep_offsets(offset_of(part, value(in.operands[3])));
 }
 
 namespace {

@@ -12,6 +12,7 @@
 #include "peripherals/tmu.h"
 #include "vm/code.h"
 #include "vm/fault.h"
+#include "vm/offset_memo.h"
 
 namespace vepro::vm {
 
@@ -33,6 +34,7 @@ struct KernelContext {
   // Called before every instruction when set (the debugger's undo log, the tests' injected yields).
   std::function<void(int kernel, size_t pc)> before_instruction;
   const std::atomic<bool>* cancel = nullptr;  // checked at the start of every run() slice
+  OffsetMemo* offsets = nullptr;              // GCO results computed before (a job's planner); none: compute
 };
 
 enum class StepStatus {
@@ -78,6 +80,7 @@ class Kernel {
   Flow dispatch(const Slot& slot);
   Flow jump_if(bool condition, const Slot& slot);
   Flow keep_offsets(periph::Curve result);
+  periph::Curve offset_of(const periph::Curve& base, int32_t radius);  // through the memo when there is one
   [[noreturn]] void fail(FaultKind kind, const std::string& what) const;
   void master_only(const char* command) const;
   void dcu_only(const char* command) const;

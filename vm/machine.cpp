@@ -54,7 +54,7 @@ Machine::Machine(object::Program program, periph::SetpointSink& sink, MachineOpt
       dcu_({static_cast<int>(program_.config.dim), static_cast<int32_t>(program_.config.sil)}, sink, options.dcu_block_rows) {
   const object::Config& c = program_.config;
   KernelContext context{code_, mmu_, tmu_, dcu_, c.fpl, c.dim, safe_z_register(program_, options_), c.scz, c.slk, c.sra,
-                        options_.max_steps, options_.before_instruction, options_.cancel};
+                        options_.max_steps, options_.before_instruction, options_.cancel, options_.offsets};
   for (int k = 0; k < options_.kernels; ++k) kernels_.push_back(std::make_unique<Kernel>(k, context));
   kernels_[0]->begin_program();
 }

@@ -16,6 +16,7 @@
 #include "vm/code.h"
 #include "vm/fault.h"
 #include "vm/kernel.h"
+#include "vm/offset_memo.h"
 
 namespace vepro::vm {
 
@@ -29,6 +30,8 @@ struct MachineOptions {
   size_t dcu_block_rows = 4096;  // setpoints the DCU gathers before writing them to the sink (the debugger: 1)
   // Set from another thread to end the run: every kernel faults (step limit, "cancelled") at its next slice.
   const std::atomic<bool>* cancel = nullptr;
+  // GCO results computed before by whoever planned the program (vm/offset_memo.h); the stream is the same.
+  OffsetMemo* offsets = nullptr;
 };
 
 struct RunResult {

@@ -1,4 +1,4 @@
-// Times `vepro pocket` (import, plan, job folder without plots) per drawing, and compares retracts and rapid length
+// Times `vepro pocket` (import, plan, job folder without plots; CPU and wall time, CPU per stage) per drawing, and compares retracts and rapid length
 // with the planned links at depth against the same job retracting before every pass.
 #include "amobs/keep_memory.h"
 #include "jobs/job_files.h"
@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -41,9 +42,9 @@ int main(int argc, char** argv) {
   for (const char* icon : {"anchor", "apple", "bell", "bike", "car", "cat", "cloud", "cog", "fire", "fish", "flower",
                            "heart", "home", "key", "leaf", "lock", "phone", "puzzle", "rabbit", "star"})
     drawings.push_back({std::string("mdi/") + icon, mdi / (std::string(icon) + ".svg"), 100, 3});
-  std::printf("%-14s %9s %8s %6s | %9s %12s | %9s %12s\n", "drawing", "time (s)", "setpts", "check", "retracts", "rapid (mm)",
-              "retracts", "rapid (mm)");
-  std::printf("%-14s %9s %8s %6s | %22s | %22s\n", "", "", "", "", "planned links", "retract every pass");
+  std::printf("%-14s %7s %7s %8s %6s | %9s %12s | %9s %12s\n", "drawing", "cpu (s)", "wall", "setpts", "check", "retracts",
+              "rapid (mm)", "retracts", "rapid (mm)");
+  std::printf("%-14s %7s %7s %8s %6s | %22s | %22s\n", "", "", "", "", "", "planned links", "retract every pass");
   double total = 0, worst_icon = 0;
   for (const Drawing& d : drawings) {
     if (!fs::exists(d.file)) {
@@ -60,30 +61,42 @@ int main(int argc, char** argv) {
     s.plots = false;
     std::ostringstream log;
     const auto start = std::chrono::steady_clock::now();
+    const std::clock_t cpu_start = std::clock();
     cases::ImportOptions import;
     import.size_mm = d.size_mm;
     import.counts_per_mm = 1000;
     import.step_um = 100;
     jobs::PocketPlan plan;
+    double import_seconds = 0, plan_seconds = 0;
     try {
-      plan = jobs::plan_pocket(cases::import_svg(read(d.file), import), o);
+      const auto sets = cases::import_svg(read(d.file), import);
+      const std::clock_t imported = std::clock();
+      import_seconds = double(imported - cpu_start) / CLOCKS_PER_SEC;
+      plan = jobs::plan_pocket(sets, o);
+      plan_seconds = double(std::clock() - imported) / CLOCKS_PER_SEC;
     } catch (const std::exception& e) {
       std::printf("%-14s refused: %s\n", d.name.c_str(), e.what());
       continue;
     }
     s.dir = out / (d.name + "-planned");
     const jobs::JobResult planned = jobs::write_pocket_job(plan, o, s, log);
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double seconds = double(std::clock() - cpu_start) / CLOCKS_PER_SEC;
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     jobs::PocketPlan always = plan;
     for (jobs::Pass& p : always.passes) p.link_limit = 0;
     s.dir = out / (d.name + "-retract");
     const jobs::JobResult retract = jobs::write_pocket_job(always, o, s, log);
     total += seconds;
     if (d.name != "rabbit") worst_icon = std::max(worst_icon, seconds);
-    std::printf("%-14s %9.3f %8zu %6s | %9zu %12.0f | %9zu %12.0f\n", d.name.c_str(), seconds, planned.stream_setpoints,
+    std::printf("%-14s %7.3f %7.3f %8zu %6s | %9zu %12.0f | %9zu %12.0f\n", d.name.c_str(), seconds, wall, planned.stream_setpoints,
                 planned.check.ok() && retract.check.ok() ? "ok" : "FAIL", planned.check.retracts, planned.check.rapid_mm,
                 retract.check.retracts, retract.check.rapid_mm);
+    std::string stages = "    import " + std::to_string(import_seconds).substr(0, 5) + ", plan " + std::to_string(plan_seconds).substr(0, 5);
+    for (const auto& [stage, t] : planned.stage_seconds) stages += ", " + stage + " " + std::to_string(t).substr(0, 5);
+    if (plan.offsets)
+      stages += ", offsets " + std::to_string(plan.offsets->misses()) + " computed, " + std::to_string(plan.offsets->hits()) + " reused";
+    std::printf("%s\n", stages.c_str());
   }
-  std::printf("total %.3f s over %zu drawings; slowest icon %.3f s\n", total, drawings.size(), worst_icon);
+  std::printf("total %.3f s CPU over %zu drawings; slowest icon %.3f s CPU (stages: CPU seconds)\n", total, drawings.size(), worst_icon);
   return 0;
 }

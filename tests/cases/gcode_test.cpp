@@ -1,6 +1,7 @@
 // G-code export: G0/G1 by the rapid flag, modal coordinates, decimals that keep every count, comments, errors.
 #include "cases/gcode.h"
 #include "cases/stream_csv.h"
+#include "peripherals/setpoint_io.h"
 
 #include <gtest/gtest.h>
 
@@ -14,6 +15,13 @@ std::string gcode(const std::string& csv, const GcodeOptions& options = {}) {
   std::ostringstream out;
   write_gcode(in, out, options);
   return out.str();
+}
+
+GcodeOptions options(double counts_per_mm, double feed) {
+  GcodeOptions o;
+  o.counts_per_mm = counts_per_mm;
+  o.feed_mm_per_min = feed;
+  return o;
 }
 
 constexpr const char* kPreamble = "(VEPRO setpoint stream, 1000 counts/mm: G0 rapid, G1 cutting moves)\nG17 G21 G90 G94\nF1000\n";
@@ -52,7 +60,7 @@ TEST(Gcode, DecimalsKeepEveryCount) {
   EXPECT_EQ(gcode_decimals(10000), 4);
   EXPECT_EQ(gcode_decimals(2000), 5);  // 0.00001 mm = 0.02 count
   EXPECT_THROW(gcode_decimals(0.5), std::invalid_argument);
-  const std::string out = gcode("x,y,rapid\n1,2,0\n3,2,0\n", {2000, 500});
+  const std::string out = gcode("x,y,rapid\n1,2,0\n3,2,0\n", options(2000, 500));
   EXPECT_NE(out.find("G0 X0.0005 Y0.001\nG1 X0.0015 F500\n"), std::string::npos) << out;
   EXPECT_NE(out.find("\nF500\n"), std::string::npos) << out;
 }
@@ -78,7 +86,7 @@ TEST(Gcode, BadStreamsAreRefusedAtTheirLine) {
   EXPECT_EQ(error_line("x,y,rapid\n1,2147483648,0\n"), 2);  // beyond int32 counts
   std::istringstream in("x,y,rapid\n1,2,0\n");
   std::ostringstream out;
-  EXPECT_THROW(write_gcode(in, out, {1000, 0}), std::invalid_argument);
+  EXPECT_THROW(write_gcode(in, out, options(1000, 0)), std::invalid_argument);
 }
 
 // With a clearance plane: G0 only for rapid moves wholly at or above it, a straight run of rapid rows is one
@@ -101,6 +109,41 @@ TEST(Gcode, SafeMotionWordsWithAClearancePlane) {
                                 o);
   EXPECT_NE(out.find("T3 M6\nS12000 M3\n"), std::string::npos) << out;
   EXPECT_NE(out.find("G0 X0 Y0 Z5\nG0 X2\nG0 Z2\nG1 Z-1 F250\nG1 X3 F900\nG1 Z5 F250\nM5\nM2\n"), std::string::npos) << out;
+}
+
+// A job writes its G-code from the stream in memory: the program must be the one `vepro gcode` makes of the
+// stream's CSV, PLC words, events, rapid runs and the clearance plane included.
+TEST(Gcode, TheStreamInMemoryGivesTheProgramOfItsCsv) {
+  periph::SetpointBlock stream;
+  stream.dim = 3;
+  const std::uint32_t plc = (3u << 26) | (1u << 24) | 12000;
+  auto add = [&](std::int32_t x, std::int32_t y, std::int32_t z, std::uint32_t word, bool rapid, std::optional<std::int32_t> event) {
+    stream.axes.insert(stream.axes.end(), {x, y, z});
+    stream.plc.push_back(word);
+    stream.event.push_back(event.value_or(0));
+    stream.flags.push_back(static_cast<std::uint8_t>((rapid ? periph::kRapid : 0) | (event ? periph::kEvent : 0)));
+  };
+  add(0, 0, 5000, 0, true, {});
+  add(1000, 0, 5000, plc, true, {});
+  add(2000, 0, 5000, plc, true, 0);  // an event of value 0 is still an event
+  add(2000, 0, -1000, plc, true, {});
+  add(2500, 700, -1000, plc, false, -4);
+  add(2500, 700, -1000, plc, false, {});
+  add(3000, 0, 5000, 0, true, {});
+  std::ostringstream csv;
+  periph::StreamWriter writer(csv, periph::StreamFormat::kCsv, 3);
+  writer.write(stream);
+  writer.finish();
+  GcodeOptions o;
+  o.plunge_feed_mm_per_min = 250;
+  o.clearance_z = 2000;
+  std::ostringstream from_memory;
+  write_gcode(stream, from_memory, o);
+  EXPECT_EQ(from_memory.str(), gcode(csv.str(), o));
+  EXPECT_NE(from_memory.str().find("(EVENT 0)"), std::string::npos) << from_memory.str();
+  periph::SetpointBlock empty;
+  empty.dim = 3;
+  EXPECT_THROW(write_gcode(empty, from_memory, o), std::invalid_argument);
 }
 
 }  // namespace

@@ -108,7 +108,9 @@ TEST(Pocket, SeparatePocketsAreFinishedOneAfterTheOtherAndPassesLinkAtDepth) {
   for (const Setpoint& p : job.stream)
     if (!p.rapid && p.z < 0) {
       if (p.x > 40000) in_second = true;
-      if (in_second) ASSERT_GT(p.x, 40000);
+      if (in_second) {
+        ASSERT_GT(p.x, 40000);
+      }
     }
   EXPECT_TRUE(in_second);
   EXPECT_GE(job.stream.front().z, 5000);
