@@ -91,7 +91,8 @@ CheckReport check_stream(std::span<const Setpoint> s, const CheckOptions& o) {
       // A wall query answers for a disc: a point within `slack` of the last one queried is as far inside and
       // no nearer to a wall than the tool radius allows (its clearance is at least the queried one less the
       // distance), so most setpoints of a pass need no query of their own.
-      if (slack > 0 && std::hypot(double(b.x) - anchor_x, double(b.y) - anchor_y) < slack) continue;
+      const double dx = double(b.x) - anchor_x, dy = double(b.y) - anchor_y;
+      if (slack > 0 && dx * dx + dy * dy < slack * slack) continue;
       slack = 0;
       const double allowed = radius - kWallTolerance;
       const double clearance = o.walls->clearance(b.x, b.y, allowed + kCheckReach);

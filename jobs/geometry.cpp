@@ -28,11 +28,15 @@ bool inside(const BaseSet& set, double x, double y) {
 }
 
 namespace {
-double point_segment(double px, double py, double ax, double ay, double bx, double by) {
+double point_segment_squared(double px, double py, double ax, double ay, double bx, double by) {
   const double dx = bx - ax, dy = by - ay, len2 = dx * dx + dy * dy;
   double t = len2 > 0 ? ((px - ax) * dx + (py - ay) * dy) / len2 : 0;
   t = std::clamp(t, 0.0, 1.0);
-  return std::hypot(px - (ax + t * dx), py - (ay + t * dy));
+  const double ex = px - (ax + t * dx), ey = py - (ay + t * dy);
+  return ex * ex + ey * ey;
+}
+double point_segment(double px, double py, double ax, double ay, double bx, double by) {
+  return std::sqrt(point_segment_squared(px, py, ax, ay, bx, by));
 }
 double cross(double ax, double ay, double bx, double by, double cx, double cy) {
   return (bx - ax) * (cy - ay) - (by - ay) * (cx - ax);
@@ -114,20 +118,21 @@ void Walls::visit_cells(double x0, double y0, double x1, double y1, Visit visit)
 
 bool Walls::any_closer(double x, double y, double distance) const {
   bool found = false;
+  if (!(distance > 0)) return false;
   visit_cells(x - distance, y - distance, x + distance, y + distance, [&](const Edge& e) {
-    found = point_segment(x, y, e.ax, e.ay, e.bx, e.by) < distance;
+    found = point_segment_squared(x, y, e.ax, e.ay, e.bx, e.by) < distance * distance;
     return !found;
   });
   return found;
 }
 
 double Walls::clearance(double x, double y, double cap) const {
-  double best = cap;
+  double best = cap * cap;
   visit_cells(x - cap, y - cap, x + cap, y + cap, [&](const Edge& e) {
-    best = std::min(best, point_segment(x, y, e.ax, e.ay, e.bx, e.by));
+    best = std::min(best, point_segment_squared(x, y, e.ax, e.ay, e.bx, e.by));
     return best > 0;
   });
-  return best;
+  return std::sqrt(best);
 }
 
 double Walls::segment_clearance(double ax, double ay, double bx, double by, double cap) const {
