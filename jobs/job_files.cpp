@@ -43,12 +43,12 @@ void data_lines(std::ostream& out, std::uint32_t address, const std::vector<std:
 
 std::string layout_text(const PocketPlan& plan, std::uint32_t spindle_word, std::size_t bx, std::size_t by) {
   const std::size_t nr = plan.regions.size(), ns = plan.steps.size(), np = plan.passes.size();
-  std::vector<std::int64_t> first, last, region_step, z, step_pass, radius, link;
+  std::vector<std::int64_t> first, last, region_step, z, step_link, step_pass, radius;
   for (const Region& r : plan.regions) first.push_back(r.first_element), last.push_back(r.last_element), region_step.push_back(r.first_step);
   region_step.push_back(static_cast<std::int64_t>(ns));
-  for (const Step& s : plan.steps) z.push_back(s.z), step_pass.push_back(s.first_pass);
+  for (const Step& s : plan.steps) z.push_back(s.z), step_link.push_back(s.link_limit), step_pass.push_back(s.first_pass);
   step_pass.push_back(static_cast<std::int64_t>(np));
-  for (const Pass& p : plan.passes) radius.push_back(p.radius), link.push_back(p.link_limit);
+  for (const Pass& p : plan.passes) radius.push_back(p.radius);
   std::ostringstream o;
   std::uint32_t at = 32;
   auto name = [&](const std::string& n, std::int64_t value) { o << n << std::string(16 - n.size(), ' ') << "EQU " << value << '\n'; };
@@ -64,18 +64,19 @@ std::string layout_text(const PocketPlan& plan, std::uint32_t spindle_word, std:
   name("X0", 0x0), name("Y0", 0x4), name("SafeZ", 0x8), name("ClearZ", 0xC), name("RampSlope", 0x10), name("NRegions", 0x14),
       name("Spindle", 0x18);
   const std::uint32_t a_first = table("RegionFirst", nr), a_last = table("RegionLast", nr);
-  const std::uint32_t a_region_step = table("RegionStep", nr + 1), a_z = table("StepZ", ns), a_step_pass = table("StepPass", ns + 1);
-  const std::uint32_t a_radius = table("PassRadius", np), a_link = table("PassLink", np);
+  const std::uint32_t a_region_step = table("RegionStep", nr + 1), a_z = table("StepZ", ns), a_link = table("StepLink", ns);
+  const std::uint32_t a_step_pass = table("StepPass", ns + 1), a_radius = table("PassRadius", np);
   table("BcurX", bx / 4), table("BcurY", by / 4);
   name("CodeOrigin", at);
   o << "        DATA     X0, " << plan.x0 << ", " << plan.y0 << ", " << plan.safe_z << ", " << plan.clearance_z << ", "
     << plan.ramp_per_mille << ", " << nr << ", " << spindle_word << "\n";
   o << "; regions: first and last element of their base sets in C(2); first step of each region, then the step count\n";
   data_lines(o, a_first, first), data_lines(o, a_last, last), data_lines(o, a_region_step, region_step);
-  o << "; steps: cutting level Z (counts); first pass of each step, then the pass count\n";
-  data_lines(o, a_z, z), data_lines(o, a_step_pass, step_pass);
-  o << "; passes: offset radius (counts, negative inside) and the longest link at depth to reach it (SLK)\n";
-  data_lines(o, a_radius, radius), data_lines(o, a_link, link);
+  o << "; steps: cutting level Z (counts); the longest link at depth between the level's loops (SLK); first pass of\n"
+    << "; each step, then the pass count\n";
+  data_lines(o, a_z, z), data_lines(o, a_link, step_link), data_lines(o, a_step_pass, step_pass);
+  o << "; passes: offset radius (counts, negative inside)\n";
+  data_lines(o, a_radius, radius);
   o << "        DY10FILE BcurX, \"bcur-x.dy10\"\n        DY10FILE BcurY, \"bcur-y.dy10\"\n";
   return o.str();
 }

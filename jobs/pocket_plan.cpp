@@ -97,7 +97,7 @@ class DryRun {
     motion_.ramp_per_mille = plan.ramp_per_mille;
     position_ = {plan.x0, plan.y0, plan.safe_z};
   }
-  // The largest link limit, at most `cap`, whose links all keep `clearance` from the walls; runs the pass with it.
+  // The largest link limit, at most `cap`, whose links all keep `clearance` from the walls; runs the curve with it.
   std::int32_t pass(const periph::Curve& curves, std::int32_t z, const Walls& walls, double clearance, std::int32_t cap) {
     std::int32_t limit = cap;
     for (;;) {
@@ -242,13 +242,18 @@ PocketPlan plan_pocket(std::vector<BaseSet> sets, const PocketOptions& o) {
     region.last_element = element - 1;
     region.first_step = static_cast<std::uint32_t>(plan.steps.size());
     const Walls walls(region.sets);
+    // The level's passes as the program hands them to the DCU: one curve, outermost pass first.
+    periph::Curve level = p.clearing.front();
+    for (std::size_t k = 1; k < p.clearing.size(); ++k) level = level.concatenated(p.clearing[k]);
     auto add_step = [&](std::int32_t z, bool finish) {
       Step step{z, static_cast<std::uint32_t>(plan.passes.size()), 0, finish};
       const double keep = (finish ? radius : radius + allowance) - kWallTolerance;
       if (finish) {
-        plan.passes.push_back({static_cast<std::int32_t>(std::lround(-radius)), dry.pass(*p.finish, z, walls, keep, cap)});
+        plan.passes.push_back({static_cast<std::int32_t>(std::lround(-radius))});
+        step.link_limit = dry.pass(*p.finish, z, walls, keep, cap);
       } else {
-        for (std::size_t k = 0; k < p.clearing.size(); ++k) plan.passes.push_back({p.radii[k], dry.pass(p.clearing[k], z, walls, keep, cap)});
+        for (std::int32_t r : p.radii) plan.passes.push_back({r});
+        step.link_limit = dry.pass(level, z, walls, keep, cap);
       }
       step.end_pass = static_cast<std::uint32_t>(plan.passes.size());
       plan.steps.push_back(step);

@@ -32,13 +32,15 @@ struct PocketOptions {
 };
 
 struct Pass {
-  std::int32_t radius = 0;      // signed offset radius, counts (negative: inside the region)
-  std::int32_t link_limit = 0;  // SLK for this pass: longest link made at depth to reach it, counts
+  std::int32_t radius = 0;  // signed offset radius, counts (negative: inside the region)
 };
-struct Step {  // one cutting level of one region, or its finishing pass
+// One cutting level of one region, or its finishing pass. Its passes are cut as one curve: the DCU takes their
+// loops nearest first, so the tool works down one part of the region before it moves to another.
+struct Step {
   std::int32_t z = 0;
   std::uint32_t first_pass = 0, end_pass = 0;
   bool finish = false;
+  std::int32_t link_limit = 0;  // SLK for the level: longest link made at depth between its loops, counts
 };
 struct Region {
   std::vector<BaseSet> sets;  // outer contour first, then its islands, oriented for the direction

@@ -83,7 +83,7 @@ int main(int argc, char** argv) {
     const double seconds = double(std::clock() - cpu_start) / CLOCKS_PER_SEC;
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     jobs::PocketPlan always = plan;
-    for (jobs::Pass& p : always.passes) p.link_limit = 0;
+    for (jobs::Step& step : always.steps) step.link_limit = 0;
     s.dir = out / (d.name + "-retract");
     const jobs::JobResult retract = jobs::write_pocket_job(always, o, s, log);
     total += seconds;
