@@ -1,5 +1,5 @@
 // Times `vepro pocket` (import, plan, job folder without plots; CPU and wall time, CPU per stage) per drawing, and compares retracts and rapid length
-// with the planned links at depth against the same job retracting before every pass.
+// with the planned links at depth against the same job with none (SLK 0: a retract before every loop).
 #include "amobs/keep_memory.h"
 #include "jobs/job_files.h"
 #include "jobs/pocket_plan.h"
@@ -44,7 +44,7 @@ int main(int argc, char** argv) {
     drawings.push_back({std::string("mdi/") + icon, mdi / (std::string(icon) + ".svg"), 100, 3});
   std::printf("%-14s %7s %7s %8s %6s | %9s %12s | %9s %12s\n", "drawing", "cpu (s)", "wall", "setpts", "check", "retracts",
               "rapid (mm)", "retracts", "rapid (mm)");
-  std::printf("%-14s %7s %7s %8s %6s | %22s | %22s\n", "", "", "", "", "", "planned links", "retract every pass");
+  std::printf("%-14s %7s %7s %8s %6s | %22s | %22s\n", "", "", "", "", "", "planned links", "no links at depth");
   double total = 0, worst_icon = 0;
   for (const Drawing& d : drawings) {
     if (!fs::exists(d.file)) {
