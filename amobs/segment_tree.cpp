@@ -1,7 +1,9 @@
-// Bounding-box hierarchy over consecutive runs of base segments, queried with an explicit stack.
+// Bounding-box hierarchy over the base segments, boxes oriented by the points' moments, queried with an explicit
+// stack.
 #include "segment_tree.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -11,23 +13,54 @@ namespace {
 constexpr std::uint32_t kLeaf = 8;  // segments per leaf: a few distance tests cost less than more boxes
 }
 
+void SegmentTree::Moments::add(Point p) {
+  n += 1, x += p.x, y += p.y, xx += p.x * p.x, xy += p.x * p.y, yy += p.y * p.y;
+}
+
+void SegmentTree::Moments::add(const Moments& m) {
+  n += m.n, x += m.x, y += m.y, xx += m.xx, xy += m.xy, yy += m.yy;
+}
+
 SegmentTree::SegmentTree(std::vector<Segment> segments) : segments_(std::move(segments)) {
   if (!segments_.empty()) {
     nodes_.reserve(2 * (segments_.size() / kLeaf + 1));
-    build(0, static_cast<std::uint32_t>(segments_.size()));
+    Moments all;
+    build(0, static_cast<std::uint32_t>(segments_.size()), all);
   }
 }
 
-std::uint32_t SegmentTree::build(std::uint32_t first, std::uint32_t count) {
+// The box around `points` along the principal axis of moments `m` (any axis gives a valid box; this one is thin
+// for a run along a curve). Rounding in the projections could shave a box below its points by a few ulps of the
+// coordinates, so the extents are widened by a relative 1e-12.
+void SegmentTree::fit(Node& node, const Moments& m, const Point* points, std::size_t count) {
+  const double mx = m.x / m.n, my = m.y / m.n;
+  const double sxx = m.xx / m.n - mx * mx, sxy = m.xy / m.n - mx * my, syy = m.yy / m.n - my * my;
+  const double angle = 0.5 * std::atan2(2 * sxy, sxx - syy);
+  const double ux = std::cos(angle), uy = std::sin(angle);
+  double u0 = INFINITY, u1 = -INFINITY, v0 = INFINITY, v1 = -INFINITY, size = 0;
+  for (std::size_t i = 0; i < count; ++i) {
+    const double dx = points[i].x - mx, dy = points[i].y - my;
+    const double u = dx * ux + dy * uy, v = dy * ux - dx * uy;
+    u0 = std::min(u0, u), u1 = std::max(u1, u), v0 = std::min(v0, v), v1 = std::max(v1, v);
+    size = std::max({size, std::abs(points[i].x), std::abs(points[i].y)});
+  }
+  const double pad = 1e-12 * size;
+  node.cx = mx + 0.5 * (u0 + u1) * ux - 0.5 * (v0 + v1) * uy;
+  node.cy = my + 0.5 * (u0 + u1) * uy + 0.5 * (v0 + v1) * ux;
+  node.ux = ux, node.uy = uy;
+  node.hu = 0.5 * (u1 - u0) + pad, node.hv = 0.5 * (v1 - v0) + pad;
+}
+
+std::uint32_t SegmentTree::build(std::uint32_t first, std::uint32_t count, Moments& moments) {
   const std::uint32_t at = static_cast<std::uint32_t>(nodes_.size());
-  nodes_.push_back({INFINITY, INFINITY, -INFINITY, -INFINITY, first, count, 0});
+  nodes_.push_back({0, 0, 1, 0, 0, 0, first, count, 0});
   if (count <= kLeaf) {
-    Node& n = nodes_[at];
-    for (std::uint32_t i = first; i < first + count; ++i) {
-      const Segment& s = segments_[i];
-      n.x0 = std::min({n.x0, s.a.x, s.b.x}), n.y0 = std::min({n.y0, s.a.y, s.b.y});
-      n.x1 = std::max({n.x1, s.a.x, s.b.x}), n.y1 = std::max({n.y1, s.a.y, s.b.y});
+    std::array<Point, 2 * kLeaf> ends;
+    for (std::uint32_t i = 0; i < count; ++i) {
+      ends[2 * i] = segments_[first + i].a, ends[2 * i + 1] = segments_[first + i].b;
+      moments.add(ends[2 * i]), moments.add(ends[2 * i + 1]);
     }
+    fit(nodes_[at], moments, ends.data(), 2 * count);
     return at;
   }
   // Halved at the median of the segments' middles along the wider side of their spread: curves in input
@@ -44,19 +77,31 @@ std::uint32_t SegmentTree::build(std::uint32_t first, std::uint32_t count) {
                    [by_x](const Segment& p, const Segment& q) {
                      return by_x ? p.a.x + p.b.x < q.a.x + q.b.x : p.a.y + p.b.y < q.a.y + q.b.y;
                    });
-  const std::uint32_t left = build(first, half);
-  const std::uint32_t right = build(first + half, count - half);
+  Moments left_moments, right_moments;
+  const std::uint32_t left = build(first, half, left_moments);
+  const std::uint32_t right = build(first + half, count - half, right_moments);
+  moments.add(left_moments), moments.add(right_moments);
+  // The children's corners hold all their segments, so a box around them holds the node's.
+  std::array<Point, 8> corners;
+  for (int c = 0; c < 2; ++c) {
+    const Node& k = nodes_[c == 0 ? left : right];
+    for (int s = 0; s < 4; ++s) {
+      const double su = s & 1 ? k.hu : -k.hu, sv = s & 2 ? k.hv : -k.hv;
+      corners[4 * c + s] = {k.cx + su * k.ux - sv * k.uy, k.cy + su * k.uy + sv * k.ux};
+    }
+  }
   Node& n = nodes_[at];
   n.count = 0;
   n.right = right;
-  n.x0 = std::min(nodes_[left].x0, nodes_[right].x0), n.y0 = std::min(nodes_[left].y0, nodes_[right].y0);
-  n.x1 = std::max(nodes_[left].x1, nodes_[right].x1), n.y1 = std::max(nodes_[left].y1, nodes_[right].y1);
+  fit(n, moments, corners.data(), corners.size());
   return at;
 }
 
 double SegmentTree::box_distance_squared(Point q, const Node& n) {
-  const double dx = std::max({n.x0 - q.x, 0.0, q.x - n.x1}), dy = std::max({n.y0 - q.y, 0.0, q.y - n.y1});
-  return dx * dx + dy * dy;
+  const double dx = q.x - n.cx, dy = q.y - n.cy;
+  const double du = std::max(std::abs(dx * n.ux + dy * n.uy) - n.hu, 0.0);
+  const double dv = std::max(std::abs(dy * n.ux - dx * n.uy) - n.hv, 0.0);
+  return du * du + dv * dv;
 }
 
 bool SegmentTree::any_within(Point q, double reach) const {

@@ -1,4 +1,4 @@
-// Bounding-box hierarchy over the base segments: distance queries whose cost does not grow with the radius.
+// Hierarchy of oriented boxes over the base segments: distance queries whose cost does not grow with the radius.
 #pragma once
 
 #include "segment_grid.h"
@@ -10,11 +10,16 @@ namespace vepro::amobs::detail {
 
 // A uniform grid answers "is any segment within reach?" by visiting every cell the reach covers: at a large
 // radius on a grid sized for small ones that is thousands of cells per query (81% of a heart's offset at
-// r = -30 mm). The hierarchy prunes by boxes instead, so a query costs about log n plus the segments near
-// the circle of the reach, whatever the reach.
+// r = -30 mm). The hierarchy prunes by boxes instead. The boxes are oriented along their segments' principal
+// axis: a clear query point at distance r from the base must rule out every box its circle of radius r nearly
+// touches, and an axis-aligned box of a slanted run of segments reaches a quarter of its length towards the
+// point, so the circle grazed hundreds of boxes at large r (the 2000 mm cog at r = -159 mm: 0.6 s, three
+// quarters of it in these queries). An oriented box is as thin as the run's noise and sagitta, and a query
+// costs about log n plus the segments truly near its circle.
 class SegmentTree {
  public:
-  // Built by median splits of the segments' middles (O(n log n)).
+  // Built by median splits of the segments' middles (O(n log n)); the boxes from moments and the children's
+  // corners (O(n)).
   explicit SegmentTree(std::vector<Segment> segments);
 
   // True when some segment passes strictly closer than `reach` to q (as SegmentGrid::any_within).
@@ -24,11 +29,19 @@ class SegmentTree {
 
  private:
   struct Node {
-    double x0, y0, x1, y1;
+    double cx, cy;               // the box's centre
+    double ux, uy;               // its unit long axis
+    double hu, hv;               // its half extents along the axis and across
     std::uint32_t first, count;  // the segments of a leaf; count == 0 for an inner node
     std::uint32_t right;         // an inner node's second child (its first is the next node)
   };
-  std::uint32_t build(std::uint32_t first, std::uint32_t count);
+  struct Moments {
+    double n = 0, x = 0, y = 0, xx = 0, xy = 0, yy = 0;
+    void add(Point p);
+    void add(const Moments& m);
+  };
+  std::uint32_t build(std::uint32_t first, std::uint32_t count, Moments& moments);
+  static void fit(Node& n, const Moments& m, const Point* points, std::size_t count);
   static double box_distance_squared(Point q, const Node& n);
 
   std::vector<Segment> segments_;

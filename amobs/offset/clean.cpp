@@ -158,17 +158,41 @@ std::vector<Point> denoised(const std::vector<Point>& points, bool closed, doubl
   // within 3ε/4 as well (their ends stay). Without this, a phone icon's body at r = -2 mm took 2 s and its raw
   // offsets folded so often that its loop was lost.
   auto end_of = [&](std::size_t c) { return c + 1 < kept.size() ? kept[c + 1] : points.size(); };
+  auto chord = [&](std::size_t c) { return points[end_of(c) % points.size()] - points[kept[c]]; };
+  // The turn from chord c to the next, as its sine (0 at an open set's end).
+  auto turn = [&](std::size_t c) {
+    if (c + 1 >= segments && !closed) return 0.0;
+    const Point a = chord(c), b = chord((c + 1) % segments);
+    return cross(a, b) / std::sqrt(dot(a, a) * dot(b, b));
+  };
   auto short_chord = [&](std::size_t c) {
-    const Point d = points[end_of(c) % points.size()] - points[kept[c]];
+    const Point d = chord(c);
     return dot(d, d) < kNoisyChord * kNoisyChord * tolerance * tolerance;
   };
-  // A chord is in a noisy stretch when most chords around it (kNoisyRun on either side) are short: the noise
-  // leaves a longer chord here and there where rounded points happen to line up.
-  std::vector<int> shorts(segments + 1, 0);  // prefix counts
-  for (std::size_t c = 0; c < segments; ++c) shorts[c + 1] = shorts[c] + (short_chord(c) ? 1 : 0);
+  // Samples of a smooth curve rounded to whole counts at a coarser step (a drawing imported at 2000 mm, 100 µm
+  // step) have long chords too, and keep nearly every point at ε/20: their directions wobble by ±0.3° about the
+  // curve's, and that wobble folds the raw offsets wherever r exceeds its radius of curvature (about 20 mm; the
+  // 2000 mm cog's raw loop crossed itself 117 000 times at r = -159 mm, 0.6 s). Real shape turns one way
+  // between inflections, and a staircase's corners turn by more than kWobble; rounding noise changes the turn's
+  // sign at about every other chord. A chord is a wobble when the turns before and after it go opposite ways by
+  // less than kWobble.
+  constexpr double kWobble = 0.5;  // sin 30°
+  auto wobble = [&](std::size_t c) {
+    if (!closed && (c == 0 || c + 1 >= segments)) return false;
+    const double before = turn(c > 0 ? c - 1 : segments - 1), after = turn(c);
+    return before * after < 0 && std::abs(before) < kWobble && std::abs(after) < kWobble;
+  };
+  // A chord is in a noisy stretch when most chords around it (kNoisyRun on either side) are short (the noise
+  // leaves a longer chord here and there where rounded points happen to line up), or a quarter of them wobble.
+  std::vector<int> shorts(segments + 1, 0), wobbles(segments + 1, 0);  // prefix counts
+  for (std::size_t c = 0; c < segments; ++c) {
+    shorts[c + 1] = shorts[c] + (short_chord(c) ? 1 : 0);
+    wobbles[c + 1] = wobbles[c] + (wobble(c) ? 1 : 0);
+  }
   auto noisy = [&](std::size_t c) {
     const std::size_t lo = c >= kNoisyRun ? c - kNoisyRun : 0, hi = std::min(segments, c + kNoisyRun + 1);
-    return 2 * (shorts[hi] - shorts[lo]) > static_cast<int>(hi - lo);
+    const int window = static_cast<int>(hi - lo);
+    return 2 * (shorts[hi] - shorts[lo]) > window || 4 * (wobbles[hi] - wobbles[lo]) >= window;
   };
   std::vector<Point> out;
   for (std::size_t c = 0; c < segments;) {
