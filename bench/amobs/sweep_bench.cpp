@@ -1,6 +1,6 @@
 // AMOBS against Clipper 6 on public drawings with integer noise, r swept from 1 mm to the collapse radius:
 // per radius both times (CPU, one thread, same run), their ratio and the loop counts; per input max/min over r.
-// Run: amobs_sweep [corpus-dir] [--no-clipper] [--only NAME]
+// Run: amobs_sweep [corpus-dir] [--no-clipper | --clipper-all] [--only NAME]
 #include "amobs/amobs.h"
 #include "amobs/keep_memory.h"
 #include "cases/svg_import.h"
@@ -69,7 +69,7 @@ struct Input {
 
 constexpr std::size_t kClipperAll = 20'000;  // inputs up to this many points get Clipper at every radius
 
-void sweep(const Input& in, bool clipper) {
+void sweep(const Input& in, bool clipper, bool clipper_all) {
   ClipperLib::Paths paths;
   for (const auto& set : in.sets) {
     ClipperLib::Path path;
@@ -92,7 +92,7 @@ void sweep(const Input& in, bool clipper) {
     lo = std::min(lo, t), hi = std::max(hi, t);
     // Clipper grows about quadratically on dense noisy contours (minutes per offset at 100k points), so on
     // those it runs at the first radius only.
-    const bool dense = count_points(in.sets) > kClipperAll;
+    const bool dense = !clipper_all && count_points(in.sets) > kClipperAll;
     if (!clipper || (dense && r != in.radii.front())) {
       std::printf("%10.2f %10.2f %6zu\n", r / 1000, t, loops);
       continue;
@@ -119,16 +119,25 @@ std::vector<double> steps(double from_mm, double to_mm, int count, double sign) 
   return r;
 }
 
+// The radii with one more, the issue's target radius, in order of |r|.
+std::vector<double> with(std::vector<double> radii, double extra_mm) {
+  radii.push_back(extra_mm * 1000);
+  std::stable_sort(radii.begin(), radii.end(), [](double a, double b) { return std::abs(a) < std::abs(b); });
+  return radii;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   vepro::amobs::keep_freed_memory();
   std::setvbuf(stdout, nullptr, _IOLBF, 0);  // a line per radius as it is measured (Clipper takes seconds)
   std::string corpus = VEPRO_CORPUS_DIR, only;
-  bool clipper = true;
+  bool clipper = true, clipper_all = false;  // --clipper-all: Clipper at every radius of the dense inputs too
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--no-clipper")) {
       clipper = false;
+    } else if (!std::strcmp(argv[i], "--clipper-all")) {
+      clipper_all = true;
     } else if (!std::strcmp(argv[i], "--only") && i + 1 < argc) {
       only = argv[++i];
     } else {
@@ -142,9 +151,9 @@ int main(int argc, char** argv) {
   }
   std::vector<std::function<Input()>> inputs{
       // The filled heart of issue 18: 100 mm, 100 µm step (3k points), pocket passes to its collapse.
-      [&] { return Input{"heart 100 mm @100 um", imported(mdi + "heart.svg", 100, 100), steps(1, 40, 14, -1)}; },
+      [&] { return Input{"heart 100 mm @100 um", imported(mdi + "heart.svg", 100, 100), with(steps(1, 40, 14, -1), -33)}; },
       // The cog at 2000 mm (98k points), pocket passes to r = -275 mm and on.
-      [&] { return Input{"cog 2000 mm @100 um", imported(mdi + "cog.svg", 2000, 100), steps(1, 400, 14, -1)}; },
+      [&] { return Input{"cog 2000 mm @100 um", imported(mdi + "cog.svg", 2000, 100), with(steps(1, 400, 14, -1), -275)}; },
       // Servo-sampled outlines: 64 chords per curve, 5 µm steps along them, whole counts.
       [&] {
         auto d = vepro::amobs::test::prepare_drawing(vepro::amobs::test::read_text(mdi + "phone-classic.svg"), 200'000,
@@ -183,7 +192,7 @@ int main(int argc, char** argv) {
   for (auto& make : inputs) {
     Input in = make();
     if (!only.empty() && in.name.find(only) == std::string::npos) continue;
-    sweep(in, clipper);
+    sweep(in, clipper, clipper_all);
   }
   return 0;
 }
