@@ -3,7 +3,6 @@
 // Run: amobs_sweep [corpus-dir] [--no-clipper | --clipper-all] [--only NAME]
 #include "amobs/amobs.h"
 #include "amobs/keep_memory.h"
-#include "cases/svg_import.h"
 #include "tests/amobs/bitmap_outline.h"
 #include "tests/amobs/drawing.h"
 
@@ -45,20 +44,6 @@ std::size_t count_points(const std::vector<Polyline>& sets) {
   std::size_t n = 0;
   for (const auto& s : sets) n += s.points.size();
   return n;
-}
-
-// Sampled as `vepro import` does: constant arc-length step on the exact curves, rounded to whole counts.
-std::vector<Polyline> imported(const std::string& file, double size_mm, double step_um) {
-  std::vector<Polyline> out;
-  for (const auto& set : vepro::cases::import_svg(vepro::amobs::test::read_text(file), {size_mm, 1000, step_um})) {
-    Polyline p{{}, true};
-    for (const auto& q : set.points) p.points.push_back({double(q.x), double(q.y)});
-    if (set.closed && p.points.size() > 1 && p.points.back().x == p.points.front().x &&
-        p.points.back().y == p.points.front().y)
-      p.points.pop_back();
-    out.push_back(std::move(p));
-  }
-  return out;
 }
 
 struct Input {
@@ -151,9 +136,9 @@ int main(int argc, char** argv) {
   }
   std::vector<std::function<Input()>> inputs{
       // The filled heart of issue 18: 100 mm, 100 µm step (3k points), pocket passes to its collapse.
-      [&] { return Input{"heart 100 mm @100 um", imported(mdi + "heart.svg", 100, 100), with(steps(1, 40, 14, -1), -33)}; },
+      [&] { return Input{"heart 100 mm @100 um", vepro::amobs::test::imported(mdi + "heart.svg", 100, 100), with(steps(1, 40, 14, -1), -33)}; },
       // The cog at 2000 mm (98k points), pocket passes to r = -275 mm and on.
-      [&] { return Input{"cog 2000 mm @100 um", imported(mdi + "cog.svg", 2000, 100), with(steps(1, 400, 14, -1), -275)}; },
+      [&] { return Input{"cog 2000 mm @100 um", vepro::amobs::test::imported(mdi + "cog.svg", 2000, 100), with(steps(1, 400, 14, -1), -275)}; },
       // Servo-sampled outlines: 64 chords per curve, 5 µm steps along them, whole counts.
       [&] {
         auto d = vepro::amobs::test::prepare_drawing(vepro::amobs::test::read_text(mdi + "phone-classic.svg"), 200'000,

@@ -4,6 +4,7 @@
 
 #include "amobs/amobs.h"
 #include "cases/svg_document.h"
+#include "cases/svg_import.h"
 #include "cases/svg_path.h"
 
 #include <algorithm>
@@ -69,6 +70,21 @@ inline Drawing prepare_drawing(const std::string& svg, double size, int chords, 
     if (sample.points.size() >= 3) d.samples.push_back(std::move(sample));
   }
   return d;
+}
+
+// The drawing sampled as `vepro import` does: a constant arc-length step (µm) on the exact curves, the larger
+// extent `size_mm`, rounded to whole counts; closed sets without their repeated first point.
+inline std::vector<Polyline> imported(const std::string& file, double size_mm, double step_um) {
+  std::vector<Polyline> out;
+  for (const auto& set : cases::import_svg(read_text(file), {size_mm, 1000, step_um})) {
+    Polyline p{{}, true};
+    for (const auto& q : set.points) p.points.push_back({double(q.x), double(q.y)});
+    if (set.closed && p.points.size() > 1 && p.points.back().x == p.points.front().x &&
+        p.points.back().y == p.points.front().y)
+      p.points.pop_back();
+    out.push_back(std::move(p));
+  }
+  return out;
 }
 
 }  // namespace vepro::amobs::test

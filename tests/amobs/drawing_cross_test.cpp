@@ -73,6 +73,17 @@ TEST(DrawingCross, PhoneHandset) {
   for (double r : {-500.0, -1000.0, -2000.0, -3000.0, 2000.0}) expect_drawing_matches(d, r, "phone-classic");
 }
 
+// Drawings imported at a 100 µm step and rounded (issue 18's heart and cog): long chords whose directions wobble
+// with the rounding, which the engine simplifies within 3ε/4 (docs/amobs.md, Method 1). Ours and Clipper's on the
+// same samples, out to the radii where the wobble folded the raw offsets (and cost up to 0.6 s).
+TEST(DrawingCross, ImportedAtCoarseStep) {
+  const std::string mdi = corpus() + "/mdi_svg/svg/";
+  const std::vector<Polyline> heart = test::imported(mdi + "heart.svg", 100, 100);
+  for (double r : {-1000.0, -5000.0, -17000.0, -22680.0}) test::expect_matches_clipper(heart, r, "heart 100 mm");
+  const std::vector<Polyline> cog = test::imported(mdi + "cog.svg", 150, 100);
+  for (double r : {-1000.0, -8000.0, -20600.0}) test::expect_matches_clipper(cog, r, "cog 150 mm");
+}
+
 // A few drawings at a smaller scale (fast, also under the sanitizers).
 TEST(DrawingCross, SmallDrawings) {
   for (const auto& [name, d] : drawings(3, 40'000))
