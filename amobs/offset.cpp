@@ -41,26 +41,32 @@ std::vector<Polyline> offset(std::span<const Polyline> base_sets, double radius,
     }
     return same;
   }
-  std::vector<BaseSet> samples = sets;  // as cleaned: the reference of the last check where sets touch
-  auto to_chords = [&](std::vector<BaseSet>& chords) {
-    for (BaseSet& s : chords) {
-      s.points = denoised(s.points, s.closed, options.tolerance);
-      if (s.closed && s.points.size() > 2 && collinear(s.points)) s.points = slot_of(s.points);
+  // The cleaned samples stay the reference of the last check where sets touch; the chords are new points.
+  auto chords_of = [&](const std::vector<BaseSet>& from) {
+    std::vector<BaseSet> chords;
+    chords.reserve(from.size());
+    for (const BaseSet& s : from) {
+      BaseSet c{s.index, denoised(s.points, s.closed, options.tolerance), s.closed, s.reversed, s.touches};
+      if (c.closed && c.points.size() > 2 && collinear(c.points)) c.points = slot_of(c.points);
+      chords.push_back(std::move(c));
     }
     // Copies that differ only in points the chords drop (a contour given twice, once with a collinear extra
     // point) are the same boundary now, and count once as exact copies do.
     drop_duplicates(chords);
+    return chords;
   };
-  to_chords(sets);
+  std::vector<BaseSet> samples = std::move(sets);
+  sets = chords_of(samples);
   const bool touching = regularize(sets);
   if (touching) {
     // Touching sets are rebuilt from their samples, before the chords: the chords of a stretch given twice need
     // not coincide (the greedy pass starts where each copy starts), so their region can differ from the
     // samples' (a fuzz input kept points 325 counts beyond r). The chords may touch anew: once more.
     regularize(samples);
-    sets = samples;
-    to_chords(sets);
+    sets = chords_of(samples);
     regularize(sets);
+  } else {
+    samples = {};  // not needed any more: the memory of a large input is its samples
   }
   const double r = std::abs(radius);
   std::vector<Segment> segments = segments_of(sets);

@@ -175,12 +175,17 @@ std::vector<Point> denoised(const std::vector<Point>& points, bool closed, doubl
   // 2000 mm cog's raw loop crossed itself 117 000 times at r = -159 mm, 0.6 s). Real shape turns one way
   // between inflections, and a staircase's corners turn by more than kWobble; rounding noise changes the turn's
   // sign at about every other chord. A chord is a wobble when the turns before and after it go opposite ways by
-  // less than kWobble.
+  // less than kWobble, and by more than the chords' own tolerance can turn them (each end may lie ε/20 off the
+  // curve): an exactly sampled curve near an inflection wobbles by that much, and is no noise.
   constexpr double kWobble = 0.5;  // sin 30°
+  auto length = [&](std::size_t c) { return std::sqrt(dot(chord(c % segments), chord(c % segments))); };
   auto wobble = [&](std::size_t c) {
     if (!closed && (c == 0 || c + 1 >= segments)) return false;
-    const double before = turn(c > 0 ? c - 1 : segments - 1), after = turn(c);
-    return before * after < 0 && std::abs(before) < kWobble && std::abs(after) < kWobble;
+    const std::size_t prev = c > 0 ? c - 1 : segments - 1;
+    const double before = turn(prev), after = turn(c);
+    const double l0 = length(prev), l1 = length(c), l2 = length(c + 1), fit = 2 * kExact * tolerance;
+    return before * after < 0 && std::abs(before) < kWobble && std::abs(after) < kWobble &&
+           std::abs(before) > fit * (1 / l0 + 1 / l1) && std::abs(after) > fit * (1 / l1 + 1 / l2);
   };
   // A chord is in a noisy stretch when most chords around it (kNoisyRun on either side) are short (the noise
   // leaves a longer chord here and there where rounded points happen to line up), or a quarter of them wobble.
