@@ -16,6 +16,8 @@ option(VEPRO_BENCH "Build the benchmarks" ON)
 option(VEPRO_TESTS "Build the tests" ON)
 # The public drawings of the tests and benchmarks (npm icon packages, scripts/fetch-corpus.sh fetches them).
 set(VEPRO_CORPUS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/build/corpus" CACHE PATH "Folder of the fetched test drawings")
+# The viewer's npm packages (three, bundled into `vepro view`; puppeteer-core for the browser test), scripts/fetch-web.sh.
+set(VEPRO_WEB_DIR "${CMAKE_CURRENT_SOURCE_DIR}/build/web" CACHE PATH "Folder of the fetched web packages (node_modules)")
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 find_program(CCACHE ccache)

@@ -1,54 +1,51 @@
-// Stream plotting: projection, pixel-tolerance decimation, SVG output and a plain line rasterizer.
+// Stream plotting: selection by pass or level, projection, the plot area's scale, pixel-tolerance decimation.
 #include "plot.h"
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
-#include <sstream>
+#include <stdexcept>
 
 namespace vepro::cases {
 namespace {
 
-Vec2 projected(const StreamPoint& p, View view) {
-  switch (view) {
-    case View::kTop:
-      return {p.x, p.y};
-    case View::kFront:
-      return {p.x, p.z};
-    case View::kIsometric:
-      break;
-  }
-  return {(double(p.x) + p.y) / std::sqrt(2.0), (-double(p.x) + p.y + 2.0 * p.z) / std::sqrt(6.0)};
-}
+// Margins around the plot area: the title above, tick labels left and below.
+constexpr double kLeft = 78, kRight = 24, kTop = 64, kBottom = 56;
 
-std::vector<Stroke> decimate(const std::vector<Vec2>& pixels, const std::vector<StreamPoint>& stream, double tolerance) {
+struct Point2 {
+  Vec2 at;
+  MoveKind kind;  // of the move ending here
+  bool drawn;     // the move ending here is selected
+};
+
+std::vector<Stroke> decimate(const std::vector<Point2>& points, double tolerance) {
   std::vector<Stroke> strokes;
-  for (std::size_t i = 1; i < pixels.size(); ++i) {
-    const bool rapid = stream[i].rapid;
-    if (strokes.empty() || strokes.back().rapid != rapid) {
-      strokes.push_back({{pixels[i - 1]}, rapid});
+  bool open = false;
+  for (std::size_t i = 1; i < points.size(); ++i) {
+    if (!points[i].drawn) {
+      open = false;
+      continue;
     }
+    if (!open || strokes.back().kind != points[i].kind) strokes.push_back({{points[i - 1].at}, points[i].kind});
+    open = true;
     Stroke& stroke = strokes.back();
-    const bool stroke_ends = i + 1 == pixels.size() || stream[i + 1].rapid != rapid;
-    const Vec2 d = pixels[i] - stroke.points.back();
-    if (stroke_ends || std::hypot(d.x, d.y) >= tolerance) stroke.points.push_back(pixels[i]);
+    const bool stroke_ends = i + 1 == points.size() || !points[i + 1].drawn || points[i + 1].kind != points[i].kind;
+    const Vec2 d = points[i].at - stroke.points.back();
+    if (stroke_ends || std::hypot(d.x, d.y) >= tolerance) stroke.points.push_back(points[i].at);
   }
   return strokes;
 }
 
-void draw_line(Image& image, Vec2 a, Vec2 b, Rgb colour) {
-  int x0 = static_cast<int>(std::lround(a.x)), y0 = static_cast<int>(std::lround(a.y));
-  const int x1 = static_cast<int>(std::lround(b.x)), y1 = static_cast<int>(std::lround(b.y));
-  const int dx = std::abs(x1 - x0), dy = -std::abs(y1 - y0);
-  const int sx = x0 < x1 ? 1 : -1, sy = y0 < y1 ? 1 : -1;
-  int error = dx + dy;
-  while (true) {
-    if (x0 >= 0 && y0 >= 0 && x0 < image.width && y0 < image.height) image.at(x0, y0) = colour;
-    if (x0 == x1 && y0 == y1) return;
-    const int e2 = 2 * error;
-    if (e2 >= dy) error += dy, x0 += sx;
-    if (e2 <= dx) error += dx, y0 += sy;
-  }
+std::string thousands(double value, int decimals) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%.*f", decimals, value);
+  std::string s = text;
+  const std::size_t dot = s.find('.');
+  std::size_t end = dot == std::string::npos ? s.size() : dot;
+  const std::size_t begin = s[0] == '-' ? 1 : 0;
+  for (std::size_t at = end; at > begin + 3; at -= 3) s.insert(at - 3, ",");
+  return s;
 }
 
 }  // namespace
@@ -59,10 +56,44 @@ const char* view_name(View view) {
       return "top";
     case View::kFront:
       return "front";
+    case View::kSide:
+      return "side";
     case View::kIsometric:
       break;
   }
   return "iso";
+}
+
+std::optional<View> parse_view(const std::string& name) {
+  for (View v : {View::kTop, View::kFront, View::kSide, View::kIsometric})
+    if (name == view_name(v)) return v;
+  return std::nullopt;
+}
+
+Vec2 project_mm(View view, double x, double y, double z) {
+  switch (view) {
+    case View::kTop:
+      return {x, y};
+    case View::kFront:
+      return {x, z};
+    case View::kSide:
+      return {y, z};
+    case View::kIsometric:
+      break;
+  }
+  return {(x + y) / std::sqrt(2.0), (-x + y + 2.0 * z) / std::sqrt(6.0)};
+}
+
+Colour kind_colour(MoveKind kind) {
+  switch (kind) {
+    case MoveKind::kRapid:
+      return {30, 90, 230};
+    case MoveKind::kPlunge:
+      return {0, 160, 60};
+    case MoveKind::kCut:
+      break;
+  }
+  return {220, 20, 20};
 }
 
 std::size_t Picture::segments() const {
@@ -72,58 +103,71 @@ std::size_t Picture::segments() const {
 }
 
 Picture project(const std::vector<StreamPoint>& stream, View view, const PlotOptions& options) {
-  std::vector<Vec2> pixels;
-  pixels.reserve(stream.size());
-  double min_u = std::numeric_limits<double>::infinity(), min_v = min_u, max_u = -min_u, max_v = -min_u;
-  for (const StreamPoint& p : stream) {
-    const Vec2 q = projected(p, view);
-    min_u = std::min(min_u, q.x), max_u = std::max(max_u, q.x), min_v = std::min(min_v, q.y), max_v = std::max(max_v, q.y);
-    pixels.push_back(q);
+  if (stream.size() < 2) throw std::invalid_argument("needs at least two setpoints to draw a move");
+  const StreamParts parts = split_parts(stream);
+  if (options.pass > parts.passes.size())
+    throw std::invalid_argument("--pass " + std::to_string(options.pass) + ": the stream has " +
+                                std::to_string(parts.passes.size()) + " passes");
+  if (options.level > parts.level_z.size())
+    throw std::invalid_argument("--level " + std::to_string(options.level) + ": the stream has " +
+                                std::to_string(parts.level_z.size()) + " levels");
+  const double mm = 1 / options.counts_per_mm;
+  std::vector<Point2> points(stream.size());
+  std::vector<bool> selected(stream.size(), true);
+  for (std::size_t i = 0; i < stream.size(); ++i) {
+    const StreamPoint& p = stream[i];
+    const std::uint32_t pass = parts.pass_of[i];
+    if (options.pass && pass != options.pass) selected[i] = false;
+    if (options.level && (pass == 0 || parts.passes[pass - 1].level != options.level)) selected[i] = false;
+    points[i] = {project_mm(view, p.x * mm, p.y * mm, p.z * mm), i ? move_kind(stream, i) : MoveKind::kRapid, i > 0 && selected[i]};
   }
-  const double inner_w = options.width - 2.0 * options.margin, inner_h = options.height - 2.0 * options.margin;
-  const double span_u = max_u - min_u, span_v = max_v - min_v;
-  const double scale = (span_u > 0 || span_v > 0) ? std::min(span_u > 0 ? inner_w / span_u : 1e300,
-                                                             span_v > 0 ? inner_h / span_v : 1e300)
-                                                  : 1.0;
-  // Centred, v up on the page.
-  const double offset_u = options.margin + (inner_w - span_u * scale) / 2;
-  const double offset_v = options.margin + (inner_h - span_v * scale) / 2;
-  for (Vec2& q : pixels) q = {offset_u + (q.x - min_u) * scale, options.height - (offset_v + (q.y - min_v) * scale)};
+  if (options.pass || options.level) selected[0] = false;
 
-  Picture picture{view, options.width, options.height, {}};
+  // Extent of what is drawn (each drawn move's two ends) and of the stock.
+  double min_u = std::numeric_limits<double>::infinity(), min_v = min_u, max_u = -min_u, max_v = -min_u;
+  const auto extend = [&](Vec2 q) {
+    min_u = std::min(min_u, q.x), max_u = std::max(max_u, q.x), min_v = std::min(min_v, q.y), max_v = std::max(max_v, q.y);
+  };
+  for (std::size_t i = 1; i < points.size(); ++i)
+    if (points[i].drawn) extend(points[i - 1].at), extend(points[i].at);
+  std::vector<std::array<Vec2, 2>> stock_edges;
+  if (options.stock) {
+    const Box& b = *options.stock;
+    const auto corner = [&](int k) {
+      return project_mm(view, k & 1 ? b.max[0] : b.min[0], k & 2 ? b.max[1] : b.min[1], k & 4 ? b.max[2] : b.min[2]);
+    };
+    for (int k = 0; k < 8; ++k)
+      for (int bit : {1, 2, 4})
+        if (!(k & bit)) stock_edges.push_back({corner(k), corner(k | bit)}), extend(corner(k)), extend(corner(k | bit));
+  }
+
+  Picture picture;
+  picture.view = view;
+  picture.width = options.width, picture.height = options.height;
+  picture.left = kLeft, picture.top = kTop, picture.right = options.width - kRight, picture.bottom = options.height - kBottom;
+  const double area_w = picture.right - picture.left, area_h = picture.bottom - picture.top;
+  const double span_u = std::max(max_u - min_u, 1e-3), span_v = std::max(max_v - min_v, 1e-3);
+  picture.px_per_mm = 0.94 * std::min(area_w / span_u, area_h / span_v);  // a little room inside the frame
+  picture.u0 = (picture.left + picture.right) / 2 - (min_u + max_u) / 2 * picture.px_per_mm;
+  picture.v0 = (picture.top + picture.bottom) / 2 + (min_v + max_v) / 2 * picture.px_per_mm;
+  for (Point2& p : points) p.at = picture.pixel(p.at);
+  for (auto& e : stock_edges) picture.stock_edges.push_back({picture.pixel(e[0]), picture.pixel(e[1])});
+
+  const StreamFigures f = measure(stream, options.counts_per_mm, selected);
+  picture.title = (options.title.empty() ? std::string() : options.title + ": ") + view_name(view) + " view";
+  if (options.pass) picture.title += ", pass " + std::to_string(options.pass) + " of " + std::to_string(parts.passes.size());
+  if (options.level)
+    picture.title += ", level " + std::to_string(options.level) + " of " + std::to_string(parts.level_z.size()) + " (Z " +
+                     thousands(parts.level_z[options.level - 1] * mm, 3) + " mm)";
+  picture.subtitle = thousands(double(f.setpoints), 0) + " setpoints, cutting " + thousands(f.cutting_mm, 1) + " mm, rapid " +
+                     thousands(f.rapid_mm, 1) + " mm, " + std::to_string(parts.passes.size()) + " passes in " +
+                     std::to_string(parts.level_z.size()) + " levels";
+
   for (double tolerance = 0.5;; tolerance *= 2) {
-    picture.strokes = decimate(pixels, stream, tolerance);
+    picture.strokes = decimate(points, tolerance);
     if (picture.segments() <= options.max_segments || tolerance > options.width + options.height) break;
   }
   return picture;
-}
-
-std::string to_svg(const Picture& picture) {
-  std::ostringstream svg;
-  svg << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << picture.width << "\" height=\"" << picture.height
-      << "\" viewBox=\"0 0 " << picture.width << ' ' << picture.height << "\">\n"
-      << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
-      << "<text x=\"8\" y=\"16\" font-family=\"sans-serif\" font-size=\"14\">" << view_name(picture.view)
-      << " view: cutting red, rapid blue</text>\n";
-  svg.setf(std::ios::fixed);
-  svg.precision(1);
-  for (const Stroke& stroke : picture.strokes) {
-    svg << "<polyline fill=\"none\" stroke-width=\"0.6\" stroke=\"" << (stroke.rapid ? "#0000ff" : "#ff0000")
-        << "\" points=\"";
-    for (std::size_t i = 0; i < stroke.points.size(); ++i)
-      svg << (i ? " " : "") << stroke.points[i].x << ',' << stroke.points[i].y;
-    svg << "\"/>\n";
-  }
-  svg << "</svg>\n";
-  return svg.str();
-}
-
-Image rasterize(const Picture& picture) {
-  Image image(picture.width, picture.height);
-  for (const Stroke& stroke : picture.strokes)
-    for (std::size_t i = 1; i < stroke.points.size(); ++i)
-      draw_line(image, stroke.points[i - 1], stroke.points[i], stroke.rapid ? kRapidColour : kCutColour);
-  return image;
 }
 
 }  // namespace vepro::cases

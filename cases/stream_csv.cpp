@@ -30,7 +30,7 @@ std::vector<StreamPoint> read_stream_csv(std::istream& in) {
     return -1;
   };
   const std::ptrdiff_t cx = column("x", true), cy = column("y", true), cz = column("z", false),
-                       crapid = column("rapid", true);
+                       crapid = column("rapid", true), cplc = column("plc", false);
   std::vector<StreamPoint> points;
   std::size_t number = 1;
   while (std::getline(in, line)) {
@@ -51,8 +51,11 @@ std::vector<StreamPoint> read_stream_csv(std::istream& in) {
     };
     const double rapid = value(crapid);
     if (rapid != 0 && rapid != 1) throw StreamCsvError(number, "column rapid must be 0 or 1");
+    const double plc = cplc >= 0 ? value(cplc) : 0;
+    if (plc < 0 || plc > 4294967295.0 || plc != std::floor(plc))
+      throw StreamCsvError(number, "column plc must be an unsigned 32-bit integer");
     points.push_back({static_cast<float>(value(cx)), static_cast<float>(value(cy)),
-                      cz >= 0 ? static_cast<float>(value(cz)) : 0.0f, rapid == 1});
+                      cz >= 0 ? static_cast<float>(value(cz)) : 0.0f, rapid == 1, static_cast<std::uint32_t>(plc)});
   }
   return points;
 }

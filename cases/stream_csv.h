@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <istream>
 #include <stdexcept>
 #include <string>
@@ -13,6 +14,7 @@ namespace vepro::cases {
 struct StreamPoint {
   float x = 0, y = 0, z = 0;  // counts; float is exact up to 2^24 counts (16.7 m at 1 µm)
   bool rapid = false;         // the move that ends at this setpoint is a rapid move
+  std::uint32_t plc = 0;      // the PLC word (0 when the file has no plc column)
 };
 
 // Bad stream CSV at a 1-based line.
@@ -21,8 +23,8 @@ struct StreamCsvError : std::runtime_error {
   std::size_t line;
 };
 
-// Columns are found by name in the header: x, y and rapid are required, z is optional (0 when absent),
-// others (t, plc, further axes) are ignored. Every row must have as many fields as the header.
+// Columns are found by name in the header: x, y and rapid are required, z and plc are optional (0 when absent),
+// others (t, event, further axes) are ignored. Every row must have as many fields as the header.
 std::vector<StreamPoint> read_stream_csv(std::istream& in);
 
 // The fields of one CSV row (no quoting in these files), a trailing CR removed.

@@ -132,6 +132,8 @@ JobResult write_finish_job(std::vector<CountPoint> profile, const FinishOptions&
   folder.summary = head.str();
   folder.base_points = files.base_points;
   folder.compressed_bytes = files.image_bytes[0] + files.image_bytes[1];
+  auto& curve = folder.base_curves.emplace_back();  // the profile the passes follow, in its XZ plane at Y 0
+  for (const CountPoint& q : base) curve.push_back({double(q.x), 0, double(q.y)});
   return run_job_folder(folder, settings, log);
 }
 

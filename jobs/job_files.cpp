@@ -4,6 +4,7 @@
 #include "assembler/assembler.h"
 #include "cases/gcode.h"
 #include "cases/plot.h"
+#include "cases/viewer.h"
 #include "dy10/container.h"
 #include "dy10/dy10.h"
 #include "object/vbin.h"
@@ -79,6 +80,19 @@ std::string layout_text(const PocketPlan& plan, std::uint32_t spindle_word, std:
   return o.str();
 }
 
+
+// What the plots know of the stock: its top over the XY extent of the cuts, down to the deepest cut.
+cases::Box stock_box(const std::vector<Setpoint>& points, const CheckOptions& check) {
+  cases::Box box{{INFINITY, INFINITY, INFINITY}, {-INFINITY, -INFINITY, check.stock_top}};
+  for (std::size_t i = 1; i < points.size(); ++i) {
+    if (points[i].rapid) continue;
+    const double at[3] = {double(points[i].x), double(points[i].y), double(points[i].z)};
+    for (int k = 0; k < 3; ++k) box.min[k] = std::min(box.min[k], at[k] / check.counts_per_mm);
+    for (int k = 0; k < 2; ++k) box.max[k] = std::max(box.max[k], at[k] / check.counts_per_mm);
+  }
+  if (!(box.min[0] <= box.max[0])) box = {{0, 0, check.stock_top}, {0, 0, check.stock_top}};
+  return box;
+}
 
 std::vector<BaseSet> pocket_sets(const PocketPlan& plan) {
   std::vector<BaseSet> all;
@@ -219,17 +233,24 @@ JobResult run_job_folder(const JobFolder& folder, const JobSettings& settings, s
   if (settings.plots) {
     std::vector<cases::StreamPoint> plot(points.size());
     for (std::size_t i = 0; i < points.size(); ++i)
-      plot[i] = {float(points[i].x), float(points[i].y), float(points[i].z), points[i].rapid};
+      plot[i] = {float(points[i].x), float(points[i].y), float(points[i].z), points[i].rapid, stream.plc[i]};
+    cases::PlotOptions options;
+    options.title = settings.name;
+    options.counts_per_mm = folder.check.counts_per_mm;
+    options.stock = stock_box(points, folder.check);
     for (cases::View view : {cases::View::kTop, cases::View::kIsometric, cases::View::kFront}) {
-      const cases::Picture picture = cases::project(plot, view);
-      const fs::path stem = dir / (std::string("job-") + cases::view_name(view));
-      auto svg = open_out(stem.string() + ".svg");
-      svg << cases::to_svg(picture);
-      closed(svg, stem.string() + ".svg");
-      auto png = open_out(stem.string() + ".png");
-      cases::write_png(png, cases::rasterize(picture));
-      closed(png, stem.string() + ".png");
+      const cases::Picture picture = cases::project(plot, view, options);
+      const std::string stem = (dir / (std::string("job-") + cases::view_name(view))).string();
+      cases::render(picture, stem + ".svg");
+      cases::render(picture, stem + ".png");
     }
+    cases::ViewerOptions viewer;
+    viewer.title = settings.name;
+    viewer.counts_per_mm = folder.check.counts_per_mm;
+    viewer.base = folder.base_curves;
+    auto html = open_out(dir / "view.html");
+    cases::write_viewer(html, plot, viewer);
+    closed(html, dir / "view.html");
   }
 
   std::ostringstream summary;
@@ -275,6 +296,12 @@ JobResult write_pocket_job(const PocketPlan& plan, const PocketOptions& options,
   folder.notes = plan.notes;
   folder.base_points = files.base_points;
   folder.compressed_bytes = files.image_bytes[0] + files.image_bytes[1];
+  const double floor_z = options.stock_top - options.depth;  // the drawing shown on the pocket's floor
+  for (const BaseSet& set : pocket_sets(plan)) {
+    auto& curve = folder.base_curves.emplace_back();
+    for (const CountPoint& p : set.points) curve.push_back({double(p.x), double(p.y), floor_z * options.counts_per_mm});
+    if (set.closed && !set.points.empty()) curve.push_back(curve.front());
+  }
   return run_job_folder(folder, settings, log);
 }
 

@@ -35,10 +35,11 @@ struct JobFolder {
   std::string summary;       // first lines of summary.txt
   std::vector<std::string> notes;
   std::size_t base_points = 0, compressed_bytes = 0;
+  std::vector<std::vector<std::array<double, 3>>> base_curves;  // counts, shown in view.html
 };
 
 // Writes layout.vasm and job.vasm into settings.dir, assembles them in process (job.vbin, job.lst), runs the
-// image on one kernel (stream.csv), checks the stream, writes job.ngc, the plots and summary.txt.
+// image on one kernel (stream.csv), checks the stream, writes job.ngc, the plots, view.html and summary.txt.
 JobResult run_job_folder(const JobFolder& folder, const JobSettings& settings, std::ostream& log);
 
 // base.csv (set,x,<second_axis>) and the two ΔY10 images bcur-x.dy10 and bcur-<second_axis>.dy10 of the sets
@@ -54,7 +55,7 @@ std::uint32_t spindle_word(const JobSettings& settings);
 
 // Writes into settings.dir: base.csv (set,x,y counts), bcur-x.dy10 / bcur-y.dy10, layout.vasm, job.vasm (the
 // generic pocketing program), job.vbin and job.lst (assembled in process), stream.csv (run on one kernel),
-// job.ngc, the plots (job-{top,iso,front}.{svg,png}) and summary.txt; checks the stream (check_stream with the
+// job.ngc, the plots (job-{top,iso,front}.{svg,png}), the 3D viewer (view.html) and summary.txt; checks the stream (check_stream with the
 // walls) and returns the report. Throws std::runtime_error naming the file or the assembler diagnostics.
 JobResult write_pocket_job(const PocketPlan& plan, const PocketOptions& options, const JobSettings& settings,
                            std::ostream& log);

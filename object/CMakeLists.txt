@@ -1,3 +1,6 @@
 # vepro_object: the in-memory program image and the .vbin reader/writer.
 add_library(vepro_object vbin.cpp)
 target_link_libraries(vepro_object PUBLIC vepro_isa)
+# CRC-32 of the file trailer (and of the network frames, net/protocol.cpp) from zlib (Debian zlib1g-dev).
+find_package(ZLIB REQUIRED)
+target_link_libraries(vepro_object PRIVATE ZLIB::ZLIB)

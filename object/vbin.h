@@ -22,7 +22,7 @@ struct LoadError {
 std::vector<std::byte> write(const Program& program);
 Expected<Program, LoadError> read(std::span<const std::byte> bytes);
 
-// CRC-32 (IEEE 802.3, as zlib's crc32) of the bytes.
+// CRC-32 (IEEE 802.3) of the bytes, computed by zlib; the object format and the network frames use it.
 uint32_t crc32(std::span<const std::byte> bytes);
 
 }  // namespace vepro::object

@@ -3,6 +3,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/setup.sh
+./scripts/fetch-web.sh build/web   # three.js, bundled into `vepro view` at build time
 jobs=${VEPRO_JOBS:-$(nproc)}
 export CCACHE_BASEDIR=$PWD   # cache hits across clones in different folders
 cmake -S . -B build/release -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null

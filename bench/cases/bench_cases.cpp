@@ -1,10 +1,11 @@
-// Import of the Rabbit drawing at Table 5-10 scale, and plotting (project + rasterize) a 4-million-setpoint stream.
+// Import of the Rabbit drawing at Table 5-10 scale, and plotting (project + cairo PNG) a 4-million-setpoint stream.
 #include "cases/plot.h"
 #include "cases/svg_import.h"
 
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -50,17 +51,18 @@ std::vector<StreamPoint> rings() {
 void BM_PlotFourMillionSetpoints(benchmark::State& state) {
   const auto stream = rings();
   const View view = static_cast<View>(state.range(0));
+  const std::string png = (std::filesystem::temp_directory_path() / "vepro_bench_plot.png").string();
   std::size_t segments = 0;
   for (auto _ : state) {
     const Picture picture = project(stream, view);
     segments = picture.segments();
-    benchmark::DoNotOptimize(rasterize(picture).pixels.data());
+    render(picture, png);
   }
   state.SetLabel(view_name(view));
   state.counters["drawn_segments"] = static_cast<double>(segments);
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(stream.size()));
 }
-BENCHMARK(BM_PlotFourMillionSetpoints)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PlotFourMillionSetpoints)->Arg(0)->Arg(1)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

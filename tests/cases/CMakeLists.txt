@@ -3,7 +3,7 @@
 # driver with LinuxCNC's rs274 and HAL reading its outputs (skipped when linuxcnc-uspace is not installed).
 add_executable(vepro_cases_tests
   svg_path_test.cpp svg_import_test.cpp cases_test.cpp plot_test.cpp gcode_test.cpp table_progress_test.cpp)
-target_link_libraries(vepro_cases_tests PRIVATE vepro_cases GTest::gtest_main)
+target_link_libraries(vepro_cases_tests PRIVATE vepro_cases PkgConfig::CAIRO GTest::gtest_main)  # cairo decodes the plots' PNGs
 target_compile_definitions(vepro_cases_tests PRIVATE VEPRO_CASES_DRAWINGS="${PROJECT_SOURCE_DIR}/examples/cases")
 gtest_discover_tests(vepro_cases_tests DISCOVERY_TIMEOUT 60)
 
@@ -50,3 +50,11 @@ add_test(NAME cases.readme_figures
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/readme_figures.sh $<TARGET_FILE:vepro> ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/readme_figures)
 set_tests_properties(cases.readme_figures PROPERTIES LABELS slow TIMEOUT 900)
+
+# `vepro view` in headless Chromium (Debian chromium, driven by puppeteer-core from scripts/fetch-web.sh): the path
+# where its bounding box projects, the slider moving the tool marker, no error logged; fails naming the setup or
+# fetch script when chromium or the npm packages are missing.
+add_test(NAME cases.view_browser
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/view_browser.sh $<TARGET_FILE:vepro> ${VEPRO_WEB_DIR} ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/view_browser)
+set_tests_properties(cases.view_browser PROPERTIES TIMEOUT 300 RESOURCE_LOCK chromium)

@@ -89,13 +89,43 @@ TEST_F(CliTest, PlotWritesThreeViewsAsSvgAndPng) {
   const Result r = run("plot " + stream.string() + " -o " + (dir_ / "p").string() + " --png");
   EXPECT_EQ(r.exit_code, 0) << r.err;
   for (const char* view : {"top", "iso", "front"}) {
-    EXPECT_NE(read(std::string("p-") + view + ".svg").find("<polyline"), std::string::npos) << view;
+    EXPECT_NE(read(std::string("p-") + view + ".svg").find("<svg"), std::string::npos) << view;
     EXPECT_EQ(read(std::string("p-") + view + ".png").substr(1, 3), "PNG") << view;
   }
+  // One view into one file, its format by the extension; a pass that does not exist is an error.
+  const Result side = run("plot " + stream.string() + " -o " + (dir_ / "side.pdf").string() + " --view side --pass 1 --title t");
+  EXPECT_EQ(side.exit_code, 0) << side.err;
+  EXPECT_EQ(read("side.pdf").substr(0, 5), "%PDF-");
+  const Result pass = run("plot " + stream.string() + " -o " + (dir_ / "x.png").string() + " --pass 2");
+  EXPECT_EQ(pass.exit_code, 1);
+  EXPECT_EQ(pass.err, "vepro plot: error: " + stream.string() + ": --pass 2: the stream has 1 passes\n");
+  const Result ext = run("plot " + stream.string() + " -o " + (dir_ / "x.png").string() + " --stock 1,2,3");
+  EXPECT_EQ(ext.exit_code, 2) << ext.err;
   const fs::path bad = write("bad.csv", "t,x,y,z,plc,rapid\n0,0,0,0,0,0\n1,zz,0,0,0,0\n");
   const Result e = run("plot " + bad.string() + " -o " + (dir_ / "q").string());
   EXPECT_EQ(e.exit_code, 1);
   EXPECT_EQ(e.err, "vepro plot: error: " + bad.string() + ":3: column x: 'zz' is not a number\n");
+}
+
+TEST_F(CliTest, ViewWritesOneSelfContainedPage) {
+  const fs::path stream = write("s.csv", "t,x,y,z,plc,rapid,event\n0,0,0,5000,0,1,\n1,0,0,0,0,0,\n2,100,0,0,0,0,\n3,100,100,0,0,0,\n");
+  const fs::path base = write("base.csv", "set,x,y\n0,0,0\n0,100,0\n0,100,100\n");
+  const Result r = run("view " + stream.string() + " -o " + (dir_ / "v.html").string() + " --base " + base.string() + " --title T");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  const std::string page = read("v.html");
+  EXPECT_NE(page.find("\"setpoints\":4"), std::string::npos);
+  EXPECT_NE(page.find("{\"imports\": {\"three\": \"data:text/javascript;base64,"), std::string::npos);  // three inside
+  EXPECT_EQ(page.find("src=\"http"), std::string::npos);  // nothing fetched at view time
+  EXPECT_EQ(page.find("@DATA@"), std::string::npos);
+  EXPECT_NE(page.find("\"base\":[\""), std::string::npos);
+  const fs::path bad = write("bad.csv", "set,x\n0,0\n");
+  const Result e = run("view " + stream.string() + " -o " + (dir_ / "w.html").string() + " --base " + bad.string());
+  EXPECT_EQ(e.exit_code, 1);
+  EXPECT_EQ(e.err, "vepro view: error: " + bad.string() + ": base.csv:1: expected the header set,x,y or set,x,z\n");
+  const fs::path one = write("one.csv", "t,x,y,z,plc,rapid\n0,0,0,0,0,0\n");
+  const Result short_stream = run("view " + one.string() + " -o " + (dir_ / "w.html").string());
+  EXPECT_EQ(short_stream.exit_code, 1);
+  EXPECT_EQ(short_stream.err, "vepro view: error: " + one.string() + ": needs at least two setpoints to show a move\n");
 }
 
 TEST_F(CliTest, PlotTablePrintsTheSizeSummary) {

@@ -1,40 +1,74 @@
-// Plots: stream CSV reading, projections, colours by pixel, decimation bound, SVG and PNG output.
+// Plots: stream CSV reading, passes and levels, projections, the decoded PNG's pixels (path inside its projected
+// box, axes, legend colours, pass selection), the decimation bound, SVG / PDF output and the PNG's size.
 #include "cases/plot.h"
 
+#include <cairo.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <memory>
 #include <sstream>
 
 namespace vepro::cases {
 namespace {
 
-// A square cut at z=0 (red), then a rapid up and across (blue).
-std::vector<StreamPoint> square_then_rapid() {
-  return {{0, 0, 0, false},     {100, 0, 0, false}, {100, 100, 0, false}, {0, 100, 0, false},
-          {0, 0, 0, false},     {0, 0, 50, true},   {200, 0, 50, true}};
+namespace fs = std::filesystem;
+
+// A 100 x 100 µm... counts square cut at z=0 (pass 1), a rapid up and across, a plunge and a line at z=-50 (pass 2).
+std::vector<StreamPoint> two_passes() {
+  return {{0, 0, 0, false},      {100000, 0, 0, false},      {100000, 100000, 0, false}, {0, 100000, 0, false},
+          {0, 0, 0, false},      {0, 0, 50000, true},        {200000, 0, 50000, true},   {200000, 0, -50000, false},
+          {200000, 100000, -50000, false}};
 }
 
-PlotOptions small() {
-  PlotOptions o;
-  o.width = 220;
-  o.height = 120;
-  o.margin = 10;
-  return o;
-}
+// The PNG decoded by cairo: pixel colour as 0xRRGGBB.
+struct Decoded {
+  explicit Decoded(const fs::path& png)
+      : surface(cairo_image_surface_create_from_png(png.c_str()), cairo_surface_destroy) {}
+  bool ok() const { return cairo_surface_status(surface.get()) == CAIRO_STATUS_SUCCESS; }
+  int width() const { return cairo_image_surface_get_width(surface.get()); }
+  int height() const { return cairo_image_surface_get_height(surface.get()); }
+  std::uint32_t at(int x, int y) const {
+    const unsigned char* row = cairo_image_surface_get_data(surface.get()) + y * cairo_image_surface_get_stride(surface.get());
+    return reinterpret_cast<const std::uint32_t*>(row)[x] & 0xFFFFFF;
+  }
+  std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> surface;
+};
+int red(std::uint32_t c) { return c >> 16; }
+int green(std::uint32_t c) { return (c >> 8) & 0xFF; }
+int blue(std::uint32_t c) { return c & 0xFF; }
+bool reddish(std::uint32_t c) { return red(c) > 150 && red(c) > green(c) + 80 && red(c) > blue(c) + 80; }
+bool bluish(std::uint32_t c) { return blue(c) > 150 && blue(c) > red(c) + 80; }
+bool greenish(std::uint32_t c) { return green(c) > 100 && green(c) > red(c) + 60 && green(c) > blue(c) + 20; }
+bool dark(std::uint32_t c) { return red(c) < 90 && green(c) < 90 && blue(c) < 90; }
+bool path_colour(std::uint32_t c) { return reddish(c) || bluish(c) || greenish(c); }
+
+class PlotFiles : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("vepro_plot_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path dir_;
+};
 
 TEST(Plot, ReadsStreamColumnsByName) {
-  std::istringstream csv("t,x,y,z,plc,rapid\n0,1,2,3,0,0\n1,4,5,6,0,1\n");
+  std::istringstream csv("t,x,y,z,plc,rapid\n0,1,2,3,7,0\n1,4,5,6,0,1\n");
   const auto points = read_stream_csv(csv);
   ASSERT_EQ(points.size(), 2u);
   EXPECT_EQ(points[1].x, 4);
   EXPECT_EQ(points[1].z, 6);
   EXPECT_TRUE(points[1].rapid);
+  EXPECT_EQ(points[0].plc, 7u);
   std::istringstream two_axes("t,y,x,rapid\n0,7,8,0\n");
   const auto p2 = read_stream_csv(two_axes);
   EXPECT_EQ(p2[0].x, 8);
   EXPECT_EQ(p2[0].z, 0);
+  EXPECT_EQ(p2[0].plc, 0u);
 }
 
 TEST(Plot, StreamErrorsNameTheLine) {
@@ -52,35 +86,116 @@ TEST(Plot, StreamErrorsNameTheLine) {
   EXPECT_EQ(line_of("t,x,y,rapid\n0,1,2,0\n1,1,x,0\n"), 3u);
   EXPECT_EQ(line_of("t,x,y,rapid\n0,1,2\n"), 2u);
   EXPECT_EQ(line_of("t,x,y,rapid\n0,1,2,3\n"), 2u);  // rapid must be 0 or 1
+  EXPECT_EQ(line_of("t,x,y,plc,rapid\n0,1,2,-1,0\n"), 2u);  // plc is unsigned
 }
 
-TEST(Plot, TopViewPixelsAreRedWhereCuttingAndBlueWhereRapid) {
-  const Image image = rasterize(project(square_then_rapid(), View::kTop, small()));
-  // Top view spans x 0..200 and y 0..100: scale 1 px per count into the 200 x 100 inner area at (10,10).
-  const auto px = [](int x) { return 10 + x; };
-  const auto py = [](int y) { return 110 - y; };
-  EXPECT_EQ(image.at(px(100), py(50)), kCutColour);   // right edge
-  EXPECT_EQ(image.at(px(50), py(100)), kCutColour);   // top edge
-  EXPECT_EQ(image.at(px(0), py(50)), kCutColour);     // left edge
-  EXPECT_EQ(image.at(px(150), py(0)), kRapidColour);  // the rapid beyond the square
-  EXPECT_EQ(image.at(px(50), py(0)), kRapidColour);   // drawn in stream order: the rapid retraces the bottom edge
-  EXPECT_EQ(image.at(px(50), py(50)), Rgb{});        // inside the square: background
+TEST(Plot, PassesAreRetractSeparatedPiecesAndLevelsTheirLowestZ) {
+  const StreamParts parts = split_parts(two_passes());
+  ASSERT_EQ(parts.passes.size(), 2u);
+  EXPECT_EQ(parts.passes[0].first, 1u);
+  EXPECT_EQ(parts.passes[0].last, 4u);
+  EXPECT_EQ(parts.passes[1].first, 7u);
+  EXPECT_EQ(parts.passes[1].last, 8u);
+  EXPECT_EQ(parts.level_z, (std::vector<float>{0, -50000}));
+  EXPECT_EQ(parts.passes[0].level, 1u);
+  EXPECT_EQ(parts.passes[1].level, 2u);
+  EXPECT_EQ(parts.pass_of, (std::vector<std::uint32_t>{0, 1, 1, 1, 1, 0, 0, 2, 2}));
+  const auto s = two_passes();
+  EXPECT_EQ(move_kind(s, 1), MoveKind::kCut);
+  EXPECT_EQ(move_kind(s, 6), MoveKind::kRapid);
+  EXPECT_EQ(move_kind(s, 7), MoveKind::kPlunge);  // a feed move going down
+  const StreamFigures f = measure(s, 1000);
+  EXPECT_EQ(f.setpoints, 9u);
+  EXPECT_DOUBLE_EQ(f.cutting_mm, 400 + 100 + 100);
+  EXPECT_DOUBLE_EQ(f.rapid_mm, 50 + 200);
 }
 
-TEST(Plot, FrontViewShowsTheRapidLift) {
-  const Image image = rasterize(project(square_then_rapid(), View::kFront, small()));
-  // Front (x, z): spans 200 x 50 counts; scale min(200/200, 100/50) = 1 -> 200 x 50 px, offset (10, 35).
-  EXPECT_EQ(image.at(10, 120 - 60), kRapidColour);   // the vertical lift at x=0, z=25
-  EXPECT_EQ(image.at(110, 120 - 85), kRapidColour);  // across at z=50
-  EXPECT_EQ(image.at(60, 120 - 35), kCutColour);     // the square seen edge-on at z=0
+TEST_F(PlotFiles, TopViewPngHasThePathInsideItsProjectedBoxAxesAndLegend) {
+  const Picture picture = project(two_passes(), View::kTop);
+  const fs::path png = dir_ / "top.png";
+  render(picture, png.string());
+  const Decoded image(png);
+  ASSERT_TRUE(image.ok());
+  ASSERT_EQ(image.width(), 1200);
+  ASSERT_EQ(image.height(), 900);
+  // The path spans x 0..200 mm, y 0..100 mm; the legend sits in the area's top right corner.
+  const Vec2 lo = picture.pixel({0, 0}), hi = picture.pixel({200, 100});
+  const auto legend = [&](int x, int y) { return x > picture.right - 170 && y < picture.top + 90; };
+  std::size_t inside = 0, outside = 0;
+  for (int y = int(picture.top) + 2; y < int(picture.bottom) - 2; ++y)
+    for (int x = int(picture.left) + 2; x < int(picture.right) - 2; ++x) {
+      if (!path_colour(image.at(x, y)) || legend(x, y)) continue;
+      (x >= lo.x - 3 && x <= hi.x + 3 && y >= hi.y - 3 && y <= lo.y + 3 ? inside : outside)++;
+    }
+  EXPECT_GT(inside, 1000u);
+  EXPECT_EQ(outside, 0u);
+  EXPECT_TRUE(reddish(image.at(int(std::lround(picture.pixel({100, 50}).x)), int(std::lround(picture.pixel({100, 50}).y)))));  // right edge
+  EXPECT_TRUE(reddish(image.at(int(std::lround(picture.pixel({50, 100}).x)), int(std::lround(picture.pixel({50, 100}).y)))));  // top edge
+  EXPECT_TRUE(bluish(image.at(int(std::lround(picture.pixel({150, 0}).x)), int(std::lround(picture.pixel({150, 0}).y)))));    // the rapid
+  EXPECT_EQ(image.at(int(picture.pixel({50, 50}).x), int(picture.pixel({50, 50}).y)), 0xFFFFFFu);  // inside the square
+  // Axes: the frame's left edge is drawn and tick labels stand left of it and below it.
+  std::size_t frame = 0, left_labels = 0, bottom_labels = 0;
+  for (int y = int(picture.top) + 5; y < int(picture.bottom) - 5; ++y) frame += dark(image.at(int(picture.left), y));
+  for (int y = int(picture.top); y < int(picture.bottom); ++y)
+    for (int x = 24; x < int(picture.left) - 8; ++x) left_labels += dark(image.at(x, y));
+  for (int y = int(picture.bottom) + 8; y < int(picture.bottom) + 24; ++y)
+    for (int x = int(picture.left); x < int(picture.right); ++x) bottom_labels += dark(image.at(x, y));
+  EXPECT_GT(frame, std::size_t(picture.bottom - picture.top) * 9 / 10);
+  EXPECT_GT(left_labels, 50u);
+  EXPECT_GT(bottom_labels, 100u);
+  // The legend shows the three kinds, the title is written above the area.
+  std::size_t legend_red = 0, legend_blue = 0, legend_green = 0, title = 0;
+  for (int y = int(picture.top); y < int(picture.top) + 90; ++y)
+    for (int x = int(picture.right) - 170; x < int(picture.right); ++x)
+      legend_red += reddish(image.at(x, y)), legend_blue += bluish(image.at(x, y)), legend_green += greenish(image.at(x, y));
+  for (int y = 5; y < int(picture.top) - 5; ++y)
+    for (int x = 0; x < 600; ++x) title += dark(image.at(x, y));
+  EXPECT_GT(legend_red, 40u);
+  EXPECT_GT(legend_blue, 40u);
+  EXPECT_GT(legend_green, 40u);
+  EXPECT_GT(title, 300u);
 }
 
-TEST(Plot, IsometricViewDrawsBothKinds) {
-  const Image image = rasterize(project(square_then_rapid(), View::kIsometric, small()));
+TEST_F(PlotFiles, FrontViewShowsTheRapidLiftAndThePlungeEntry) {
+  const Picture picture = project(two_passes(), View::kFront);
+  render(picture, (dir_ / "front.png").string());
+  const Decoded image(dir_ / "front.png");
+  ASSERT_TRUE(image.ok());
+  // An antialiased one-pixel line may fall between two pixel centres: the most saturated pixel of the 3 x 3 around.
+  const auto near = [&](double u, double v, bool (*is)(std::uint32_t)) {
+    const Vec2 p = picture.pixel({u, v});
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx)
+        if (is(image.at(int(std::lround(p.x)) + dx, int(std::lround(p.y)) + dy))) return true;
+    return false;
+  };
+  EXPECT_TRUE(near(0, 25, bluish));      // the vertical lift at x=0
+  EXPECT_TRUE(near(100, 50, bluish));    // across at z=50
+  EXPECT_TRUE(near(50, 0, reddish));     // the square seen edge-on at z=0
+  EXPECT_TRUE(near(200, -20, greenish));  // the plunge at x=200
+  EXPECT_FALSE(near(100, 25, path_colour));  // nothing between
+}
+
+TEST_F(PlotFiles, APassOrLevelAloneIsDrawnAndFramed) {
+  PlotOptions only;
+  only.pass = 2;
+  const Picture picture = project(two_passes(), View::kTop, only);
+  EXPECT_NE(picture.title.find("pass 2 of 2"), std::string::npos);
+  EXPECT_NE(picture.subtitle.find("2 setpoints"), std::string::npos);
+  render(picture, (dir_ / "pass.png").string());
+  const Decoded image(dir_ / "pass.png");
   std::size_t red = 0, blue = 0;
-  for (const Rgb& p : image.pixels) red += p == kCutColour, blue += p == kRapidColour;
-  EXPECT_GT(red, 100u);
-  EXPECT_GT(blue, 50u);
+  for (int y = int(picture.top) + 2; y < int(picture.bottom) - 2; ++y)
+    for (int x = int(picture.left) + 2; x < int(picture.right) - 180; ++x) red += reddish(image.at(x, y)), blue += bluish(image.at(x, y));
+  EXPECT_GT(red, 300u);  // the line at x=200 fills the area's height
+  EXPECT_EQ(blue, 0u);   // no rapid of the other pass
+  PlotOptions level;
+  level.level = 1;
+  EXPECT_NE(project(two_passes(), View::kTop, level).title.find("level 1 of 2 (Z 0.000 mm)"), std::string::npos);
+  PlotOptions none;
+  none.pass = 3;
+  EXPECT_THROW(project(two_passes(), View::kTop, none), std::invalid_argument);
+  EXPECT_THROW(project({{0, 0, 0, false}}, View::kTop), std::invalid_argument);
 }
 
 TEST(Plot, DecimationBoundsSegmentsAndKeepsTheShape) {
@@ -89,76 +204,41 @@ TEST(Plot, DecimationBoundsSegmentsAndKeepsTheShape) {
     const double a = 2 * 3.14159265358979 * i / 200000;
     circle.push_back({static_cast<float>(1e5 * std::cos(a)), static_cast<float>(1e5 * std::sin(a)), 0, false});
   }
-  PlotOptions o = small();
-  o.width = o.height = 400;
+  PlotOptions o;
   o.max_segments = 300;
   const Picture picture = project(circle, View::kTop, o);
   EXPECT_LE(picture.segments(), 300u);
   EXPECT_GT(picture.segments(), 50u);
+  const Vec2 centre = picture.pixel({0, 0});
   for (const Stroke& s : picture.strokes)
-    for (const Vec2& p : s.points) EXPECT_NEAR(std::hypot(p.x - 200, p.y - 200), 190, 0.01);  // on the circle
+    for (const Vec2& p : s.points) EXPECT_NEAR(std::hypot(p.x - centre.x, p.y - centre.y), 100 * picture.px_per_mm, 0.01);
   PlotOptions fine = o;
   fine.max_segments = 1000000;
-  const std::size_t undecimated_bound = project(circle, View::kTop, fine).segments();
-  EXPECT_LT(undecimated_bound, 5000u);  // 0.5 px tolerance: about 2 * pi * 190 / 0.5 segments
+  EXPECT_LT(project(circle, View::kTop, fine).segments(), 2 * 3.1416 * 100 * picture.px_per_mm / 0.5 + 10);  // 0.5 px
 }
 
-TEST(Plot, SvgHasOnePolylinePerStrokeInTheRightColours) {
-  const std::string svg = to_svg(project(square_then_rapid(), View::kTop, small()));
-  EXPECT_NE(svg.find("stroke=\"#ff0000\""), std::string::npos);
-  EXPECT_NE(svg.find("stroke=\"#0000ff\""), std::string::npos);
-  std::size_t polylines = 0;
-  for (std::size_t at = svg.find("<polyline"); at != std::string::npos; at = svg.find("<polyline", at + 1)) ++polylines;
-  EXPECT_EQ(polylines, 2u);
-}
-
-// Reads back a PNG of stored deflate blocks: the chunk CRCs and the pixel bytes.
-TEST(Plot, PngRoundTripsThroughStoredBlocks) {
-  Image image(300, 80);  // 300*3+1 bytes per row * 80 rows: more than one 65535-byte stored block
-  image.at(5, 7) = kCutColour;
-  image.at(299, 79) = kRapidColour;
-  std::ostringstream out;
-  write_png(out, image);
-  const std::string png = out.str();
-  ASSERT_EQ(png.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
-  const auto be32 = [&](std::size_t at) {
-    return (std::uint32_t(std::uint8_t(png[at])) << 24) | (std::uint32_t(std::uint8_t(png[at + 1])) << 16) |
-           (std::uint32_t(std::uint8_t(png[at + 2])) << 8) | std::uint32_t(std::uint8_t(png[at + 3]));
-  };
-  std::string idat;
-  std::vector<std::string> types;
-  for (std::size_t at = 8; at < png.size();) {
-    const std::uint32_t length = be32(at);
-    const std::string type = png.substr(at + 4, 4);
-    types.push_back(type);
-    EXPECT_EQ(be32(at + 8 + length), crc32(reinterpret_cast<const std::uint8_t*>(png.data() + at + 4), length + 4)) << type;
-    if (type == "IHDR") {
-      EXPECT_EQ(be32(at + 8), 300u);
-      EXPECT_EQ(be32(at + 12), 80u);
-    }
-    if (type == "IDAT") idat += png.substr(at + 8, length);
-    at += 12 + length;
+TEST_F(PlotFiles, SvgPdfAndACompactPngFromTheSameDrawing) {
+  // A dense spiral of 400,000 setpoints: the 1200 x 900 PNG stays well under 300 kB.
+  std::vector<StreamPoint> spiral;
+  for (int i = 0; i < 400000; ++i) {
+    const double a = i * 2e-4, r = 1000 + 0.2 * i;
+    spiral.push_back({static_cast<float>(r * std::cos(a)), static_cast<float>(r * std::sin(a)), 0, i % 50000 == 0});
   }
-  EXPECT_EQ(types, (std::vector<std::string>{"IHDR", "IDAT", "IEND"}));
-  std::string raw;
-  std::size_t pos = 2;  // zlib header
-  while (true) {
-    const bool last = idat[pos] & 1;
-    const std::size_t n = std::uint8_t(idat[pos + 1]) | (std::uint8_t(idat[pos + 2]) << 8);
-    EXPECT_EQ(n ^ 0xFFFF, std::size_t(std::uint8_t(idat[pos + 3]) | (std::uint8_t(idat[pos + 4]) << 8)));
-    raw += idat.substr(pos + 5, n);
-    pos += 5 + n;
-    if (last) break;
-  }
-  ASSERT_EQ(raw.size(), 80u * (1 + 300 * 3));
-  const auto pixel = [&](int x, int y) {
-    const std::size_t at = y * (1 + 300 * 3) + 1 + x * 3;
-    return Rgb{std::uint8_t(raw[at]), std::uint8_t(raw[at + 1]), std::uint8_t(raw[at + 2])};
-  };
-  EXPECT_EQ(pixel(5, 7), kCutColour);
-  EXPECT_EQ(pixel(299, 79), kRapidColour);
-  EXPECT_EQ(pixel(0, 0), Rgb{});
-  EXPECT_EQ(crc32(reinterpret_cast<const std::uint8_t*>("123456789"), 9), 0xCBF43926u);  // the standard check value
+  PlotOptions o;
+  o.title = "spiral";
+  o.stock = Box{{-90, -90, -5}, {90, 90, 0}};
+  const Picture picture = project(spiral, View::kIsometric, o);
+  for (const char* ext : {".png", ".svg", ".pdf"}) render(picture, (dir_ / (std::string("p") + ext)).string());
+  EXPECT_LT(fs::file_size(dir_ / "p.png"), 150000u);
+  EXPECT_GT(fs::file_size(dir_ / "p.png"), 5000u);
+  std::ifstream svg(dir_ / "p.svg"), pdf(dir_ / "p.pdf");
+  std::string svg_head(200, '\0'), pdf_head(5, '\0');
+  svg.read(svg_head.data(), 200), pdf.read(pdf_head.data(), 5);
+  EXPECT_NE(svg_head.find("<svg"), std::string::npos);
+  EXPECT_EQ(pdf_head, "%PDF-");
+  EXPECT_TRUE(Decoded(dir_ / "p.png").ok());
+  EXPECT_THROW(render(picture, (dir_ / "p.bmp").string()), std::runtime_error);
+  EXPECT_THROW(render(picture, (dir_ / "missing" / "p.png").string()), std::runtime_error);
 }
 
 }  // namespace

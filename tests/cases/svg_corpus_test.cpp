@@ -2,9 +2,9 @@
 // draws (IoU >= 99.5 %), on hand-written drawings (use/symbol, transforms, paint) and on icons from npm packages.
 #include "svg_raster.h"
 
-#include "cases/png.h"
 
 #include <gtest/gtest.h>
+#include <png.h>
 
 #include <algorithm>
 #include <cmath>
@@ -61,15 +61,17 @@ Outcome compare(const fs::path& file, const fs::path& scratch) {
     outcome.iou = test::intersection_over_union(ours, reference);
     // VEPRO_SVG_DIFF_DIR=folder: a PNG per drawing below the bar, red = only rsvg, blue = only ours, grey = both.
     if (const char* dir = std::getenv("VEPRO_SVG_DIFF_DIR"); dir && outcome.iou < (std::getenv("VEPRO_SVG_DIFF_BAR") ? std::atof(std::getenv("VEPRO_SVG_DIFF_BAR")) : kMinIoU)) {
-      Image diff(w, h);
-      for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) {
-          const std::size_t i = static_cast<std::size_t>(y) * w + x;
-          if (ours.inside(i) || reference.inside(i))
-            diff.at(x, y) = ours.inside(i) == reference.inside(i) ? Rgb{160, 160, 160} : ours.inside(i) ? Rgb{0, 0, 255} : Rgb{255, 0, 0};
+      std::vector<png_byte> rgb(static_cast<std::size_t>(w) * h * 3, 255);
+      for (std::size_t i = 0; i < static_cast<std::size_t>(w) * h; ++i)
+        if (ours.inside(i) || reference.inside(i)) {
+          const bool both = ours.inside(i) == reference.inside(i);
+          rgb[3 * i] = both ? 160 : ours.inside(i) ? 0 : 255;
+          rgb[3 * i + 1] = both ? 160 : 0;
+          rgb[3 * i + 2] = both ? 160 : ours.inside(i) ? 255 : 0;
         }
-      std::ofstream png(fs::path(dir) / (file.stem().string() + ".png"), std::ios::binary);
-      write_png(png, diff);
+      png_image image{};
+      image.version = PNG_IMAGE_VERSION, image.width = w, image.height = h, image.format = PNG_FORMAT_RGB;
+      png_image_write_to_file(&image, (fs::path(dir) / (file.stem().string() + ".png")).c_str(), 0, rgb.data(), 0, nullptr);
     }
   } catch (const SvgError& e) {
     outcome.refusal = std::to_string(e.where.line) + ":" + std::to_string(e.where.column) + ": " + e.what();

@@ -44,7 +44,7 @@ TEST_F(Cli, PocketWritesTheWholeJobFolderAndCheckPassesIt) {
   ASSERT_EQ(shell(vepro + " pocket " + icon("puzzle") + " --size 80 -o " + (dir / "job").string() +
                   " --tool-diameter 3 --depth 2 --step-down 1 --spindle 12000 --tool 2"), 0) << log();
   for (const char* f : {"job.vasm", "layout.vasm", "job.vbin", "job.lst", "base.csv", "stream.csv", "job.ngc", "summary.txt",
-                        "job-top.png", "job-iso.svg", "job-front.png", "bcur-x.dy10"})
+                        "job-top.png", "job-iso.svg", "job-front.png", "view.html", "bcur-x.dy10"})
     EXPECT_TRUE(fs::exists(dir / "job" / f)) << f;
   EXPECT_EQ(shell(vepro + " check " + (dir / "job" / "stream.csv").string() + " --stock-top 0 --clearance 2 --safe-z 5 --base " +
                   (dir / "job" / "base.csv").string() + " --tool-diameter 3"), 0) << log();

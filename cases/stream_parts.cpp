@@ -1,0 +1,60 @@
+// Move kinds, passes (retract-separated pieces of cutting), levels (their lowest Zs) and lengths of a stream.
+#include "stream_parts.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace vepro::cases {
+
+MoveKind move_kind(const std::vector<StreamPoint>& stream, std::size_t i) {
+  if (stream[i].rapid) return MoveKind::kRapid;
+  return stream[i].z < stream[i - 1].z ? MoveKind::kPlunge : MoveKind::kCut;
+}
+
+const char* move_kind_name(MoveKind kind) {
+  switch (kind) {
+    case MoveKind::kRapid:
+      return "rapid";
+    case MoveKind::kPlunge:
+      return "plunge-entry";
+    case MoveKind::kCut:
+      break;
+  }
+  return "cut";
+}
+
+StreamParts split_parts(const std::vector<StreamPoint>& stream) {
+  StreamParts parts;
+  parts.pass_of.assign(stream.size(), 0);
+  for (std::size_t i = 1; i < stream.size(); ++i) {
+    if (stream[i].rapid) continue;
+    if (parts.pass_of[i - 1] == 0)  // after a rapid, or the first move
+      parts.passes.push_back({i, i, 0, stream[i - 1].z});
+    StreamParts::Pass& pass = parts.passes.back();
+    pass.last = i;
+    pass.lowest_z = std::min({pass.lowest_z, stream[i].z});
+    parts.pass_of[i] = static_cast<std::uint32_t>(parts.passes.size());
+  }
+  for (const StreamParts::Pass& p : parts.passes) parts.level_z.push_back(p.lowest_z);
+  std::sort(parts.level_z.begin(), parts.level_z.end(), std::greater<>());
+  parts.level_z.erase(std::unique(parts.level_z.begin(), parts.level_z.end()), parts.level_z.end());
+  for (StreamParts::Pass& p : parts.passes)
+    p.level = static_cast<std::uint32_t>(
+        std::lower_bound(parts.level_z.begin(), parts.level_z.end(), p.lowest_z, std::greater<>()) - parts.level_z.begin() + 1);
+  return parts;
+}
+
+StreamFigures measure(const std::vector<StreamPoint>& stream, double counts_per_mm, const std::vector<bool>& keep) {
+  StreamFigures f;
+  for (std::size_t i = 0; i < stream.size(); ++i) {
+    if (!keep.empty() && !keep[i]) continue;
+    ++f.setpoints;
+    if (i == 0) continue;
+    const double d = std::sqrt(std::pow(double(stream[i].x) - stream[i - 1].x, 2) + std::pow(double(stream[i].y) - stream[i - 1].y, 2) +
+                               std::pow(double(stream[i].z) - stream[i - 1].z, 2)) / counts_per_mm;
+    (stream[i].rapid ? f.rapid_mm : f.cutting_mm) += d;
+  }
+  return f;
+}
+
+}  // namespace vepro::cases

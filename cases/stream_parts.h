@@ -1,0 +1,41 @@
+// What a setpoint stream is made of: the kind of each move (cut, rapid, plunge-entry), its passes and levels, and
+// its lengths; the plots and the 3D viewer select and label by these.
+#pragma once
+
+#include "stream_csv.h"
+
+#include <cstdint>
+#include <vector>
+
+namespace vepro::cases {
+
+// The kind of the move that ends at a setpoint: rapid by its flag; a feed move going down in Z is a plunge or
+// ramp entry; every other feed move cuts.
+enum class MoveKind : std::uint8_t { kCut = 0, kRapid = 1, kPlunge = 2 };
+MoveKind move_kind(const std::vector<StreamPoint>& stream, std::size_t i);  // i >= 1
+const char* move_kind_name(MoveKind kind);                                  // "cut", "rapid", "plunge-entry"
+
+// The stream carries no pass index, so passes and levels are defined by what it holds: a pass is a maximal run of
+// feed moves between rapid moves (a retract-separated piece of cutting; passes linked at depth stay one piece), its
+// level the rank of its lowest Z among the passes' lowest Zs, from the top (level 1 is the highest). Numbers are
+// 1-based as `vepro plot --pass N / --level N` and the viewer show them.
+struct StreamParts {
+  std::vector<std::uint32_t> pass_of;  // per setpoint: the pass of the move ending there, 0 for rapids and setpoint 0
+  struct Pass {
+    std::size_t first = 0, last = 0;  // setpoints whose moves make the pass (the move into `first` is its first)
+    std::uint32_t level = 0;
+    float lowest_z = 0;  // counts
+  };
+  std::vector<Pass> passes;    // passes[n - 1] is pass n
+  std::vector<float> level_z;  // level_z[n - 1]: the lowest Z of level n, counts, descending
+};
+StreamParts split_parts(const std::vector<StreamPoint>& stream);
+
+// Lengths of the moves ending at the setpoints `keep` selects (all when empty), in mm.
+struct StreamFigures {
+  std::size_t setpoints = 0;
+  double cutting_mm = 0, rapid_mm = 0;  // plunge-entries count as cutting
+};
+StreamFigures measure(const std::vector<StreamPoint>& stream, double counts_per_mm, const std::vector<bool>& keep = {});
+
+}  // namespace vepro::cases
