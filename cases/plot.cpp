@@ -112,6 +112,7 @@ Picture project(const std::vector<StreamPoint>& stream, View view, const PlotOpt
     throw std::invalid_argument("--level " + std::to_string(options.level) + ": the stream has " +
                                 std::to_string(parts.level_z.size()) + " levels");
   const double mm = 1 / options.counts_per_mm;
+  const std::vector<MoveKind> kinds = move_kinds(stream);
   std::vector<Point2> points(stream.size());
   std::vector<bool> selected(stream.size(), true);
   for (std::size_t i = 0; i < stream.size(); ++i) {
@@ -119,7 +120,7 @@ Picture project(const std::vector<StreamPoint>& stream, View view, const PlotOpt
     const std::uint32_t pass = parts.pass_of[i];
     if (options.pass && pass != options.pass) selected[i] = false;
     if (options.level && (pass == 0 || parts.passes[pass - 1].level != options.level)) selected[i] = false;
-    points[i] = {project_mm(view, p.x * mm, p.y * mm, p.z * mm), i ? move_kind(stream, i) : MoveKind::kRapid, i > 0 && selected[i]};
+    points[i] = {project_mm(view, p.x * mm, p.y * mm, p.z * mm), kinds[i], i > 0 && selected[i]};
   }
   if (options.pass || options.level) selected[0] = false;
 

@@ -1,4 +1,5 @@
-// Move kinds, passes (retract-separated pieces of cutting), levels (their lowest Zs) and lengths of a stream.
+// Move kinds (entries are a pass' first descent), passes (retract-separated pieces of cutting), levels (their
+// lowest Zs) and lengths of a stream.
 #include "stream_parts.h"
 
 #include <algorithm>
@@ -6,9 +7,18 @@
 
 namespace vepro::cases {
 
-MoveKind move_kind(const std::vector<StreamPoint>& stream, std::size_t i) {
-  if (stream[i].rapid) return MoveKind::kRapid;
-  return stream[i].z < stream[i - 1].z ? MoveKind::kPlunge : MoveKind::kCut;
+std::vector<MoveKind> move_kinds(const std::vector<StreamPoint>& stream) {
+  std::vector<MoveKind> kinds(stream.size(), MoveKind::kRapid);
+  bool entering = true;  // since the last rapid, every feed move went down
+  for (std::size_t i = 1; i < stream.size(); ++i) {
+    if (stream[i].rapid) {
+      entering = true;
+      continue;
+    }
+    entering = entering && stream[i].z < stream[i - 1].z;
+    kinds[i] = entering ? MoveKind::kPlunge : MoveKind::kCut;
+  }
+  return kinds;
 }
 
 const char* move_kind_name(MoveKind kind) {

@@ -9,11 +9,12 @@
 
 namespace vepro::cases {
 
-// The kind of the move that ends at a setpoint: rapid by its flag; a feed move going down in Z is a plunge or
-// ramp entry; every other feed move cuts.
+// The kind of the move that ends at a setpoint: rapid by its flag; the feed moves going down in Z that begin a
+// pass (after a rapid, up to its first feed move that does not descend) are its plunge or ramp entry; every other
+// feed move cuts (a surface pass going down hill cuts).
 enum class MoveKind : std::uint8_t { kCut = 0, kRapid = 1, kPlunge = 2 };
-MoveKind move_kind(const std::vector<StreamPoint>& stream, std::size_t i);  // i >= 1
-const char* move_kind_name(MoveKind kind);                                  // "cut", "rapid", "plunge-entry"
+std::vector<MoveKind> move_kinds(const std::vector<StreamPoint>& stream);  // [0] is kRapid: no move ends there
+const char* move_kind_name(MoveKind kind);                                 // "cut", "rapid", "plunge-entry"
 
 // The stream carries no pass index, so passes and levels are defined by what it holds: a pass is a maximal run of
 // feed moves between rapid moves (a retract-separated piece of cutting; passes linked at depth stay one piece), its

@@ -250,7 +250,10 @@ function resize() {
 new ResizeObserver(resize).observe(canvas);
 resize();
 placeCamera();
-setIndex(0);
+// view.html#setpoint=N&upto=1 opens at setpoint N, drawn up to the tool (links, the docs' screenshot).
+const hash = new URLSearchParams(location.hash.slice(1));
+$("up-to-tool").checked = hash.get("upto") === "1";
+setIndex(Number(hash.get("setpoint")) || 0);
 
 // For the browser test (tests/view): where a point in counts appears on the canvas, in CSS pixels.
 window.veproView = {

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Batch driver for the five thesis cases: `vepro pocket` for the Rabbit and Flower drawings; for the Sphere, Bottle and Handset the generated XZ base curves -> ΔY10 -> layout -> asm -> run; every stream checked (`vepro check`), G-code, plots, size table.
+# Batch driver for the five thesis cases: `vepro pocket` for the Rabbit and Flower drawings; for the Sphere, Bottle and Handset the generated XZ base curves -> ΔY10 -> layout -> asm -> run; every stream checked (`vepro check`), G-code, plots, the 3D viewer page, size table.
 # Usage: run-all.sh --vepro PATH [--gen-cases PATH] [--out DIR] [--step UM] [case ...]   (cases: rabbit flower sphere bottle handset; default all)
 #   --gen-cases: the vepro_gen_cases binary (default: build/release/cases/vepro_gen_cases next to --vepro's build, else on PATH)
 set -euo pipefail
@@ -106,7 +106,8 @@ LAYOUT
   cp "$here/../finishing/finishing.vasm" "$dir/job.vasm"
   (cd "$dir" && "$vepro" asm job.vasm -o "$name.vbin" -l "$name.lst")
   "$vepro" run "$dir/$name.vbin" -o "$dir/stream.csv" --kernels 1
-  "$vepro" plot "$dir/stream.csv" -o "$dir/$name" --png
+  "$vepro" plot "$dir/stream.csv" -o "$dir/$name" --png --title "$name"
+  "$vepro" view "$dir/stream.csv" -o "$dir/view.html" --base "$dir/base.csv" --title "$name"
   "$vepro" gcode "$dir/stream.csv" -o "$dir/job.ngc" --feed 1200 --plunge-feed 400 --clearance-z "$(awk "BEGIN { print $clear / 1000 }")"
   "$vepro" check "$dir/stream.csv" --stock-top "$(awk "BEGIN { print $top / 1000 }")" --clearance 2
 }
@@ -130,4 +131,4 @@ done
 echo
 "$vepro" plot --table "$sizes" | tee "$out/table.txt"
 echo
-echo "outputs in $out/: <case>/stream.csv (setpoints), <case>/<case>-{top,iso,front}.{svg,png} (plots), table.txt (sizes)"
+echo "outputs in $out/: <case>/stream.csv (setpoints), <case>/<case>-{top,iso,front}.{svg,png} (plots), <case>/view.html (3D viewer), table.txt (sizes)"

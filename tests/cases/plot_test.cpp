@@ -101,9 +101,11 @@ TEST(Plot, PassesAreRetractSeparatedPiecesAndLevelsTheirLowestZ) {
   EXPECT_EQ(parts.passes[1].level, 2u);
   EXPECT_EQ(parts.pass_of, (std::vector<std::uint32_t>{0, 1, 1, 1, 1, 0, 0, 2, 2}));
   const auto s = two_passes();
-  EXPECT_EQ(move_kind(s, 1), MoveKind::kCut);
-  EXPECT_EQ(move_kind(s, 6), MoveKind::kRapid);
-  EXPECT_EQ(move_kind(s, 7), MoveKind::kPlunge);  // a feed move going down
+  using enum MoveKind;
+  EXPECT_EQ(move_kinds(s), (std::vector<MoveKind>{kRapid, kCut, kCut, kCut, kCut, kRapid, kRapid, kPlunge, kCut}));
+  // Only a pass' first descent is its entry: a later feed move going down cuts.
+  const std::vector<StreamPoint> hill{{0, 0, 10, true}, {0, 0, 5, false}, {0, 0, 2, false}, {5, 0, 2, false}, {9, 0, 1, false}};
+  EXPECT_EQ(move_kinds(hill), (std::vector<MoveKind>{kRapid, kPlunge, kPlunge, kCut, kCut}));
   const StreamFigures f = measure(s, 1000);
   EXPECT_EQ(f.setpoints, 9u);
   EXPECT_DOUBLE_EQ(f.cutting_mm, 400 + 100 + 100);
