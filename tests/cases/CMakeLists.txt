@@ -53,8 +53,9 @@ set_tests_properties(cases.readme_figures PROPERTIES LABELS slow TIMEOUT 900)
 
 # `vepro view` in headless Chromium (Debian chromium, driven by puppeteer-core from scripts/fetch-web.sh): the path
 # where its bounding box projects, the slider moving the tool marker, no error logged; fails naming the setup or
-# fetch script when chromium or the npm packages are missing.
+# fetch script when chromium or the npm packages are missing. Two browser sessions and a 2 M-setpoint page: about
+# 40 s on the loaded machine, slow (the ASan run covers `vepro view` through the CLI tests).
 add_test(NAME cases.view_browser
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/view_browser.sh $<TARGET_FILE:vepro> ${VEPRO_WEB_DIR} ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/view_browser)
-set_tests_properties(cases.view_browser PROPERTIES TIMEOUT 300 RESOURCE_LOCK chromium)
+set_tests_properties(cases.view_browser PROPERTIES LABELS slow TIMEOUT 300 RESOURCE_LOCK chromium)

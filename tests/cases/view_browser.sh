@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # `vepro view` in a real browser: a pocketing job's view.html (written by `vepro pocket`) and the page of a
-# 2,000,000-setpoint stream, each opened in headless Chromium by view_browser_test.mjs.
+# 2,000,000-setpoint stream, each opened in headless Chromium by view_browser_test.mjs; `vepro finish` writes one.
 # Usage: view_browser.sh VEPRO WEB_DIR SOURCE_DIR WORK_DIR
 set -euo pipefail
 vepro=$1 web=$2 src=$3 work=$4
@@ -8,9 +8,15 @@ command -v node >/dev/null || { echo "view_browser: FAILED: node not found (scri
 [ -d "$web/node_modules/puppeteer-core" ] || { echo "view_browser: FAILED: $web/node_modules has no puppeteer-core: run scripts/fetch-web.sh"; exit 1; }
 rm -rf "$work" && mkdir -p "$work"
 
+# A finishing job's folder holds view.html too (the browser checks the pocketing job's below).
+printf 'x,z\n0,0\n10,4\n20,5\n30,4\n40,0\n' >"$work/profile.csv"
+"$vepro" finish "$work/profile.csv" -o "$work/finish" --tool-diameter 6 --length 20 --stepover 2 >"$work/finish.log" 2>&1 ||
+  { cat "$work/finish.log"; exit 1; }
+grep -q '"base":\["' "$work/finish/view.html" || { echo "view_browser: FAILED: vepro finish wrote no view.html with its profile"; exit 1; }
+
 # A pocketing job: the job folder holds view.html.
 "$vepro" pocket "$src/examples/cases/flower/flower.svg" --size 60 --step 200 -o "$work/job" --tool-diameter 4 --depth 2 \
-  --step-down 1 --stock-top 10 >"$work/pocket.log" || { cat "$work/pocket.log"; exit 1; }
+  --step-down 1 --stock-top 10 >"$work/pocket.log" 2>&1 || { cat "$work/pocket.log"; exit 1; }
 [ -s "$work/job/view.html" ] || { echo "view_browser: FAILED: vepro pocket wrote no view.html"; exit 1; }
 node "$src/tests/cases/view_browser_test.mjs" "$work/job/view.html" "$web"
 
