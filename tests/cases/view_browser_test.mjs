@@ -115,6 +115,20 @@ try {
           `at ${name} the marker is drawn where its setpoint projects (${m.n} px at ${m.cx.toFixed(0)},${m.cy.toFixed(0)} vs ${m.at[0].toFixed(0)},${m.at[1].toFixed(0)})`);
   check(Math.hypot(a.cx - b.cx, a.cy - b.cy) > 5, `moving the slider moves the marker (${Math.hypot(a.cx - b.cx, a.cy - b.cy).toFixed(0)} px)`);
   check(a.text !== b.text && /setpoint [\d,]+ of/.test(b.text) && /PLC 0x/.test(b.text), "the readout follows: " + b.text.split("\n")[0]);
+  // Pass by pass: from the start, "pass >" goes to pass 1's first setpoint, then to pass 2's.
+  await markerAt(0);
+  await page.click("#next-pass");
+  const first = await page.$eval("#readout", (e) => e.textContent);
+  check(/pass 1 of \d+/.test(first), "pass > jumps to pass 1: " + first.split("\n").pop());
+  // Every toggle off (levels, rapids, base curves): no path colour is left but the tool marker.
+  const toggles = await page.$$("#toggles input");
+  for (const t of toggles) await t.click();
+  const bare = await shot();
+  const marker = await page.evaluate(() => window.veproView.project(...window.veproView.current.position));
+  let left = 0;
+  for (let y = 0; y < bare.h; ++y)
+    for (let x = 0; x < bare.w; ++x) if (coloured(bare, x, y) && !magenta(bare, x, y) && Math.hypot(x - marker[0], y - marker[1]) > 20) ++left;
+  check(toggles.length >= 2 && left === 0, `with its ${toggles.length} toggles off the path is hidden (${left} path pixels left)`);
   check(errors.length === 0, "still no error after scrubbing" + (errors.length ? ": " + errors.join("; ") : ""));
   console.log(`browser test: ${checks} checks passed`);
 } finally {
