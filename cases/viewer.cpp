@@ -68,6 +68,12 @@ std::string json_string(const std::string& s) {
   return out + "\"";
 }
 
+std::string html_text(const std::string& s) {
+  std::string out;
+  for (char c : s) out += c == '<' ? "&lt;" : c == '>' ? "&gt;" : c == '&' ? "&amp;" : std::string(1, c);
+  return out;
+}
+
 std::string number(double v) {
   char text[32];
   std::snprintf(text, sizeof text, "%.9g", v);
@@ -165,7 +171,7 @@ void write_viewer(std::ostream& out, const std::vector<StreamPoint>& stream, con
   json << "]}";
 
   std::string page(kViewerPage, kViewerPageSize);
-  replace(page, "@TITLE@", options.title.empty() ? "VEPRO tool path" : options.title + ": VEPRO tool path");
+  replace(page, "@TITLE@", html_text(options.title.empty() ? "VEPRO tool path" : options.title + ": VEPRO tool path"));
   replace(page, "@THREE@", base64(std::string_view(kThreeModule, kThreeModuleSize)));
   replace(page, "@DATA@", json.str());
   replace(page, "@VIEWER@", std::string(kViewerScript, kViewerScriptSize));
