@@ -40,12 +40,14 @@ std::vector<Stroke> decimate(const std::vector<Point2>& points, double tolerance
 std::string thousands(double value, int decimals) {
   char text[64];
   std::snprintf(text, sizeof text, "%.*f", decimals, value);
-  std::string s = text;
-  const std::size_t dot = s.find('.');
-  std::size_t end = dot == std::string::npos ? s.size() : dot;
-  const std::size_t begin = s[0] == '-' ? 1 : 0;
-  for (std::size_t at = end; at > begin + 3; at -= 3) s.insert(at - 3, ",");
-  return s;
+  const std::string digits = text;
+  const std::size_t sign = digits[0] == '-' ? 1 : 0, dot = std::min(digits.find('.'), digits.size());
+  std::string out = digits.substr(0, sign);
+  for (std::size_t i = sign; i < dot; ++i) {
+    out += digits[i];
+    if (i + 1 < dot && (dot - i - 1) % 3 == 0) out += ',';
+  }
+  return out + digits.substr(dot);
 }
 
 }  // namespace

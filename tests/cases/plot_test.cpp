@@ -114,6 +114,7 @@ TEST(Plot, PassesAreRetractSeparatedPiecesAndLevelsTheirLowestZ) {
 
 TEST_F(PlotFiles, TopViewPngHasThePathInsideItsProjectedBoxAxesAndLegend) {
   const Picture picture = project(two_passes(), View::kTop);
+  EXPECT_EQ(picture.subtitle, "9 setpoints, cutting 600.0 mm, rapid 250.0 mm, 2 passes in 2 levels");
   const fs::path png = dir_ / "top.png";
   render(picture, png.string());
   const Decoded image(png);
@@ -211,6 +212,8 @@ TEST(Plot, DecimationBoundsSegmentsAndKeepsTheShape) {
   const Picture picture = project(circle, View::kTop, o);
   EXPECT_LE(picture.segments(), 300u);
   EXPECT_GT(picture.segments(), 50u);
+  EXPECT_NE(picture.subtitle.find("200,001 setpoints, cutting 628.3 mm, rapid 0.0 mm, 1 passes in 1 levels"), std::string::npos)
+      << picture.subtitle;  // figures of the whole stream, not of the drawn segments
   const Vec2 centre = picture.pixel({0, 0});
   for (const Stroke& s : picture.strokes)
     for (const Vec2& p : s.points) EXPECT_NEAR(std::hypot(p.x - centre.x, p.y - centre.y), 100 * picture.px_per_mm, 0.01);
