@@ -136,11 +136,15 @@ void write_viewer(std::ostream& out, const std::vector<StreamPoint>& stream, con
   json << "{\"title\":" << json_string(options.title) << ",\"setpoints\":" << stream.size()
        << ",\"countsPerMm\":" << number(options.counts_per_mm) << ",\"toleranceCounts\":" << number(d.tolerance)
        << ",\"figures\":{\"cuttingMm\":" << number(figures.cutting_mm) << ",\"rapidMm\":" << number(figures.rapid_mm) << "}";
-  float lo[3] = {stream[0].x, stream[0].y, stream[0].z}, hi[3] = {lo[0], lo[1], lo[2]};
-  for (const StreamPoint& p : stream) {
-    const float at[3] = {p.x, p.y, p.z};
+  // The extent of all that is drawn, the path and the base curves: the camera frames it.
+  double lo[3] = {stream[0].x, stream[0].y, stream[0].z}, hi[3] = {lo[0], lo[1], lo[2]};
+  const auto extend = [&](double x, double y, double z) {
+    const double at[3] = {x, y, z};
     for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], at[k]), hi[k] = std::max(hi[k], at[k]);
-  }
+  };
+  for (const StreamPoint& p : stream) extend(p.x, p.y, p.z);
+  for (const auto& curve : options.base)
+    for (const auto& p : curve) extend(std::round(p[0]), std::round(p[1]), std::round(p[2]));
   json << ",\"bbox\":[" << number(lo[0]) << ',' << number(lo[1]) << ',' << number(lo[2]) << ',' << number(hi[0]) << ','
        << number(hi[1]) << ',' << number(hi[2]) << "]";
   json << ",\"index\":\"" << delta_base64(index, 1) << "\",\"xyz\":\"" << delta_base64(xyz, 3) << "\",\"kind\":\""

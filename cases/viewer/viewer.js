@@ -92,7 +92,12 @@ marker.material.depthTest = false;  // the tool stays visible behind the path
 scene.add(marker);
 
 // --- orbit, pan, zoom: the camera on a sphere around a target, Z up --------------------------------------------
-const orbit = { target: new THREE.Vector3(), distance: radius * 3, azimuth: -Math.PI / 4, elevation: Math.PI / 5 };
+// The distance at which the bounding sphere fits the narrower of the two fields of view.
+function fitDistance() {
+  const vertical = (camera.fov * Math.PI) / 180, horizontal = 2 * Math.atan(Math.tan(vertical / 2) * camera.aspect);
+  return (1.05 * radius) / Math.sin(Math.min(vertical, horizontal) / 2);
+}
+const orbit = { target: new THREE.Vector3(), distance: radius * 4, azimuth: -Math.PI / 4, elevation: Math.PI / 5 };
 function placeCamera() {
   const e = orbit.elevation, a = orbit.azimuth;
   camera.position.set(Math.cos(e) * Math.cos(a), Math.cos(e) * Math.sin(a), Math.sin(e)).multiplyScalar(orbit.distance).add(orbit.target);
@@ -128,7 +133,7 @@ canvas.addEventListener("wheel", (e) => {
   placeCamera();
 }, { passive: false });
 function setView(azimuth, elevation) {
-  Object.assign(orbit, { target: new THREE.Vector3(), distance: radius * 3, azimuth, elevation });
+  Object.assign(orbit, { target: new THREE.Vector3(), distance: fitDistance(), azimuth, elevation });
   placeCamera();
 }
 $("view-iso").onclick = () => setView(-Math.PI / 4, Math.PI / 5);
@@ -249,6 +254,7 @@ function resize() {
 }
 new ResizeObserver(resize).observe(canvas);
 resize();
+orbit.distance = fitDistance();
 placeCamera();
 // view.html#setpoint=N&upto=1 opens at setpoint N, drawn up to the tool (links, the docs' screenshot).
 const hash = new URLSearchParams(location.hash.slice(1));
