@@ -15,7 +15,7 @@ target_include_directories(vepro_cases PRIVATE ${PUGIXML_INCLUDE_DIR} ${POLYCLIP
 target_link_libraries(vepro_cases PRIVATE ${PUGIXML_LIBRARY} ${POLYCLIPPING_LIBRARY})
 # Plots are drawn with cairo (Debian libcairo2-dev): PNG, SVG and PDF from one drawing routine.
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET GLOBAL cairo)  # GLOBAL: the tests decode PNGs with it
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET GLOBAL cairo fontconfig)  # GLOBAL: the tests decode PNGs with it
 find_package(PNG REQUIRED)  # writes the plots' PNGs as 8-bit palette images (Debian libpng-dev)
 target_link_libraries(vepro_cases PRIVATE PkgConfig::CAIRO PNG::PNG)
 

@@ -5,10 +5,12 @@
 #include <cairo-pdf.h>
 #include <cairo-svg.h>
 #include <cairo.h>
+#include <fontconfig/fontconfig.h>
 #include <png.h>
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <stdexcept>
 #include <unordered_map>
@@ -133,7 +135,20 @@ void draw_legend(cairo_t* cr, const Picture& p) {
   }
 }
 
+// cairo and fontconfig keep font caches for the life of the process; freed at exit, so leak checkers (the ASan
+// test runs) see only real leaks.
+void release_font_caches_at_exit() {
+  static const bool registered = [] {
+    return std::atexit([] {
+      cairo_debug_reset_static_data();
+      FcFini();
+    }) == 0;
+  }();
+  (void)registered;
+}
+
 void draw(cairo_t* cr, const Picture& p) {
+  release_font_caches_at_exit();
   cairo_set_source_rgb(cr, 1, 1, 1);
   cairo_paint(cr);
   cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
