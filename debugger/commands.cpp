@@ -231,10 +231,16 @@ void Debugger::until(const std::string& args, std::ostream& out) {
 void Debugger::backstep(const std::string& args, std::ostream& out) {
   std::vector<std::string> a = words(args);
   no_more(a, 1);
-  uint64_t asked = count_of(a, 0, 1, "the count");
-  uint64_t undone = session_.backstep(asked);
+  uint64_t undone = session_.backstep(count_of(a, 0, 1, "the count"));
+  const Undo& u = session_.last_undo();
   out << "undid " << undone << " instruction" << (undone == 1 ? "" : "s") << " of kernel " << session_.kernel();
-  if (undone < asked) out << " (back at the start)";
+  std::string others;
+  for (size_t k = 0; k < u.by_kernel.size(); ++k)
+    if (static_cast<int>(k) != session_.kernel() && u.by_kernel[k])
+      others += (others.empty() ? "" : ", ") + std::to_string(u.by_kernel[k]) + " of kernel " + std::to_string(k);
+  if (!others.empty()) out << " and " << others << " (run after it or while it waited)";
+  if (u.interrupted) out << " (interrupted: the replay stopped early)";
+  else if (u.at_start) out << " (back at the start)";
   out << "; " << session_.executed() << " executed in all, " << session_.output().size() << " setpoints\n";
   out << location_text(session_, session_.kernel());
 }

@@ -1,11 +1,29 @@
 // Run control of a debugging session: the scheduler loop with breakpoints and watches, and undo by replay.
 #include "debugger/session.h"
 
+#include <chrono>
 #include <cstdio>
 #include <functional>
 #include <stdexcept>
 
 namespace vepro::debugger {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+uint8_t entry(int kernel, int selected) { return static_cast<uint8_t>(kernel | selected << 4); }
+int kernel_of(uint8_t entry) { return entry & 0xf; }
+int selected_of(uint8_t entry) { return entry >> 4; }
+
+void keep_rows(periph::SetpointBlock& s, size_t rows) {
+  s.axes.resize(rows * static_cast<size_t>(s.dim));
+  s.plc.resize(rows);
+  s.event.resize(rows);
+  s.flags.resize(rows);
+}
+
+}  // namespace
 
 struct Session::Goal {
   std::optional<uint32_t> until;     // stop before the selected kernel executes this code address
@@ -17,6 +35,7 @@ Session::Session(object::Program program, SessionOptions options)
       options_(std::move(options)),
       symbols_(*program_, options_.source_dirs),
       sink_(static_cast<int>(program_->config.dim)),
+      checkpoints_(options_.checkpoints),
       tracer_(symbols_) {
   rebuild();
   remember_registers();
@@ -86,6 +105,18 @@ void Session::read_watch(Watch& w) {
 }
 
 Stop Session::run(Goal& goal) {
+  Stop stop = run_until(goal);
+  switch (stop.reason) {
+    case Stop::Reason::kBreakpoint:
+    case Stop::Reason::kWatch:
+    case Stop::Reason::kFault:
+    case Stop::Reason::kUntil: kernel_ = stop.kernel; break;
+    default: break;
+  }
+  return stop;
+}
+
+Stop Session::run_until(Goal& goal) {
   remember_registers();
   resume_.clear();
   for (int k = 0; k < machine().kernel_count(); ++k) resume_.emplace_back(machine().kernel(k).steps(), stepper_->upcoming(k));
@@ -97,7 +128,7 @@ Stop Session::run(Goal& goal) {
       std::optional<size_t> pc = stepper_->upcoming(k);
       if (!pc) continue;
       if (!at_resume_point(k)) {
-        if (goal.until && k == kernel_ && machine().code().address(*pc) == *goal.until)
+        if (goal.until && machine().code().address(*pc) == *goal.until)
           return Stop{Stop::Reason::kUntil, k, {}};
         std::vector<std::string> notes;
         if (const Breakpoint* b = breakpoint_at(k, *pc, notes)) {
@@ -106,8 +137,10 @@ Stop Session::run(Goal& goal) {
         }
       }
       if (trace_.is_open()) tracer_.before(machine(), k, *pc, sink_.stream.size());
+      Clock::time_point started = Clock::now();
       if (!stepper_->try_step(k)) continue;
-      history_.push_back(static_cast<uint8_t>(k));
+      history_.push_back(entry(k, kernel_));
+      checkpoints_.stepped(history_.size(), Clock::now() - started, sink_.stream.size(), *stepper_);
       ran = true;
       if (trace_.is_open()) {
         std::span<const int32_t> last;
@@ -170,24 +203,55 @@ Stop Session::until(uint32_t address) {
 }
 
 uint64_t Session::backstep(uint64_t count) {
-  remember_registers();
   size_t keep = history_.size();
   uint64_t undone = 0;
-  while (undone < count && keep > 0)
-    if (history_[--keep] == kernel_) ++undone;
-  if (undone < count) keep = 0;  // fewer instructions than asked: back to the start
-  history_.resize(keep);
-  rebuild();
-  for (uint8_t k : history_)
-    if (!stepper_->try_step(k)) throw std::logic_error("backstep: the replay diverged from the recorded schedule");
+  while (undone < count && keep > 0) {
+    if (kernel_of(history_[--keep]) != kernel_) continue;
+    ++undone;
+    while (keep > 0 && kernel_of(history_[keep - 1]) != kernel_ && selected_of(history_[keep - 1]) == kernel_) --keep;
+  }
+  if (undone == 0 && count > 0)
+    throw std::invalid_argument("kernel " + std::to_string(kernel_) + " has executed no instruction: nothing to undo");
+  remember_registers();
+  undo_ = Undo{undone, std::vector<uint64_t>(static_cast<size_t>(machine().kernel_count()), 0), undone < count, false};
+  for (size_t i = keep; i < history_.size(); ++i) ++undo_.by_kernel[static_cast<size_t>(kernel_of(history_[i]))];
+  replay(keep);
+  undo_.undone = undo_.by_kernel[static_cast<size_t>(kernel_)];
   for (Watch& w : watches_) read_watch(w);
   if (trace_.is_open()) trace_ << "# backstep: back to instruction " << history_.size() << '\n';
-  return undone;
+  return undo_.undone;
+}
+
+// From the nearest checkpoint at or before `keep` (or the start), the recorded schedule up to `keep`.
+void Session::replay(size_t keep) {
+  checkpoints_.truncate(keep);
+  size_t from = 0;
+  if (Checkpoints::Entry* c = checkpoints_.nearest(keep)) {
+    stepper_->restore(c->snapshot);
+    keep_rows(sink_.stream, c->rows);
+    from = c->position;
+  } else {
+    rebuild();
+  }
+  for (size_t i = from; i < keep; ++i) {
+    if (interrupt_ && interrupt_->exchange(false)) {  // the session stays where the replay got to
+      for (size_t j = i; j < keep; ++j) --undo_.by_kernel[static_cast<size_t>(kernel_of(history_[j]))];
+      undo_.interrupted = true;
+      keep = i;
+      break;
+    }
+    Clock::time_point started = Clock::now();
+    if (!stepper_->try_step(kernel_of(history_[i])))
+      throw std::logic_error("backstep: the replay diverged from the recorded schedule");
+    checkpoints_.stepped(i + 1, Clock::now() - started, sink_.stream.size(), *stepper_);
+  }
+  history_.resize(keep);
 }
 
 void Session::restart() {
   remember_registers();
   history_.clear();
+  checkpoints_.clear();
   rebuild();
   for (Watch& w : watches_) read_watch(w);
   if (trace_.is_open()) trace_ << "# restart\n";

@@ -10,6 +10,7 @@
 #include <variant>
 #include <vector>
 
+#include "debugger/checkpoints.h"
 #include "debugger/expression.h"
 #include "debugger/stepper.h"
 #include "debugger/symbols.h"
@@ -20,6 +21,7 @@ namespace vepro::debugger {
 struct SessionOptions {
   vm::MachineOptions machine;            // kernels, max_steps, safe-Z register (threaded is ignored)
   std::vector<std::string> source_dirs;  // where to look for the source files of the line table
+  CheckpointOptions checkpoints;         // how often backstep's snapshots are taken, and their memory
 };
 
 struct Breakpoint {
@@ -47,6 +49,14 @@ struct Stop {
   std::vector<std::string> notes;  // "breakpoint 1 (Loop) hit by kernel 0", "watch 2 K2 Y: 0 -> 1000", ...
 };
 
+// What the last backstep undid.
+struct Undo {
+  uint64_t undone = 0;               // instructions of the selected kernel
+  std::vector<uint64_t> by_kernel;   // every kernel's undone instructions (the selected one's included)
+  bool at_start = false;             // fewer instructions than asked: back at the start
+  bool interrupted = false;          // the replay was interrupted: the session stands where it had got to
+};
+
 class Session {
  public:
   Session(object::Program program, SessionOptions options);
@@ -57,6 +67,7 @@ class Session {
   Stepper& stepper() { return *stepper_; }
   const periph::SetpointBlock& output() const { return sink_.stream; }
   uint64_t executed() const { return history_.size(); }  // instructions of every kernel since the start
+  const Checkpoints& checkpoints() const { return checkpoints_; }
   bool ended() { return stepper_->finished(); }
 
   int kernel() const { return kernel_; }
@@ -64,14 +75,18 @@ class Session {
   EvalContext context(int kernel) { return {machine(), symbols_, kernel}; }
   EvalContext context() { return context(kernel_); }
 
-  // Run commands; the selected kernel is the one stepped (the others run while it cannot).
+  // Run commands; the selected kernel is the one stepped (the others run while it cannot). A stop at a
+  // breakpoint, watch, fault or `until` selects the kernel it is about, as GDB's current thread follows a stop.
   Stop step(uint64_t count);
   Stop next(uint64_t count);  // as step, but a JSR runs to its return
   Stop resume();              // `continue`
-  Stop until(uint32_t address);
-  // Undoes the selected kernel's last `count` instructions (and whatever any kernel did after the first of
-  // them) by replaying the rest from the start. Returns how many of its instructions were undone.
+  Stop until(uint32_t address);  // until any kernel is about to execute the address (the selected one first)
+  // Undoes the selected kernel's last `count` instructions, whatever any kernel did after the first of them,
+  // and what other kernels ran just before each of them while it waited (so `step` then `backstep` is an
+  // identity), by replaying the rest from the nearest checkpoint. Returns how many of its instructions were
+  // undone; last_undo() tells the rest. Throws std::invalid_argument when the kernel has executed nothing.
   uint64_t backstep(uint64_t count);
+  const Undo& last_undo() const { return undo_; }
   void restart();
 
   // Throws std::invalid_argument when the spec is not an instruction address or the expression is wrong.
@@ -96,7 +111,9 @@ class Session {
   void read_watch(Watch& watch);
   struct Goal;
   Stop run(Goal& goal);
+  Stop run_until(Goal& goal);
   void rebuild();
+  void replay(size_t keep);
   void remember_registers();
   bool at_resume_point(int k) const;
   const Breakpoint* breakpoint_at(int k, size_t pc, std::vector<std::string>& notes);
@@ -106,7 +123,10 @@ class Session {
   Symbols symbols_;
   periph::MemorySink sink_;
   std::unique_ptr<Stepper> stepper_;
-  std::vector<uint8_t> history_;  // the kernel of every executed instruction, in order
+  // Every executed instruction in order: its kernel (low 4 bits) and the kernel selected then (high 4 bits).
+  std::vector<uint8_t> history_;
+  Checkpoints checkpoints_;
+  Undo undo_;
   int kernel_ = 0;
   std::vector<Breakpoint> breakpoints_;
   std::vector<Watch> watches_;

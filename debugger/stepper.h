@@ -46,6 +46,20 @@ class Stepper {
   std::optional<vm::Fault> fault() const;
   vm::RunResult result() const;
 
+  // The machine and the schedule's own state between two steps (checkpoints of backstep).
+  struct Snapshot {
+    vm::Machine::Snapshot machine;
+    std::vector<bool> ticked;
+    bool halted = false;
+    std::optional<uint64_t> blocked_at;
+    bool flushed = false;
+  };
+  Snapshot save() { return {machine_.save(), ticked_, halted_, blocked_at_, flushed_}; }
+  void restore(Snapshot& s) {
+    machine_.restore(s.machine);
+    ticked_ = s.ticked, halted_ = s.halted, blocked_at_ = s.blocked_at, flushed_ = s.flushed;
+  }
+
  private:
   void take_rounds();
 

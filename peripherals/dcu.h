@@ -60,8 +60,23 @@ class Dcu {
   // Where the tool is, once anything has been output.
   std::optional<std::span<const int32_t>> tool_position() const;
 
- private:
   using Point = std::array<int32_t, kMaxAxis>;
+  // The DCU's state between two instructions, for a debugger's checkpoints (the sink is the debugger's own).
+  struct Snapshot {
+    SetpointBlock block;
+    uint32_t plc = 0;
+    std::deque<int32_t> events;
+    Point current{};
+    bool have_current = false;
+    uint64_t emitted = 0;
+  };
+  Snapshot save() const { return {block_, plc_.word(), events_, current_, have_current_, emitted_}; }
+  void restore(const Snapshot& s) {
+    block_ = s.block, events_ = s.events, current_ = s.current, have_current_ = s.have_current, emitted_ = s.emitted;
+    plc_.load(s.plc);
+  }
+
+ private:
   void check_position(std::span<const int32_t> position) const;
   void start_at(std::span<const int32_t> position, bool output, const Motion& motion);
   void rapid_to(const Point& target, const Motion& motion);

@@ -16,6 +16,37 @@ Tmu::Tmu(int kernel_count) {
   round_waiting_ = std::vector<std::condition_variable>(static_cast<size_t>(kernel_count));
 }
 
+namespace {
+std::optional<RegisterFile> shared(std::optional<RegisterFile>& file) {
+  return file ? std::optional<RegisterFile>(file->share()) : std::nullopt;
+}
+}  // namespace
+
+// Register files are shared (copy on write), so that neither side's later writes reach the other.
+Tmu::Snapshot Tmu::save() {
+  std::lock_guard lock(mutex_);
+  Snapshot s;
+  for (Slot& slot : slots_) {
+    s.slots.push_back(slot);
+    s.slots.back().pending_start = shared(slot.pending_start);
+    s.slots.back().published = shared(slot.published);
+  }
+  s.generation = generation_;
+  for (const std::atomic<bool>& stop : stop_) s.stop.push_back(stop.load());
+  return s;
+}
+
+void Tmu::restore(Snapshot& s) {
+  std::lock_guard lock(mutex_);
+  for (size_t k = 0; k < slots_.size(); ++k) {
+    slots_[k] = s.slots[k];
+    slots_[k].pending_start = shared(s.slots[k].pending_start);
+    slots_[k].published = shared(s.slots[k].published);
+    stop_[k] = s.stop[k];
+  }
+  generation_ = s.generation;
+}
+
 const Tmu::Slot& Tmu::slot(int k) const { return slots_[static_cast<size_t>(k)]; }
 Tmu::Slot& Tmu::slot(int k) { return slots_[static_cast<size_t>(k)]; }
 

@@ -112,6 +112,16 @@ class Tmu {
   // Polled by every auxiliary instruction, hence lock-free.
   std::vector<std::atomic<bool>> stop_;
   std::atomic<bool> shutdown_{false};
+
+ public:
+  // The round state of every kernel, for a debugger's checkpoints (single-threaded use only).
+  struct Snapshot {
+    std::vector<Slot> slots;
+    uint64_t generation = 0;
+    std::vector<bool> stop;
+  };
+  Snapshot save();
+  void restore(Snapshot& snapshot);
 };
 
 }  // namespace vepro::periph

@@ -51,6 +51,28 @@ void Kernel::begin_round(periph::RegisterFile snapshot, size_t block_entry) {
   in_round_ = true;
 }
 
+namespace {
+std::optional<periph::RegisterFile> shared(std::optional<periph::RegisterFile>& file) {
+  return file ? std::optional<periph::RegisterFile>(file->share()) : std::nullopt;
+}
+}  // namespace
+
+Kernel::Snapshot Kernel::save() {
+  return Snapshot{shared(own_), shared(master_), pc_, stack_, steps_, in_round_, fault_, relayed_from_};
+}
+
+void Kernel::restore(Snapshot& s) {
+  own_ = shared(s.own);
+  master_ = shared(s.master);
+  if (id_ != 0) regs_ = own_ ? &*own_ : nullptr;
+  pc_ = s.pc;
+  stack_ = s.stack;
+  steps_ = s.steps;
+  in_round_ = s.in_round;
+  fault_ = s.fault;
+  relayed_from_ = s.relayed_from;
+}
+
 void Kernel::fail(FaultKind kind, const std::string& what) const { throw FaultError(kind, what); }
 
 StepStatus Kernel::run(uint64_t budget) {

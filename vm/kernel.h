@@ -68,6 +68,20 @@ class Kernel {
   // Executes up to `budget` instructions.
   StepStatus run(uint64_t budget);
 
+  // Everything a kernel owns, for a debugger's checkpoints (kernel 0's registers are the MMU's). Curves are
+  // shared with the live kernel and copied on the next write of either side.
+  struct Snapshot {
+    std::optional<periph::RegisterFile> own, master;
+    size_t pc = 0;
+    std::vector<size_t> stack;
+    uint64_t steps = 0;
+    bool in_round = false;
+    std::optional<Fault> fault;
+    std::optional<int> relayed_from;
+  };
+  Snapshot save();
+  void restore(Snapshot& snapshot);
+
  private:
   enum class Flow { kNext, kJumped, kBlock, kHalt, kEndRound };
 

@@ -90,6 +90,22 @@ StepStatus Machine::step(int k) {
 
 void Machine::finish_output() { dcu_.finish(mmu_.shared().position(static_cast<int>(program_.config.dim))); }
 
+Machine::Snapshot Machine::save() {
+  Snapshot s;
+  for (auto& k : kernels_) s.kernels.push_back(k->save());
+  s.shared = mmu_.shared().share();
+  s.tmu = tmu_.save();
+  s.dcu = dcu_.save();
+  return s;
+}
+
+void Machine::restore(Snapshot& s) {
+  for (size_t k = 0; k < kernels_.size(); ++k) kernels_[k]->restore(s.kernels[k]);
+  mmu_.shared() = s.shared.share();  // in place: kernel 0 points at it
+  tmu_.restore(s.tmu);
+  dcu_.restore(s.dcu);
+}
+
 RunResult Machine::run() {
   if (started_) throw std::logic_error("Machine::run called twice");
   started_ = true;

@@ -57,6 +57,17 @@ class Machine {
   // Flushes the DCU once stepping is over (run() does this itself).
   void finish_output();
 
+  // The whole state between two steps (kernels, shared registers, TMU, DCU; not the code, memory image or
+  // sink), for a debugger's checkpoints. Only for single-threaded stepping.
+  struct Snapshot {
+    std::vector<Kernel::Snapshot> kernels;
+    periph::RegisterFile shared{1};
+    periph::Tmu::Snapshot tmu;
+    periph::Dcu::Snapshot dcu;
+  };
+  Snapshot save();
+  void restore(Snapshot& snapshot);
+
   const Kernel& kernel(int k) const { return *kernels_[static_cast<size_t>(k)]; }
   int kernel_count() const { return static_cast<int>(kernels_.size()); }
   const Code& code() const { return code_; }

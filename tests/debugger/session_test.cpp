@@ -2,6 +2,7 @@
 // every kernel's state and the DCU output, traces equal to `vepro run --trace`, and the expression language.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <sstream>
 
 #include "debugger/expression.h"
@@ -77,6 +78,113 @@ TEST(Session, BackstepThenStepReturnsToTheSameState) {
     session.step(5);
     EXPECT_EQ(state_of(session), before) << "kernel " << k;
   }
+}
+
+SessionOptions checkpointed(std::chrono::nanoseconds interval, uint64_t instructions, size_t budget) {
+  SessionOptions o = options();
+  o.checkpoints.interval = interval;
+  o.checkpoints.instructions = instructions;
+  o.checkpoints.budget_bytes = budget;
+  return o;
+}
+
+// Commands in several kernels, the state after each; backsteps to each point must give that state again,
+// whether the replay starts from the beginning, from a checkpoint after every instruction, or from the few
+// a tiny memory budget leaves.
+TEST(Session, BackstepFromACheckpointEqualsAReplayFromTheStart) {
+  const std::chrono::hours never(1000);
+  for (SessionOptions o : {checkpointed(never, UINT64_MAX, SIZE_MAX), checkpointed(std::chrono::nanoseconds(0), 1, SIZE_MAX),
+                           checkpointed(std::chrono::nanoseconds(0), 1, 200'000), options()}) {
+    Session session(program("table5-5"), o);
+    std::vector<std::pair<uint64_t, State>> points;
+    auto mark = [&] { points.emplace_back(session.executed(), state_of(session)); };
+    mark();
+    for (int round = 0; round < 2; ++round)
+      for (int k : {0, 2, 4, 0, 1}) {
+        session.select_kernel(k);
+        session.step(7);
+        mark();
+      }
+    session.select_kernel(0);
+    EXPECT_GT(session.output().size(), 0u);
+    if (o.checkpoints.instructions == 1) EXPECT_GT(session.checkpoints().count(), 1u);
+    if (o.checkpoints.budget_bytes == 200'000) EXPECT_LE(session.checkpoints().bytes(), 200'000u);
+    // Kernel 0's instructions one at a time back to the start: every recorded point is passed on the way.
+    size_t next = points.size() - 1;
+    while (session.executed() > 0) {
+      while (next > 0 && points[next].first > session.executed()) --next;
+      if (points[next].first == session.executed()) EXPECT_EQ(state_of(session), points[next].second) << "at " << points[next].first;
+      session.backstep(1);
+    }
+    EXPECT_EQ(state_of(session), points.front().second);
+    // From a restored checkpoint the rest of the program is the one `vepro run` makes.
+    session.step(60);
+    session.backstep(10);
+    EXPECT_EQ(session.resume().reason, Stop::Reason::kEnded);
+    periph::MemorySink expected(3);
+    run_on_vm(program("table5-5"), expected);
+    EXPECT_EQ(session.output(), expected.stream);
+  }
+}
+
+// Kernel 0 waits in WAI while the auxiliary kernels run their round: one `step` of it runs them all, and one
+// backstep takes them all back.
+TEST(Session, StepThenBackstepIsAnIdentityWhileTheKernelWaits) {
+  Session session(program("table5-5"), options());
+  const vm::Code& code = session.machine().code();
+  size_t wai = 0;
+  while (code[wai].in.op != isa::Op::WAI_N) ++wai;
+  ASSERT_EQ(session.until(code.address(wai)).reason, Stop::Reason::kUntil);
+  session.select_kernel(0);
+  State before = state_of(session);
+  uint64_t executed = session.executed();
+  session.step(1);
+  EXPECT_GT(session.executed(), executed + 1) << "the auxiliary kernels ran while kernel 0 waited";
+  EXPECT_EQ(session.backstep(1), 1u);
+  EXPECT_EQ(session.executed(), executed);
+  EXPECT_EQ(state_of(session), before);
+  EXPECT_GT(session.last_undo().by_kernel[2], 0u) << "the message names the other kernels' undone instructions";
+}
+
+TEST(Session, BackstepOfAKernelThatNeverRanIsRefused) {
+  Session session(program("table5-5"), options());
+  session.step(3);
+  session.select_kernel(3);
+  uint64_t executed = session.executed();
+  EXPECT_THROW(session.backstep(1), std::invalid_argument);
+  EXPECT_EQ(session.executed(), executed) << "nothing undone";
+}
+
+// An auxiliary kernel's breakpoint, watch and fault select that kernel, as GDB's current thread follows a stop.
+TEST(Session, TheSelectedKernelFollowsTheStop) {
+  Session session(program("table5-5"), options());
+  const vm::Code& code = session.machine().code();
+  session.add_breakpoint(code.address(*code.block(2)), std::nullopt, "BGN 2");
+  Stop stop = session.resume();
+  ASSERT_EQ(stop.reason, Stop::Reason::kBreakpoint);
+  EXPECT_EQ(stop.kernel, 2);
+  EXPECT_EQ(session.kernel(), 2);
+  session.remove_all();
+  session.select_kernel(0);
+  session.add_watch(4, Expression::parse("R(0)", session.symbols()), "R(0)");
+  stop = session.resume();
+  ASSERT_EQ(stop.reason, Stop::Reason::kWatch);
+  EXPECT_EQ(session.kernel(), stop.kernel);
+
+  Session faulty(program("fault"), options());
+  ASSERT_EQ(faulty.resume().reason, Stop::Reason::kFault);
+  EXPECT_EQ(faulty.kernel(), 1);
+}
+
+// `until` a line of another kernel's block stops when that kernel gets there (it used to run to the end).
+TEST(Session, UntilIntoAnotherKernelsBlockStopsThere) {
+  Session session(program("table5-5"), options());
+  const vm::Code& code = session.machine().code();
+  Stop stop = session.until(code.address(*code.block(3) + 1));
+  ASSERT_EQ(stop.reason, Stop::Reason::kUntil);
+  EXPECT_EQ(stop.kernel, 3);
+  EXPECT_EQ(session.kernel(), 3);
+  EXPECT_EQ(session.stepper().upcoming(3), *code.block(3) + 1);
 }
 
 TEST(Session, BackstepPastTheStartIsAFreshSession) {
