@@ -6,6 +6,7 @@
 
 #include <atomic>
 #include <csignal>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -29,13 +30,23 @@ struct DebugOptions {
 std::atomic<bool> interrupted{false};
 extern "C" void on_interrupt(int) { interrupted = true; }
 
-// An empty line repeats the previous command (step, next), as in GDB; Ctrl-C stops a running command.
+// ~/.vepro_history ($HOME's), or none when HOME is not set.
+std::string history_file() {
+  const char* home = std::getenv("HOME");
+  return home && *home ? (std::filesystem::path(home) / ".vepro_history").string() : "";
+}
+
+// An empty line repeats the previous command (step, next), as in GDB; Ctrl-C stops a running command (a
+// backstep's replay too) or, at the prompt, cancels the line; Ctrl-D ends the session.
 void run_interactive(debugger::Debugger& debugger, debugger::Session& session) {
-  std::signal(SIGINT, on_interrupt);
+  struct sigaction action {};
+  action.sa_handler = on_interrupt;  // no SA_RESTART: the prompt's read returns, so the line is cancelled
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGINT, &action, nullptr);
   session.set_interrupt(&interrupted);
-  debugger::LineReader reader("(vdb) ", [&debugger](const std::string& line, size_t word_start) {
-    return debugger.completions(line, word_start);
-  });
+  debugger::LineReader reader(
+      "(vdb) ", [&debugger](const std::string& line, size_t word_start) { return debugger.completions(line, word_start); },
+      &interrupted, history_file());
   std::string previous;
   while (auto line = reader.read()) {
     std::string command = line->find_first_not_of(" \t") == std::string::npos ? previous : *line;

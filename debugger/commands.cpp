@@ -2,6 +2,7 @@
 #include "debugger/commands.h"
 
 #include <algorithm>
+#include <cctype>
 #include <sstream>
 #include <stdexcept>
 
@@ -35,12 +36,17 @@ uint64_t count_of(const std::vector<std::string>& args, size_t i, uint64_t fallb
   if (args.size() <= i) return fallback;
   size_t used = 0;
   uint64_t n = 0;
+  bool digits = !args[i].empty() && std::isdigit(static_cast<unsigned char>(args[i][0]));
   try {
     n = std::stoull(args[i], &used, 0);
+  } catch (const std::out_of_range&) {
+    if (digits) throw std::invalid_argument(std::string(what) + " " + args[i] + " is too large (at most " +
+                                            std::to_string(UINT64_MAX) + ")");
+    used = 0;
   } catch (const std::exception&) {
     used = 0;
   }
-  if (used == 0 || used != args[i].size() || args[i][0] == '-')
+  if (used == 0 || used != args[i].size() || !digits)
     throw std::invalid_argument(std::string(what) + " must be a non-negative number, not '" + args[i] + "'");
   return n;
 }
@@ -329,6 +335,10 @@ void Debugger::watch(const std::string& args, std::ostream& out) {
   if (curve && curve->kernel) kernel = *curve->kernel, curve->kernel.reset();
   if (kernel >= session_.machine().kernel_count())
     throw std::invalid_argument("kernel " + std::to_string(kernel) + " does not exist");
+  if (curve && curve->index >= static_cast<int>(session_.program().config.ncr))
+    throw std::invalid_argument("C(" + std::to_string(curve->index) + ") is beyond NCR " +
+                                std::to_string(session_.program().config.ncr) + ": the registers are C(0)..C(" +
+                                std::to_string(session_.program().config.ncr - 1) + ")");
   auto added = [&]() -> const Watch& {
     if (curve) return session_.add_watch(kernel, *curve, spec);
     Expression e = Expression::parse(spec, session_.symbols());
@@ -375,7 +385,7 @@ void Debugger::regs(const std::string& args, std::ostream& out) {
   bool json = take_json(a);
   bool all = !a.empty() && a[0] == "all";
   no_more(a, all ? 1 : 0);
-  out << (json ? regs_json(session_, session_.kernel()).dump(2) + "\n" : regs_text(session_, session_.kernel(), all));
+  out << (json ? regs_json(session_, session_.kernel(), all).dump(2) + "\n" : regs_text(session_, session_.kernel(), all));
 }
 
 void Debugger::curve(const std::string& args, std::ostream& out) {
@@ -422,7 +432,7 @@ void Debugger::print(const std::string& args, std::ostream& out) {
     return;
   }
   char hex[24];
-  std::snprintf(hex, sizeof hex, "0x%llx", static_cast<unsigned long long>(v < 0 ? static_cast<uint32_t>(v) : v));
+  std::snprintf(hex, sizeof hex, "0x%llx", static_cast<unsigned long long>(v < 0 && v >= INT32_MIN ? static_cast<uint32_t>(v) : static_cast<uint64_t>(v)));
   out << text << " = " << v << " (" << hex << ")\n";
 }
 

@@ -40,6 +40,13 @@ std::optional<int> flag_index(const std::string& name) {
 
 }  // namespace
 
+// Bounds that keep parsing and evaluation (both recursive) far from the end of the stack.
+constexpr int kMaxDepth = 256;      // nested parentheses, unary operators, @, Kk. and subscripts
+constexpr int kMaxNodes = 2'000;    // operators and operands in all (a chain of + is evaluated recursively)
+
+// Wrapping 64-bit arithmetic: the debugger shows what the bits hold rather than invoking undefined behaviour.
+int64_t wrap(uint64_t v) { return static_cast<int64_t>(v); }
+
 class Parser {
  public:
   Parser(const std::string& text, const Symbols& symbols) : text_(text), symbols_(symbols) {}
@@ -54,8 +61,17 @@ class Parser {
   // A curve name at the current position: C(i) or C(i.n); the caller has seen "C(".
   CurveName curve_name() {
     CurveName name;
-    name.index = static_cast<int>(number());
-    if (accept(".")) name.axis = static_cast<int>(number());
+    skip_space();
+    size_t start = pos_;
+    int64_t index = number();
+    if (index >= periph::kRegisterCount) {
+      pos_ = start;
+      fail("C(" + std::to_string(index) + ") is outside C(0)..C(" + std::to_string(periph::kRegisterCount - 1) + ")");
+    }
+    name.index = static_cast<int>(index);
+    int64_t axis = accept(".") ? number() : 0;
+    if (axis > periph::kMaxAxis) fail("axis " + std::to_string(axis) + " is outside 1..15");
+    name.axis = static_cast<int>(axis);
     expect(")");
     if (name.axis < 0 || name.axis > periph::kMaxAxis) fail("axis " + std::to_string(name.axis) + " is outside 1..15");
     return name;
@@ -76,6 +92,19 @@ class Parser {
   }
 
  private:
+  // One level of nesting for as long as it lives.
+  struct Nested {
+    explicit Nested(Parser& p) : parser(p) {
+      if (++parser.depth_ > kMaxDepth)
+        parser.fail("the expression nests deeper than " + std::to_string(kMaxDepth) + " levels");
+    }
+    ~Nested() { --parser.depth_; }
+    Parser& parser;
+  };
+  void node() {
+    if (++nodes_ > kMaxNodes) fail("the expression has more than " + std::to_string(kMaxNodes) + " operators and operands");
+  }
+
   void skip_space() {
     while (pos_ < text_.size() && std::isspace(static_cast<unsigned char>(text_[pos_]))) ++pos_;
   }
@@ -94,6 +123,7 @@ class Parser {
           break;
         }
       if (!matched) return left;
+      node();
       Eval right = (this->*next)();
       left = [left, right, op = *matched, combine](const EvalContext& c) { return combine(op, left, right, c); };
     }
@@ -121,22 +151,26 @@ class Parser {
   Eval additive() {
     return binary(&Parser::multiplicative, {"+", "-"},
                   [](std::string_view op, const Eval& a, const Eval& b, const EvalContext& c) -> int64_t {
-                    return op == "+" ? a(c) + b(c) : a(c) - b(c);
+                    uint64_t x = static_cast<uint64_t>(a(c)), y = static_cast<uint64_t>(b(c));
+                    return wrap(op == "+" ? x + y : x - y);
                   });
   }
   Eval multiplicative() {
     return binary(&Parser::unary, {"*", "/", "%"},
                   [](std::string_view op, const Eval& a, const Eval& b, const EvalContext& c) -> int64_t {
                     int64_t x = a(c), y = b(c);
-                    if (op == "*") return x * y;
+                    if (op == "*") return wrap(static_cast<uint64_t>(x) * static_cast<uint64_t>(y));
                     if (y == 0) throw std::invalid_argument("division by zero");
+                    if (y == -1) return op == "/" ? wrap(0 - static_cast<uint64_t>(x)) : 0;  // INT64_MIN / -1
                     return op == "/" ? x / y : x % y;
                   });
   }
   Eval unary() {
+    Nested nested(*this);
+    node();
     if (accept("-")) {
       Eval e = unary();
-      return [e](const EvalContext& c) { return -e(c); };
+      return [e](const EvalContext& c) { return wrap(0 - static_cast<uint64_t>(e(c))); };
     }
     if (accept("!")) {
       Eval e = unary();
@@ -151,20 +185,23 @@ class Parser {
     int base = 10;
     if (text_.compare(pos_, 2, "0x") == 0 || text_.compare(pos_, 2, "0X") == 0) base = 16, pos_ += 2;
     size_t digits = pos_;
-    int64_t value = 0;
+    uint64_t value = 0;
     while (pos_ < text_.size()) {
       char ch = static_cast<char>(std::tolower(static_cast<unsigned char>(text_[pos_])));
       int d = std::isdigit(static_cast<unsigned char>(ch)) ? ch - '0' : (ch >= 'a' && ch <= 'f') ? ch - 'a' + 10 : 99;
       if (d >= base) break;
-      value = value * base + d;
-      if (value > (int64_t{1} << 40)) fail("number too large");
+      if (value > (UINT64_MAX - static_cast<uint64_t>(d)) / static_cast<uint64_t>(base)) {
+        pos_ = start;
+        fail("number too large: more than 64 bits");
+      }
+      value = value * static_cast<uint64_t>(base) + static_cast<uint64_t>(d);
       ++pos_;
     }
     if (pos_ == digits) {
       pos_ = start;
       fail("expected a number");
     }
-    return value;
+    return wrap(value);  // above INT64_MAX: the two's complement value of the 64 bits
   }
 
   std::string identifier() {
@@ -208,6 +245,7 @@ class Parser {
   }
 
   Eval primary() {
+    Nested nested(*this);
     skip_space();
     if (pos_ == text_.size()) fail("expected an operand");
     if (accept("(")) {
@@ -259,8 +297,8 @@ class Parser {
         return pc < c.machine.code().size() ? c.machine.code().address(pc) : 0;
       };
     if (name.size() > 1 && name[0] == 'b' && name.find_first_not_of("01", 1) == std::string::npos) {
-      if (name.size() > 33) fail("binary number longer than 32 bits");
-      int64_t v = std::stoll(name.substr(1), nullptr, 2);
+      if (name.size() > 65) fail("number too large: more than 64 bits");
+      int64_t v = wrap(std::stoull(name.substr(1), nullptr, 2));
       return [v](const EvalContext&) { return v; };
     }
     if (auto f = flag_index(name)) {
@@ -274,6 +312,8 @@ class Parser {
   const std::string& text_;
   const Symbols& symbols_;
   size_t pos_ = 0;
+  int depth_ = 0;
+  int nodes_ = 0;
 };
 
 Expression Expression::parse(const std::string& text, const Symbols& symbols) { return Parser(text, symbols).parse(); }

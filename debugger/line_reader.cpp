@@ -2,6 +2,7 @@
 #include "debugger/line_reader.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <memory>
@@ -32,15 +33,37 @@ char** complete(const char* text, int start, int end) {
 
 }  // namespace
 
+LineReader::LineReader(std::string prompt, Completer completer, std::atomic<bool>* interrupt, std::string history_file)
+    : prompt_(std::move(prompt)), completer_(std::move(completer)), interrupt_(interrupt),
+      history_file_(std::move(history_file)) {
+  using_history();
+  stifle_history(1000);  // the file stays small
+  if (!history_file_.empty()) read_history(history_file_.c_str());  // none yet is fine
+}
+
 std::optional<std::string> LineReader::read() {
   active_completer = completer_ ? &completer_ : nullptr;
   rl_attempted_completion_function = completer_ ? complete : nullptr;
-  std::unique_ptr<char, decltype(&std::free)> line(readline(prompt_.c_str()), &std::free);
-  active_completer = nullptr;
-  if (!line) return std::nullopt;
-  std::string text(line.get());
-  if (text.find_first_not_of(" \t") != std::string::npos) add_history(line.get());
-  return text;
+  for (;;) {
+    std::unique_ptr<char, decltype(&std::free)> line(readline(prompt_.c_str()), &std::free);
+    if (!line && interrupt_ && interrupt_->exchange(false)) {  // Ctrl-C: readline gave up the line, not the input
+      std::fputs("^C\n", stdout);
+      std::fflush(stdout);
+      continue;
+    }
+    active_completer = nullptr;
+    if (!line) {
+      std::fputs("\n", stdout);
+      std::fflush(stdout);
+      return std::nullopt;
+    }
+    std::string text(line.get());
+    if (text.find_first_not_of(" \t") != std::string::npos) {
+      add_history(line.get());
+      if (!history_file_.empty()) write_history(history_file_.c_str());
+    }
+    return text;
+  }
 }
 
 }  // namespace vepro::debugger

@@ -145,13 +145,13 @@ std::string kernels_text(Session& session) {
   return out;
 }
 
-nlohmann::json regs_json(Session& session, int kernel) {
+nlohmann::json regs_json(Session& session, int kernel, bool all) {
   const periph::RegisterFile& regs = registers_of(session.machine(), kernel);
   const std::vector<int32_t>& previous = session.previous_registers(kernel);
   const int dim = static_cast<int>(session.program().config.dim);
   nlohmann::json r = nlohmann::json::array();
-  for (int i = 0; i < periph::kStatusRegister; ++i) {  // the registers regs_text shows without `all`
-    if (i > dim && regs.r(i) == 0 && previous[static_cast<size_t>(i)] == 0 && session.symbols().register_name(i).empty())
+  for (int i = 0; i < periph::kStatusRegister; ++i) {  // the registers regs_text shows
+    if (!all && i > dim && regs.r(i) == 0 && previous[static_cast<size_t>(i)] == 0 && session.symbols().register_name(i).empty())
       continue;
     r.push_back({{"index", i}, {"name", session.symbols().register_name(i)}, {"value", regs.r(i)},
                  {"changed", regs.r(i) != previous[static_cast<size_t>(i)]}});

@@ -18,7 +18,7 @@ nlohmann::json kernels_json(Session& session);
 // R registers (DEF names, changed since the previous stop marked '*'), S by flag, P decoded, curve registers.
 // Without `all` only R(0)..R(DIM), named, non-zero and changed registers are listed.
 std::string regs_text(Session& session, int kernel, bool all);
-nlohmann::json regs_json(Session& session, int kernel);
+nlohmann::json regs_json(Session& session, int kernel, bool all = false);
 
 // Axes, length, pieces, first and last points, bounding box; `plot` adds a character plot of the first two axes.
 std::string curve_text(Session& session, int kernel, const CurveName& name, bool plot);

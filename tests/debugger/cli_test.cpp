@@ -90,10 +90,13 @@ TEST(RunCli, TraceIsTheDebuggersAndTheStreamIsUnchanged) {
 // A terminal with `vepro debug` in it: type keys, read what the screen shows.
 class Terminal {
  public:
-  explicit Terminal(const std::string& vbin) {
+  // HOME is a folder of the test's own, so the history file (~/.vepro_history) starts as `home` holds it.
+  explicit Terminal(const std::string& vbin, const std::string& home = kWork + "home") {
+    std::filesystem::create_directories(home);
     pid_ = forkpty(&fd_, nullptr, nullptr, nullptr);
     if (pid_ == 0) {
       setenv("TERM", "xterm", 1);
+      setenv("HOME", home.c_str(), 1);
       execl(VEPRO, "vepro", "debug", vbin.c_str(), "--source-dir", kPrograms.c_str(), static_cast<char*>(nullptr));
       _exit(127);
     }
@@ -109,8 +112,8 @@ class Terminal {
   void type(const std::string& keys) { ASSERT_EQ(write(fd_, keys.data(), keys.size()), static_cast<ssize_t>(keys.size())); }
   // Reads until `text` has appeared on the screen since the last call; false if the program stops first. The
   // generous limit only keeps a broken build from hanging the suite.
-  bool wait_for(const std::string& text) {
-    auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  bool wait_for(const std::string& text, int seconds = 120) {
+    auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(seconds);
     while (screen_.find(text, seen_) == std::string::npos) {
       if (std::chrono::steady_clock::now() > give_up) return false;
       pollfd p{fd_, POLLIN, 0};
@@ -140,6 +143,7 @@ class Terminal {
 };
 
 TEST(DebugCli, APersonTypesASessionAtATerminal) {
+  std::filesystem::remove(kWork + "home/.vepro_history");
   Terminal t(thesis_vbin());
   ASSERT_TRUE(t.started());
   ASSERT_TRUE(t.wait_for("(vdb) ")) << t.screen();
@@ -172,6 +176,72 @@ TEST(DebugCli, APersonTypesASessionAtATerminal) {
   ASSERT_TRUE(t.wait_for("C(0) of kernel 2: empty")) << t.screen();
   t.type("regs\r");
   ASSERT_TRUE(t.wait_for("LI=1 OE=1")) << t.screen();
+  t.type("quit\r");
+  EXPECT_EQ(t.exit_status(), 0) << t.screen();
+}
+
+// Ctrl-C at the prompt cancels the line typed so far and the session goes on; Ctrl-D ends it with a newline.
+TEST(DebugCli, CtrlCCancelsTheLineAndCtrlDQuits) {
+  Terminal t(thesis_vbin());
+  ASSERT_TRUE(t.wait_for("(vdb) ")) << t.screen();
+  t.type("wher\x03");
+  ASSERT_TRUE(t.wait_for("^C\r\n(vdb) ")) << t.screen();
+  t.type("where\r");  // not "wherwhere": the cancelled text is gone
+  ASSERT_TRUE(t.wait_for("kernel 0 at ")) << t.screen();
+  ASSERT_TRUE(t.wait_for("(vdb) ")) << t.screen();
+  t.type("\x03");  // on an empty line too
+  ASSERT_TRUE(t.wait_for("^C\r\n(vdb) ")) << t.screen();
+  t.type("print 6*7\r");
+  ASSERT_TRUE(t.wait_for("6*7 = 42")) << t.screen();
+  ASSERT_TRUE(t.wait_for("(vdb) ")) << t.screen();
+  t.type("\x04");
+  ASSERT_TRUE(t.wait_for("\n")) << t.screen();
+  int status = t.exit_status();
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << t.screen();
+}
+
+// Ctrl-C stops a `continue` of an endless loop; the session goes on.
+TEST(DebugCli, CtrlCInterruptsARunningCommand) {
+  std::filesystem::create_directories(kWork);
+  auto r = assembler::assemble("        ORG 0x100\nSpin:   JMP Spin\n        END\n", "spin.vasm", {});
+  ASSERT_TRUE(r.ok());
+  const std::string path = kWork + "spin.vbin";
+  std::vector<std::byte> bytes = object::write(*r.program);
+  std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  Terminal t(path);
+  ASSERT_TRUE(t.wait_for("(vdb) ")) << t.screen();
+  t.type("continue\r");
+  ASSERT_TRUE(t.wait_for("continue\r\n")) << t.screen();
+  // A Ctrl-C that comes before the command starts is the prompt's: send it until one meets the running loop.
+  bool stopped = false;
+  for (int tries = 0; tries < 60 && !stopped; ++tries) {
+    t.type("\x03");
+    stopped = t.wait_for("interrupted", 2);
+  }
+  ASSERT_TRUE(stopped) << t.screen();
+  t.type("where\r");
+  ASSERT_TRUE(t.wait_for("<Spin>")) << t.screen();
+  t.type("quit\r");
+  EXPECT_EQ(t.exit_status(), 0) << t.screen();
+}
+
+// The history is kept in $HOME/.vepro_history: the next session recalls the last one's commands.
+TEST(DebugCli, HistoryIsKeptBetweenSessions) {
+  const std::string home = kWork + "history-home";
+  std::filesystem::remove_all(home);
+  {
+    Terminal t(thesis_vbin(), home);
+    ASSERT_TRUE(t.wait_for("(vdb) ")) << t.screen();
+    t.type("print 6*7\r");
+    ASSERT_TRUE(t.wait_for("6*7 = 42")) << t.screen();
+    t.type("quit\r");
+    EXPECT_EQ(t.exit_status(), 0) << t.screen();
+  }
+  EXPECT_NE(read_text(home + "/.vepro_history").find("6*7"), std::string::npos);  // libedit writes a space as \\040
+  Terminal t(thesis_vbin(), home);
+  ASSERT_TRUE(t.wait_for("(vdb) ")) << t.screen();
+  t.type("\x1b[A\x1b[A\r");  // quit, then print 6*7
+  ASSERT_TRUE(t.wait_for("6*7 = 42")) << t.screen();
   t.type("quit\r");
   EXPECT_EQ(t.exit_status(), 0) << t.screen();
 }

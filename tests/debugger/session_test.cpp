@@ -285,6 +285,49 @@ TEST(Expression, MistakesAreExplained) {
   EXPECT_EQ(error("K20.n"), "kernel 20 does not exist: the machine has kernels 0..15");
   EXPECT_EQ(error("foo"), "column 1: no symbol, register or flag 'foo'") << "no far-fetched suggestion";
   EXPECT_EQ(error("R(1023 + 1)"), "R(1024) is outside R(0)..R(1023)");
+  EXPECT_EQ(error("C(99999999999)[0]"), "column 3: C(99999999999) is outside C(0)..C(1023)");
+  EXPECT_EQ(error("18446744073709551616"), "column 1: number too large: more than 64 bits");
+}
+
+TEST(Expression, SixtyFourBitLiteralsAndWrappingArithmetic) {
+  Session session(program("calls"), options());
+  EXPECT_EQ(eval("0x7fffffffffffffff", session), INT64_MAX);
+  EXPECT_EQ(eval("9223372036854775807", session), INT64_MAX);
+  EXPECT_EQ(eval("0xffffffffffffffff", session), -1) << "the 64 bits as two's complement";
+  EXPECT_EQ(eval("b" + std::string(64, '1'), session), -1);
+  EXPECT_EQ(eval("0x7fffffffffffffff + 1", session), INT64_MIN);
+  EXPECT_EQ(eval("(0 - 0x7fffffffffffffff - 1) / -1", session), INT64_MIN);
+  EXPECT_EQ(eval("-(0 - 0x7fffffffffffffff - 1)", session), INT64_MIN);
+}
+
+// Deep nesting used to overflow the stack (SIGSEGV); now it is refused at a depth no program needs.
+TEST(Expression, DeepNestingIsRefusedNotACrash) {
+  Session session(program("calls"), options());
+  auto error = [&](const std::string& text) {
+    try {
+      eval(text, session);
+    } catch (const std::exception& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string too_deep = "the expression nests deeper than 256 levels";
+  EXPECT_NE(error(std::string(3800, '(') + "1" + std::string(3800, ')')).find(too_deep), std::string::npos);
+  for (char op : {'-', '!', '@'})
+    EXPECT_NE(error(std::string(100000, op) + "1").find(too_deep), std::string::npos) << op;
+  std::string chain = "1";
+  for (int i = 0; i < 100000; ++i) chain += "+1";
+  EXPECT_NE(error(chain).find("more than 2000 operators and operands"), std::string::npos);
+  EXPECT_EQ(eval(std::string(100, '(') + "7" + std::string(100, ')'), session), 7) << "ordinary nesting still works";
+  EXPECT_EQ(eval(std::string(60, '-') + "7", session), 7);
+  // The commands that parse expressions report it as an error line.
+  Debugger debugger(session);
+  for (const std::string& command : {"print ", "watch ", "break if ", "break Loop if "}) {
+    std::ostringstream out;
+    debugger.execute(command + std::string(100000, '!') + "1", out);
+    EXPECT_NE(out.str().find("error: "), std::string::npos) << command << out.str();
+    EXPECT_NE(out.str().find(too_deep), std::string::npos) << command << out.str();
+  }
 }
 
 }  // namespace
