@@ -91,6 +91,14 @@ const std::vector<Debugger::Command>& Debugger::table() {
       {"out", "o", "[N] [--json]", "the last N setpoints (default 5) sent to the DCU", &Debugger::output},
       {"trace", "", "on FILE | off", "write one line per executed instruction with what it changed", &Debugger::trace},
       {"where", "", "", "the selected kernel's next instruction", &Debugger::where},
+      {"display", "", "[EXPR]", "print EXPR (in the selected kernel) after every stop; no argument prints them all",
+       &Debugger::display},
+      {"undisplay", "", "ID|all", "stop displaying an expression", &Debugger::undisplay},
+      {"x", "", "/N[dxb] ADDR", "N words (default 1) of memory or code from ADDR: d decimal, x hex (default), b bytes",
+       &Debugger::examine},
+      {"source", "", "FILE", "run the commands of FILE, echoed as in a script", &Debugger::source},
+      {"save", "", "breakpoints FILE", "write the breakpoints, watches and displays as commands that `source` reads",
+       &Debugger::save},
       {"quit", "q", "", "leave the debugger", &Debugger::quit},
   };
   return commands;
@@ -134,6 +142,7 @@ bool Debugger::execute(const std::string& line, std::ostream& out) {
   if (text.empty() || text[0] == '#') return true;
   size_t split = text.find_first_of(" \t");
   std::string name = text.substr(0, split), args = split == std::string::npos ? "" : trimmed(text.substr(split));
+  if (name.starts_with("x/")) args = name.substr(1) + " " + args, name = "x";  // GDB's x/4x ADDR
   auto it = std::find_if(table().begin(), table().end(), [&](const Command& c) { return c.name == name || c.alias == name; });
   if (it == table().end()) {
     out << "error: unknown command '" << name << "' (help lists them)\n";
@@ -150,6 +159,11 @@ bool Debugger::execute(const std::string& line, std::ostream& out) {
 }
 
 void Debugger::report(const Stop& stop, std::ostream& out) {
+  print_stop(stop, out);
+  show_displays(out);
+}
+
+void Debugger::print_stop(const Stop& stop, std::ostream& out) {
   for (const std::string& note : stop.notes) out << note << '\n';
   switch (stop.reason) {
     case Stop::Reason::kEnded: {
@@ -203,7 +217,7 @@ void Debugger::help(const std::string& args, std::ostream& out) {
   for (const Command& c : table()) {
     if (!a.empty() && a[0] != c.name && a[0] != c.alias) continue;
     std::string head = std::string(c.name) + (c.alias.empty() ? "" : "|" + std::string(c.alias)) +
-                       (c.arguments.empty() ? "" : " " + std::string(c.arguments));
+                       (c.arguments.empty() ? "" : (c.arguments[0] == '/' ? "" : " ") + std::string(c.arguments));
     out << "  " << head << std::string(head.size() < 44 ? 44 - head.size() : 1, ' ') << c.help << '\n';
     if (!a.empty()) return;
   }
@@ -249,12 +263,14 @@ void Debugger::backstep(const std::string& args, std::ostream& out) {
   else if (u.at_start) out << " (back at the start)";
   out << "; " << session_.executed() << " executed in all, " << session_.output().size() << " setpoints\n";
   out << location_text(session_, session_.kernel());
+  show_displays(out);
 }
 
 void Debugger::restart(const std::string& args, std::ostream& out) {
   no_more(words(args), 0);
   session_.restart();
   out << "restarted\n" << location_text(session_, session_.kernel());
+  show_displays(out);
 }
 
 void Debugger::brk(const std::string& args, std::ostream& out) {
@@ -441,7 +457,8 @@ void Debugger::output(const std::string& args, std::ostream& out) {
   bool json = take_json(a);
   no_more(a, 1);
   size_t n = count_of(a, 0, 5, "the count");
-  out << (json ? out_json(session_, n).dump(2) + "\n" : out_text(session_, n));
+  if (json) write_out_json(session_, n, out);
+  else out << out_text(session_, n);
 }
 
 void Debugger::trace(const std::string& args, std::ostream& out) {

@@ -60,14 +60,32 @@ class Debugger {
   void trace(const std::string& args, std::ostream& out);
   void where(const std::string& args, std::ostream& out);
   void quit(const std::string& args, std::ostream& out);
+  // commands_state.cpp
+  void display(const std::string& args, std::ostream& out);
+  void undisplay(const std::string& args, std::ostream& out);
+  void examine(const std::string& args, std::ostream& out);
+  void source(const std::string& args, std::ostream& out);
+  void save(const std::string& args, std::ostream& out);
+  void show_displays(std::ostream& out);
+  struct Display;
+  void show_display(const Display& display, std::ostream& out);
 
   static const std::vector<Command>& table();
   size_t errors_ = 0;
-  void report(const Stop& stop, std::ostream& out);
+  void report(const Stop& stop, std::ostream& out);  // the stop, then the displays
+  void print_stop(const Stop& stop, std::ostream& out);
   uint32_t location(const std::string& spec) const;
 
   Session& session_;
   bool quitting_ = false;
+  struct Display {
+    int id = 0;
+    std::string text;
+    Expression expression;
+  };
+  std::vector<Display> displays_;  // printed after every stop, in the selected kernel
+  int next_display_ = 1;
+  int sourcing_ = 0;               // nested `source` files
 };
 
 }  // namespace vepro::debugger

@@ -235,7 +235,7 @@ void Session::replay(size_t keep) {
   }
   for (size_t i = from; i < keep; ++i) {
     if (interrupt_ && interrupt_->exchange(false)) {  // the session stays where the replay got to
-      for (size_t j = i; j < keep; ++j) --undo_.by_kernel[static_cast<size_t>(kernel_of(history_[j]))];
+      for (size_t j = i; j < keep; ++j) ++undo_.by_kernel[static_cast<size_t>(kernel_of(history_[j]))];
       undo_.interrupted = true;
       keep = i;
       break;

@@ -86,11 +86,32 @@ std::string plot(const periph::Curve& c, const std::vector<int>& axes) {
 
 }  // namespace
 
+namespace {
+
+// The instruction a kernel faulted at, when it did.
+std::optional<size_t> fault_index(Session& session, int kernel) {
+  const auto& fault = session.machine().kernel(kernel).fault();
+  return fault ? session.machine().code().index_of(fault->pc) : std::nullopt;
+}
+
+}  // namespace
+
 std::string location_text(Session& session, int kernel) {
   std::optional<size_t> pc = session.stepper().upcoming(kernel);
   std::string head = "kernel " + std::to_string(kernel);
-  if (!pc) return head + ": " + std::string(state_name(session.stepper().state(kernel))) + ", no instruction to run\n";
   const vm::Code& code = session.machine().code();
+  if (!pc) {
+    std::optional<size_t> faulted = fault_index(session, kernel);
+    if (!faulted) return head + ": " + std::string(state_name(session.stepper().state(kernel))) + ", no instruction to run\n";
+    uint32_t address = code.address(*faulted);
+    head += " faulted at " + hex(address);
+    if (std::string label = session.symbols().label_of(address); !label.empty()) head += " <" + label + ">";
+    if (std::string where = session.symbols().where(address); !where.empty()) head += " " + where;
+    std::string out = head + ": " + code.text(*faulted) + ": " + session.machine().kernel(kernel).fault()->what + "\n";
+    if (const object::LineEntry* e = session.symbols().line_of(address))
+      if (auto text = session.symbols().source_text(*e)) out += "  " + std::to_string(e->line) + " | " + trimmed(*text) + "\n";
+    return out;
+  }
   if (*pc >= code.size()) return head + " ran past the end of the code\n";
   uint32_t address = code.address(*pc);
   head += " at " + hex(address);
@@ -112,7 +133,9 @@ nlohmann::json kernels_json(Session& session) {
                      {"instructions", kernel.steps()},
                      {"call_depth", kernel.call_stack().size()},
                      {"selected", k == session.kernel()}};
-    if (auto pc = session.stepper().upcoming(k); pc && *pc < session.machine().code().size()) {
+    std::optional<size_t> pc = session.stepper().upcoming(k);
+    if (!pc) pc = fault_index(session, k);  // a faulted kernel: the instruction that faulted
+    if (pc && *pc < session.machine().code().size()) {
       uint32_t address = session.machine().code().address(*pc);
       j["pc"] = address;
       j["label"] = session.symbols().label_of(address);
@@ -276,7 +299,8 @@ std::string mem_text(Session& session, uint32_t address, uint32_t count) {
 std::string disasm_text(Session& session, int kernel, size_t before, size_t after) {
   const vm::Code& code = session.machine().code();
   std::optional<size_t> pc = session.stepper().upcoming(kernel);
-  size_t centre = std::min(pc.value_or(session.machine().kernel(kernel).pc()), code.size() - 1);
+  std::optional<size_t> faulted = fault_index(session, kernel);
+  size_t centre = std::min(pc.value_or(faulted.value_or(session.machine().kernel(kernel).pc())), code.size() - 1);
   size_t first = centre > before ? centre - before : 0, last = std::min(code.size(), centre + after);
   std::string out;
   for (size_t i = first; i < last; ++i) {
@@ -288,7 +312,7 @@ std::string disasm_text(Session& session, int kernel, size_t before, size_t afte
       if (s.kind == object::SymbolKind::label && s.value == address) label += s.name + ":";
     for (int k = 1; k < session.machine().kernel_count(); ++k)
       if (code.block(k) == i) label += "BGN " + std::to_string(k);
-    std::string line = std::string(pc && i == *pc ? "=>" : "  ") + (breakpoint ? "B " : "  ") + hex(address) + " " +
+    std::string line = std::string(pc && i == *pc ? "=>" : faulted && i == *faulted ? "F>" : "  ") + (breakpoint ? "B " : "  ") + hex(address) + " " +
                        padded(label, 8) + " " + padded(code.text(i), 26);
     if (const object::LineEntry* e = session.symbols().line_of(address)) {
       line += " ; " + session.symbols().where(address);
@@ -299,25 +323,49 @@ std::string disasm_text(Session& session, int kernel, size_t before, size_t afte
   return out;
 }
 
+namespace {
+
+nlohmann::json row_json(const periph::SetpointBlock& s, size_t i) {
+  auto row = s.row(i);
+  nlohmann::json j{{"index", i}, {"axes", std::vector<int32_t>(row.begin(), row.end())}, {"plc", s.plc[i]},
+                   {"rapid", s.rapid(i)}};
+  if (s.flags[i] & periph::kEvent) j["event"] = s.event[i];
+  return j;
+}
+
+}  // namespace
+
 nlohmann::json out_json(Session& session, size_t count) {
   const periph::SetpointBlock& s = session.output();
   nlohmann::json rows = nlohmann::json::array();
-  for (size_t i = s.size() > count ? s.size() - count : 0; i < s.size(); ++i) {
-    auto row = s.row(i);
-    rows.push_back({{"index", i}, {"axes", std::vector<int32_t>(row.begin(), row.end())}, {"plc", s.plc[i]},
-                    {"rapid", s.rapid(i)}});
-    if (s.flags[i] & periph::kEvent) rows.back()["event"] = s.event[i];
-  }
+  for (size_t i = s.size() > count ? s.size() - count : 0; i < s.size(); ++i) rows.push_back(row_json(s, i));
   return {{"setpoints", s.size()}, {"rows", rows}};
+}
+
+// The text of out_json(...).dump(2), one row at a time: a million rows as one document took 1.3 GB.
+void write_out_json(Session& session, size_t count, std::ostream& out) {
+  const periph::SetpointBlock& s = session.output();
+  out << "{\n  \"rows\": [";
+  size_t first = s.size() > count ? s.size() - count : 0;
+  for (size_t i = first; i < s.size(); ++i) {
+    std::string row = row_json(s, i).dump(2);
+    out << (i == first ? "\n    " : ",\n    ");
+    for (char c : row) {
+      out << c;
+      if (c == '\n') out << "    ";  // two levels deeper, as inside the document
+    }
+  }
+  out << (first < s.size() ? "\n  ]" : "]") << ",\n  \"setpoints\": " << s.size() << "\n}\n";
 }
 
 std::string out_text(Session& session, size_t count) {
   const periph::SetpointBlock& s = session.output();
-  nlohmann::json j = out_json(session, count);
   std::string out = std::to_string(s.size()) + " setpoints sent to the DCU";
   if (s.size() == 0) return out + "\n";
-  out += "; the last " + std::to_string(j["rows"].size()) + ":\n";
-  for (const nlohmann::json& r : j["rows"]) {
+  size_t first = s.size() > count ? s.size() - count : 0;
+  out += "; the last " + std::to_string(s.size() - first) + ":\n";
+  for (size_t i = first; i < s.size(); ++i) {
+    const nlohmann::json r = row_json(s, i);
     std::string line = padded("  #" + std::to_string(r["index"].get<size_t>()), 10);
     const auto axes = r["axes"].get<std::vector<int32_t>>();
     for (size_t a = 0; a < axes.size(); ++a)

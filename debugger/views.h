@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <nlohmann/json.hpp>
+#include <ostream>
 #include <string>
 
 #include "debugger/session.h"
@@ -34,5 +35,7 @@ std::string disasm_text(Session& session, int kernel, size_t before, size_t afte
 // The last `count` setpoints sent to the DCU's sink.
 std::string out_text(Session& session, size_t count);
 nlohmann::json out_json(Session& session, size_t count);
+// The same document as out_json(...).dump(2) followed by a newline, written row by row (bounded memory).
+void write_out_json(Session& session, size_t count, std::ostream& out);
 
 }  // namespace vepro::debugger

@@ -2,11 +2,13 @@
 // every kernel's state and the DCU output, traces equal to `vepro run --trace`, and the expression language.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <chrono>
 #include <sstream>
 
 #include "debugger/expression.h"
 #include "debugger/tracer.h"
+#include "debugger/views.h"
 #include "programs.h"
 #include "vm/machine.h"
 
@@ -187,6 +189,24 @@ TEST(Session, UntilIntoAnotherKernelsBlockStopsThere) {
   EXPECT_EQ(session.stepper().upcoming(3), *code.block(3) + 1);
 }
 
+// Ctrl-C during a backstep's replay: it stops where it got to, says so, and the session goes on from there.
+TEST(Session, AnInterruptStopsABackstepsReplay) {
+  const std::chrono::hours never(1000);
+  Session session(program("table5-5"), checkpointed(never, UINT64_MAX, SIZE_MAX));  // a replay from the start
+  session.step(50);
+  std::atomic<bool> interrupt{true};  // as if Ctrl-C came at once
+  session.set_interrupt(&interrupt);
+  EXPECT_EQ(session.backstep(1), 50u) << "the replay did not get past the start: all of kernel 0's are undone";
+  EXPECT_TRUE(session.last_undo().interrupted);
+  EXPECT_FALSE(interrupt) << "the interrupt was taken";
+  EXPECT_EQ(session.executed(), 0u);
+  session.set_interrupt(nullptr);
+  EXPECT_EQ(session.resume().reason, Stop::Reason::kEnded);
+  periph::MemorySink expected(3);
+  run_on_vm(program("table5-5"), expected);
+  EXPECT_EQ(session.output(), expected.stream);
+}
+
 TEST(Session, BackstepPastTheStartIsAFreshSession) {
   Session session(program("calls"), options());
   State fresh = state_of(session);
@@ -287,6 +307,24 @@ TEST(Expression, MistakesAreExplained) {
   EXPECT_EQ(error("R(1023 + 1)"), "R(1024) is outside R(0)..R(1023)");
   EXPECT_EQ(error("C(99999999999)[0]"), "column 3: C(99999999999) is outside C(0)..C(1023)");
   EXPECT_EQ(error("18446744073709551616"), "column 1: number too large: more than 64 bits");
+}
+
+// `regs all --json` lists every R register, `regs --json` those the text view shows; `out N --json` is
+// written row by row and must be the document out_json makes.
+TEST(Views, JsonOfRegsAllAndOfTheOutput) {
+  Session session(program("calls"), options());
+  session.resume();
+  Debugger debugger(session);
+  std::ostringstream all, some;
+  debugger.execute("regs all --json", all);
+  debugger.execute("regs --json", some);
+  EXPECT_EQ(nlohmann::json::parse(all.str())["R"].size(), 1023u);
+  EXPECT_LT(nlohmann::json::parse(some.str())["R"].size(), 20u);
+  for (size_t n : {size_t{0}, size_t{1}, size_t{3}, size_t{1000000}}) {
+    std::ostringstream out;
+    debugger.execute("out " + std::to_string(n) + " --json", out);
+    EXPECT_EQ(out.str(), out_json(session, n).dump(2) + "\n") << n;
+  }
 }
 
 TEST(Expression, SixtyFourBitLiteralsAndWrappingArithmetic) {
