@@ -26,9 +26,10 @@ const std::string kWork = ::testing::TempDir() + "vepro_debugger_cli/";
 // The frozen Table 5-5 with the thesis data, as a .vbin file.
 std::string thesis_vbin() {
   std::filesystem::create_directories(kWork);
-  const std::string path = kWork + "table5-5.vbin";
+  const std::string path = kWork + "table5-5.vbin", part = path + "." + std::to_string(getpid());
   std::vector<std::byte> bytes = object::write(program("table5-5"));
-  std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  std::ofstream(part, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  std::filesystem::rename(part, path);  // at once: tests running in parallel may be reading it
   return path;
 }
 
@@ -87,11 +88,13 @@ TEST(RunCli, TraceIsTheDebuggersAndTheStreamIsUnchanged) {
   EXPECT_EQ(WEXITSTATUS(status), 1);
 }
 
+std::string test_name() { return ::testing::UnitTest::GetInstance()->current_test_info()->name(); }
+
 // A terminal with `vepro debug` in it: type keys, read what the screen shows.
 class Terminal {
  public:
   // HOME is a folder of the test's own, so the history file (~/.vepro_history) starts as `home` holds it.
-  explicit Terminal(const std::string& vbin, const std::string& home = kWork + "home") {
+  explicit Terminal(const std::string& vbin, const std::string& home = kWork + "home-" + test_name()) {
     std::filesystem::create_directories(home);
     pid_ = forkpty(&fd_, nullptr, nullptr, nullptr);
     if (pid_ == 0) {
@@ -143,7 +146,7 @@ class Terminal {
 };
 
 TEST(DebugCli, APersonTypesASessionAtATerminal) {
-  std::filesystem::remove(kWork + "home/.vepro_history");
+  std::filesystem::remove(kWork + "home-" + test_name() + "/.vepro_history");
   Terminal t(thesis_vbin());
   ASSERT_TRUE(t.started());
   ASSERT_TRUE(t.wait_for("(vdb) ")) << t.screen();
