@@ -88,9 +88,12 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   std::ostringstream out;
   int lines = 0;
   for (std::string line; std::getline(in, line) && ++lines <= kMaxLines;) {
-    // `trace on FILE` would write wherever the input says; the tracer has its own tests.
+    // `trace on FILE` and `save breakpoints FILE` would write wherever the input says, `source FILE` read
+    // any file; they have their own tests.
     const size_t first = line.find_first_not_of(" \t");
-    if (first != std::string::npos && line.compare(first, 5, "trace") == 0) continue;
+    if (first != std::string::npos)
+      if (line.compare(first, 5, "trace") == 0 || line.compare(first, 4, "save") == 0 || line.compare(first, 6, "source") == 0)
+        continue;
     if (!debugger.execute(line, out)) break;
   }
   return 0;
