@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <chrono>
 #include <csignal>
 #include <cstdlib>
 #include <filesystem>
@@ -25,6 +26,7 @@ struct DebugOptions {
   uint64_t max_steps = 1'000'000'000;
   std::string safe_z;
   std::vector<std::string> source_dirs;
+  size_t checkpoint_mib = 256;
 };
 
 std::atomic<bool> interrupted{false};
@@ -71,6 +73,11 @@ int debug(const DebugOptions& o) {
   options.machine.kernels = o.kernels;
   options.machine.max_steps = o.max_steps;
   options.source_dirs = o.source_dirs;
+  options.checkpoints.budget_bytes = o.checkpoint_mib << 20;
+  if (o.checkpoint_mib == 0) {  // none: every backstep replays from the start
+    options.checkpoints.interval = std::chrono::nanoseconds::max();
+    options.checkpoints.instructions = UINT64_MAX;
+  }
   options.source_dirs.push_back(std::filesystem::path(o.input).parent_path().string());
   try {
     if (!o.safe_z.empty()) options.machine.safe_z_register = safe_z_register(o.safe_z, *program);
@@ -112,6 +119,9 @@ RegisterCommand reg{45, [](CLI::App& app, int& rc) {
       ->check(CLI::Range(1, 16));
   sub->add_option("--max-steps", options.max_steps, "instruction limit per kernel (0: none)");
   sub->add_option("--safe-z", options.safe_z, "register (number or DEF name) holding the absolute Z of rapid moves");
+  sub->add_option("--checkpoint-memory", options.checkpoint_mib,
+                  "MiB the backstep checkpoints may hold (default 256; 0: none, every backstep replays from the start)")
+      ->check(CLI::Range(size_t{0}, size_t{1} << 20));
   sub->add_option("--source-dir", options.source_dirs, "where to look for the source files (after the .vbin's folder)");
   sub->callback(guarded("debug", options.input, rc, [] { return debug(options); }));
 }};

@@ -63,8 +63,8 @@ void Checkpoints::thin() {
       else account(entries_[i], -1);
     }
     entries_ = std::move(kept);
-    interval_ *= 2;
-    options_.instructions *= 2;
+    if (interval_ < std::chrono::nanoseconds::max() / 2) interval_ *= 2;
+    if (options_.instructions < UINT64_MAX / 2) options_.instructions *= 2;
   }
 }
 

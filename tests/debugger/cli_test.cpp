@@ -94,13 +94,19 @@ std::string test_name() { return ::testing::UnitTest::GetInstance()->current_tes
 class Terminal {
  public:
   // HOME is a folder of the test's own, so the history file (~/.vepro_history) starts as `home` holds it.
-  explicit Terminal(const std::string& vbin, const std::string& home = kWork + "home-" + test_name()) {
+  explicit Terminal(const std::string& vbin, const std::string& home = kWork + "home-" + test_name(),
+                    std::vector<std::string> options = {}) {
     std::filesystem::create_directories(home);
+    std::vector<std::string> args{"vepro", "debug", vbin, "--source-dir", kPrograms};
+    args.insert(args.end(), options.begin(), options.end());
+    std::vector<char*> argv;
+    for (std::string& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
     pid_ = forkpty(&fd_, nullptr, nullptr, nullptr);
     if (pid_ == 0) {
       setenv("TERM", "xterm", 1);
       setenv("HOME", home.c_str(), 1);
-      execl(VEPRO, "vepro", "debug", vbin.c_str(), "--source-dir", kPrograms.c_str(), static_cast<char*>(nullptr));
+      execv(VEPRO, argv.data());
       _exit(127);
     }
   }
@@ -203,25 +209,49 @@ TEST(DebugCli, CtrlCCancelsTheLineAndCtrlDQuits) {
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << t.screen();
 }
 
-// Ctrl-C stops a `continue` of an endless loop; the session goes on.
-TEST(DebugCli, CtrlCInterruptsARunningCommand) {
+// An endless loop as a .vbin.
+std::string spin_vbin() {
   std::filesystem::create_directories(kWork);
   auto r = assembler::assemble("        ORG 0x100\nSpin:   JMP Spin\n        END\n", "spin.vasm", {});
-  ASSERT_TRUE(r.ok());
+  EXPECT_TRUE(r.ok());
   const std::string path = kWork + "spin.vbin";
   std::vector<std::byte> bytes = object::write(*r.program);
   std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-  Terminal t(path);
+  return path;
+}
+
+// Sends Ctrl-C until `text` appears: one that comes before the command starts is the prompt's (it cancels an
+// empty line), so no timing is assumed.
+bool interrupt_until(Terminal& t, const std::string& text) {
+  for (int tries = 0; tries < 60; ++tries) {
+    t.type("\x03");
+    if (t.wait_for(text, 2)) return true;
+  }
+  return false;
+}
+
+// Ctrl-C stops a `continue` of an endless loop, and a backstep's long replay (no checkpoints: from the
+// start); the session goes on.
+TEST(DebugCli, CtrlCInterruptsARunningCommandAndABackstep) {
+  Terminal t(spin_vbin(), kWork + "home-" + test_name(), {"--checkpoint-memory", "0"});
   ASSERT_TRUE(t.wait_for("(vdb) ")) << t.screen();
   t.type("continue\r");
   ASSERT_TRUE(t.wait_for("continue\r\n")) << t.screen();
-  // A Ctrl-C that comes before the command starts is the prompt's: send it until one meets the running loop.
+  ASSERT_TRUE(interrupt_until(t, "interrupted")) << t.screen();
+  ASSERT_TRUE(t.wait_for("(vdb) ")) << t.screen();
+  // The replay of millions of instructions takes a while; should one finish before the Ctrl-C, try again.
   bool stopped = false;
-  for (int tries = 0; tries < 60 && !stopped; ++tries) {
-    t.type("\x03");
-    stopped = t.wait_for("interrupted", 2);
+  for (int attempt = 0; attempt < 10 && !stopped; ++attempt) {
+    t.type("backstep\r");
+    ASSERT_TRUE(t.wait_for("backstep\r\n")) << t.screen();
+    for (int tries = 0; tries < 60 && !stopped; ++tries) {
+      t.type("\x03");
+      if (t.wait_for("undid ", 2)) break;
+    }
+    ASSERT_TRUE(t.wait_for("(vdb) ")) << t.screen();
+    stopped = t.screen().find("(interrupted: the replay stopped early)") != std::string::npos;
   }
-  ASSERT_TRUE(stopped) << t.screen();
+  EXPECT_TRUE(stopped) << t.screen();
   t.type("where\r");
   ASSERT_TRUE(t.wait_for("<Spin>")) << t.screen();
   t.type("quit\r");
