@@ -360,9 +360,9 @@ TEST(Expression, DeepNestingIsRefusedNotACrash) {
   EXPECT_EQ(eval(std::string(60, '-') + "7", session), 7);
   // The commands that parse expressions report it as an error line.
   Debugger debugger(session);
-  for (const std::string& command : {"print ", "watch ", "break if ", "break Loop if "}) {
+  for (const char* command : {"print ", "watch ", "break if ", "break Loop if "}) {
     std::ostringstream out;
-    debugger.execute(command + std::string(100000, '!') + "1", out);
+    debugger.execute(std::string(command) + std::string(100000, '!') + "1", out);
     EXPECT_NE(out.str().find("error: "), std::string::npos) << command << out.str();
     EXPECT_NE(out.str().find(too_deep), std::string::npos) << command << out.str();
   }
