@@ -109,13 +109,19 @@ TEST(Session, BackstepFromACheckpointEqualsAReplayFromTheStart) {
       }
     session.select_kernel(0);
     EXPECT_GT(session.output().size(), 0u);
-    if (o.checkpoints.instructions == 1) EXPECT_GT(session.checkpoints().count(), 1u);
-    if (o.checkpoints.budget_bytes == 200'000) EXPECT_LE(session.checkpoints().bytes(), 200'000u);
+    if (o.checkpoints.instructions == 1) {
+      EXPECT_GT(session.checkpoints().count(), 1u);
+    }
+    if (o.checkpoints.budget_bytes == 200'000) {
+      EXPECT_LE(session.checkpoints().bytes(), 200'000u);
+    }
     // Kernel 0's instructions one at a time back to the start: every recorded point is passed on the way.
     size_t next = points.size() - 1;
     while (session.executed() > 0) {
       while (next > 0 && points[next].first > session.executed()) --next;
-      if (points[next].first == session.executed()) EXPECT_EQ(state_of(session), points[next].second) << "at " << points[next].first;
+      if (points[next].first == session.executed()) {
+        EXPECT_EQ(state_of(session), points[next].second) << "at " << points[next].first;
+      }
       session.backstep(1);
     }
     EXPECT_EQ(state_of(session), points.front().second);
