@@ -6,7 +6,9 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <chrono>
 #include <csignal>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -25,18 +27,29 @@ struct DebugOptions {
   uint64_t max_steps = 1'000'000'000;
   std::string safe_z;
   std::vector<std::string> source_dirs;
+  size_t checkpoint_mib = 256;
 };
 
 std::atomic<bool> interrupted{false};
 extern "C" void on_interrupt(int) { interrupted = true; }
 
-// An empty line repeats the previous command (step, next), as in GDB; Ctrl-C stops a running command.
+// ~/.vepro_history ($HOME's), or none when HOME is not set.
+std::string history_file() {
+  const char* home = std::getenv("HOME");
+  return home && *home ? (std::filesystem::path(home) / ".vepro_history").string() : "";
+}
+
+// An empty line repeats the previous command (step, next), as in GDB; Ctrl-C stops a running command (a
+// backstep's replay too) or, at the prompt, cancels the line; Ctrl-D ends the session.
 void run_interactive(debugger::Debugger& debugger, debugger::Session& session) {
-  std::signal(SIGINT, on_interrupt);
+  struct sigaction action {};
+  action.sa_handler = on_interrupt;  // no SA_RESTART: the prompt's read returns, so the line is cancelled
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGINT, &action, nullptr);
   session.set_interrupt(&interrupted);
-  debugger::LineReader reader("(vdb) ", [&debugger](const std::string& line, size_t word_start) {
-    return debugger.completions(line, word_start);
-  });
+  debugger::LineReader reader(
+      "(vdb) ", [&debugger](const std::string& line, size_t word_start) { return debugger.completions(line, word_start); },
+      &interrupted, history_file());
   std::string previous;
   while (auto line = reader.read()) {
     std::string command = line->find_first_not_of(" \t") == std::string::npos ? previous : *line;
@@ -61,6 +74,11 @@ int debug(const DebugOptions& o) {
   options.machine.kernels = o.kernels;
   options.machine.max_steps = o.max_steps;
   options.source_dirs = o.source_dirs;
+  options.checkpoints.budget_bytes = o.checkpoint_mib << 20;
+  if (o.checkpoint_mib == 0) {  // none: every backstep replays from the start
+    options.checkpoints.interval = std::chrono::nanoseconds::max();
+    options.checkpoints.instructions = UINT64_MAX;
+  }
   options.source_dirs.push_back(std::filesystem::path(o.input).parent_path().string());
   try {
     if (!o.safe_z.empty()) options.machine.safe_z_register = safe_z_register(o.safe_z, *program);
@@ -103,6 +121,9 @@ RegisterCommand reg{45, [](CLI::App& app, int& rc) {
   sub->add_option("--max-steps", options.max_steps, "instruction limit per kernel, 0..2^63-1 (0: none; default 1000000000)")
       ->check(CLI::Validator(check_max_steps, "0..2^63-1"));
   sub->add_option("--safe-z", options.safe_z, "register (number or DEF name) holding the absolute Z of rapid moves");
+  sub->add_option("--checkpoint-memory", options.checkpoint_mib,
+                  "MiB the backstep checkpoints may hold (default 256; 0: none, every backstep replays from the start)")
+      ->check(CLI::Range(size_t{0}, size_t{1} << 20));
   sub->add_option("--source-dir", options.source_dirs, "where to look for the source files (after the .vbin's folder)");
   sub->callback(guarded("debug", options.input, rc, [] { return debug(options); }));
 }};

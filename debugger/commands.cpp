@@ -2,6 +2,7 @@
 #include "debugger/commands.h"
 
 #include <algorithm>
+#include <cctype>
 #include <sstream>
 #include <stdexcept>
 
@@ -35,12 +36,17 @@ uint64_t count_of(const std::vector<std::string>& args, size_t i, uint64_t fallb
   if (args.size() <= i) return fallback;
   size_t used = 0;
   uint64_t n = 0;
+  bool digits = !args[i].empty() && std::isdigit(static_cast<unsigned char>(args[i][0]));
   try {
     n = std::stoull(args[i], &used, 0);
+  } catch (const std::out_of_range&) {
+    if (digits) throw std::invalid_argument(std::string(what) + " " + args[i] + " is too large (at most " +
+                                            std::to_string(UINT64_MAX) + ")");
+    used = 0;
   } catch (const std::exception&) {
     used = 0;
   }
-  if (used == 0 || used != args[i].size() || args[i][0] == '-')
+  if (used == 0 || used != args[i].size() || !digits)
     throw std::invalid_argument(std::string(what) + " must be a non-negative number, not '" + args[i] + "'");
   return n;
 }
@@ -85,6 +91,14 @@ const std::vector<Debugger::Command>& Debugger::table() {
       {"out", "o", "[N] [--json]", "the last N setpoints (default 5) sent to the DCU", &Debugger::output},
       {"trace", "", "on FILE | off", "write one line per executed instruction with what it changed", &Debugger::trace},
       {"where", "", "", "the selected kernel's next instruction", &Debugger::where},
+      {"display", "", "[EXPR]", "print EXPR (in the selected kernel) after every stop; no argument prints them all",
+       &Debugger::display},
+      {"undisplay", "", "ID|all", "stop displaying an expression", &Debugger::undisplay},
+      {"x", "", "/N[dxb] ADDR", "N words (default 1) of memory or code from ADDR: d decimal, x hex (default), b bytes",
+       &Debugger::examine},
+      {"source", "", "FILE", "run the commands of FILE, echoed as in a script", &Debugger::source},
+      {"save", "", "breakpoints FILE", "write the breakpoints, watches and displays as commands that `source` reads",
+       &Debugger::save},
       {"quit", "q", "", "leave the debugger", &Debugger::quit},
   };
   return commands;
@@ -128,6 +142,7 @@ bool Debugger::execute(const std::string& line, std::ostream& out) {
   if (text.empty() || text[0] == '#') return true;
   size_t split = text.find_first_of(" \t");
   std::string name = text.substr(0, split), args = split == std::string::npos ? "" : trimmed(text.substr(split));
+  if (name.starts_with("x/")) args = name.substr(1) + " " + args, name = "x";  // GDB's x/4x ADDR
   auto it = std::find_if(table().begin(), table().end(), [&](const Command& c) { return c.name == name || c.alias == name; });
   if (it == table().end()) {
     out << "error: unknown command '" << name << "' (help lists them)\n";
@@ -144,6 +159,11 @@ bool Debugger::execute(const std::string& line, std::ostream& out) {
 }
 
 void Debugger::report(const Stop& stop, std::ostream& out) {
+  print_stop(stop, out);
+  show_displays(out);
+}
+
+void Debugger::print_stop(const Stop& stop, std::ostream& out) {
   for (const std::string& note : stop.notes) out << note << '\n';
   switch (stop.reason) {
     case Stop::Reason::kEnded: {
@@ -197,7 +217,7 @@ void Debugger::help(const std::string& args, std::ostream& out) {
   for (const Command& c : table()) {
     if (!a.empty() && a[0] != c.name && a[0] != c.alias) continue;
     std::string head = std::string(c.name) + (c.alias.empty() ? "" : "|" + std::string(c.alias)) +
-                       (c.arguments.empty() ? "" : " " + std::string(c.arguments));
+                       (c.arguments.empty() ? "" : (c.arguments[0] == '/' ? "" : " ") + std::string(c.arguments));
     out << "  " << head << std::string(head.size() < 44 ? 44 - head.size() : 1, ' ') << c.help << '\n';
     if (!a.empty()) return;
   }
@@ -231,18 +251,26 @@ void Debugger::until(const std::string& args, std::ostream& out) {
 void Debugger::backstep(const std::string& args, std::ostream& out) {
   std::vector<std::string> a = words(args);
   no_more(a, 1);
-  uint64_t asked = count_of(a, 0, 1, "the count");
-  uint64_t undone = session_.backstep(asked);
+  uint64_t undone = session_.backstep(count_of(a, 0, 1, "the count"));
+  const Undo& u = session_.last_undo();
   out << "undid " << undone << " instruction" << (undone == 1 ? "" : "s") << " of kernel " << session_.kernel();
-  if (undone < asked) out << " (back at the start)";
+  std::string others;
+  for (size_t k = 0; k < u.by_kernel.size(); ++k)
+    if (static_cast<int>(k) != session_.kernel() && u.by_kernel[k])
+      others += (others.empty() ? "" : ", ") + std::to_string(u.by_kernel[k]) + " of kernel " + std::to_string(k);
+  if (!others.empty()) out << " and " << others << " (run after it or while it waited)";
+  if (u.interrupted) out << " (interrupted: the replay stopped early)";
+  else if (u.at_start) out << " (back at the start)";
   out << "; " << session_.executed() << " executed in all, " << session_.output().size() << " setpoints\n";
   out << location_text(session_, session_.kernel());
+  show_displays(out);
 }
 
 void Debugger::restart(const std::string& args, std::ostream& out) {
   no_more(words(args), 0);
   session_.restart();
   out << "restarted\n" << location_text(session_, session_.kernel());
+  show_displays(out);
 }
 
 void Debugger::brk(const std::string& args, std::ostream& out) {
@@ -323,6 +351,10 @@ void Debugger::watch(const std::string& args, std::ostream& out) {
   if (curve && curve->kernel) kernel = *curve->kernel, curve->kernel.reset();
   if (kernel >= session_.machine().kernel_count())
     throw std::invalid_argument("kernel " + std::to_string(kernel) + " does not exist");
+  if (curve && curve->index >= static_cast<int>(session_.program().config.ncr))
+    throw std::invalid_argument("C(" + std::to_string(curve->index) + ") is beyond NCR " +
+                                std::to_string(session_.program().config.ncr) + ": the registers are C(0)..C(" +
+                                std::to_string(session_.program().config.ncr - 1) + ")");
   auto added = [&]() -> const Watch& {
     if (curve) return session_.add_watch(kernel, *curve, spec);
     Expression e = Expression::parse(spec, session_.symbols());
@@ -369,7 +401,7 @@ void Debugger::regs(const std::string& args, std::ostream& out) {
   bool json = take_json(a);
   bool all = !a.empty() && a[0] == "all";
   no_more(a, all ? 1 : 0);
-  out << (json ? regs_json(session_, session_.kernel()).dump(2) + "\n" : regs_text(session_, session_.kernel(), all));
+  out << (json ? regs_json(session_, session_.kernel(), all).dump(2) + "\n" : regs_text(session_, session_.kernel(), all));
 }
 
 void Debugger::curve(const std::string& args, std::ostream& out) {
@@ -416,7 +448,7 @@ void Debugger::print(const std::string& args, std::ostream& out) {
     return;
   }
   char hex[24];
-  std::snprintf(hex, sizeof hex, "0x%llx", static_cast<unsigned long long>(v < 0 ? static_cast<uint32_t>(v) : v));
+  std::snprintf(hex, sizeof hex, "0x%llx", static_cast<unsigned long long>(v < 0 && v >= INT32_MIN ? static_cast<uint32_t>(v) : static_cast<uint64_t>(v)));
   out << text << " = " << v << " (" << hex << ")\n";
 }
 
@@ -425,7 +457,8 @@ void Debugger::output(const std::string& args, std::ostream& out) {
   bool json = take_json(a);
   no_more(a, 1);
   size_t n = count_of(a, 0, 5, "the count");
-  out << (json ? out_json(session_, n).dump(2) + "\n" : out_text(session_, n));
+  if (json) write_out_json(session_, n, out);
+  else out << out_text(session_, n);
 }
 
 void Debugger::trace(const std::string& args, std::ostream& out) {

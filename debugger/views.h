@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <nlohmann/json.hpp>
+#include <ostream>
 #include <string>
 
 #include "debugger/session.h"
@@ -18,7 +19,7 @@ nlohmann::json kernels_json(Session& session);
 // R registers (DEF names, changed since the previous stop marked '*'), S by flag, P decoded, curve registers.
 // Without `all` only R(0)..R(DIM), named, non-zero and changed registers are listed.
 std::string regs_text(Session& session, int kernel, bool all);
-nlohmann::json regs_json(Session& session, int kernel);
+nlohmann::json regs_json(Session& session, int kernel, bool all = false);
 
 // Axes, length, pieces, first and last points, bounding box; `plot` adds a character plot of the first two axes.
 std::string curve_text(Session& session, int kernel, const CurveName& name, bool plot);
@@ -34,5 +35,7 @@ std::string disasm_text(Session& session, int kernel, size_t before, size_t afte
 // The last `count` setpoints sent to the DCU's sink.
 std::string out_text(Session& session, size_t count);
 nlohmann::json out_json(Session& session, size_t count);
+// The same document as out_json(...).dump(2) followed by a newline, written row by row (bounded memory).
+void write_out_json(Session& session, size_t count, std::ostream& out);
 
 }  // namespace vepro::debugger

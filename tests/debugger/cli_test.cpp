@@ -26,9 +26,10 @@ const std::string kWork = ::testing::TempDir() + "vepro_debugger_cli/";
 // The frozen Table 5-5 with the thesis data, as a .vbin file.
 std::string thesis_vbin() {
   std::filesystem::create_directories(kWork);
-  const std::string path = kWork + "table5-5.vbin";
+  const std::string path = kWork + "table5-5.vbin", part = path + "." + std::to_string(getpid());
   std::vector<std::byte> bytes = object::write(program("table5-5"));
-  std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  std::ofstream(part, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  std::filesystem::rename(part, path);  // at once: tests running in parallel may be reading it
   return path;
 }
 
@@ -87,14 +88,25 @@ TEST(RunCli, TraceIsTheDebuggersAndTheStreamIsUnchanged) {
   EXPECT_EQ(WEXITSTATUS(status), 1);
 }
 
+std::string test_name() { return ::testing::UnitTest::GetInstance()->current_test_info()->name(); }
+
 // A terminal with `vepro debug` in it: type keys, read what the screen shows.
 class Terminal {
  public:
-  explicit Terminal(const std::string& vbin) {
+  // HOME is a folder of the test's own, so the history file (~/.vepro_history) starts as `home` holds it.
+  explicit Terminal(const std::string& vbin, const std::string& home = kWork + "home-" + test_name(),
+                    std::vector<std::string> options = {}) {
+    std::filesystem::create_directories(home);
+    std::vector<std::string> args{"vepro", "debug", vbin, "--source-dir", kPrograms};
+    args.insert(args.end(), options.begin(), options.end());
+    std::vector<char*> argv;
+    for (std::string& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
     pid_ = forkpty(&fd_, nullptr, nullptr, nullptr);
     if (pid_ == 0) {
       setenv("TERM", "xterm", 1);
-      execl(VEPRO, "vepro", "debug", vbin.c_str(), "--source-dir", kPrograms.c_str(), static_cast<char*>(nullptr));
+      setenv("HOME", home.c_str(), 1);
+      execv(VEPRO, argv.data());
       _exit(127);
     }
   }
@@ -109,8 +121,8 @@ class Terminal {
   void type(const std::string& keys) { ASSERT_EQ(write(fd_, keys.data(), keys.size()), static_cast<ssize_t>(keys.size())); }
   // Reads until `text` has appeared on the screen since the last call; false if the program stops first. The
   // generous limit only keeps a broken build from hanging the suite.
-  bool wait_for(const std::string& text) {
-    auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  bool wait_for(const std::string& text, int seconds = 120) {
+    auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(seconds);
     while (screen_.find(text, seen_) == std::string::npos) {
       if (std::chrono::steady_clock::now() > give_up) return false;
       pollfd p{fd_, POLLIN, 0};
@@ -140,6 +152,7 @@ class Terminal {
 };
 
 TEST(DebugCli, APersonTypesASessionAtATerminal) {
+  std::filesystem::remove(kWork + "home-" + test_name() + "/.vepro_history");
   Terminal t(thesis_vbin());
   ASSERT_TRUE(t.started());
   ASSERT_TRUE(t.wait_for("(vdb) ")) << t.screen();
@@ -172,6 +185,96 @@ TEST(DebugCli, APersonTypesASessionAtATerminal) {
   ASSERT_TRUE(t.wait_for("C(0) of kernel 2: empty")) << t.screen();
   t.type("regs\r");
   ASSERT_TRUE(t.wait_for("LI=1 OE=1")) << t.screen();
+  t.type("quit\r");
+  EXPECT_EQ(t.exit_status(), 0) << t.screen();
+}
+
+// Ctrl-C at the prompt cancels the line typed so far and the session goes on; Ctrl-D ends it with a newline.
+TEST(DebugCli, CtrlCCancelsTheLineAndCtrlDQuits) {
+  Terminal t(thesis_vbin());
+  ASSERT_TRUE(t.wait_for("(vdb) ")) << t.screen();
+  t.type("wher\x03");
+  ASSERT_TRUE(t.wait_for("^C\r\n(vdb) ")) << t.screen();
+  t.type("where\r");  // not "wherwhere": the cancelled text is gone
+  ASSERT_TRUE(t.wait_for("kernel 0 at ")) << t.screen();
+  ASSERT_TRUE(t.wait_for("(vdb) ")) << t.screen();
+  t.type("\x03");  // on an empty line too
+  ASSERT_TRUE(t.wait_for("^C\r\n(vdb) ")) << t.screen();
+  t.type("print 6*7\r");
+  ASSERT_TRUE(t.wait_for("6*7 = 42")) << t.screen();
+  ASSERT_TRUE(t.wait_for("(vdb) ")) << t.screen();
+  t.type("\x04");
+  ASSERT_TRUE(t.wait_for("\n")) << t.screen();
+  int status = t.exit_status();
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << t.screen();
+}
+
+// An endless loop as a .vbin.
+std::string spin_vbin() {
+  std::filesystem::create_directories(kWork);
+  auto r = assembler::assemble("        ORG 0x100\nSpin:   JMP Spin\n        END\n", "spin.vasm", {});
+  EXPECT_TRUE(r.ok());
+  const std::string path = kWork + "spin.vbin";
+  std::vector<std::byte> bytes = object::write(*r.program);
+  std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  return path;
+}
+
+// Sends Ctrl-C until `text` appears: one that comes before the command starts is the prompt's (it cancels an
+// empty line), so no timing is assumed.
+bool interrupt_until(Terminal& t, const std::string& text) {
+  for (int tries = 0; tries < 60; ++tries) {
+    t.type("\x03");
+    if (t.wait_for(text, 2)) return true;
+  }
+  return false;
+}
+
+// Ctrl-C stops a `continue` of an endless loop, and a backstep's long replay (no checkpoints: from the
+// start); the session goes on.
+TEST(DebugCli, CtrlCInterruptsARunningCommandAndABackstep) {
+  Terminal t(spin_vbin(), kWork + "home-" + test_name(), {"--checkpoint-memory", "0"});
+  ASSERT_TRUE(t.wait_for("(vdb) ")) << t.screen();
+  t.type("continue\r");
+  ASSERT_TRUE(t.wait_for("continue\r\n")) << t.screen();
+  ASSERT_TRUE(interrupt_until(t, "interrupted")) << t.screen();
+  ASSERT_TRUE(t.wait_for("(vdb) ")) << t.screen();
+  // The replay of millions of instructions takes a while; should one finish before the Ctrl-C, try again.
+  bool stopped = false;
+  for (int attempt = 0; attempt < 10 && !stopped; ++attempt) {
+    t.type("backstep\r");
+    ASSERT_TRUE(t.wait_for("backstep\r\n")) << t.screen();
+    for (int tries = 0; tries < 60 && !stopped; ++tries) {
+      t.type("\x03");
+      if (t.wait_for("undid ", 2)) break;
+    }
+    ASSERT_TRUE(t.wait_for("(vdb) ")) << t.screen();
+    stopped = t.screen().find("(interrupted: the replay stopped early)") != std::string::npos;
+  }
+  EXPECT_TRUE(stopped) << t.screen();
+  t.type("where\r");
+  ASSERT_TRUE(t.wait_for("<Spin>")) << t.screen();
+  t.type("quit\r");
+  EXPECT_EQ(t.exit_status(), 0) << t.screen();
+}
+
+// The history is kept in $HOME/.vepro_history: the next session recalls the last one's commands.
+TEST(DebugCli, HistoryIsKeptBetweenSessions) {
+  const std::string home = kWork + "history-home";
+  std::filesystem::remove_all(home);
+  {
+    Terminal t(thesis_vbin(), home);
+    ASSERT_TRUE(t.wait_for("(vdb) ")) << t.screen();
+    t.type("print 6*7\r");
+    ASSERT_TRUE(t.wait_for("6*7 = 42")) << t.screen();
+    t.type("quit\r");
+    EXPECT_EQ(t.exit_status(), 0) << t.screen();
+  }
+  EXPECT_NE(read_text(home + "/.vepro_history").find("6*7"), std::string::npos);  // libedit writes a space as \\040
+  Terminal t(thesis_vbin(), home);
+  ASSERT_TRUE(t.wait_for("(vdb) ")) << t.screen();
+  t.type("\x1b[A\x1b[A\r");  // quit, then print 6*7
+  ASSERT_TRUE(t.wait_for("6*7 = 42")) << t.screen();
   t.type("quit\r");
   EXPECT_EQ(t.exit_status(), 0) << t.screen();
 }
