@@ -4,7 +4,7 @@ add_executable(vepro main.cpp ${command_sources})
 target_include_directories(vepro PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(vepro PRIVATE CLI11::CLI11 spdlog::spdlog)
 # Each component's library (target vepro_<component>; the assembler's is vepro_asm) links when it exists.
-foreach(component ${VEPRO_COMPONENTS} asm)
+foreach(component ${VEPRO_COMPONENTS} asm dap)
   if(TARGET vepro_${component})
     target_link_libraries(vepro PRIVATE vepro_${component})
   endif()

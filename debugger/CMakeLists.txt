@@ -2,6 +2,7 @@
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBEDIT REQUIRED IMPORTED_TARGET libedit)
 add_library(vepro_debugger stepper.cpp symbols.cpp expression.cpp tracer.cpp session.cpp views.cpp commands.cpp
-            line_reader.cpp)
+            line_reader.cpp control.cpp state_commands.cpp)
 target_include_directories(vepro_debugger PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(vepro_debugger PUBLIC vepro_vm nlohmann_json::nlohmann_json PRIVATE PkgConfig::LIBEDIT)
+add_subdirectory(dap)

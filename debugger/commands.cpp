@@ -85,6 +85,13 @@ const std::vector<Debugger::Command>& Debugger::table() {
       {"out", "o", "[N] [--json]", "the last N setpoints (default 5) sent to the DCU", &Debugger::output},
       {"trace", "", "on FILE | off", "write one line per executed instruction with what it changed", &Debugger::trace},
       {"where", "", "", "the selected kernel's next instruction", &Debugger::where},
+      {"finish", "fin", "", "run until the selected kernel returns from its current subroutine", &Debugger::finish},
+      {"reverse-continue", "rc", "", "go back to the previous breakpoint or watch change of the selected kernel",
+       &Debugger::reverse},
+      {"bt", "", "", "the selected kernel's call stack with source lines", &Debugger::backtrace},
+      {"set", "", "REGISTER = EXPR | mem ADDR = EXPR | flag FLAG [= 0|1]",
+       "change a register, memory word or flag of the selected kernel (backstep keeps it)", &Debugger::set},
+      {"jump", "", "LOCATION", "move the selected kernel's next instruction to LOCATION", &Debugger::jump},
       {"quit", "q", "", "leave the debugger", &Debugger::quit},
   };
   return commands;

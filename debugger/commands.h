@@ -60,6 +60,12 @@ class Debugger {
   void trace(const std::string& args, std::ostream& out);
   void where(const std::string& args, std::ostream& out);
   void quit(const std::string& args, std::ostream& out);
+  // state_commands.cpp
+  void finish(const std::string& args, std::ostream& out);
+  void reverse(const std::string& args, std::ostream& out);
+  void backtrace(const std::string& args, std::ostream& out);
+  void set(const std::string& args, std::ostream& out);
+  void jump(const std::string& args, std::ostream& out);
 
   static const std::vector<Command>& table();
   size_t errors_ = 0;

@@ -177,9 +177,13 @@ uint64_t Session::backstep(uint64_t count) {
     if (history_[--keep] == kernel_) ++undone;
   if (undone < count) keep = 0;  // fewer instructions than asked: back to the start
   history_.resize(keep);
+  std::erase_if(edits_, [keep](const Edit& e) { return e.at > keep; });
   rebuild();
-  for (uint8_t k : history_)
-    if (!stepper_->try_step(k)) throw std::logic_error("backstep: the replay diverged from the recorded schedule");
+  for (size_t i = 0; i < history_.size(); ++i) {
+    replay_edits(i);
+    if (!stepper_->try_step(history_[i])) throw std::logic_error("backstep: the replay diverged from the recorded schedule");
+  }
+  replay_edits(history_.size());
   for (Watch& w : watches_) read_watch(w);
   if (trace_.is_open()) trace_ << "# backstep: back to instruction " << history_.size() << '\n';
   return undone;
@@ -188,9 +192,18 @@ uint64_t Session::backstep(uint64_t count) {
 void Session::restart() {
   remember_registers();
   history_.clear();
+  edits_.clear();
   rebuild();
   for (Watch& w : watches_) read_watch(w);
   if (trace_.is_open()) trace_ << "# restart\n";
+}
+
+Stop Session::finish() {
+  const size_t depth = machine().kernel(kernel_).call_stack().size();
+  if (depth == 0 || !stepper_->upcoming(kernel_))
+    throw std::invalid_argument("kernel " + std::to_string(kernel_) + " is not in a subroutine");
+  Goal goal{std::nullopt, [&](int k) { return k == kernel_ && machine().kernel(k).call_stack().size() < depth; }};
+  return run(goal);
 }
 
 const Breakpoint& Session::add_breakpoint(std::optional<uint32_t> address, std::optional<Expression> condition,

@@ -39,6 +39,23 @@ struct Watch {
   uint64_t print = 0;                            // a curve's fingerprint: a change of values the summary hides
 };
 
+// One frame of a kernel's call stack: frame 0 is its next instruction, each further one a JSR still to return.
+struct Frame {
+  uint32_t address = 0;  // the instruction (for a caller: its JSR)
+  std::string label;     // "Loop+8", or ""
+  std::string where;     // "table5-5.vasm:48", or ""
+};
+
+// A change a person made to the state (`set`, `jump`), replayed at the same point of the schedule by backstep.
+struct Edit {
+  enum class Kind { kRegister, kFlag, kMemory, kJump };
+  uint64_t at = 0;  // executed instructions when it was made
+  Kind kind = Kind::kRegister;
+  int kernel = 0;
+  int64_t index = 0;  // register, flag, byte address or instruction index
+  int64_t value = 0;
+};
+
 // Why a run command returned, and what to tell the user about it.
 struct Stop {
   enum class Reason { kDone, kBreakpoint, kWatch, kUntil, kFault, kEnded, kStuck, kInterrupted };
@@ -73,6 +90,20 @@ class Session {
   // them) by replaying the rest from the start. Returns how many of its instructions were undone.
   uint64_t backstep(uint64_t count);
   void restart();
+  // Runs until the selected kernel returns from its current subroutine (throws std::invalid_argument outside one).
+  Stop finish();
+  // Goes back to the latest earlier point where the selected kernel was about to hit a breakpoint or a watch
+  // changed (the start when there is none); the stop names it.
+  Stop reverse_continue();
+
+  // Kernel k's call stack, innermost first (empty when k has nothing to run).
+  std::vector<Frame> call_stack(int k);
+  // State edits (the next backstep keeps them); each throws std::invalid_argument (or periph::FaultError) when
+  // the target does not exist or cannot be written. A jump moves kernel k's next instruction to a code address.
+  void set_register(int k, unsigned index, int32_t value);
+  void set_flag(int k, periph::Flag flag, bool on);
+  void set_memory(uint32_t address, uint32_t value);
+  void jump(int k, uint32_t address);
 
   // Throws std::invalid_argument when the spec is not an instruction address or the expression is wrong.
   const Breakpoint& add_breakpoint(std::optional<uint32_t> address, std::optional<Expression> condition, std::string spec);
@@ -100,6 +131,9 @@ class Session {
   void remember_registers();
   bool at_resume_point(int k) const;
   const Breakpoint* breakpoint_at(int k, size_t pc, std::vector<std::string>& notes);
+  void apply(const Edit& edit);
+  void replay_edits(uint64_t position);  // the edits made at this many executed instructions
+  void edit(Edit edit);                  // applies and records it
 
   std::unique_ptr<const object::Program> program_;  // stable address: Symbols refer to it
   SessionOptions options_;
@@ -117,6 +151,7 @@ class Session {
   std::string trace_path_;
   Tracer tracer_;
   std::atomic<bool>* interrupt_ = nullptr;
+  std::vector<Edit> edits_;  // in the order made
 };
 
 }  // namespace vepro::debugger

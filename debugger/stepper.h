@@ -33,6 +33,8 @@ class Stepper {
   std::optional<size_t> upcoming(int k) const;
   // Executes one instruction of kernel k; false (and nothing changed) when k cannot run now.
   bool try_step(int k);
+  // After a debugger's `jump`: kernel 0 tries its (new) instruction again even if the TMU has not changed.
+  void forget_block() { blocked_at_.reset(); }
   // The order kernels are tried in: `preferred` first, then 0, 1, 2, ... (as the serial run: the master until
   // it waits, then each auxiliary kernel in turn).
   std::vector<int> order(int preferred) const;

@@ -87,6 +87,12 @@ uint32_t MemoryImage::word(int64_t address) const {
   return s->words[static_cast<size_t>((address - s->address) / 4)];
 }
 
+void MemoryImage::set_word(int64_t address, uint32_t value) {
+  word(address);  // the same faults as a read
+  MemorySegment& s = segments_[static_cast<size_t>(find(address) - segments_.data())];
+  s.words[static_cast<size_t>((address - s.address) / 4)] = value;
+}
+
 std::span<const uint32_t> MemoryImage::words(int64_t first, int64_t last) const {
   std::string range = "memory bytes " + std::to_string(first) + ".." + std::to_string(last);
   if (first > last) fault(FaultKind::kMemory, range + " run backwards");

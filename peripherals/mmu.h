@@ -75,6 +75,8 @@ class MemoryImage {
   std::span<const uint32_t> words(int64_t first_byte, int64_t last_byte) const;
   // From a byte address to the end of its segment (DDY without a range: the image says how long it is).
   std::span<const uint32_t> words_from(int64_t first_byte) const;
+  // A debugger's `set mem`: replaces the word at a byte address (FaultError where there is none).
+  void set_word(int64_t byte_address, uint32_t value);
 
  private:
   const MemorySegment* find(int64_t byte_address) const;
@@ -87,6 +89,7 @@ class Mmu {
   Mmu(MemoryImage memory, int curve_registers) : memory_(std::move(memory)), shared_(curve_registers) {}
 
   const MemoryImage& memory() const { return memory_; }
+  MemoryImage& edit_memory() { return memory_; }  // a debugger's `set mem` only
   RegisterFile& shared() { return shared_; }
   const RegisterFile& shared() const { return shared_; }
   RegisterFile snapshot() { return shared_.share(); }

@@ -68,6 +68,11 @@ class Kernel {
   // Executes up to `budget` instructions.
   StepStatus run(uint64_t budget);
 
+  // For a debugger's `set` and `jump`: the registers to edit (nullptr before an auxiliary kernel's first round)
+  // and the next instruction index (the caller checks that it is one).
+  periph::RegisterFile* edit_registers() { return regs_; }
+  void jump_to(size_t pc) { pc_ = pc; }
+
  private:
   enum class Flow { kNext, kJumped, kBlock, kHalt, kEndRound };
 

@@ -58,6 +58,9 @@ class Machine {
   void finish_output();
 
   const Kernel& kernel(int k) const { return *kernels_[static_cast<size_t>(k)]; }
+  // For a debugger's `set` and `jump` between steps (never during run()).
+  Kernel& edit_kernel(int k) { return *kernels_[static_cast<size_t>(k)]; }
+  periph::Mmu& edit_mmu() { return mmu_; }
   int kernel_count() const { return static_cast<int>(kernels_.size()); }
   const Code& code() const { return code_; }
   const periph::Mmu& mmu() const { return mmu_; }
