@@ -30,7 +30,7 @@ class Adapter {
 
   // Handles one request (or reports a message that is not one); false once the client has disconnected.
   bool handle(const json& message);
-  // Set by the transport's reader when a pause, terminate or disconnect arrives: a running command stops soon.
+  // Set by the transport's reader when a pause arrives: a running command stops soon.
   std::shared_ptr<std::atomic<bool>> interrupt_flag() const { return interrupt_; }
 
  private:

@@ -42,14 +42,13 @@ struct Queue {
   }
 };
 
-// The command of a request body, without parsing it twice on the hot path: only pause, terminate and disconnect
-// interrupt a running command, and those are short frames.
+// Whether a frame is a pause, which interrupts a running command (a short frame: bigger ones are not parsed
+// twice). A disconnect or terminate waits for the command, so that a client may send requests without waiting.
 bool interrupts(const std::string& body) {
   if (body.size() > 4096) return false;
   json m = json::parse(body, nullptr, false);
   if (!m.is_object() || !m.contains("command") || !m["command"].is_string()) return false;
-  const std::string c = m["command"];
-  return c == "pause" || c == "terminate" || c == "disconnect";
+  return m["command"] == "pause";
 }
 
 }  // namespace
