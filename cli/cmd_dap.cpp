@@ -1,6 +1,8 @@
 // `vepro dap`: the Debug Adapter Protocol server for editors, on stdin/stdout or for one TCP client (--port).
 #include "command.h"
 
+#include <unistd.h>
+
 #include <boost/asio.hpp>
 #include <iostream>
 
@@ -13,12 +15,15 @@ struct DapOptions {
   int port = -1;
 };
 
+// The reader thread may still wait on stdin after a disconnect; the process ends anyway.
+int serve_stdio() {
+  std::ios::sync_with_stdio(false);
+  std::cin.tie(nullptr);  // a read must not flush std::cout: the reader thread reads, the main thread writes
+  return debugger::dap::serve(std::cin, std::cout, std::cerr, true) == 0 ? kExitOk : kExitInputError;
+}
+
 int dap(const DapOptions& o) {
-  if (o.port < 0) {
-    std::ios::sync_with_stdio(false);
-    // The reader may still wait on stdin after a disconnect; the process ends anyway.
-    return debugger::dap::serve(std::cin, std::cout, std::cerr, true) == 0 ? kExitOk : kExitInputError;
-  }
+  if (o.port < 0) return serve_stdio();
   namespace ip = boost::asio::ip;
   boost::asio::io_context io;
   boost::system::error_code ec;
@@ -33,13 +38,18 @@ int dap(const DapOptions& o) {
     return kExitUsage;
   }
   std::cerr << "vepro dap: listening on 127.0.0.1:" << acceptor.local_endpoint().port() << '\n';
-  static ip::tcp::iostream client;  // outlives a reader thread left waiting after the disconnect
-  acceptor.accept(client.socket(), ec);
+  ip::tcp::socket client(io);
+  acceptor.accept(client, ec);
   if (ec) {
     std::cerr << "vepro dap: error: accept: " << ec.message() << '\n';
     return kExitInputError;
   }
-  return debugger::dap::serve(client, client, std::cerr, true) == 0 ? kExitOk : kExitInputError;
+  // The connection becomes stdin and stdout: two streams with their own buffers, one per thread.
+  if (dup2(client.native_handle(), STDIN_FILENO) < 0 || dup2(client.native_handle(), STDOUT_FILENO) < 0) {
+    std::cerr << "vepro dap: error: cannot serve the connection on stdio\n";
+    return kExitInternal;
+  }
+  return serve_stdio();
 }
 
 RegisterCommand reg{46, [](CLI::App& app, int& rc) {

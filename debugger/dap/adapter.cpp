@@ -117,7 +117,6 @@ int Adapter::kernel_of_frame(const json& a) {
 }
 
 json Adapter::initialize(const json&) {
-  event("initialized");  // sent after this response: the client may set breakpoints, launch parses them
   return {{"supportsConfigurationDoneRequest", true},
           {"supportsStepBack", true},
           {"supportsConditionalBreakpoints", true},
@@ -172,6 +171,7 @@ json Adapter::launch(const json& a) {
   session_.emplace(std::move(*program), options);
   session_->set_interrupt(interrupt_.get());
   launch_arguments_ = a;
+  after_ = [this] { event("initialized"); };  // now breakpoints can be checked against the program's line table
   return json::object();
 }
 

@@ -90,6 +90,8 @@ class Adapter {
   void report(const Stop& stop, const std::string& reason, const std::vector<int>& hit);
   SourceBreakpoint* hit_breakpoint(const std::vector<uint64_t>& hits_before, int& session_id);
   std::string interpolate(const std::string& message, int kernel);
+  std::pair<uint32_t, uint32_t> line_of(int kernel);
+  Stop by_line(const std::function<Stop()>& one);
   void start();  // after configurationDone or restart: stop on entry or run
 
   // variables.cpp: scopes, variables, setVariable and data breakpoints (the session's watches).

@@ -29,15 +29,41 @@ json Adapter::resume(const json& a) {
   return {{"allThreadsContinued", true}};
 }
 
+// Where kernel k is, for line stepping: the file and line of its next instruction (0, 0 without one).
+std::pair<uint32_t, uint32_t> Adapter::line_of(int k) {
+  std::vector<Frame> frames = session().call_stack(k);
+  const object::LineEntry* e = frames.empty() ? nullptr : session().symbols().line_of(frames[0].address);
+  return e ? std::pair{e->file + 1, e->line} : std::pair{0u, 0u};
+}
+
+// Repeats a one-instruction step until the selected kernel is on another source line (a compound operand
+// expands into several instructions of one line) or something else stops it.
+Stop Adapter::by_line(const std::function<Stop()>& one) {
+  const int k = session().kernel();
+  const auto start = line_of(k);
+  for (;;) {
+    Stop stop = one();
+    if (stop.reason != Stop::Reason::kDone || line_of(k) != start || start.second == 0) return stop;
+  }
+}
+
 json Adapter::next(const json& a) {
   kernel_of_thread(a);
-  after_ = [this] { run([this] { return session().next(1); }, "step", false); };
+  const bool line = string(a, "granularity", "line") != "instruction";
+  after_ = [this, line] {
+    auto one = [this] { return session().next(1); };
+    run([this, one, line] { return line ? by_line(one) : one(); }, "step", false);
+  };
   return json::object();
 }
 
 json Adapter::step_in(const json& a) {
   kernel_of_thread(a);
-  after_ = [this] { run([this] { return session().step(1); }, "step", false); };
+  const bool line = string(a, "granularity", "line") != "instruction";
+  after_ = [this, line] {
+    auto one = [this] { return session().step(1); };
+    run([this, one, line] { return line ? by_line(one) : one(); }, "step", false);
+  };
   return json::object();
 }
 
@@ -50,8 +76,19 @@ json Adapter::step_out(const json& a) {
 
 json Adapter::step_back(const json& a) {
   kernel_of_thread(a);
-  after_ = [this] {
-    session().backstep(1);
+  const bool by_line = string(a, "granularity", "line") != "instruction";
+  after_ = [this, by_line] {
+    const int k = session().kernel();
+    // Back to the first instruction of the previous line: back until the line changes, on until it changes
+    // again (one too far, unless at the start), then one step forward.
+    const auto start = line_of(k);
+    uint64_t undone = session().backstep(1);
+    if (by_line) {
+      while (undone && line_of(k) == start) undone = session().backstep(1);
+      const auto previous = line_of(k);
+      while (undone && line_of(k) == previous) undone = session().backstep(1);
+      if (undone) session().step(1);
+    }
     scopes_.clear();
     event("stopped", {{"reason", "step"}, {"threadId", session().kernel()}, {"allThreadsStopped", true}});
   };
