@@ -4,6 +4,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/setup.sh
 ./scripts/fetch-corpus.sh build/corpus   # public drawings (npm icon packages) the tests import and offset
+./scripts/fetch-node-tests.sh            # the pinned npm packages of the editor tests (DAP client, grammar)
 
 jobs=${VEPRO_JOBS:-$(nproc)}
 export CCACHE_BASEDIR=$PWD   # cache hits across clones in different folders

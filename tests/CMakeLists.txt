@@ -4,6 +4,7 @@ foreach(component ${VEPRO_COMPONENTS})  # the list lives in the top-level CMakeL
     add_subdirectory(${component})
   endif()
 endforeach()
+add_subdirectory(editors)  # Node.js tests of vepro dap and the VS Code grammar
 
 # The multi-threaded suites (ctest label `threads`): the ThreadSanitizer build compiles only these.
 add_custom_target(threaded_tests)
