@@ -100,3 +100,35 @@ test('Table 5-5 in a DAP client', async () => {
     await dc.stop();
   }
 });
+
+// Over TCP (vepro dap --port 0): pause stops an endless loop where it is, and the state is readable there.
+test('pause over a TCP connection', async () => {
+  const { spawn } = require('node:child_process');
+  const server = spawn(vepro, ['dap', '--port', '0'], { stdio: ['ignore', 'ignore', 'pipe'] });
+  const port = await new Promise((resolve, reject) => {
+    let text = '';
+    server.stderr.on('data', d => {
+      text += d;
+      const m = text.match(/listening on 127\.0\.0\.1:(\d+)/);
+      if (m) resolve(Number(m[1]));
+    });
+    server.on('exit', code => reject(new Error(`vepro dap --port 0 exited with ${code}: ${text}`)));
+  });
+  const dc = new DebugClient(vepro, 'dap', 'vepro');
+  await dc.start(port);
+  try {
+    const forever = path.join(root, 'tests/debugger/programs/forever.vasm');
+    await Promise.all([dc.configurationSequence(), dc.launch({ program: forever })]);
+    const stopped = dc.waitForEvent('stopped');
+    await dc.pauseRequest({ threadId: 0 });
+    const body = (await stopped).body;
+    assert.strictEqual(body.reason, 'pause');
+    assert.strictEqual(body.threadId, 0);
+    assert.ok([3, 4].includes((await top(dc, 0)).line), 'paused inside the loop');
+    const count = Number((await dc.evaluateRequest({ expression: 'R(4)', context: 'watch' })).body.result);
+    assert.ok(count > 0, 'the loop ran before the pause');
+  } finally {
+    await dc.stop();
+    server.kill();
+  }
+});
