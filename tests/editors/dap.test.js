@@ -101,7 +101,7 @@ test('Table 5-5 in a DAP client', async () => {
   }
 });
 
-// Over TCP (vepro dap --port 0): pause stops an endless loop where it is, and the state is readable there.
+// Over TCP (vepro dap --port 0): pause stops an endless loop where it is, and stepping goes on from there.
 test('pause over a TCP connection', async () => {
   const { spawn } = require('node:child_process');
   const server = spawn(vepro, ['dap', '--port', '0'], { stdio: ['ignore', 'ignore', 'pipe'] });
@@ -125,8 +125,11 @@ test('pause over a TCP connection', async () => {
     assert.strictEqual(body.reason, 'pause');
     assert.strictEqual(body.threadId, 0);
     assert.ok([3, 4].includes((await top(dc, 0)).line), 'paused inside the loop');
-    const count = Number((await dc.evaluateRequest({ expression: 'R(4)', context: 'watch' })).body.result);
-    assert.ok(count > 0, 'the loop ran before the pause');
+    // However far it got (the pause may even come first), one pass of the loop adds 1.
+    const count = async () => Number((await dc.evaluateRequest({ expression: 'R(4)', context: 'watch' })).body.result);
+    const before = await count();
+    for (let i = 0; i < 2; i++) await stops(dc, () => dc.stepInRequest({ threadId: 0 }));
+    assert.strictEqual(await count(), before + 1);
   } finally {
     await dc.stop();
     server.kill();
