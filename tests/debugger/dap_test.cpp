@@ -149,3 +149,84 @@ TEST(DapServer, BreaksOnASourceLineAndShowsTheStateByName) {
   EXPECT_EQ(code[0]["symbol"], "Lift");
   EXPECT_EQ(s.response("readMemory")["body"]["data"], "AAAAAAAAAAA=");  // YS: 0, 0
 }
+
+TEST(DapServer, HitConditionsLogPointsStepOutDataBreakpointsAndReverse) {
+  Served s = serve(requests({
+      {{"command", "initialize"}},
+      {{"command", "launch"}, {"arguments", {{"program", kCalls}}}},
+      {{"command", "setFunctionBreakpoints"}, {"arguments", {{"breakpoints", {{{"name", "Lift"}, {"hitCondition", "2"}}, {{"name", "Nope"}}}}}}},
+      {{"command", "setBreakpoints"},
+       {"arguments", {{"source", {{"path", kCalls}}}, {"breakpoints", {{{"line", 19}, {"logMessage", "n is {n}, {nope}"}}}}}}},
+      {{"command", "configurationDone"}},
+      {{"command", "evaluate"}, {"arguments", {{"expression", "n"}}}},
+      {{"command", "stepOut"}, {"arguments", {{"threadId", 0}}}},
+      {{"command", "stackTrace"}, {"arguments", {{"threadId", 0}}}},
+      {{"command", "dataBreakpointInfo"}, {"arguments", {{"name", "n"}}}},
+      {{"command", "setDataBreakpoints"}, {"arguments", {{"breakpoints", {{{"dataId", "0:n"}}, {{"dataId", "bogus"}}}}}}},
+      {{"command", "continue"}, {"arguments", {{"threadId", 0}}}},
+      {{"command", "evaluate"}, {"arguments", {{"expression", "n"}}}},
+      {{"command", "reverseContinue"}, {"arguments", {{"threadId", 0}}}},
+      {{"command", "stackTrace"}, {"arguments", {{"threadId", 0}}}},
+      {{"command", "evaluate"}, {"arguments", {{"expression", "n"}}}},
+      {{"command", "terminate"}},
+      {{"command", "disconnect"}},
+  }));
+  const json& functions = s.response("setFunctionBreakpoints")["body"]["breakpoints"];
+  EXPECT_TRUE(functions[0]["verified"]);
+  EXPECT_EQ(functions[1]["message"], "no label 'Nope'");
+  std::vector<json> stopped = s.events("stopped");
+  ASSERT_EQ(stopped.size(), 4u);
+  EXPECT_EQ(stopped[0]["body"]["reason"], "breakpoint");  // the second hit of Lift
+  EXPECT_EQ(stopped[1]["body"]["reason"], "step");        // out of Lift
+  EXPECT_EQ(stopped[2]["body"]["reason"], "data breakpoint");
+  EXPECT_EQ(stopped[3]["body"]["reason"], "breakpoint");  // back at the log point's line
+  std::vector<std::string> evaluated, lines;
+  for (const json& m : s.messages) {
+    if (m["type"] == "response" && m["command"] == "evaluate") evaluated.push_back(m["body"]["result"]);
+    if (m["type"] == "response" && m["command"] == "stackTrace") lines.push_back(std::to_string(m["body"]["stackFrames"][0]["line"].get<int>()));
+  }
+  EXPECT_EQ(evaluated, (std::vector<std::string>{"1", "2", "1"}));
+  EXPECT_EQ(lines, (std::vector<std::string>{"32", "19"}));
+  std::string console;
+  for (const json& e : s.events("output")) console += e["body"]["output"].get<std::string>();
+  EXPECT_NE(console.find("n is 0, <"), std::string::npos) << console;
+  EXPECT_NE(console.find("no symbol, register or flag 'nope'"), std::string::npos) << console;
+  EXPECT_NE(console.find("n is 1,"), std::string::npos) << console;
+  EXPECT_EQ(s.response("dataBreakpointInfo")["body"]["dataId"], "0:n");
+  const json& data = s.response("setDataBreakpoints")["body"]["breakpoints"];
+  EXPECT_TRUE(data[0]["verified"]);
+  EXPECT_FALSE(data[1]["verified"]);
+  EXPECT_EQ(s.events("terminated").size(), 1u);
+}
+
+TEST(DapServer, StopsOnEntryReportsAFaultInItsKernelAndRestarts) {
+  const std::string fault = vepro::debugger::testing::kPrograms + "/fault.vasm";
+  Served s = serve(requests({
+      {{"command", "initialize"}},
+      {{"command", "launch"}, {"arguments", {{"program", fault}, {"stopOnEntry", true}, {"kernels", 2}}}},
+      {{"command", "configurationDone"}},
+      {{"command", "threads"}},
+      {{"command", "continue"}, {"arguments", {{"threadId", 0}}}},
+      {{"command", "continue"}, {"arguments", {{"threadId", 1}}}},
+      {{"command", "continue"}, {"arguments", {{"threadId", 0}}}},
+      {{"command", "restart"}},
+      {{"command", "evaluate"}, {"arguments", {{"expression", "PC"}}}},
+      {{"command", "disconnect"}},
+  }));
+  std::vector<json> stopped = s.events("stopped");
+  ASSERT_EQ(stopped.size(), 4u);
+  EXPECT_EQ(stopped[0]["body"]["reason"], "entry");
+  EXPECT_EQ(stopped[1]["body"]["reason"], "exception");  // in kernel 1, where the fault happened
+  EXPECT_EQ(stopped[1]["body"]["threadId"], 1);
+  EXPECT_EQ(stopped[2]["body"]["reason"], "exception");  // kernel 0 meets it at WAI
+  EXPECT_EQ(stopped[2]["body"]["threadId"], 0);
+  EXPECT_EQ(stopped[3]["body"]["reason"], "entry");      // after the restart
+  EXPECT_EQ(s.response("threads")["body"]["threads"].size(), 2u);
+  std::string errors;
+  for (const json& e : s.events("output"))
+    if (e["body"]["category"] == "stderr") errors += e["body"]["output"].get<std::string>();
+  EXPECT_NE(errors.find("kernel 1 faulted: kernel 1 at 0x134 (" + fault + ":15)"), std::string::npos) << errors;
+  ASSERT_EQ(s.events("exited").size(), 1u);  // the third continue ends the program with the fault
+  EXPECT_EQ(s.events("exited")[0]["body"]["exitCode"], 3);
+  EXPECT_EQ(s.response("evaluate")["body"]["result"], std::to_string(0x100));
+}
