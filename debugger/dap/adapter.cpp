@@ -341,6 +341,7 @@ json Adapter::disassemble(const json& a) {
 
 json Adapter::read_memory(const json& a) {
   const int64_t start = address(a, "memoryReference") + integer(a, "offset", 0);
+  if (start < 0 || start > UINT32_MAX) throw RequestError("the address " + std::to_string(start) + " is outside 32 bits");
   const int count = integer(a, "count", 0);
   if (count < 0 || count > (1 << 20)) throw RequestError("count must be 0..1048576 bytes");
   std::string bytes;
