@@ -109,3 +109,22 @@ test('every example tokenizes with the expected scopes', async () => {
   assert.deepStrictEqual(problems.slice(0, 20), []);
   for (const [what, n] of Object.entries(count)) assert.ok(n > 5, `only ${n} ${what}s seen`);
 });
+
+test('the extension manifest: the language, its grammar, and the launch attributes vepro dap reads', () => {
+  const manifest = JSON.parse(fs.readFileSync(path.join(root, 'editors/vscode/package.json'), 'utf8'));
+  const language = manifest.contributes.languages.find(l => l.id === 'vepro');
+  assert.deepStrictEqual(language.extensions, ['.vasm']);
+  const grammar = manifest.contributes.grammars.find(g => g.language === 'vepro');
+  const tm = JSON.parse(fs.readFileSync(path.join(root, 'editors/vscode', grammar.path), 'utf8'));
+  assert.strictEqual(tm.scopeName, grammar.scopeName);
+  const config = JSON.parse(fs.readFileSync(path.join(root, 'editors/vscode', language.configuration), 'utf8'));
+  assert.strictEqual(config.comments.lineComment, ';');  // docs/assembler.md: "[; comment]"
+  const debuggerType = manifest.contributes.debuggers.find(d => d.type === 'vepro');
+  const declared = Object.keys(debuggerType.configurationAttributes.launch.properties).sort();
+  const adapter = fs.readFileSync(path.join(root, 'debugger/dap/adapter.cpp'), 'utf8');
+  const launch = adapter.slice(adapter.indexOf('json Adapter::launch('), adapter.indexOf('json Adapter::configuration_done('));
+  const read = [...launch.matchAll(/(?:string|integer|strings|boolean)\(a, "(\w+)"/g)].map(m => m[1]);
+  const start = adapter.slice(adapter.indexOf('void Adapter::start('));
+  read.push(...[...start.matchAll(/boolean\(launch_arguments_, "(\w+)"/g)].map(m => m[1]));
+  assert.deepStrictEqual([...new Set(read)].sort(), declared);
+});
