@@ -1,5 +1,5 @@
-# Debugger tests: scripted sessions with expected transcripts, the schedule and undo against the VM, and the
-# command line (script mode, a person typing at a pseudo-terminal, vepro run --trace).
+# Debugger tests: scripted sessions with expected transcripts, the schedule and undo against the VM, vepro dap's
+# framing and requests, and the command line (script mode, a person typing at a pseudo-terminal, vepro run --trace).
 add_executable(debugger_tests transcript_test.cpp session_test.cpp dap_test.cpp)
 target_link_libraries(debugger_tests PRIVATE vepro_debugger vepro_dap vepro_asm GTest::gtest_main)
 target_include_directories(debugger_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests/vm)
