@@ -69,6 +69,12 @@ class Debugger {
   void show_displays(std::ostream& out);
   struct Display;
   void show_display(const Display& display, std::ostream& out);
+  // commands_control.cpp
+  void finish(const std::string& args, std::ostream& out);
+  void reverse(const std::string& args, std::ostream& out);
+  void backtrace(const std::string& args, std::ostream& out);
+  void set(const std::string& args, std::ostream& out);
+  void jump(const std::string& args, std::ostream& out);
 
   static const std::vector<Command>& table();
   size_t errors_ = 0;

@@ -12,10 +12,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-uint8_t entry(int kernel, int selected) { return static_cast<uint8_t>(kernel | selected << 4); }
-int kernel_of(uint8_t entry) { return entry & 0xf; }
-int selected_of(uint8_t entry) { return entry >> 4; }
-
 void keep_rows(periph::SetpointBlock& s, size_t rows) {
   s.axes.resize(rows * static_cast<size_t>(s.dim));
   s.plc.resize(rows);
@@ -139,7 +135,7 @@ Stop Session::run_until(Goal& goal) {
       if (trace_.is_open()) tracer_.before(machine(), k, *pc, sink_.stream.size());
       Clock::time_point started = Clock::now();
       if (!stepper_->try_step(k)) continue;
-      history_.push_back(entry(k, kernel_));
+      history_.push_back(history_entry(k, kernel_));
       checkpoints_.stepped(history_.size(), Clock::now() - started, sink_.stream.size(), *stepper_);
       ran = true;
       if (trace_.is_open()) {
@@ -225,7 +221,7 @@ uint64_t Session::backstep(uint64_t count) {
 // From the nearest checkpoint at or before `keep` (or the start), the recorded schedule up to `keep`.
 void Session::replay(size_t keep) {
   checkpoints_.truncate(keep);
-  size_t from = 0;
+  size_t from = 0;  // a checkpoint at n holds the edits made before instruction n, not those made at n
   if (Checkpoints::Entry* c = checkpoints_.nearest(keep)) {
     stepper_->restore(c->snapshot);
     keep_rows(sink_.stream, c->rows);
@@ -240,21 +236,33 @@ void Session::replay(size_t keep) {
       keep = i;
       break;
     }
+    replay_edits(i);
     Clock::time_point started = Clock::now();
     if (!stepper_->try_step(kernel_of(history_[i])))
       throw std::logic_error("backstep: the replay diverged from the recorded schedule");
     checkpoints_.stepped(i + 1, Clock::now() - started, sink_.stream.size(), *stepper_);
   }
   history_.resize(keep);
+  std::erase_if(edits_, [keep](const Edit& e) { return e.at > keep; });  // made after the point we are back at
+  replay_edits(keep);
 }
 
 void Session::restart() {
   remember_registers();
   history_.clear();
   checkpoints_.clear();
+  edits_.clear();
   rebuild();
   for (Watch& w : watches_) read_watch(w);
   if (trace_.is_open()) trace_ << "# restart\n";
+}
+
+Stop Session::finish() {
+  const size_t depth = machine().kernel(kernel_).call_stack().size();
+  if (depth == 0 || !stepper_->upcoming(kernel_))
+    throw std::invalid_argument("kernel " + std::to_string(kernel_) + " is not in a subroutine");
+  Goal goal{std::nullopt, [&](int k) { return k == kernel_ && machine().kernel(k).call_stack().size() < depth; }};
+  return run(goal);
 }
 
 const Breakpoint& Session::add_breakpoint(std::optional<uint32_t> address, std::optional<Expression> condition,

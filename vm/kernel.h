@@ -83,6 +83,10 @@ class Kernel {
   };
   Snapshot save();
   void restore(Snapshot& snapshot);
+  // For a debugger's `set` and `jump`: the registers to edit (nullptr before an auxiliary kernel's first round)
+  // and the next instruction index (the caller checks that it is one).
+  periph::RegisterFile* edit_registers() { return regs_; }
+  void jump_to(size_t pc) { pc_ = pc; }
 
  private:
   enum class Flow { kNext, kJumped, kBlock, kHalt, kEndRound };
