@@ -51,10 +51,13 @@ void run_interactive(debugger::Debugger& debugger, debugger::Session& session) {
       "(vdb) ", [&debugger](const std::string& line, size_t word_start) { return debugger.completions(line, word_start); },
       &interrupted, history_file());
   std::string previous;
-  while (auto line = reader.read()) {
+  for (;;) {
+    // Cleared before the prompt, not after it: a Ctrl-C typed just after Enter must stop the command it sent.
+    interrupted = false;
+    std::optional<std::string> line = reader.read();
+    if (!line) break;
     std::string command = line->find_first_not_of(" \t") == std::string::npos ? previous : *line;
     previous = command;
-    interrupted = false;
     bool more = debugger.execute(command, std::cout);
     std::cout.flush();
     if (!more) break;

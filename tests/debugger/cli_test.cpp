@@ -220,14 +220,28 @@ std::string spin_vbin() {
   return path;
 }
 
-// Sends Ctrl-C until `text` appears: one that comes before the command starts is the prompt's (it cancels an
-// empty line), so no timing is assumed.
-bool interrupt_until(Terminal& t, const std::string& text) {
+// What pressing Ctrl-C (every 2 s) did: `text` appeared, or the line editor still held the command's line and
+// cancelled it ("^C" and a fresh prompt: the command never ran), or neither.
+enum class Interrupted { kText, kLineCancelled, kNothing };
+Interrupted interrupt_until(Terminal& t, const std::string& text) {
   for (int tries = 0; tries < 60; ++tries) {
     t.type("\x03");
-    if (t.wait_for(text, 2)) return true;
+    if (t.wait_for(text, 2)) return Interrupted::kText;
+    if (t.screen().ends_with("^C\r\n(vdb) ")) return Interrupted::kLineCancelled;
   }
-  return false;
+  return Interrupted::kNothing;
+}
+
+// Types `command` and presses Ctrl-C until `text` appears, typing the command again whenever the Ctrl-C came
+// before it started: no timing is assumed.
+Interrupted run_and_interrupt(Terminal& t, const std::string& command, const std::string& text) {
+  Interrupted result = Interrupted::kLineCancelled;
+  for (int attempt = 0; attempt < 20 && result == Interrupted::kLineCancelled; ++attempt) {
+    t.type(command + "\r");
+    if (!t.wait_for(command + "\r\n")) return Interrupted::kNothing;
+    result = interrupt_until(t, text);
+  }
+  return result;
 }
 
 // Ctrl-C stops a `continue` of an endless loop, and a backstep's long replay (no checkpoints: from the
@@ -235,19 +249,16 @@ bool interrupt_until(Terminal& t, const std::string& text) {
 TEST(DebugCli, CtrlCInterruptsARunningCommandAndABackstep) {
   Terminal t(spin_vbin(), kWork + "home-" + test_name(), {"--checkpoint-memory", "0"});
   ASSERT_TRUE(t.wait_for("(vdb) ")) << t.screen();
-  t.type("continue\r");
-  ASSERT_TRUE(t.wait_for("continue\r\n")) << t.screen();
-  ASSERT_TRUE(interrupt_until(t, "interrupted")) << t.screen();
+  ASSERT_EQ(run_and_interrupt(t, "continue", "interrupted"), Interrupted::kText) << t.screen();
   ASSERT_TRUE(t.wait_for("(vdb) ")) << t.screen();
-  // The replay of millions of instructions takes a while; should one finish before the Ctrl-C, try again.
+  // Millions of instructions to undo (the Ctrl-C may have stopped `continue` before its first one); their
+  // replay takes a while: should one finish before the Ctrl-C, try again.
+  t.type("step 20000000\r");
+  ASSERT_TRUE(t.wait_for("step 20000000\r\n")) << t.screen();
+  ASSERT_TRUE(t.wait_for("(vdb) ")) << t.screen();
   bool stopped = false;
   for (int attempt = 0; attempt < 10 && !stopped; ++attempt) {
-    t.type("backstep\r");
-    ASSERT_TRUE(t.wait_for("backstep\r\n")) << t.screen();
-    for (int tries = 0; tries < 60 && !stopped; ++tries) {
-      t.type("\x03");
-      if (t.wait_for("undid ", 2)) break;
-    }
+    ASSERT_EQ(run_and_interrupt(t, "backstep", "undid "), Interrupted::kText) << t.screen();
     ASSERT_TRUE(t.wait_for("(vdb) ")) << t.screen();
     stopped = t.screen().find("(interrupted: the replay stopped early)") != std::string::npos;
   }
