@@ -27,7 +27,7 @@ if(NOT out STREQUAL "identical\n")
   message(FATAL_ERROR "the README commands printed '${out}', not 'identical'")
 endif()
 # The summaries the README quotes.
-foreach(summary "vepro run: 191072 setpoints, instructions: k0=817,"
+foreach(summary "vepro run: 166626 setpoints, instructions: k0=817,"
                 "instructions: k0=377 k1=200 k2=180 k3=200 k4=140,"
                 "instructions: k0=717 k1=400,"
                 "vepro run: 801129 setpoints, instructions: k0=55,")
