@@ -300,9 +300,7 @@ void Debugger::brk(const std::string& args, std::ostream& out) {
       out << "  " << b.id << "  " << b.spec;
       if (b.address) {
         std::string label = session_.symbols().label_of(*b.address), where = session_.symbols().where(*b.address);
-        char addr[16];
-        std::snprintf(addr, sizeof addr, "0x%08x", *b.address);
-        out << "  at " << addr << (label.empty() ? "" : " <" + label + ">") << (where.empty() ? "" : " " + where);
+        out << "  at " << hex_address(*b.address) << (label.empty() ? "" : " <" + label + ">") << (where.empty() ? "" : " " + where);
       }
       out << ", hit " << b.hits << " time" << (b.hits == 1 ? "" : "s") << '\n';
     }
@@ -327,10 +325,8 @@ void Debugger::brk(const std::string& args, std::ostream& out) {
   const Breakpoint& b = session_.add_breakpoint(address, std::move(condition), text);
   out << "breakpoint " << b.id;
   if (b.address) {
-    char addr[16];
-    std::snprintf(addr, sizeof addr, "0x%08x", *b.address);
     std::string where_text = session_.symbols().where(*b.address);
-    out << " at " << addr << (where_text.empty() ? "" : " " + where_text);
+    out << " at " << hex_address(*b.address) << (where_text.empty() ? "" : " " + where_text);
   }
   if (b.condition) out << " if " << b.condition->text();
   out << '\n';

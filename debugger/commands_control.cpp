@@ -15,12 +15,6 @@ std::string trimmed(const std::string& s) {
   return b == std::string::npos ? "" : s.substr(b, e - b + 1);
 }
 
-std::string hex(uint32_t v) {
-  char buf[16];
-  std::snprintf(buf, sizeof buf, "0x%08x", v);
-  return buf;
-}
-
 }  // namespace
 
 void Debugger::finish(const std::string& args, std::ostream& out) {
@@ -38,7 +32,7 @@ void Debugger::backtrace(const std::string& args, std::ostream& out) {
   std::vector<Frame> frames = session_.call_stack(session_.kernel());
   if (frames.empty()) out << "kernel " << session_.kernel() << " has nothing to run\n";
   for (size_t i = 0; i < frames.size(); ++i)
-    out << "#" << i << "  " << hex(frames[i].address) << (frames[i].label.empty() ? "" : " <" + frames[i].label + ">")
+    out << "#" << i << "  " << hex_address(frames[i].address) << (frames[i].label.empty() ? "" : " <" + frames[i].label + ">")
         << (frames[i].where.empty() ? "" : " " + frames[i].where) << '\n';
 }
 
@@ -73,7 +67,7 @@ void Debugger::set(const std::string& args, std::ostream& out) {
     int64_t v = value();
     if (v < INT32_MIN || v > UINT32_MAX) throw std::invalid_argument(std::to_string(v) + " does not fit a 32-bit word");
     session_.set_memory(static_cast<uint32_t>(address), static_cast<uint32_t>(v));
-    out << "mem " << hex(static_cast<uint32_t>(address)) << " = " << static_cast<int32_t>(v) << '\n';
+    out << "mem " << hex_address(static_cast<uint32_t>(address)) << " = " << static_cast<int32_t>(v) << '\n';
     return;
   }
   unsigned index = session_.symbols().register_index(target);

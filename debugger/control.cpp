@@ -6,16 +6,6 @@
 
 namespace vepro::debugger {
 
-namespace {
-
-std::string hex(uint32_t address) {
-  char text[16];
-  std::snprintf(text, sizeof text, "0x%08x", address);
-  return text;
-}
-
-}  // namespace
-
 std::vector<Frame> Session::call_stack(int k) {
   std::vector<Frame> frames;
   std::optional<size_t> pc = stepper_->upcoming(k);
@@ -123,7 +113,7 @@ void Session::set_memory(uint32_t address, uint32_t value) { edit(Edit{0, Edit::
 
 void Session::jump(int k, uint32_t address) {
   std::optional<size_t> index = machine().code().index_of(address);
-  if (!index) throw std::invalid_argument(hex(address) + " is not the address of an instruction");
+  if (!index) throw std::invalid_argument(hex_address(address) + " is not the address of an instruction");
   if (k < 0 || k >= machine().kernel_count() || !stepper_->upcoming(k))
     throw std::invalid_argument("kernel " + std::to_string(k) + " has nothing to run: it cannot jump");
   edit(Edit{0, Edit::Kind::kJump, k, static_cast<int64_t>(*index), 0});

@@ -190,9 +190,7 @@ Stop Session::resume() {
 
 Stop Session::until(uint32_t address) {
   if (!machine().code().index_of(address)) {
-    char text[16];
-    std::snprintf(text, sizeof text, "0x%08x", address);
-    throw std::invalid_argument(std::string(text) + " is not the address of an instruction");
+    throw std::invalid_argument(hex_address(address) + " is not the address of an instruction");
   }
   Goal goal{address, {}};
   return run(goal);

@@ -1,12 +1,20 @@
 // Symbol, label and source-line look-ups over a Program's symbol and line tables.
 #include "debugger/symbols.h"
 
+#include <cstdio>
+
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
 
 namespace vepro::debugger {
+
+std::string hex_address(uint32_t address) {
+  char text[16];
+  std::snprintf(text, sizeof text, "0x%08x", address);
+  return text;
+}
 
 namespace {
 

@@ -11,6 +11,9 @@
 
 namespace vepro::debugger {
 
+// A code or data address as every debugger view writes it: 0x0000210c.
+std::string hex_address(uint32_t address);
+
 class Symbols {
  public:
   // `source_dirs` are searched for the source files named in the line table (after the name as stored).

@@ -9,10 +9,6 @@
 
 namespace vepro::debugger {
 
-namespace {
-
-}  // namespace
-
 uint64_t curve_fingerprint(const periph::Curve& c) {
   uint64_t h = 1469598103934665603ull;
   auto mix = [&h](uint64_t v) { h = (h ^ v) * 1099511628211ull; };
@@ -26,12 +22,6 @@ uint64_t curve_fingerprint(const periph::Curve& c) {
 }
 
 namespace {
-
-std::string hex(uint32_t v) {
-  char buf[16];
-  std::snprintf(buf, sizeof buf, "0x%08x", v);
-  return buf;
-}
 
 std::string flags_text(uint32_t status) {
   std::string out;
@@ -92,7 +82,7 @@ std::string Tracer::line(vm::Machine& machine, uint64_t index, size_t output_row
   Snapshot a = take(machine, b.kernel, b.pc, output_rows);
   const vm::Code& code = machine.code();
   uint32_t address = code.address(b.pc);
-  std::string out = std::to_string(index) + " k" + std::to_string(b.kernel) + " " + hex(address);
+  std::string out = std::to_string(index) + " k" + std::to_string(b.kernel) + " " + hex_address(address);
   if (std::string where = symbols_.where(address); !where.empty()) out += " " + where;
   out += " " + code.text(b.pc) + " ;";
   const size_t changes_start = out.size();
@@ -107,7 +97,7 @@ std::string Tracer::line(vm::Machine& machine, uint64_t index, size_t output_row
   for (size_t i = 0; i < a.curves.size(); ++i)
     if (i >= b.curves.size() || a.curves[i] != b.curves[i])
       out += " C(" + std::to_string(i) + ")=" + curve_summary(regs.c(static_cast<int>(i)));
-  if (a.plc != b.plc) out += " P=" + hex(a.plc);
+  if (a.plc != b.plc) out += " P=" + hex_address(a.plc);
   if (a.output_rows != b.output_rows) {
     out += " out+" + std::to_string(a.output_rows - b.output_rows) + " (";
     for (size_t i = 0; i < last_point.size(); ++i) out += (i ? " " : "") + std::to_string(last_point[i]);

@@ -12,12 +12,6 @@ namespace vepro::debugger {
 
 namespace {
 
-std::string hex(uint32_t v) {
-  char buf[16];
-  std::snprintf(buf, sizeof buf, "0x%08x", v);
-  return buf;
-}
-
 // "1 instruction", "3 instructions".
 std::string count(uint64_t n, const std::string& noun) { return std::to_string(n) + " " + noun + (n == 1 ? "" : "s"); }
 
@@ -104,7 +98,7 @@ std::string location_text(Session& session, int kernel) {
     std::optional<size_t> faulted = fault_index(session, kernel);
     if (!faulted) return head + ": " + std::string(state_name(session.stepper().state(kernel))) + ", no instruction to run\n";
     uint32_t address = code.address(*faulted);
-    head += " faulted at " + hex(address);
+    head += " faulted at " + hex_address(address);
     if (std::string label = session.symbols().label_of(address); !label.empty()) head += " <" + label + ">";
     if (std::string where = session.symbols().where(address); !where.empty()) head += " " + where;
     std::string out = head + ": " + code.text(*faulted) + ": " + session.machine().kernel(kernel).fault()->what + "\n";
@@ -114,7 +108,7 @@ std::string location_text(Session& session, int kernel) {
   }
   if (*pc >= code.size()) return head + " ran past the end of the code\n";
   uint32_t address = code.address(*pc);
-  head += " at " + hex(address);
+  head += " at " + hex_address(address);
   if (std::string label = session.symbols().label_of(address); !label.empty()) head += " <" + label + ">";
   if (std::string where = session.symbols().where(address); !where.empty()) head += " " + where;
   std::string out = head + ": " + code.text(*pc) + "\n";
@@ -155,7 +149,7 @@ std::string kernels_text(Session& session) {
     out += j["selected"].get<bool>() ? "* " : "  ";
     out += padded("k" + std::to_string(j["kernel"].get<int>()), 4) + padded(j["state"].get<std::string>(), 18);
     if (j.contains("pc")) {
-      out += hex(j["pc"].get<uint32_t>()) + " " + padded(j["label"].get<std::string>(), 10) + " " +
+      out += hex_address(j["pc"].get<uint32_t>()) + " " + padded(j["label"].get<std::string>(), 10) + " " +
              padded(j["source"].get<std::string>(), 20) + " " + padded(j["instruction"].get<std::string>(), 24);
     } else {
       out += padded("-", 68);
@@ -210,18 +204,18 @@ std::string regs_text(Session& session, int kernel, bool all) {
                   regs.r(i), static_cast<uint32_t>(regs.r(i)), changed ? " *" : "");
     out += line;
   }
-  out += "S        = " + hex(regs.status());
+  out += "S        = " + hex_address(regs.status());
   for (size_t f = 0; f < std::size(isa::kFlagNames); ++f)
     out += " " + std::string(isa::kFlagNames[f]) + "=" + (regs.flag(static_cast<periph::Flag>(f)) ? "1" : "0");
   if (regs.status() != static_cast<uint32_t>(previous[periph::kStatusRegister])) out += " *";
-  out += "\nP        = " + hex(session.machine().plc().word()) + "  " + periph::describe_plc(session.machine().plc().state()) +
+  out += "\nP        = " + hex_address(session.machine().plc().word()) + "  " + periph::describe_plc(session.machine().plc().state()) +
          (kernel ? " (the DCU's, kernel 0's)" : "") + "\n";
   for (int i = 0; i < regs.curve_count(); ++i)
     if (regs.c(i).axes() != 0) out += padded("C(" + std::to_string(i) + ")", 8) + " = " + curve_summary(regs.c(i)) + "\n";
   const auto& stack = session.machine().kernel(kernel).call_stack();
   if (!stack.empty()) {
     out += "calls   ";
-    for (size_t ret : stack) out += " " + hex(session.machine().code().address(ret));
+    for (size_t ret : stack) out += " " + hex_address(session.machine().code().address(ret));
     out += " (return addresses, innermost last)\n";
   }
   return out;
@@ -290,7 +284,7 @@ std::string mem_text(Session& session, uint32_t address, uint32_t count) {
     for (const object::Symbol* s : equs)
       if (s->value == a) names += (names.empty() ? "" : ",") + s->name;
     char line[96];
-    std::snprintf(line, sizeof line, "%s %-8s 0x%08x %11d\n", hex(a).c_str(), names.c_str(), static_cast<uint32_t>(v), v);
+    std::snprintf(line, sizeof line, "%s %-8s 0x%08x %11d\n", hex_address(a).c_str(), names.c_str(), static_cast<uint32_t>(v), v);
     out += line;
   }
   return out;
@@ -312,7 +306,7 @@ std::string disasm_text(Session& session, int kernel, size_t before, size_t afte
       if (s.kind == object::SymbolKind::label && s.value == address) label += s.name + ":";
     for (int k = 1; k < session.machine().kernel_count(); ++k)
       if (code.block(k) == i) label += "BGN " + std::to_string(k);
-    std::string line = std::string(pc && i == *pc ? "=>" : faulted && i == *faulted ? "F>" : "  ") + (breakpoint ? "B " : "  ") + hex(address) + " " +
+    std::string line = std::string(pc && i == *pc ? "=>" : faulted && i == *faulted ? "F>" : "  ") + (breakpoint ? "B " : "  ") + hex_address(address) + " " +
                        padded(label, 8) + " " + padded(code.text(i), 26);
     if (const object::LineEntry* e = session.symbols().line_of(address)) {
       line += " ; " + session.symbols().where(address);
@@ -370,7 +364,7 @@ std::string out_text(Session& session, size_t count) {
     const auto axes = r["axes"].get<std::vector<int32_t>>();
     for (size_t a = 0; a < axes.size(); ++a)
       line += " " + periph::axis_name(static_cast<int>(a) + 1) + "=" + padded(std::to_string(axes[a]), 8);
-    line += " P=" + hex(r["plc"].get<uint32_t>()) + (r["rapid"].get<bool>() ? " rapid" : " cut");
+    line += " P=" + hex_address(r["plc"].get<uint32_t>()) + (r["rapid"].get<bool>() ? " rapid" : " cut");
     if (r.contains("event")) line += " event=" + std::to_string(r["event"].get<int32_t>());
     out += line + "\n";
   }
