@@ -180,8 +180,12 @@ nlohmann::json regs_json(Session& session, int kernel, bool all) {
   for (int i = 0; i < regs.curve_count(); ++i)
     if (regs.c(i).axes() != 0)
       curves.push_back({{"index", i}, {"summary", curve_summary(regs.c(i))}, {"points", regs.c(i).length()}});
+  nlohmann::json stack = nlohmann::json::array();  // as `bt`: the next instruction, then each JSR still to return
+  for (const Frame& f : session.call_stack(kernel))
+    stack.push_back({{"address", f.address}, {"label", f.label}, {"where", f.where}});
   return {{"kernel", kernel},
           {"R", r},
+          {"stack", stack},
           {"S", regs.status()},
           {"flags", flags},
           {"P", {{"word", session.machine().plc().word()}, {"spindle_rpm", plc.spindle_rpm}, {"clockwise", plc.clockwise},

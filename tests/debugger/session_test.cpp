@@ -333,6 +333,23 @@ TEST(Views, JsonOfRegsAllAndOfTheOutput) {
   }
 }
 
+// `regs --json` carries the call stack as `bt` prints it: at Lift, called from Cut, called from Loop.
+TEST(Views, RegsJsonHoldsTheCallStack) {
+  Session session(program("calls"), options());
+  Debugger debugger(session);
+  std::ostringstream ignored, json;
+  debugger.execute("break Lift", ignored);
+  debugger.execute("continue", ignored);
+  debugger.execute("regs --json", json);
+  const nlohmann::json stack = nlohmann::json::parse(json.str())["stack"];
+  ASSERT_EQ(stack.size(), 3u) << stack.dump();
+  EXPECT_EQ(stack[0]["label"], "Lift");
+  EXPECT_EQ(stack[1]["label"], "Cut+40");
+  EXPECT_EQ(stack[2]["label"], "Loop");
+  EXPECT_EQ(stack[0]["where"], "calls.vasm:35");
+  EXPECT_EQ(stack[0]["address"], 0x1b0);
+}
+
 TEST(Expression, SixtyFourBitLiteralsAndWrappingArithmetic) {
   Session session(program("calls"), options());
   EXPECT_EQ(eval("0x7fffffffffffffff", session), INT64_MAX);
