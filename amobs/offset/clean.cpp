@@ -70,37 +70,45 @@ std::vector<BaseSet> clean(std::span<const Polyline> sets) {
 // keeps its first point. Each chord grows while some direction from its anchor passes within `tolerance` of
 // every point so far (a cone that narrows point by point); it ends at the last point inside the cone.
 // Indices of the kept points (closed: up to points.size() - 1, the return to the first point is implied).
-std::vector<std::size_t> simplified_indices(const std::vector<Point>& points, bool closed, double tolerance) {
+// With `max_chords`, the pass gives up (std::nullopt) once it has made more chords than that.
+std::optional<std::vector<std::size_t>> simplified_indices(const std::vector<Point>& points, bool closed,
+                                                           double tolerance, std::size_t max_chords = SIZE_MAX) {
   if (points.size() < 3) {
     std::vector<std::size_t> all(points.size());
     for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
     return all;
   }
   const std::size_t n = points.size() + (closed ? 1 : 0);
-  auto path = [&](std::size_t k) { return points[k % points.size()]; };
+  auto path = [&](std::size_t k) { return points[k < points.size() ? k : k - points.size()]; };
+  const double tolerance2 = tolerance * tolerance;
   std::vector<std::size_t> out{0};
   std::size_t anchor = 0;
   while (anchor + 1 < n) {
+    if (out.size() > max_chords) return std::nullopt;
     const Point a = path(anchor);
-    Point lo{}, hi{};  // the cone's clockwise and counter-clockwise edges, unit vectors
+    // The cone's clockwise and counter-clockwise edges. Only the signs of cross products are asked of them, so
+    // they need not be unit vectors: this loop is most of step 1's time on dense samples, and a square root
+    // and three divisions fewer per point made it twice as fast.
+    Point lo{}, hi{};
     bool cone = false;
-    double farthest = 0;
+    double farthest2 = 0;
     std::size_t end = anchor + 1;
     // Looking at most kLookahead points past the last possible end keeps the pass linear on any input.
     constexpr std::size_t kLookahead = 64;
     for (std::size_t k = anchor + 1; k < n && k <= end + kLookahead; ++k) {
       const Point d = path(k) - a;
-      const double dist = std::sqrt(dot(d, d));
+      const double dist2 = dot(d, d);
       // p_k can end the chord when every point before it lies within the tolerance of the chord: inside the
       // cone, and no farther out than p_k (so that they project onto the chord, not beyond its end).
       const bool inside = !cone || (cross(lo, d) >= 0 && cross(d, hi) >= 0);
-      if (dist >= farthest && (dist <= tolerance || inside)) end = k;
-      farthest = std::max(farthest, dist);
-      if (dist <= tolerance) continue;
-      // The directions that pass within the tolerance of p_k: its own, widened by asin(tolerance / dist).
-      const double s = tolerance / dist, c = std::sqrt(1 - s * s);
-      const Point u = (1 / dist) * d;
-      const Point wedge_lo{c * u.x + s * u.y, c * u.y - s * u.x}, wedge_hi{c * u.x - s * u.y, c * u.y + s * u.x};
+      if (dist2 >= farthest2 && (dist2 <= tolerance2 || inside)) end = k;
+      farthest2 = std::max(farthest2, dist2);
+      if (dist2 <= tolerance2) continue;
+      // The directions that pass within the tolerance of p_k: its own, turned either way by asin(tolerance /
+      // |d|), here scaled by |d|^2: cos · d ± sin · (its normal) becomes sqrt(|d|^2 - tolerance^2) d ± tolerance ·.
+      const double along = std::sqrt(dist2 - tolerance2);
+      const Point wedge_lo{along * d.x + tolerance * d.y, along * d.y - tolerance * d.x};
+      const Point wedge_hi{along * d.x - tolerance * d.y, along * d.y + tolerance * d.x};
       if (!cone) {
         lo = wedge_lo, hi = wedge_hi, cone = true;
         continue;
@@ -123,8 +131,10 @@ std::vector<std::size_t> simplified_indices(const std::vector<Point>& points, bo
 }
 
 std::vector<Point> simplified(const std::vector<Point>& points, bool closed, double tolerance) {
+  const std::vector<std::size_t> kept = *simplified_indices(points, closed, tolerance);
   std::vector<Point> out;
-  for (std::size_t i : simplified_indices(points, closed, tolerance)) out.push_back(points[i]);
+  out.reserve(kept.size());
+  for (std::size_t i : kept) out.push_back(points[i]);
   return out;
 }
 
@@ -147,7 +157,13 @@ double length_of(const std::vector<Point>& points, bool closed) {
 std::vector<Point> denoised(const std::vector<Point>& points, bool closed, double tolerance) {
   constexpr double kExact = 1.0 / 20, kNoisy = 3.0 / 4, kNoisyChord = 16;
   constexpr std::size_t kNoisyRun = 8;
-  const std::vector<std::size_t> kept = simplified_indices(points, closed, kExact * tolerance);
+  // Chords are no longer than the samples between their ends, so more than length / 16ε of them average under
+  // 16ε whatever comes next: on noisy samples the exact pass stops there (it was half of an offset's time).
+  const double samples_length = length_of(points, closed);
+  const auto exact = simplified_indices(points, closed, kExact * tolerance,
+                                        static_cast<std::size_t>(samples_length / (kNoisyChord * tolerance)) + 2);
+  if (!exact) return simplified(points, closed, kNoisy * tolerance);
+  const std::vector<std::size_t>& kept = *exact;
   std::vector<Point> chords;
   for (std::size_t i : kept) chords.push_back(points[i]);
   const std::size_t segments = chords.size() - (closed ? 0 : 1);

@@ -56,12 +56,12 @@ constexpr std::size_t kClipperAll = 20'000;  // inputs up to this many points ge
 
 void sweep(const Input& in, bool clipper, bool clipper_all) {
   ClipperLib::Paths paths;
-  for (const auto& set : in.sets) {
+  for (const auto& set : clipper ? in.sets : std::vector<Polyline>{}) {
     ClipperLib::Path path;
     for (const auto& p : set.points) path.push_back({std::llround(p.x), std::llround(p.y)});
     paths.push_back(std::move(path));
   }
-  ClipperLib::SimplifyPolygons(paths, ClipperLib::pftEvenOdd);
+  if (clipper) ClipperLib::SimplifyPolygons(paths, ClipperLib::pftEvenOdd);  // seconds on the dense inputs
   std::printf("\n%s: %zu points in %zu sets\n", in.name.c_str(), count_points(in.sets), in.sets.size());
   std::printf("%10s %10s %6s %10s %6s %8s\n", "r_mm", "amobs_ms", "loops", "clipper_ms", "loops", "ratio");
   double lo = INFINITY, hi = 0;
@@ -123,6 +123,15 @@ int main(int argc, char** argv) {
       clipper = false;
     } else if (!std::strcmp(argv[i], "--clipper-all")) {
       clipper_all = true;
+    } else if (!std::strcmp(argv[i], "--help") || !std::strcmp(argv[i], "-h")) {
+      std::printf("usage: amobs_sweep [corpus-dir] [--no-clipper | --clipper-all] [--only NAME]\n"
+                  "  AMOBS and Clipper offset times (CPU, one thread) over a sweep of radii on each input.\n"
+                  "  corpus-dir   the npm drawings (default %s, from scripts/fetch-corpus.sh)\n"
+                  "  --no-clipper    AMOBS only\n"
+                  "  --clipper-all   Clipper at every radius of the dense inputs too (minutes each)\n"
+                  "  --only NAME     the inputs whose name contains NAME\n",
+                  VEPRO_CORPUS_DIR);
+      return 0;
     } else if (!std::strcmp(argv[i], "--only") && i + 1 < argc) {
       only = argv[++i];
     } else {
