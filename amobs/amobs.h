@@ -20,7 +20,7 @@ struct Polyline {
 struct Options {
   double tolerance = 1.0;  // ε in counts: arc chords stay within ε/4 of the circle; offset points closer than
                            // |r| - min(ε, |r|/2) to a base curve are invalid (tool interference)
-  int grid = 256;          // cells per side of the uniform grid hash over the base segments
+  int grid = 256;          // at most this many cells per side of the grid hash over the base segments (~√n used)
 };
 
 // Offset curves at signed distance `radius` from all base sets together (docs/amobs.md, "Side convention"):

@@ -19,6 +19,14 @@ void check_options(double radius, const Options& options) {
   if (options.grid < 1 || options.grid > 65536) throw std::invalid_argument("grid must be 1..65536 cells per side");
 }
 
+// The grid answers only even-odd ray casts (a few per closed set and per curve), and a ray visits one cell per
+// column: about √n cells per side keep both the cells and the segments a ray meets near √n, where the full
+// 256 × 256 was most of an offset of a few hundred points (0.23 of 0.55 ms for a 202-point traced bitmap).
+int ray_cast_cells(std::size_t segments, int at_most) {
+  const double side = std::ceil(std::sqrt(static_cast<double>(segments)));
+  return static_cast<int>(std::clamp(side, 1.0, static_cast<double>(at_most)));
+}
+
 }  // namespace
 
 namespace detail {
@@ -70,7 +78,7 @@ std::vector<Polyline> offset(std::span<const Polyline> base_sets, double radius,
   }
   const double r = std::abs(radius);
   std::vector<Segment> segments = segments_of(sets);
-  const SegmentGrid grid(segments, options.grid);  // even-odd ray casts
+  const SegmentGrid grid(segments, ray_cast_cells(segments.size(), options.grid));  // even-odd ray casts
   const SegmentTree tree(std::move(segments));     // distances
   // Interference margin: ε, but never more than half the radius, so that tiny radii still trim.
   const double reach = r - std::min(options.tolerance, r / 2);

@@ -105,7 +105,13 @@ double SegmentTree::box_distance_squared(Point q, const Node& n) {
 }
 
 bool SegmentTree::any_within(Point q, double reach) const {
+  std::uint32_t witness = kNoWitness;
+  return any_within(q, reach, witness);
+}
+
+bool SegmentTree::any_within(Point q, double reach, std::uint32_t& witness) const {
   if (reach <= 0 || nodes_.empty()) return false;
+  if (witness < segments_.size() && distance_squared(q, segments_[witness]) < reach * reach) return true;
   const double reach2 = reach * reach;
   std::uint32_t stack[64];
   int top = 0;
@@ -115,7 +121,10 @@ bool SegmentTree::any_within(Point q, double reach) const {
     if (box_distance_squared(q, n) >= reach2) continue;
     if (n.count > 0) {
       for (std::uint32_t i = n.first; i < n.first + n.count; ++i)
-        if (distance_squared(q, segments_[i]) < reach2) return true;
+        if (distance_squared(q, segments_[i]) < reach2) {
+          witness = i;
+          return true;
+        }
       continue;
     }
     const std::uint32_t left = static_cast<std::uint32_t>(&n - nodes_.data()) + 1, right = n.right;

@@ -24,6 +24,10 @@ class SegmentTree {
 
   // True when some segment passes strictly closer than `reach` to q (as SegmentGrid::any_within).
   bool any_within(Point q, double reach) const;
+  // The same, for a run of queries near each other (a raw loop's segments in order): the segment that answered
+  // the last of them (`witness`, updated on a hit) is tried first, and usually answers this one too.
+  bool any_within(Point q, double reach, std::uint32_t& witness) const;
+  static constexpr std::uint32_t kNoWitness = ~std::uint32_t{0};
   // Distance from q to the nearest segment (infinity when there are none).
   double nearest(Point q) const;
 

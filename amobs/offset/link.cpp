@@ -77,6 +77,7 @@ struct Cco {
   // AMOBS' removal of invalid boundary points, applied to samples: a piece is valid or not as a whole, so its
   // middle (and quartiles, by majority) decide.
   void classify(const SegmentTree& grid, double reach) {
+    std::uint32_t witness = SegmentTree::kNoWitness;  // pieces come in loop order: neighbours share their base
     for (Piece& p : pieces) {
       // A piece over a dead segment (mark_dead) is inside the swept region; its probe is that segment's middle.
       const RawLoop& loop = loops[p.loop];
@@ -96,7 +97,7 @@ struct Cco {
       int votes = 0;
       for (int q = 1; q <= count; ++q) {
         const Point s = along(p, span * q / (count + 1));
-        votes += grid.any_within(s, reach) ? -1 : 1;
+        votes += grid.any_within(s, reach, witness) ? -1 : 1;
         if (q == (count + 1) / 2) p.probe = s;
       }
       // A loop that crosses nothing is a boundary curve only if it is clear all round: it can touch a base

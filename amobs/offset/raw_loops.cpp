@@ -88,17 +88,13 @@ class RawBuilder {
       }
       const double theta = reversal ? std::numbers::pi : std::atan2(turn_sin, turn_cos);
       const int steps = static_cast<int>(std::ceil(theta / step_));
-      // Every point of the arc, and of its chord, lies within rθ/2 of the arc's middle.
-      if (tree_ && !reversal && steps >= 2 && reach_ > r_ * theta / 2 &&
-          tree_->any_within(p + r_ * unit(n_in + n_out), reach_ - r_ * theta / 2)) {
-        emit(p + r_ * n_in, in_side, out);
-        emit(p + r_ * n_out, out_side, out);
-        return;
-      }
-      for (int i = 0; i <= steps; ++i) {
-        const double a = theta * i / steps, c = std::cos(a), s = std::sin(a);
-        const Point n{n_in.x * c - n_in.y * s, n_in.x * s + n_in.y * c};
-        emit(p + r_ * n, i == 0 ? in_side : i == steps ? out_side : arc_side, out);
+      const Arc arc{p, n_in, r_, theta, steps, in_side, out_side, arc_side};
+      emit(arc.at(0), in_side, out);
+      // A half turn (an open set's cap) is kept whole: its middle lies beyond the set's end.
+      if (reversal) {
+        for (int i = 1; i <= steps; ++i) emit(arc.at(i), arc.side(i), out);
+      } else {
+        arc_points(arc, 0, steps, out);
       }
     } else if (r_ * -turn_sin / (1 + turn_cos) <= shorter / 2) {
       // Right turn: the two offset lines meet at the miter point (r tan(θ/2) from p along both), which trims
@@ -121,9 +117,47 @@ class RawBuilder {
     }
   }
 
+  // A corner arc around p: `steps` equal steps through angle theta, counter-clockwise from p + r n_in.
+  struct Arc {
+    Point p, n_in;
+    double r, theta;
+    int steps;
+    Side in_side, out_side, arc_side;
+    Point direction(double i) const {
+      const double a = theta * i / steps, c = std::cos(a), s = std::sin(a);
+      return {n_in.x * c - n_in.y * s, n_in.x * s + n_in.y * c};
+    }
+    Point at(int i) const { return p + r * direction(i); }
+    Side side(int i) const { return i == 0 ? in_side : i == steps ? out_side : arc_side; }
+  };
+
+  // The arc's points after point `from` up to point `to`, emitted lazily: a stretch wholly closer than the
+  // reach to the base can hold no boundary point and becomes its chord. Every point of a stretch, and of its
+  // chord, lies within r·(its angle)/2 of the stretch's middle, so one distance query decides it; a stretch
+  // that is not wholly inside is halved while it has kSplit steps or more. At a large radius the arcs at the
+  // corners of a dense or staircase curve are most of the raw points (a traced bitmap at r = -2 mm: 5,156 raw
+  // points for 202 base points), and nearly all of them lie inside the swept region.
+  void arc_points(const Arc& arc, int from, int to, RawLoop& out) const {
+    constexpr int kSplit = 16;  // shorter arcs (every arc at small radii) are not worth more queries
+    const double half_width = r_ * arc.theta * (to - from) / arc.steps / 2;
+    if (tree_ && to - from >= 2 && reach_ > half_width &&
+        tree_->any_within(arc.p + r_ * arc.direction(0.5 * (from + to)), reach_ - half_width, witness_)) {
+      emit(arc.at(to), arc.side(to), out);
+      return;
+    }
+    if (tree_ && to - from >= kSplit) {
+      const int middle = (from + to) / 2;
+      arc_points(arc, from, middle, out);
+      arc_points(arc, middle, to, out);
+      return;
+    }
+    for (int i = from + 1; i <= to; ++i) emit(arc.at(i), arc.side(i), out);
+  }
+
   double r_, step_, cos_step_;
   const SegmentTree* tree_;
   double reach_;
+  mutable std::uint32_t witness_ = SegmentTree::kNoWitness;  // of the last arc found inside: likely the next's
 };
 
 // Raw loops that coincide exactly overlap without proper crossings, which the CCO cannot resolve (the pieces
@@ -211,10 +245,11 @@ void mark_dead(std::vector<RawLoop>& loops, const SegmentTree& tree, double reac
   for (RawLoop& loop : loops) {
     const std::size_t n = loop.points.size();
     loop.dead.assign(n, 0);
+    std::uint32_t witness = SegmentTree::kNoWitness;  // neighbouring segments are mostly cleared by the same base
     for (std::size_t k = 0; k < n; ++k) {
-      const Point a = loop.points[k], b = loop.points[(k + 1) % n];
+      const Point a = loop.points[k], b = loop.points[k + 1 < n ? k + 1 : 0];
       const double half = std::sqrt(dot(b - a, b - a)) / 2;
-      loop.dead[k] = half < reach && tree.any_within(0.5 * (a + b), reach - half);
+      loop.dead[k] = half < reach && tree.any_within(0.5 * (a + b), reach - half, witness);
     }
   }
 }

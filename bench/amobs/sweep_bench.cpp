@@ -1,6 +1,6 @@
 // AMOBS against Clipper 6 on public drawings with integer noise, r swept from 1 mm to the collapse radius:
 // per radius both times (CPU, one thread, same run), their ratio and the loop counts; per input max/min over r.
-// Run: amobs_sweep [corpus-dir] [--no-clipper | --clipper-all] [--only NAME]
+// Run: amobs_sweep [corpus-dir] [--no-clipper | --clipper-all] [--only NAME] [--radius MM]
 #include "amobs/amobs.h"
 #include "amobs/keep_memory.h"
 #include "tests/amobs/bitmap_outline.h"
@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <ctime>
 #include <functional>
@@ -54,7 +55,8 @@ struct Input {
 
 constexpr std::size_t kClipperAll = 20'000;  // inputs up to this many points get Clipper at every radius
 
-void sweep(const Input& in, bool clipper, bool clipper_all) {
+void sweep(Input in, bool clipper, bool clipper_all, double only_radius_mm) {
+  if (std::isfinite(only_radius_mm)) in.radii = {only_radius_mm * 1000};
   ClipperLib::Paths paths;
   for (const auto& set : clipper ? in.sets : std::vector<Polyline>{}) {
     ClipperLib::Path path;
@@ -117,21 +119,30 @@ int main(int argc, char** argv) {
   vepro::amobs::keep_freed_memory();
   std::setvbuf(stdout, nullptr, _IOLBF, 0);  // a line per radius as it is measured (Clipper takes seconds)
   std::string corpus = VEPRO_CORPUS_DIR, only;
-  bool clipper = true, clipper_all = false;  // --clipper-all: Clipper at every radius of the dense inputs too
+  bool clipper = true, clipper_all = false;
+  double only_radius_mm = NAN;  // --radius: one radius instead of the sweep (for a profiler)  // --clipper-all: Clipper at every radius of the dense inputs too
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--no-clipper")) {
       clipper = false;
     } else if (!std::strcmp(argv[i], "--clipper-all")) {
       clipper_all = true;
     } else if (!std::strcmp(argv[i], "--help") || !std::strcmp(argv[i], "-h")) {
-      std::printf("usage: amobs_sweep [corpus-dir] [--no-clipper | --clipper-all] [--only NAME]\n"
+      std::printf("usage: amobs_sweep [corpus-dir] [--no-clipper | --clipper-all] [--only NAME] [--radius MM]\n"
                   "  AMOBS and Clipper offset times (CPU, one thread) over a sweep of radii on each input.\n"
                   "  corpus-dir   the npm drawings (default %s, from scripts/fetch-corpus.sh)\n"
                   "  --no-clipper    AMOBS only\n"
                   "  --clipper-all   Clipper at every radius of the dense inputs too (minutes each)\n"
-                  "  --only NAME     the inputs whose name contains NAME\n",
+                  "  --only NAME     the inputs whose name contains NAME\n"
+                  "  --radius MM     that radius only, instead of the sweep (signed, mm)\n",
                   VEPRO_CORPUS_DIR);
       return 0;
+    } else if (!std::strcmp(argv[i], "--radius") && i + 1 < argc) {
+      char* end = nullptr;
+      only_radius_mm = std::strtod(argv[++i], &end);
+      if (*end || !std::isfinite(only_radius_mm) || only_radius_mm == 0) {
+        std::fprintf(stderr, "amobs_sweep: error: --radius %s: not a radius in mm\n", argv[i]);
+        return 1;
+      }
     } else if (!std::strcmp(argv[i], "--only") && i + 1 < argc) {
       only = argv[++i];
     } else {
@@ -186,7 +197,7 @@ int main(int argc, char** argv) {
   for (auto& make : inputs) {
     Input in = make();
     if (!only.empty() && in.name.find(only) == std::string::npos) continue;
-    sweep(in, clipper, clipper_all);
+    sweep(std::move(in), clipper, clipper_all, only_radius_mm);
   }
   return 0;
 }
