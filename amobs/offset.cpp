@@ -65,11 +65,12 @@ std::vector<Polyline> offset(std::span<const Polyline> base_sets, double radius,
   };
   std::vector<BaseSet> samples = std::move(sets);
   sets = chords_of(samples);
-  const bool touching = regularize(sets);
+  const bool touching = in_contact(sets);
   if (touching) {
     // Touching sets are rebuilt from their samples, before the chords: the chords of a stretch given twice need
     // not coincide (the greedy pass starts where each copy starts), so their region can differ from the
-    // samples' (a fuzz input kept points 325 counts beyond r). The chords may touch anew: once more.
+    // samples' (a fuzz input kept points 325 counts beyond r). The chords may touch anew: once more. (The chords
+    // are only asked whether they touch, first: rebuilding them was a third of a traced bitmap's offset.)
     regularize(samples);
     sets = chords_of(samples);
     regularize(sets);

@@ -263,14 +263,31 @@ std::vector<Ring> rings_of(const std::vector<Edge>& pieces) {
 
 }  // namespace
 
-std::optional<Regularized> regularized(const std::vector<const std::vector<Point>*>& sets) {
-  std::vector<Edge> edges;
-  std::vector<std::uint32_t> sizes;
+namespace {
+void edges_of(const std::vector<const std::vector<Point>*>& sets, std::vector<Edge>& edges,
+              std::vector<std::uint32_t>& sizes) {
   for (std::uint32_t s = 0; s < sets.size(); ++s) {
     const std::vector<Point>& p = *sets[s];
     sizes.push_back(static_cast<std::uint32_t>(p.size()));
     for (std::uint32_t i = 0; i < p.size(); ++i) edges.push_back({p[i], p[(i + 1) % p.size()], s, i});
   }
+}
+}  // namespace
+
+bool in_contact(const std::vector<const std::vector<Point>*>& sets) {
+  std::vector<Edge> edges;
+  std::vector<std::uint32_t> sizes;
+  edges_of(sets, edges, sizes);
+  if (edges.empty()) return false;
+  Contacts contacts(edges, sizes);
+  contacts.find();
+  return contacts.degenerate;
+}
+
+std::optional<Regularized> regularized(const std::vector<const std::vector<Point>*>& sets) {
+  std::vector<Edge> edges;
+  std::vector<std::uint32_t> sizes;
+  edges_of(sets, edges, sizes);
   if (edges.empty()) return std::nullopt;
   Contacts contacts(edges, sizes);
   contacts.find();

@@ -32,5 +32,7 @@ struct Regularized {
   std::vector<Stretch> retraced;
 };
 std::optional<Regularized> regularized(const std::vector<const std::vector<Point>*>& sets);
+// Whether regularized() would rebuild the sets (some edges touch or overlap), without rebuilding them.
+bool in_contact(const std::vector<const std::vector<Point>*>& sets);
 
 }  // namespace vepro::amobs::detail

@@ -271,14 +271,24 @@ std::vector<Point> slot_of(const std::vector<Point>& pts) {
 // its base set, turned like that set. The engine's interference test measures the distance to every base edge,
 // so an edge inside the region (two copies cancelling) must go, and a loop touching itself left the raw loops
 // touching themselves, where the shift of Method 3 cannot separate them (a grown outer loop was lost).
-bool regularize(std::vector<BaseSet>& sets) {
+namespace {
+// The closed sets that bound area (three points or more, not on one line), and their positions in `sets`.
+std::vector<const std::vector<Point>*> areas_of(const std::vector<BaseSet>& sets, std::vector<std::size_t>* which) {
   std::vector<const std::vector<Point>*> area;
-  std::vector<std::size_t> which;
   for (std::size_t s = 0; s < sets.size(); ++s)
     if (sets[s].closed && sets[s].points.size() >= 3 && !collinear(sets[s].points)) {
       area.push_back(&sets[s].points);
-      which.push_back(s);
+      if (which) which->push_back(s);
     }
+  return area;
+}
+}  // namespace
+
+bool in_contact(const std::vector<BaseSet>& sets) { return detail::in_contact(areas_of(sets, nullptr)); }
+
+bool regularize(std::vector<BaseSet>& sets) {
+  std::vector<std::size_t> which;
+  const std::vector<const std::vector<Point>*> area = areas_of(sets, &which);
   std::optional<detail::Regularized> regular = detail::regularized(area);
   if (!regular) return false;
   std::vector<detail::Ring>* rings = &regular->rings;

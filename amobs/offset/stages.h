@@ -82,6 +82,7 @@ bool collinear(const std::vector<Point>& pts);
 std::vector<Point> slot_of(const std::vector<Point>& pts);
 // Stretches a set runs back over become slots of that set. True when some sets touched and were rebuilt.
 bool regularize(std::vector<BaseSet>& sets);
+bool in_contact(const std::vector<BaseSet>& sets);  // would regularize() rebuild them?
 double length_of(const std::vector<Point>& points, bool closed);
 
 // ---- raw_loops.cpp: step 2 ----

@@ -168,6 +168,18 @@ int main(int argc, char** argv) {
         return Input{"phone-classic 200 mm, chords @5 um", d.samples, r};
       },
       [&] {
+        auto d = vepro::amobs::test::prepare_drawing(vepro::amobs::test::read_text(mdi + "cat.svg"), 200'000, 64, 5);
+        auto r = steps(1, 90, 12, -1);
+        for (double p : steps(1, 90, 6, 1)) r.push_back(p);
+        return Input{"cat 200 mm, chords @5 um", d.samples, r};
+      },
+      [&] {
+        auto d = vepro::amobs::test::prepare_drawing(vepro::amobs::test::read_text(mdi + "flower.svg"), 200'000, 64, 5);
+        auto r = steps(1, 90, 12, -1);
+        for (double p : steps(1, 90, 6, 1)) r.push_back(p);
+        return Input{"flower 200 mm, chords @5 um", d.samples, r};
+      },
+      [&] {
         auto d = vepro::amobs::test::prepare_drawing(vepro::amobs::test::read_text(VEPRO_RABBIT_SVG), 200'000, 64, 5);
         auto r = steps(1, 90, 12, -1);
         for (double p : steps(1, 90, 6, 1)) r.push_back(p);
