@@ -174,7 +174,7 @@ RegisterCommand reg{60, [](CLI::App& app, int& rc) {
   sub->add_flag("--report", o.report, "print e(j) (3-25) min/max/mean/std and the run time per radius");
   sub->add_flag("--closed", o.closed, "treat every set as closed (default: closed when its last point repeats the first)");
   sub->add_option("--tolerance", o.tolerance, "ε in counts (arc chords, interference margin)")->check(CLI::Range(1e-6, 1e9));
-  sub->add_option("--grid", o.grid, "grid hash cells per side")->check(CLI::Range(1, 65536));
+  sub->add_option("--grid", o.grid, "at most N cells per side of the ray-cast grid hash (about sqrt(base points) are used)")->check(CLI::Range(1, 65536));
   sub->callback([&rc] { rc = run(o); });
 }};
 

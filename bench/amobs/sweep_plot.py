@@ -41,11 +41,16 @@ for e in range(math.floor(y0), math.ceil(y1) + 1):
         if 10 ** y0 <= v <= 10 ** y1:
             out.append(f'<text x="{L - 6}" y="{Y(v) + 4:.1f}" text-anchor="end">{v:g}</text>')
             out.append(f'<line x1="{L}" y1="{Y(v):.1f}" x2="{W - 330}" y2="{Y(v):.1f}" stroke="#ddd"/>')
+inputs = []  # one colour per input; its r > 0 line is dashed
 for i, (label, pts) in enumerate(series.items()):
-    c = colours[i % len(colours)]
+    name = label.rsplit(" (", 1)[0]
+    if name not in inputs:
+        inputs.append(name)
+    c = colours[inputs.index(name) % len(colours)]
+    dash = ' stroke-dasharray="5 3"' if "&gt;" in label else ""
     pts.sort()
     path = " ".join(f"{X(r):.1f},{Y(t):.1f}" for r, t in pts)
-    out.append(f'<polyline points="{path}" fill="none" stroke="{c}" stroke-width="1.5"/>')
+    out.append(f'<polyline points="{path}" fill="none" stroke="{c}" stroke-width="1.5"{dash}/>')
     out.append(f'<text x="{W - 320}" y="{30 + 14 * i}" fill="{c}">{label}</text>')
 out.append("</svg>")
 print("\n".join(out))
