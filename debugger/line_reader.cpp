@@ -8,6 +8,7 @@
 #include <memory>
 
 #include <editline/readline.h>
+#include <unistd.h>
 
 namespace vepro::debugger {
 
@@ -39,6 +40,28 @@ LineReader::LineReader(std::string prompt, Completer completer, std::atomic<bool
   using_history();
   stifle_history(1000);  // the file stays small
   if (!history_file_.empty()) read_history(history_file_.c_str());  // none yet is fine
+  termios modes;
+  if (isatty(STDIN_FILENO) && tcgetattr(STDIN_FILENO, &modes) == 0) terminal_ = modes;
+  hold_keys();
+}
+
+LineReader::~LineReader() {
+  if (terminal_) tcsetattr(STDIN_FILENO, TCSADRAIN, &*terminal_);
+}
+
+// Keys typed while a command runs, or before libedit has taken the terminal for the next line, would meet the
+// terminal's own line discipline: a Ctrl-D there is its end of file, which libedit, switching to raw mode,
+// then receives as a NUL byte, and the key is lost (one in twenty on a loaded machine, pressed just after the
+// prompt). Between lines the terminal is therefore kept as libedit reads it, without line buffering or echo;
+// libedit gives it back its modes as found at start-up after every line, so this is done again each time.
+// Ctrl-C still raises SIGINT (ISIG stays), which stops a running command.
+void LineReader::hold_keys() const {
+  if (!terminal_) return;
+  termios raw = *terminal_;
+  raw.c_lflag &= static_cast<tcflag_t>(~(ICANON | ECHO));
+  raw.c_cc[VMIN] = 1;
+  raw.c_cc[VTIME] = 0;
+  tcsetattr(STDIN_FILENO, TCSANOW, &raw);
 }
 
 std::optional<std::string> LineReader::read() {
@@ -46,6 +69,7 @@ std::optional<std::string> LineReader::read() {
   rl_attempted_completion_function = completer_ ? complete : nullptr;
   for (;;) {
     std::unique_ptr<char, decltype(&std::free)> line(readline(prompt_.c_str()), &std::free);
+    hold_keys();
     if (!line && interrupt_ && interrupt_->exchange(false)) {  // Ctrl-C: readline gave up the line, not the input
       std::fputs("^C\n", stdout);
       std::fflush(stdout);

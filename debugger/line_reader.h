@@ -1,6 +1,8 @@
 // Interactive input with line editing, history and Tab completion (libedit, BSD-licensed).
 #pragma once
 
+#include <termios.h>
+
 #include <atomic>
 #include <functional>
 #include <optional>
@@ -18,6 +20,9 @@ class LineReader {
   // `history_file` (when not empty) is read now and written back after every line.
   LineReader(std::string prompt, Completer completer = {}, std::atomic<bool>* interrupt = nullptr,
              std::string history_file = {});
+  ~LineReader();  // gives the terminal back its own modes
+  LineReader(const LineReader&) = delete;
+  LineReader& operator=(const LineReader&) = delete;
   // The next line typed (added to the history when not empty), or nothing at end of input (Ctrl-D, after
   // which a newline is printed so the shell's prompt starts on its own line).
   std::optional<std::string> read();
@@ -27,6 +32,10 @@ class LineReader {
   Completer completer_;
   std::atomic<bool>* interrupt_;
   std::string history_file_;
+  // A terminal's modes as found; between lines the reader keeps it without line buffering and echo (see
+  // hold_keys in line_reader.cpp).
+  std::optional<termios> terminal_;
+  void hold_keys() const;
 };
 
 }  // namespace vepro::debugger
