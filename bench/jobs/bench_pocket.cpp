@@ -37,7 +37,10 @@ std::string read(const fs::path& p) {
 int main(int argc, char** argv) {
   amobs::keep_freed_memory();
   const fs::path out = argc > 1 ? fs::path(argv[1]) : fs::temp_directory_path() / "vepro-bench-pocket";
-  std::vector<Drawing> drawings{{"rabbit", fs::path(VEPRO_SOURCE_DIR) / "examples/cases/rabbit/rabbit.svg", 244.1, 6}};
+  const fs::path rabbit = fs::path(VEPRO_SOURCE_DIR) / "examples/cases/rabbit/rabbit.svg";
+  // The case's size, and FreeCAD's reference job of ../shared/CAM-NOTES.md (the same drawing at 100 mm, 6 mm tool,
+  // 1.5 mm step-down to 3 mm, stepover 50 %: 33 retracts, 26 with "keep tool down").
+  std::vector<Drawing> drawings{{"rabbit", rabbit, 244.1, 6}, {"rabbit-100mm", rabbit, 100, 6}};
   const fs::path mdi = fs::path(VEPRO_CORPUS_DIR) / "mdi_svg" / "svg";
   for (const char* icon : {"anchor", "apple", "bell", "bike", "car", "cat", "cloud", "cog", "fire", "fish", "flower",
                            "heart", "home", "key", "leaf", "lock", "phone", "puzzle", "rabbit", "star"})
@@ -87,7 +90,7 @@ int main(int argc, char** argv) {
     s.dir = out / (d.name + "-retract");
     const jobs::JobResult retract = jobs::write_pocket_job(always, o, s, log);
     total += seconds;
-    if (d.name != "rabbit") worst_icon = std::max(worst_icon, seconds);
+    if (d.name.starts_with("mdi/")) worst_icon = std::max(worst_icon, seconds);
     std::printf("%-14s %7.3f %7.3f %8zu %6s | %9zu %12.0f | %9zu %12.0f\n", d.name.c_str(), seconds, wall, planned.stream_setpoints,
                 planned.check.ok() && retract.check.ok() ? "ok" : "FAIL", planned.check.retracts, planned.check.rapid_mm,
                 retract.check.retracts, retract.check.rapid_mm);
