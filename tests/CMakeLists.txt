@@ -8,7 +8,7 @@ add_subdirectory(editors)  # Node.js tests of vepro dap and the VS Code grammar
 
 # The multi-threaded suites (ctest label `threads`): the ThreadSanitizer build compiles only these.
 add_custom_target(threaded_tests)
-foreach(target vm_stress_tests peripherals_tmu_threads_tests test_net test_net_cli vepro)
+foreach(target vm_stress_tests peripherals_tmu_threads_tests debugger_dap_tests test_net test_net_cli vepro)
   if(TARGET ${target})
     add_dependencies(threaded_tests ${target})
   endif()

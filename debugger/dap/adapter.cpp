@@ -169,7 +169,7 @@ json Adapter::launch(const json& a) {
   options.source_dirs.insert(options.source_dirs.end(), include.begin(), include.end());
   source_dirs_ = options.source_dirs;
   session_.emplace(std::move(*program), options);
-  session_->set_interrupt(interrupt_.get());
+  session_->set_interrupt(&interrupt_->flag);
   launch_arguments_ = a;
   after_ = [this] { event("initialized"); };  // now breakpoints can be checked against the program's line table
   return json::object();

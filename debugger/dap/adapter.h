@@ -30,8 +30,26 @@ class Adapter {
 
   // Handles one request (or reports a message that is not one); false once the client has disconnected.
   bool handle(const json& message);
-  // Set by the transport's reader when a pause arrives: a running command stops soon.
-  std::shared_ptr<std::atomic<bool>> interrupt_flag() const { return interrupt_; }
+  // An error response naming no request, for a frame the transport could not make a message of.
+  void refuse(const std::string& why) { respond(nullptr, false, nullptr, why); }
+  // How a pause reaches a running command: the transport's reader counts each pause it reads and raises the
+  // flag the session polls; when the transport has handled that pause (in order, after the command it stopped)
+  // the flag goes down again, unless a later pause was read meanwhile (that one must stop the command queued
+  // before it). Shared with the reader thread.
+  struct Interrupt {
+    std::atomic<bool> flag{false};
+    std::atomic<uint64_t> read{0};
+    uint64_t handled = 0;  // the request loop's own
+    void pause_read() {
+      ++read;  // before the flag, and pause_handled lowers the flag before it reads `read`: whichever way
+      flag = true;  // the threads interleave, a pause read after the one handled leaves the flag up
+    }
+    void pause_handled() {
+      flag = false;
+      if (read > ++handled) flag = true;
+    }
+  };
+  std::shared_ptr<Interrupt> interrupt() const { return interrupt_; }
 
  private:
   // Log points and hit counts live here: the session only knows "stop at this address if".
@@ -103,7 +121,7 @@ class Adapter {
   int reference(Scope scope);
 
   Send send_;
-  std::shared_ptr<std::atomic<bool>> interrupt_ = std::make_shared<std::atomic<bool>>(false);
+  std::shared_ptr<Interrupt> interrupt_ = std::make_shared<Interrupt>();
   std::optional<Session> session_;
   json launch_arguments_;
   std::vector<std::string> source_dirs_;  // where the line table's relative file names are looked for

@@ -102,7 +102,8 @@ json Adapter::reverse_continue(const json& a) {
 }
 
 json Adapter::pause(const json&) {
-  *interrupt_ = false;  // a pause that arrived while a command ran has stopped it already; idle, there is nothing to stop
+  // A pause that arrived while a command ran has stopped it already; idle, there is nothing to stop. The
+  // transport lowers the flag (Interrupt::pause_handled).
   return json::object();
 }
 

@@ -7,7 +7,6 @@
 #include <mutex>
 #include <thread>
 
-#include "debugger/dap/adapter.h"
 #include "debugger/dap/framing.h"
 
 namespace vepro::debugger::dap {
@@ -53,17 +52,43 @@ bool interrupts(const std::string& body) {
 
 }  // namespace
 
+Connection::Connection(std::ostream& out, std::ostream& log)
+    : log_(log), adapter_([this, &out](json message) {
+        message["seq"] = ++seq_;
+        write_frame(out, message.dump(-1, ' ', false, json::error_handler_t::replace));
+      }) {}
+
+bool Connection::handle(const std::string& body) {
+  const bool pause = interrupts(body);  // the reader's test, so that every pause it counted is counted here
+  const bool more = dispatch(body);
+  if (pause) adapter_.interrupt()->pause_handled();
+  return more;
+}
+
+bool Connection::dispatch(const std::string& body) {
+  bool deep = false;  // the parser keeps nothing below kMaxNesting, so a deep body costs no memory either
+  auto shallow = [&deep](int depth, json::parse_event_t, json&) { return !(deep = deep || depth > kMaxNesting); };
+  json message = json::parse(body, shallow, false);
+  if (deep) {
+    adapter_.refuse("a message nested deeper than " + std::to_string(kMaxNesting) + " levels");
+    log_ << "vepro dap: error: a frame nested deeper than " << kMaxNesting << " levels (" << body.size() << " bytes), ignored\n";
+    return true;
+  }
+  if (message.is_discarded()) {
+    adapter_.refuse("a frame that is not JSON");
+    log_ << "vepro dap: error: a frame that is not JSON (" << body.size() << " bytes), ignored\n";
+    return true;
+  }
+  return adapter_.handle(message);
+}
+
 int serve(std::istream& in, std::ostream& out, std::ostream& log, bool detach) {
-  int seq = 0;
-  Adapter adapter([&](json message) {
-    message["seq"] = ++seq;
-    write_frame(out, message.dump(-1, ' ', false, json::error_handler_t::replace));
-  });
+  Connection connection(out, log);
   auto queue = std::make_shared<Queue>();
-  std::thread reader([queue, &in, flag = adapter.interrupt_flag()] {
+  std::thread reader([queue, &in, interrupt = connection.interrupt()] {
     try {
       while (std::optional<std::string> body = read_frame(in)) {
-        if (interrupts(*body)) *flag = true;
+        if (interrupts(*body)) interrupt->pause_read();
         queue->push({std::move(*body), false, ""});
       }
       queue->push({"", true, ""});
@@ -81,13 +106,7 @@ int serve(std::istream& in, std::ostream& out, std::ostream& log, bool detach) {
       }
       break;
     }
-    json message = json::parse(item.body, nullptr, false);
-    if (message.is_discarded()) {
-      adapter.handle(json::object({{"type", "invalid"}}));  // an error response naming no request
-      log << "vepro dap: error: a frame that is not JSON (" << item.body.size() << " bytes), ignored\n";
-      continue;
-    }
-    if (!adapter.handle(message)) break;
+    if (!connection.handle(item.body)) break;
   }
   if (detach) reader.detach();
   else reader.join();

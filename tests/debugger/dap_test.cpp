@@ -1,8 +1,13 @@
-// vepro dap without an editor: Content-Length framing (malformed and hostile frames) and request handling.
+// vepro dap without an editor: Content-Length framing (malformed and hostile frames), request handling, and a
+// client pausing a running program through pipes while the server's reader and request loop run.
+#include <ext/stdio_filebuf.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <thread>
 
 #include "debugger/dap/framing.h"
 #include "debugger/dap/server.h"
@@ -98,6 +103,24 @@ TEST(DapServer, AnswersBadRequestsWithErrorsAndGoesOn) {
   EXPECT_TRUE(s.response("threads")["success"]);
   EXPECT_TRUE(s.response("disconnect")["success"]);
   EXPECT_NE(s.log.find("not JSON"), std::string::npos);
+}
+
+// Found by fuzz/debugger/fuzz_dap: arguments nested a few hundred thousand levels (well inside the 16 MiB frame
+// limit) overflowed the stack when the request was copied. Such a message is refused, and the session goes on.
+TEST(DapServer, RefusesMessagesNestedTooDeep) {
+  auto nested = [](int depth) {
+    return R"({"seq":1,"type":"request","command":"threads","arguments":{"x":)" + std::string(depth, '[') +
+           std::string(depth, ']') + "}}";
+  };
+  Served s = serve(frame(nested(300000)) + frame(nested(vepro::debugger::dap::kMaxNesting - 2)) +
+                   requests({{{"command", "disconnect"}}}));
+  EXPECT_EQ(s.status, 0);
+  ASSERT_EQ(s.messages.size(), 3u);
+  EXPECT_FALSE(s.messages[0]["success"]);
+  EXPECT_EQ(s.messages[0]["message"], "a message nested deeper than 64 levels");
+  EXPECT_TRUE(s.messages[1]["success"]) << s.messages[1];  // as deep as allowed: answered
+  EXPECT_EQ(s.messages[1]["command"], "threads");
+  EXPECT_NE(s.log.find("nested deeper than 64 levels"), std::string::npos) << s.log;
 }
 
 TEST(DapServer, StopsWithAMessageAtAFrameItCannotRead) {
@@ -229,4 +252,96 @@ TEST(DapServer, StopsOnEntryReportsAFaultInItsKernelAndRestarts) {
   ASSERT_EQ(s.events("exited").size(), 1u);  // the third continue ends the program with the fault
   EXPECT_EQ(s.events("exited")[0]["body"]["exitCode"], 3);
   EXPECT_EQ(s.response("evaluate")["body"]["result"], std::to_string(0x100));
+}
+
+// A client quick to continue after a pause: the reader has read a second pause before the request loop handles
+// the first. That pause must stop the continue queued before it (handling the first one used to lower the flag,
+// and the continue ran to the step limit). The reader is played by hand, so the interleaving is exactly that one.
+TEST(DapServer, APauseReadAheadStopsTheContinueQueuedBeforeIt) {
+  std::ostringstream out, log;
+  vepro::debugger::dap::Connection connection(out, log);
+  int seq = 0;
+  auto send = [&](json r) {
+    r["seq"] = ++seq;
+    r["type"] = "request";
+    return connection.handle(r.dump());
+  };
+  send({{"command", "initialize"}});
+  send({{"command", "launch"},
+        {"arguments", {{"program", vepro::debugger::testing::kPrograms + "/forever.vasm"}, {"stopOnEntry", true}, {"maxSteps", 100000}}}});
+  send({{"command", "configurationDone"}});
+  connection.interrupt()->pause_read();  // continue, pause, continue, pause: all read before the first continue runs
+  connection.interrupt()->pause_read();
+  for (int round = 0; round < 2; ++round) {
+    send({{"command", "continue"}, {"arguments", {{"threadId", 0}}}});
+    send({{"command", "pause"}, {"arguments", {{"threadId", 0}}}});
+  }
+  send({{"command", "continue"}, {"arguments", {{"threadId", 0}}}});  // no pause left: runs to the step limit
+  EXPECT_FALSE(send({{"command", "disconnect"}}));
+  std::vector<std::string> events;
+  std::istringstream frames(out.str());
+  while (auto body = read_frame(frames)) {
+    json m = json::parse(*body);
+    if (m["type"] == "event" && m["event"] == "stopped") events.push_back(m["body"]["reason"]);
+  }
+  EXPECT_EQ(events, (std::vector<std::string>{"entry", "pause", "pause", "exception"}));  // the last: the step limit
+}
+
+// The threaded path as an editor drives it: requests written to a pipe one at a time, each answer awaited, and a
+// pause sent while `continue` runs an endless loop (the reader must see it while the request loop is busy).
+TEST(DapServer, PauseFromTheClientStopsARunningContinue) {
+  int to_server[2], from_server[2];
+  ASSERT_EQ(pipe(to_server), 0);
+  ASSERT_EQ(pipe(from_server), 0);
+  std::ostringstream log;
+  int status = -1;
+  std::thread server([&] {
+    __gnu_cxx::stdio_filebuf<char> in_buf(to_server[0], std::ios::in), out_buf(from_server[1], std::ios::out);
+    std::istream in(&in_buf);
+    std::ostream out(&out_buf);
+    status = vepro::debugger::dap::serve(in, out, log);
+  });  // the buffers close the server's ends of the pipes
+  __gnu_cxx::stdio_filebuf<char> answers_buf(from_server[0], std::ios::in);
+  std::istream answers(&answers_buf);
+  int seq = 0;
+  auto send = [&](json r) {
+    r["seq"] = ++seq;
+    r["type"] = "request";
+    const std::string bytes = frame(r.dump());
+    ASSERT_EQ(write(to_server[1], bytes.data(), bytes.size()), static_cast<ssize_t>(bytes.size()));
+  };
+  // Reads messages until one satisfies `until`; all of them, in order.
+  auto await = [&](const std::function<bool(const json&)>& until) {
+    std::vector<json> seen;
+    while (std::optional<std::string> body = read_frame(answers)) {
+      seen.push_back(json::parse(*body));
+      if (until(seen.back())) break;
+    }
+    return seen;
+  };
+  auto response = [](const std::string& command) { return [command](const json& m) { return m["type"] == "response" && m["command"] == command; }; };
+  auto stopped = [](const json& m) { return m["type"] == "event" && m["event"] == "stopped"; };
+
+  send({{"command", "initialize"}});
+  await(response("initialize"));
+  send({{"command", "launch"}, {"arguments", {{"program", vepro::debugger::testing::kPrograms + "/forever.vasm"}, {"stopOnEntry", true}}}});
+  await(response("launch"));
+  send({{"command", "configurationDone"}});
+  EXPECT_EQ(await(stopped).back()["body"]["reason"], "entry");
+  send({{"command", "continue"}, {"arguments", {{"threadId", 0}}}});
+  EXPECT_TRUE(await(response("continue")).back()["success"]);  // sent before the run starts
+  send({{"command", "pause"}, {"arguments", {{"threadId", 0}}}});
+  std::vector<json> seen = await(stopped);
+  EXPECT_EQ(seen.back()["body"]["reason"], "pause");
+  for (const json& m : seen) EXPECT_NE(m["event"], "terminated") << m;  // paused, not run to the step limit
+  await(response("pause"));
+  send({{"command", "evaluate"}, {"arguments", {{"expression", "R(4)"}}}});
+  // The session answers after the pause (the loop's counter: its value depends on when the pause arrived).
+  const json counted = await(response("evaluate")).back();
+  EXPECT_TRUE(counted["success"]) << counted;
+  send({{"command", "disconnect"}});
+  await(response("disconnect"));
+  close(to_server[1]);  // the end of input lets the server join its reader
+  server.join();
+  EXPECT_EQ(status, 0) << log.str();
 }
