@@ -120,7 +120,12 @@ json Adapter::variables(const json& a) {
       for (size_t i = out.size() > 10 ? out.size() - 10 : 0; i < out.size(); ++i) {
         std::string text;
         std::span<const int32_t> row = out.row(i);
-        for (size_t j = 0; j < row.size(); ++j) text += (j ? " " : "") + periph::axis_name(static_cast<int>(j) + 1) + "=" + std::to_string(row[j]);
+        for (size_t j = 0; j < row.size(); ++j) {
+          if (j) text += ' ';
+          text += periph::axis_name(static_cast<int>(j) + 1);
+          text += '=';
+          text += std::to_string(row[j]);
+        }
         if (out.rapid(i)) text += " rapid";
         list.push_back(variable("#" + std::to_string(i), text));
       }
