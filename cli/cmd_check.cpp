@@ -1,5 +1,6 @@
 // `vepro check`: a setpoint stream against the safe-motion rules (and, with the base sets, against gouges).
 #include "command.h"
+#include "input_file.h"
 
 #include "cases/stream_csv.h"
 #include "jobs/check.h"
@@ -44,11 +45,8 @@ std::vector<cases::BaseSet> read_base(std::istream& in, const std::string& name)
 
 int run_check(CheckArgs& a) {
   using namespace vepro::cli;
-  std::ifstream in(a.input, std::ios::binary);
-  if (!in) {
-    std::cerr << "vepro check: error: " << a.input << ": cannot open for reading\n";
-    return kExitInputError;
-  }
+  std::ifstream in;
+  if (!open_input(in, "check", a.input)) return kExitInputError;
   std::vector<jobs::Setpoint> stream;
   std::vector<cases::BaseSet> base;
   std::optional<jobs::Walls> walls;
@@ -56,8 +54,8 @@ int run_check(CheckArgs& a) {
     stream = jobs::read_setpoints(in);
     if (!a.base.empty()) {
       if (!(a.options.tool_diameter > 0)) throw std::invalid_argument("--base needs --tool-diameter");
-      std::ifstream b(a.base, std::ios::binary);
-      if (!b) throw std::runtime_error(a.base + ": cannot open for reading");
+      std::ifstream b;
+      if (!open_input(b, "check", a.base)) return kExitInputError;
       base = read_base(b, a.base);
       walls.emplace(base, a.options.tool_diameter / 2 * a.options.counts_per_mm);
       a.options.walls = &*walls;

@@ -1,7 +1,8 @@
 // `vepro finish`: a user's XZ profile (CSV or SVG) swept along Y into a safe zig-zag finishing job folder (docs/cases.md).
 #include "command.h"
+#include "input_file.h"
+#include "job_options.h"
 
-#include "cases/svg_import.h"
 #include "jobs/finish_job.h"
 
 #include <algorithm>
@@ -9,7 +10,6 @@
 #include <fstream>
 #include <iostream>
 #include <limits>
-#include <map>
 #include <sstream>
 
 namespace {
@@ -18,8 +18,7 @@ using namespace vepro;
 
 struct FinishArgs {
   std::string input, output, shape = "ball";
-  double size = 0, scale = 0, step_um = 100;
-  cases::Strokes strokes = cases::Strokes::outline;
+  cli::SvgInput svg;
   jobs::FinishOptions plan;
   jobs::JobSettings job;
 };
@@ -43,11 +42,8 @@ std::vector<cases::CountPoint> read_profile_csv(std::istream& in, const std::str
 
 int run_finish(FinishArgs& a) {
   using namespace vepro::cli;
-  std::ifstream in(a.input, std::ios::binary);
-  if (!in) {
-    std::cerr << "vepro finish: error: " << a.input << ": cannot open for reading\n";
-    return kExitInputError;
-  }
+  std::ifstream in;
+  if (!open_input(in, "finish", a.input)) return kExitInputError;
   std::vector<cases::CountPoint> profile;
   try {
     if (a.shape != "ball" && a.shape != "flat") throw std::invalid_argument("--tool " + a.shape + ": expected ball or flat");
@@ -56,16 +52,7 @@ int run_finish(FinishArgs& a) {
     if (svg) {
       std::ostringstream text;
       text << in.rdbuf();
-      cases::ImportOptions import;
-      import.size_mm = a.size;
-    import.scale = a.scale;
-    import.strokes = a.strokes;
-    import.warn = [&](const cases::SvgWarning& w) {
-      std::cerr << a.input << ':' << w.where.line << ':' << w.where.column << ": warning: " << w.message << '\n';
-    };
-      import.counts_per_mm = a.plan.counts_per_mm;
-      import.step_um = a.step_um;
-      const auto sets = cases::import_svg(text.str(), import);  // the drawing's y becomes the profile's z
+      const auto sets = cases::import_svg(text.str(), import_options(a.svg, a.input, a.plan.counts_per_mm));  // the drawing's y becomes the profile's z
       const auto open = std::find_if(sets.begin(), sets.end(), [](const cases::BaseSet& s) { return !s.closed; });
       if (open == sets.end())
         throw std::runtime_error(a.input + ": no open path to take as the profile (a stroked path, with --strokes centerline)");
@@ -75,7 +62,7 @@ int run_finish(FinishArgs& a) {
       profile = read_profile_csv(in, a.input, a.plan.counts_per_mm);
     }
   } catch (const cases::SvgError& e) {
-    std::cerr << a.input << ':' << e.where.line << ':' << e.where.column << ": error: " << e.what() << '\n';
+    print_svg_error(a.input, e);
     return kExitInputError;
   } catch (const std::invalid_argument& e) {
     std::cerr << "vepro finish: error: " << e.what() << '\n';
@@ -84,8 +71,7 @@ int run_finish(FinishArgs& a) {
     std::cerr << "vepro finish: error: " << e.what() << '\n';
     return kExitInputError;
   }
-  a.job.dir = a.output;
-  a.job.name = std::filesystem::path(a.input).stem().string();
+  place_job(a.job, a.output, a.input);
   jobs::JobResult result;
   try {
     result = jobs::write_finish_job(std::move(profile), a.plan, a.job, std::cerr);
@@ -96,24 +82,17 @@ int run_finish(FinishArgs& a) {
     std::cerr << "vepro finish: error: " << e.what() << '\n';
     return kExitInputError;
   }
-  if (!result.check.ok()) {
-    std::cerr << "vepro finish: error: the job's stream fails the safe-motion check (" << result.check.violation_count
-              << " violations, see " << (a.job.dir / "summary.txt").string() << "): this is a bug in vepro, please report\n";
-    return kExitInternal;
-  }
-  return kExitOk;
+  return job_exit_code("finish", result, a.job);
 }
 
 vepro::cli::RegisterCommand reg{63, [](CLI::App& app, int& rc) {
   static FinishArgs a;
-  a.strokes = cases::Strokes::centerline;
+  a.svg.strokes = cases::Strokes::centerline;
   a.plan.stock_top = std::numeric_limits<double>::quiet_NaN();
   a.plan.safe_z = std::numeric_limits<double>::quiet_NaN();
   auto* sub = app.add_subcommand("finish", "Finish a surface: an XZ profile swept along Y in zig-zag passes, to a safe job folder");
   sub->add_option("profile", a.input, "the profile: CSV with header x,z in mm, or an SVG whose first open set (a stroked path, --strokes centerline) is it, y up = z")->required();
-  sub->add_option("-o,--output", a.output, "job folder (created): job.vasm, layout.vasm, job.vbin, stream.csv, job.ngc, plots, summary.txt")
-      ->required()
-      ->check(CLI::Validator([](const std::string& s) { return s == "-" ? std::string("a job is a folder, not standard output") : std::string(); }, "FOLDER"));
+  cli::add_job_folder_option(*sub, a.output);
   sub->add_option("--tool-diameter", a.plan.tool_diameter, "tool diameter, mm")->required();
   sub->add_option("--tool", a.shape, "ball (the centre path is the profile offset by the radius) or flat")->capture_default_str();
   sub->add_option("--length", a.plan.length, "length of the sweep along Y, mm")->required();
@@ -121,18 +100,9 @@ vepro::cli::RegisterCommand reg{63, [](CLI::App& app, int& rc) {
   sub->add_option("--stock-top", a.plan.stock_top, "Z of the stock top, mm (default: the profile's highest point)");
   sub->add_option("--clearance", a.plan.clearance, "height above the stock top where rapids end, mm")->capture_default_str();
   sub->add_option("--safe-z", a.plan.safe_z, "absolute Z of rapid travel, start and end, mm (default: stock top + 5)");
-  sub->add_option("--feed", a.job.feed, "cutting feed, mm/min")->capture_default_str();
-  sub->add_option("--plunge-feed", a.job.plunge_feed, "feed of descents, mm/min")->capture_default_str();
-  sub->add_option("--rapid-feed", a.job.rapid_feed, "the machine's rapid rate, mm/min: only for the time estimate")->capture_default_str();
-  sub->add_option("--spindle", a.job.spindle_rpm, "spindle speed, rpm (S, M3); 0: no spindle words")->check(CLI::Range(0, 16777215))->capture_default_str();
-  sub->add_option("--tool-number", a.job.tool, "tool number (T n M6), 0..63; 0: no tool change")->check(CLI::Range(0, 63))->capture_default_str();
-  auto* size = sub->add_option("--size", a.size, "SVG profile: scale so its larger extent is this many mm (default: 1:1, as vepro import)");
-  sub->add_option("--scale", a.scale, "the drawing's physical size times this (as vepro import)")->excludes(size);
-  sub->add_option("--strokes", a.strokes, "stroked elements: outline (material), centerline (open sets) or ignore (as vepro import)")
-      ->transform(CLI::CheckedTransformer(std::map<std::string, cases::Strokes>{
-          {"ignore", cases::Strokes::ignore}, {"outline", cases::Strokes::outline}, {"centerline", cases::Strokes::centerline}}))
-      ->default_str("centerline");
-  sub->add_option("--step", a.step_um, "SVG profile: sampling step, micrometres")->capture_default_str();
+  cli::add_machine_options(*sub, a.job, "cutting feed, mm/min", "feed of descents, mm/min", "--tool-number");
+  cli::add_svg_options(*sub, a.svg, "SVG profile: scale so its larger extent is this many mm (default: 1:1, as vepro import)",
+                       "SVG profile: sampling step, micrometres");
   sub->callback([&rc] { rc = run_finish(a); });
 }};
 

@@ -1,5 +1,6 @@
 // `vepro gcode`: exports the setpoint stream CSV of `vepro run` as G-code (G0 rapid, G1 cutting moves, mm).
 #include "command.h"
+#include "input_file.h"
 #include "output_file.h"
 
 #include "cases/gcode.h"
@@ -20,11 +21,8 @@ struct GcodeArgs {
 
 int export_gcode(const GcodeArgs& args) {
   using namespace vepro::cli;
-  std::ifstream in(args.stream, std::ios::binary);
-  if (!in) {
-    std::cerr << "vepro gcode: error: " << args.stream << ": cannot open for reading\n";
-    return kExitInputError;
-  }
+  std::ifstream in;
+  if (!open_input(in, "gcode", args.stream)) return kExitInputError;
   if (!output_spares_inputs("gcode", "-o", args.output, {&args.stream})) return kExitUsage;
   OutputFile out(args.output);
   if (!out.is_open()) {

@@ -1,5 +1,6 @@
 // `vepro import`: an SVG drawing's filled region to AMOBS base sets in counts (CSV set,x,y), see docs/cases.md.
 #include "command.h"
+#include "input_file.h"
 #include "output_file.h"
 
 #include "cases/svg_import.h"
@@ -19,11 +20,8 @@ struct ImportArgs {
 int run_import(ImportArgs& args) {
   using namespace vepro::cli;
   if (!output_spares_inputs("import", "-o", args.output, {&args.input})) return kExitUsage;
-  std::ifstream in(args.input, std::ios::binary);
-  if (!in) {
-    std::cerr << "vepro import: error: " << args.input << ": cannot open for reading\n";
-    return kExitInputError;
-  }
+  std::ifstream in;
+  if (!open_input(in, "import", args.input)) return kExitInputError;
   std::ostringstream text;
   text << in.rdbuf();
   args.options.warn = [&](const vepro::cases::SvgWarning& w) {

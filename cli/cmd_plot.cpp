@@ -1,6 +1,7 @@
 // `vepro plot`: top, front, side and isometric views of a setpoint stream with axes, legend and title (PNG, SVG,
 // PDF through cairo), optionally one pass or one level; `--table` prints the Table 5-10 style size summary.
 #include "command.h"
+#include "input_file.h"
 
 #include "cases/plot.h"
 #include "cases/progress.h"
@@ -21,11 +22,8 @@ struct PlotArgs {
 };
 
 int print_table(const PlotArgs& args) {
-  std::ifstream in(args.table);
-  if (!in) {
-    std::cerr << "vepro plot: error: " << args.table << ": cannot open for reading\n";
-    return vepro::cli::kExitInputError;
-  }
+  std::ifstream in;
+  if (!vepro::cli::open_input(in, "plot", args.table)) return vepro::cli::kExitInputError;
   try {
     std::cout << format_size_table(read_size_rows(in));
   } catch (const std::exception& e) {
@@ -56,18 +54,8 @@ std::optional<Box> parse_stock(const std::string& text) {
 // One file when -o names one (its extension picks the format), else <prefix>-<view>.svg (.png, .pdf) per view.
 int plot_stream(PlotArgs& args) {
   using namespace vepro::cli;
-  std::ifstream in(args.stream);
-  if (!in) {
-    std::cerr << "vepro plot: error: " << args.stream << ": cannot open for reading\n";
-    return kExitInputError;
-  }
   std::vector<StreamPoint> stream;
-  try {
-    stream = read_stream_csv(in);
-  } catch (const StreamCsvError& e) {
-    std::cerr << "vepro plot: error: " << args.stream << ":" << e.line << ": " << e.what() << '\n';
-    return kExitInputError;
-  }
+  if (!read_stream_file(stream, "plot", args.stream)) return kExitInputError;
   std::vector<View> views{View::kTop, View::kIsometric, View::kFront};
   if (!args.view.empty()) views = {*parse_view(args.view)};
   if (!args.stock.empty()) args.options.stock = parse_stock(args.stock);

@@ -1,15 +1,14 @@
 // `vepro pocket`: a user's SVG drawing to a safe, machine-ready pocketing job folder in one command (docs/cases.md).
 #include "command.h"
+#include "input_file.h"
+#include "job_options.h"
 
-#include "cases/svg_import.h"
-#include "jobs/job_files.h"
 #include "jobs/pocket_plan.h"
 
 #include <cmath>
 #include <fstream>
 #include <iostream>
 #include <limits>
-#include <map>
 #include <sstream>
 
 namespace {
@@ -18,8 +17,7 @@ using namespace vepro;
 
 struct PocketArgs {
   std::string input, output, stepover = "0.5", direction = "climb", entry = "ramp";
-  double size = 0, scale = 0, step_um = 100;
-  cases::Strokes strokes = cases::Strokes::outline;
+  cli::SvgInput svg;
   jobs::PocketOptions plan;
   jobs::JobSettings job;
 };
@@ -37,11 +35,8 @@ double stepover_mm(const std::string& text, double tool_diameter) {
 
 int run_pocket(PocketArgs& a) {
   using namespace vepro::cli;
-  std::ifstream in(a.input, std::ios::binary);
-  if (!in) {
-    std::cerr << "vepro pocket: error: " << a.input << ": cannot open for reading\n";
-    return kExitInputError;
-  }
+  std::ifstream in;
+  if (!open_input(in, "pocket", a.input)) return kExitInputError;
   std::ostringstream text;
   text << in.rdbuf();
   std::vector<cases::BaseSet> sets;
@@ -53,18 +48,9 @@ int run_pocket(PocketArgs& a) {
     if (a.entry != "ramp" && a.entry != "plunge") throw std::invalid_argument("--entry " + a.entry + ": expected ramp or plunge");
     a.plan.entry = a.entry == "ramp" ? jobs::Entry::kRamp : jobs::Entry::kPlunge;
     if (!(a.job.feed > 0) || !(a.job.plunge_feed > 0)) throw std::invalid_argument("--feed and --plunge-feed must be positive mm/min");
-    cases::ImportOptions import;
-    import.size_mm = a.size;
-    import.scale = a.scale;
-    import.strokes = a.strokes;
-    import.warn = [&](const cases::SvgWarning& w) {
-      std::cerr << a.input << ':' << w.where.line << ':' << w.where.column << ": warning: " << w.message << '\n';
-    };
-    import.counts_per_mm = a.plan.counts_per_mm;
-    import.step_um = a.step_um;
-    sets = cases::import_svg(text.str(), import);
+    sets = cases::import_svg(text.str(), import_options(a.svg, a.input, a.plan.counts_per_mm));
   } catch (const cases::SvgError& e) {
-    std::cerr << a.input << ':' << e.where.line << ':' << e.where.column << ": error: " << e.what() << '\n';
+    print_svg_error(a.input, e);
     return kExitInputError;
   } catch (const std::invalid_argument& e) {
     std::cerr << "vepro pocket: error: " << e.what() << '\n';
@@ -78,8 +64,7 @@ int run_pocket(PocketArgs& a) {
     return kExitInputError;
   }
   for (const std::string& note : plan.notes) std::cerr << "vepro pocket: warning: " << a.input << ": " << note << '\n';
-  a.job.dir = a.output;
-  a.job.name = std::filesystem::path(a.input).stem().string();
+  place_job(a.job, a.output, a.input);
   jobs::JobResult result;
   try {
     result = jobs::write_pocket_job(plan, a.plan, a.job, std::cerr);
@@ -87,12 +72,7 @@ int run_pocket(PocketArgs& a) {
     std::cerr << "vepro pocket: error: " << e.what() << '\n';
     return kExitInputError;
   }
-  if (!result.check.ok()) {
-    std::cerr << "vepro pocket: error: the job's stream fails the safe-motion check (" << result.check.violation_count
-              << " violations, see " << (a.job.dir / "summary.txt").string() << "): this is a bug in vepro, please report\n";
-    return kExitInternal;
-  }
-  return kExitOk;
+  return job_exit_code("pocket", result, a.job);
 }
 
 vepro::cli::RegisterCommand reg{62, [](CLI::App& app, int& rc) {
@@ -100,9 +80,7 @@ vepro::cli::RegisterCommand reg{62, [](CLI::App& app, int& rc) {
   a.plan.safe_z = std::numeric_limits<double>::quiet_NaN();
   auto* sub = app.add_subcommand("pocket", "Pocket a drawing's filled regions: an SVG to a safe job folder (stream, G-code, plots)");
   sub->add_option("drawing", a.input, "SVG drawing; its filled regions are pocketed")->required();
-  sub->add_option("-o,--output", a.output, "job folder (created): job.vasm, layout.vasm, job.vbin, stream.csv, job.ngc, plots, summary.txt")
-      ->required()
-      ->check(CLI::Validator([](const std::string& s) { return s == "-" ? std::string("a job is a folder, not standard output") : std::string(); }, "FOLDER"));
+  cli::add_job_folder_option(*sub, a.output);
   sub->add_option("--tool-diameter", a.plan.tool_diameter, "end mill diameter, mm")->required();
   sub->add_option("--depth", a.plan.depth, "pocket depth below the stock top, mm")->required();
   sub->add_option("--step-down", a.plan.step_down, "depth per level, mm (default: the whole depth)");
@@ -115,18 +93,9 @@ vepro::cli::RegisterCommand reg{62, [](CLI::App& app, int& rc) {
   sub->add_option("--direction", a.direction, "climb or conventional (spindle clockwise, M3)")->capture_default_str();
   sub->add_option("--entry", a.entry, "ramp (down along the level's first pass, in laps on short loops) or plunge (straight, centre-cutting tools)")->capture_default_str();
   sub->add_option("--ramp-angle", a.plan.ramp_degrees, "slope of ramped entries, degrees")->capture_default_str();
-  sub->add_option("--feed", a.job.feed, "cutting feed, mm/min (G-code F)")->capture_default_str();
-  sub->add_option("--plunge-feed", a.job.plunge_feed, "feed of descents (plunges and ramps), mm/min")->capture_default_str();
-  sub->add_option("--rapid-feed", a.job.rapid_feed, "the machine's rapid rate, mm/min: only for the time estimate")->capture_default_str();
-  sub->add_option("--spindle", a.job.spindle_rpm, "spindle speed, rpm (S, M3); 0: no spindle words")->check(CLI::Range(0, 16777215))->capture_default_str();
-  sub->add_option("--tool", a.job.tool, "tool number (T n M6), 0..63; 0: no tool change")->check(CLI::Range(0, 63))->capture_default_str();
-  auto* size = sub->add_option("--size", a.size, "scale the drawing so its larger extent is this many mm (default: 1:1, as vepro import)");
-  sub->add_option("--scale", a.scale, "the drawing's physical size times this (as vepro import)")->excludes(size);
-  sub->add_option("--strokes", a.strokes, "stroked elements: outline (material), centerline (open sets) or ignore (as vepro import)")
-      ->transform(CLI::CheckedTransformer(std::map<std::string, cases::Strokes>{
-          {"ignore", cases::Strokes::ignore}, {"outline", cases::Strokes::outline}, {"centerline", cases::Strokes::centerline}}))
-      ->default_str("outline");
-  sub->add_option("--step", a.step_um, "sampling step along the drawing, micrometres")->capture_default_str();
+  cli::add_machine_options(*sub, a.job, "cutting feed, mm/min (G-code F)", "feed of descents (plunges and ramps), mm/min", "--tool");
+  cli::add_svg_options(*sub, a.svg, "scale the drawing so its larger extent is this many mm (default: 1:1, as vepro import)",
+                       "sampling step along the drawing, micrometres");
   sub->callback([&rc] { rc = run_pocket(a); });
 }};
 

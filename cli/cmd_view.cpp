@@ -1,5 +1,6 @@
 // `vepro view`: a setpoint stream (and its base curves) as one self-contained HTML page with a 3D viewer.
 #include "command.h"
+#include "input_file.h"
 
 #include "cases/viewer.h"
 
@@ -20,24 +21,11 @@ struct ViewArgs {
 
 int write_page(ViewArgs& args) {
   using namespace vepro::cli;
-  std::ifstream in(args.stream);
-  if (!in) {
-    std::cerr << "vepro view: error: " << args.stream << ": cannot open for reading\n";
-    return kExitInputError;
-  }
   std::vector<StreamPoint> stream;
-  try {
-    stream = read_stream_csv(in);
-  } catch (const StreamCsvError& e) {
-    std::cerr << "vepro view: error: " << args.stream << ":" << e.line << ": " << e.what() << '\n';
-    return kExitInputError;
-  }
+  if (!read_stream_file(stream, "view", args.stream)) return kExitInputError;
   if (!args.base.empty()) {
-    std::ifstream base(args.base);
-    if (!base) {
-      std::cerr << "vepro view: error: " << args.base << ": cannot open for reading\n";
-      return kExitInputError;
-    }
+    std::ifstream base;
+    if (!open_input(base, "view", args.base)) return kExitInputError;
     // XY base curves lie at --base-z, by default the deepest feed move (the pocket's floor).
     double z = args.base_z * args.options.counts_per_mm;
     if (std::isnan(z)) {

@@ -1,0 +1,33 @@
+// Input files named on the command line: opened, or refused with `vepro <command>: error: <path>: cannot open ...`.
+#pragma once
+
+#include "cases/stream_csv.h"
+
+#include <fstream>
+#include <iostream>
+#include <string>
+#include <vector>
+
+namespace vepro::cli {
+
+// Opens `path` into `in`; false (the error printed) when it cannot be read.
+inline bool open_input(std::ifstream& in, const char* command, const std::string& path) {
+  in.open(path, std::ios::binary);
+  if (!in) std::cerr << "vepro " << command << ": error: " << path << ": cannot open for reading\n";
+  return static_cast<bool>(in);
+}
+
+// A setpoint stream CSV read whole into `stream`; false (the error printed, with the bad line) when it cannot be.
+inline bool read_stream_file(std::vector<cases::StreamPoint>& stream, const char* command, const std::string& path) {
+  std::ifstream in;
+  if (!open_input(in, command, path)) return false;
+  try {
+    stream = cases::read_stream_csv(in);
+  } catch (const cases::StreamCsvError& e) {
+    std::cerr << "vepro " << command << ": error: " << path << ":" << e.line << ": " << e.what() << '\n';
+    return false;
+  }
+  return true;
+}
+
+}  // namespace vepro::cli
