@@ -244,17 +244,29 @@ bool Assembler::parse_integer(std::string_view text, int64_t& out) {
   return true;
 }
 
+std::optional<Assembler::FileOperands> Assembler::file_operands(uint32_t index, size_t count, const char* usage, const char* what) {
+  auto ops = syntax_.operands_of(statements_[index]);
+  if (ops.size() != count) {
+    error(index, statements_[index].mnemonic_column, usage);
+    return std::nullopt;
+  }
+  // Both are looked at, so that a statement wrong in both says so at once.
+  FileOperands file;
+  file.at = data_address(index, ops[0]);
+  file.name = string_argument(index, 1, what);
+  return file;
+}
+
 void Assembler::data_file(uint32_t index) {
-  const Statement& st = statements_[index];
-  auto ops = syntax_.operands_of(st);
-  if (ops.size() != 3) return error(index, st.mnemonic_column, "DATAFILE takes an address, a quoted CSV file name and a column number, as in DATAFILE Bcur, \"curve.csv\", 0");
-  auto at = data_address(index, ops[0]);
-  auto name = string_argument(index, 1, "the CSV file name");
+  auto file = file_operands(index, 3, "DATAFILE takes an address, a quoted CSV file name and a column number, as in DATAFILE Bcur, \"curve.csv\", 0",
+                            "the CSV file name");
+  if (!file) return;
+  auto ops = syntax_.operands_of(statements_[index]);
   if (ops[2].kind == OperandKind::string) return error(index, ops[2].column, "the column is a number (0 = first)");
   auto column = evaluate(ops[2].expr, index, Context::value);
-  if (!at || !name || !column) return;
+  if (!file->at || !file->name || !column) return;
   if (*column < 0 || *column > 65535) return error(index, ops[2].column, "column " + std::to_string(*column) + " is outside 0..65535");
-  auto found = find_file(index, *name, ops[1].column);
+  auto found = find_file(index, *file->name, ops[1].column);
   if (!found) return;
   std::vector<uint32_t> words;
   std::string_view rest = found->second;
@@ -285,17 +297,14 @@ void Assembler::data_file(uint32_t index) {
     words.push_back(static_cast<uint32_t>(v));
   }
   if (words.empty()) return error(index, ops[1].column, found->first + " has no values in column " + std::to_string(*column));
-  add_data(index, *at, std::move(words));
+  add_data(index, *file->at, std::move(words));
 }
 
 void Assembler::dy10_file(uint32_t index) {
-  const Statement& st = statements_[index];
-  auto ops = syntax_.operands_of(st);
-  if (ops.size() != 2) return error(index, st.mnemonic_column, "DY10FILE takes an address and a quoted file name, as in DY10FILE Bcur, \"curve.dy10\"");
-  auto at = data_address(index, ops[0]);
-  auto name = string_argument(index, 1, "the DY10 file name");
-  if (!at || !name) return;
-  auto found = find_file(index, *name, ops[1].column);
+  auto file = file_operands(index, 2, "DY10FILE takes an address and a quoted file name, as in DY10FILE Bcur, \"curve.dy10\"", "the DY10 file name");
+  if (!file || !file->at || !file->name) return;
+  auto ops = syntax_.operands_of(statements_[index]);
+  auto found = find_file(index, *file->name, ops[1].column);
   if (!found) return;
   const std::string& bytes = found->second;
   if (bytes.empty() || bytes.size() % 4) return error(index, ops[1].column, found->first + " holds " + std::to_string(bytes.size()) + " bytes, not a whole number (> 0) of 32-bit words");
@@ -308,7 +317,7 @@ void Assembler::dy10_file(uint32_t index) {
     return error(index, ops[1].column, found->first + " is a ΔY10 container of " + std::to_string(axes) + (axes == 1 ? " axis" : " axes") +
                                            ", not the bare image DDY decodes; write one axis with `vepro dy10 encode --axis NAME`");
   }
-  add_data(index, *at, std::move(words));
+  add_data(index, *file->at, std::move(words));
 }
 
 void Assembler::loc(uint32_t index) {

@@ -270,6 +270,15 @@ class Assembler {
 
   static bool parse_integer(std::string_view text, int64_t& out);
 
+  // What DATAFILE and DY10FILE start with: the data address and the file name, each nullopt after its error.
+  struct FileOperands {
+    std::optional<uint32_t> at;
+    std::optional<std::string_view> name;
+  };
+
+  // nullopt (after `usage`) when the statement does not have `count` operands; `what` names the file in errors.
+  std::optional<FileOperands> file_operands(uint32_t index, size_t count, const char* usage, const char* what);
+
   void data_file(uint32_t index);
 
   void dy10_file(uint32_t index);
