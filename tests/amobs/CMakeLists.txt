@@ -24,6 +24,7 @@ gtest_discover_tests(amobs_thesis_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS sl
 if(TARGET vepro)
   add_executable(amobs_cli_test cli_test.cpp)
   target_link_libraries(amobs_cli_test PRIVATE GTest::gtest_main)
+  target_include_directories(amobs_cli_test PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_definitions(amobs_cli_test PRIVATE VEPRO_BINARY="$<TARGET_FILE:vepro>")
   add_dependencies(amobs_cli_test vepro)
   gtest_discover_tests(amobs_cli_test)

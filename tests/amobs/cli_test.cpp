@@ -1,51 +1,24 @@
 // `vepro offset` end to end: CSV in, CSV/SVG/report out, and file:line errors with exit code 1.
+#include "tests/support/cli_fixture.h"
+
 #include <gtest/gtest.h>
 
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
-#include <sys/wait.h>
-#include <unistd.h>
 
 namespace {
 
 namespace fs = std::filesystem;
 
-struct CliRun {
-  int exit_code;
-  std::string out, err;
-};
+using vepro::testing::CliRun;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-class OffsetCli : public ::testing::Test {
+class OffsetCli : public vepro::testing::CliFixture {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("amobs_cli_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  fs::path write(const std::string& name, const std::string& text) {
-    std::ofstream(dir_ / name) << text;
-    return dir_ / name;
-  }
-  CliRun vepro(const std::string& args) {
-    const std::string cmd = std::string(VEPRO_BINARY) + " offset " + args + " >" + (dir_ / "stdout").string() +
-                            " 2>" + (dir_ / "stderr").string();
-    const int status = std::system(cmd.c_str());
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(dir_ / "stdout"), slurp(dir_ / "stderr")};
-  }
-  fs::path dir_;
+  OffsetCli() : CliFixture("amobs_cli_") {}
+  CliRun vepro(const std::string& args) { return run_binary(VEPRO_BINARY, "offset " + args); }
 };
 
 const char* kPocket =

@@ -19,6 +19,7 @@ gtest_discover_tests(vepro_svg_corpus_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(vepro_cases_cli_tests cli_test.cpp)
 target_link_libraries(vepro_cases_cli_tests PRIVATE GTest::gtest_main)
+target_include_directories(vepro_cases_cli_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(vepro_cases_cli_tests PRIVATE VEPRO_EXECUTABLE="$<TARGET_FILE:vepro>")
 add_dependencies(vepro_cases_cli_tests vepro)
 gtest_discover_tests(vepro_cases_cli_tests DISCOVERY_TIMEOUT 60)

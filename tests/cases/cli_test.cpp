@@ -1,50 +1,23 @@
 // `vepro import` and `vepro plot` end to end: outputs, error messages and exit codes.
+#include "tests/support/cli_fixture.h"
+
 #include <gtest/gtest.h>
 
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include <sys/wait.h>
 
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int exit_code;
-  std::string err;
-};
+using Result = vepro::testing::CliRun;
 
-class CliTest : public ::testing::Test {
+class CliTest : public vepro::testing::CliFixture {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("vepro_cases_cli_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  fs::path write(const std::string& name, const std::string& text) {
-    std::ofstream(dir_ / name) << text;
-    return dir_ / name;
-  }
-  std::string read(const std::string& name) {
-    std::ifstream in(dir_ / name, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-  }
-  Result run(const std::string& args) {
-    const fs::path err = dir_ / "stderr.txt";
-    const std::string command = std::string(VEPRO_EXECUTABLE) + " " + args + " 2>" + err.string() + " >/dev/null";
-    const int status = std::system(command.c_str());
-    std::ifstream in(err);
-    std::ostringstream text;
-    text << in.rdbuf();
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, text.str()};
-  }
-  fs::path dir_;
+  CliTest() : CliFixture("vepro_cases_cli_") {}
+  Result run(const std::string& args) { return run_binary(VEPRO_EXECUTABLE, args); }
 };
 
 TEST_F(CliTest, ImportWritesBaseSetCsv) {
