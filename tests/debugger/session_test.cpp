@@ -52,6 +52,15 @@ vm::RunResult run_on_vm(const object::Program& p, periph::MemorySink& sink) {
   return machine.run();
 }
 
+// Runs `session` on to its end, which must give the stream `vepro run` makes of program `name`.
+void expect_ends_as_vepro_run(Session& session, const char* name) {
+  EXPECT_EQ(session.resume().reason, Stop::Reason::kEnded);
+  const object::Program p = program(name);
+  periph::MemorySink expected(static_cast<int>(p.config.dim));
+  run_on_vm(p, expected);
+  EXPECT_EQ(session.output(), expected.stream);
+}
+
 TEST(Session, ContinueGivesTheStreamOfVeproRun) {
   for (auto [name, at_least] : {std::pair{"thesis", 100000u}, std::pair{"calls", 20u}}) {
     object::Program p = program(name);
@@ -128,10 +137,7 @@ TEST(Session, BackstepFromACheckpointEqualsAReplayFromTheStart) {
     // From a restored checkpoint the rest of the program is the one `vepro run` makes.
     session.step(60);
     session.backstep(10);
-    EXPECT_EQ(session.resume().reason, Stop::Reason::kEnded);
-    periph::MemorySink expected(3);
-    run_on_vm(program("table5-5"), expected);
-    EXPECT_EQ(session.output(), expected.stream);
+    expect_ends_as_vepro_run(session, "table5-5");
   }
 }
 
@@ -207,10 +213,7 @@ TEST(Session, AnInterruptStopsABackstepsReplay) {
   EXPECT_FALSE(interrupt) << "the interrupt was taken";
   EXPECT_EQ(session.executed(), 0u);
   session.set_interrupt(nullptr);
-  EXPECT_EQ(session.resume().reason, Stop::Reason::kEnded);
-  periph::MemorySink expected(3);
-  run_on_vm(program("table5-5"), expected);
-  EXPECT_EQ(session.output(), expected.stream);
+  expect_ends_as_vepro_run(session, "table5-5");
 }
 
 TEST(Session, BackstepPastTheStartIsAFreshSession) {
