@@ -34,9 +34,9 @@ Kernel::Kernel(int id, const KernelContext& context) : id_(id), ctx_(context) {
 }
 
 void Kernel::begin_program() {
-  pc_ = ctx_.code.entry();
-  stack_.clear();
-  fault_.reset();
+  progress_.pc = ctx_.code.entry();
+  progress_.stack.clear();
+  progress_.fault.reset();
 }
 
 void Kernel::begin_round(periph::RegisterFile snapshot, size_t block_entry) {
@@ -45,10 +45,10 @@ void Kernel::begin_round(periph::RegisterFile snapshot, size_t block_entry) {
   own_->clear_c(0);  // C(0) and C(1) are each kernel's own: a round starts with them empty
   if (own_->curve_count() > 1) own_->clear_c(1);
   regs_ = &*own_;
-  pc_ = block_entry;
-  stack_.clear();
-  fault_.reset();
-  in_round_ = true;
+  progress_.pc = block_entry;
+  progress_.stack.clear();
+  progress_.fault.reset();
+  progress_.in_round = true;
 }
 
 namespace {
@@ -58,19 +58,14 @@ std::optional<periph::RegisterFile> shared(std::optional<periph::RegisterFile>& 
 }  // namespace
 
 Kernel::Snapshot Kernel::save() {
-  return Snapshot{shared(own_), shared(master_), pc_, stack_, steps_, in_round_, fault_, relayed_from_};
+  return Snapshot{shared(own_), shared(master_), progress_};
 }
 
 void Kernel::restore(Snapshot& s) {
   own_ = shared(s.own);
   master_ = shared(s.master);
   if (id_ != 0) regs_ = own_ ? &*own_ : nullptr;
-  pc_ = s.pc;
-  stack_ = s.stack;
-  steps_ = s.steps;
-  in_round_ = s.in_round;
-  fault_ = s.fault;
-  relayed_from_ = s.relayed_from;
+  progress_ = s.progress;
 }
 
 void Kernel::fail(FaultKind kind, const std::string& what) const { throw FaultError(kind, what); }
@@ -80,26 +75,26 @@ StepStatus Kernel::run(uint64_t budget) {
   try {
     if (ctx_.cancel && ctx_.cancel->load(std::memory_order_relaxed)) fail(FaultKind::kStepLimit, "the run was cancelled");
     if (ctx_.max_steps) {
-      if (steps_ >= ctx_.max_steps)
+      if (progress_.steps >= ctx_.max_steps)
         fail(FaultKind::kStepLimit, "the step limit of " + std::to_string(ctx_.max_steps) + " instructions is reached");
-      budget = std::min(budget, ctx_.max_steps - steps_);
+      budget = std::min(budget, ctx_.max_steps - progress_.steps);
     }
     for (uint64_t n = 0; n < budget; ++n) {
-      if (pc_ >= code.size()) fail(FaultKind::kOpcode, "execution ran past the end of the code");
-      if (ctx_.before_instruction) ctx_.before_instruction(id_, pc_);
-      switch (dispatch(code[pc_])) {
-        case Flow::kNext: ++pc_, ++steps_; break;
-        case Flow::kJumped: ++steps_; break;
+      if (progress_.pc >= code.size()) fail(FaultKind::kOpcode, "execution ran past the end of the code");
+      if (ctx_.before_instruction) ctx_.before_instruction(id_, progress_.pc);
+      switch (dispatch(code[progress_.pc])) {
+        case Flow::kNext: ++progress_.pc, ++progress_.steps; break;
+        case Flow::kJumped: ++progress_.steps; break;
         case Flow::kBlock: return StepStatus::kBlocked;
-        case Flow::kHalt: ++steps_; return StepStatus::kHalted;
-        case Flow::kEndRound: ++steps_, in_round_ = false; return StepStatus::kRoundEnded;
+        case Flow::kHalt: ++progress_.steps; return StepStatus::kHalted;
+        case Flow::kEndRound: ++progress_.steps, progress_.in_round = false; return StepStatus::kRoundEnded;
       }
     }
     return StepStatus::kRunning;
   } catch (const FaultError& e) {
-    if (auto* relayed = dynamic_cast<const periph::RelayedFault*>(&e)) relayed_from_ = relayed->kernel();
-    fault_ = Fault{e.kind(), id_, code.address(pc_), code.text(pc_), code.source(pc_), e.what()};
-    in_round_ = false;
+    if (auto* relayed = dynamic_cast<const periph::RelayedFault*>(&e)) progress_.relayed_from = relayed->kernel();
+    progress_.fault = Fault{e.kind(), id_, code.address(progress_.pc), code.text(progress_.pc), code.source(progress_.pc), e.what()};
+    progress_.in_round = false;
     return StepStatus::kFaulted;
   }
 }
@@ -243,7 +238,7 @@ Kernel::Flow Kernel::jump_if(bool condition, const Slot& slot) {
   if (!condition) return Flow::kNext;
   if (slot.target == kNoTarget)
     fail(FaultKind::kOpcode, "branch target is not an instruction of the code");
-  pc_ = slot.target;
+  progress_.pc = slot.target;
   return Flow::kJumped;
 }
 
@@ -321,7 +316,7 @@ Kernel::Flow Kernel::exec_BIT_RI(const isa::Instruction& in) {
 
 #define VEPRO_BRANCH(ID, CONDITION)                                   \
   Kernel::Flow Kernel::exec_##ID(const isa::Instruction&) {           \
-    return jump_if(CONDITION, ctx_.code[pc_]);                        \
+    return jump_if(CONDITION, ctx_.code[progress_.pc]);              \
   }
 VEPRO_BRANCH(BEQ_L, regs_->flag(Flag::ZF))
 VEPRO_BRANCH(BNE_L, !regs_->flag(Flag::ZF))
@@ -336,16 +331,16 @@ VEPRO_BRANCH(JMP_L, true)
 #undef VEPRO_BRANCH
 
 Kernel::Flow Kernel::exec_JSR_L(const isa::Instruction&) {
-  if (stack_.size() >= kMaxCallDepth)
+  if (progress_.stack.size() >= kMaxCallDepth)
     fail(FaultKind::kStack, "JSR nests deeper than " + std::to_string(kMaxCallDepth) + " calls (stack overflow)");
-  stack_.push_back(pc_ + 1);
-  return jump_if(true, ctx_.code[pc_]);
+  progress_.stack.push_back(progress_.pc + 1);
+  return jump_if(true, ctx_.code[progress_.pc]);
 }
 
 Kernel::Flow Kernel::exec_RTS(const isa::Instruction&) {
-  if (stack_.empty()) fail(FaultKind::kStack, "RTS with an empty call stack (stack underflow)");
-  pc_ = stack_.back();
-  stack_.pop_back();
+  if (progress_.stack.empty()) fail(FaultKind::kStack, "RTS with an empty call stack (stack underflow)");
+  progress_.pc = progress_.stack.back();
+  progress_.stack.pop_back();
   return Flow::kJumped;
 }
 

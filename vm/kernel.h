@@ -50,30 +50,28 @@ class Kernel {
   Kernel(int id, const KernelContext& context);
 
   int id() const { return id_; }
-  size_t pc() const { return pc_; }  // instruction index; context.code.address(pc) is the code address
-  const std::vector<size_t>& call_stack() const { return stack_; }
+  size_t pc() const { return progress_.pc; }  // instruction index; context.code.address(pc) is the code address
+  const std::vector<size_t>& call_stack() const { return progress_.stack; }
   const periph::RegisterFile& registers() const { return *regs_; }
   // False for an auxiliary kernel before its first round: it has no registers yet.
   bool has_registers() const { return regs_ != nullptr; }
-  uint64_t steps() const { return steps_; }
-  const std::optional<Fault>& fault() const { return fault_; }
-  bool in_round() const { return in_round_; }
+  uint64_t steps() const { return progress_.steps; }
+  const std::optional<Fault>& fault() const { return progress_.fault; }
+  bool in_round() const { return progress_.in_round; }
   // For kernel 0: the auxiliary kernel whose own fault kernel 0 met at WAI or STA (report that kernel's fault).
-  std::optional<int> relayed_from() const { return relayed_from_; }
+  std::optional<int> relayed_from() const { return progress_.relayed_from; }
 
   // Kernel 0: start at the program entry.
   void begin_program();
   // Auxiliary kernel: start a round at its block with the master's snapshot.
   void begin_round(periph::RegisterFile snapshot, size_t block_entry);
   // TER or shutdown: the round stops where it is.
-  void abandon_round() { in_round_ = false; }
+  void abandon_round() { progress_.in_round = false; }
   // Executes up to `budget` instructions.
   StepStatus run(uint64_t budget);
 
-  // Everything a kernel owns, for a debugger's checkpoints (kernel 0's registers are the MMU's). Curves are
-  // shared with the live kernel and copied on the next write of either side.
-  struct Snapshot {
-    std::optional<periph::RegisterFile> own, master;
+  // Where a kernel is in its program: the part of its state a checkpoint copies as it is.
+  struct Progress {
     size_t pc = 0;
     std::vector<size_t> stack;
     uint64_t steps = 0;
@@ -81,12 +79,18 @@ class Kernel {
     std::optional<Fault> fault;
     std::optional<int> relayed_from;
   };
+  // Everything a kernel owns, for a debugger's checkpoints (kernel 0's registers are the MMU's). Curves are
+  // shared with the live kernel and copied on the next write of either side.
+  struct Snapshot {
+    std::optional<periph::RegisterFile> own, master;
+    Progress progress;
+  };
   Snapshot save();
   void restore(Snapshot& snapshot);
   // For a debugger's `set` and `jump`: the registers to edit (nullptr before an auxiliary kernel's first round)
   // and the next instruction index (the caller checks that it is one).
   periph::RegisterFile* edit_registers() { return regs_; }
-  void jump_to(size_t pc) { pc_ = pc; }
+  void jump_to(size_t pc) { progress_.pc = pc; }
 
  private:
   enum class Flow { kNext, kJumped, kBlock, kHalt, kEndRound };
@@ -122,12 +126,7 @@ class Kernel {
   periph::RegisterFile* regs_ = nullptr;        // kernel 0: the MMU's shared file; others: own_
   std::optional<periph::RegisterFile> own_;
   std::optional<periph::RegisterFile> master_;  // auxiliary kernels: the master's registers at STA, for K0.C(i)
-  size_t pc_ = 0;
-  std::vector<size_t> stack_;
-  uint64_t steps_ = 0;
-  bool in_round_ = false;
-  std::optional<Fault> fault_;
-  std::optional<int> relayed_from_;
+  Progress progress_;
 };
 
 }  // namespace vepro::vm
