@@ -278,6 +278,16 @@ int64_t eval(const std::string& text, Session& session) {
   return Expression::parse(text, session.symbols()).evaluate(session.context());
 }
 
+// The message of the error `text` is refused with, or "no error".
+std::string error_of(const std::string& text, Session& session) {
+  try {
+    eval(text, session);
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
 TEST(Expression, OperatorsAndOperands) {
   Session session(program("calls"), options());
   session.step(4);  // PLC loaded, n = 0
@@ -298,14 +308,7 @@ TEST(Expression, OperatorsAndOperands) {
 
 TEST(Expression, MistakesAreExplained) {
   Session session(program("calls"), options());
-  auto error = [&](const std::string& text) {
-    try {
-      eval(text, session);
-    } catch (const std::exception& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
+  auto error = [&](const std::string& text) { return error_of(text, session); };
   EXPECT_EQ(error("dept"), "column 1: no symbol, register or flag 'dept' (did you mean 'depth'?)");
   EXPECT_EQ(error("1 +"), "column 4: expected an operand");
   EXPECT_EQ(error("(1"), "column 3: expected ')'");
@@ -367,14 +370,7 @@ TEST(Expression, SixtyFourBitLiteralsAndWrappingArithmetic) {
 // Deep nesting used to overflow the stack (SIGSEGV); now it is refused at a depth no program needs.
 TEST(Expression, DeepNestingIsRefusedNotACrash) {
   Session session(program("calls"), options());
-  auto error = [&](const std::string& text) {
-    try {
-      eval(text, session);
-    } catch (const std::exception& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
+  auto error = [&](const std::string& text) { return error_of(text, session); };
   const std::string too_deep = "the expression nests deeper than 256 levels";
   EXPECT_NE(error(std::string(3800, '(') + "1" + std::string(3800, ')')).find(too_deep), std::string::npos);
   for (char op : {'-', '!', '@'})
