@@ -3,7 +3,6 @@
 
 #include <gtest/gtest.h>
 
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -104,10 +103,9 @@ TEST_F(CliTest, ViewWritesOneSelfContainedPage) {
 TEST_F(CliTest, PlotTablePrintsTheSizeSummary) {
   const fs::path rows = write("rows.csv", "case,base_commands,base_bytes,compressed_bytes,stream_commands,stream_bytes\n"
                                           "Rabbit,220011,1320066,133433,3907907,31263256\n");
-  const fs::path out = dir_ / "table.txt";
-  const int status = std::system((std::string(VEPRO_EXECUTABLE) + " plot --table " + rows.string() + " >" + out.string()).c_str());
-  EXPECT_EQ(WEXITSTATUS(status), 0);
-  EXPECT_NE(read("table.txt").find("0.427 %"), std::string::npos);
+  const Result r = run("plot --table " + rows.string());
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("0.427 %"), std::string::npos);
 }
 
 }  // namespace
