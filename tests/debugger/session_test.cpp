@@ -52,6 +52,15 @@ vm::RunResult run_on_vm(const object::Program& p, periph::MemorySink& sink) {
   return machine.run();
 }
 
+// Runs `session` on to its end, which must give the stream `vepro run` makes of program `name`.
+void expect_ends_as_vepro_run(Session& session, const char* name) {
+  EXPECT_EQ(session.resume().reason, Stop::Reason::kEnded);
+  const object::Program p = program(name);
+  periph::MemorySink expected(static_cast<int>(p.config.dim));
+  run_on_vm(p, expected);
+  EXPECT_EQ(session.output(), expected.stream);
+}
+
 TEST(Session, ContinueGivesTheStreamOfVeproRun) {
   for (auto [name, at_least] : {std::pair{"thesis", 100000u}, std::pair{"calls", 20u}}) {
     object::Program p = program(name);
@@ -128,10 +137,7 @@ TEST(Session, BackstepFromACheckpointEqualsAReplayFromTheStart) {
     // From a restored checkpoint the rest of the program is the one `vepro run` makes.
     session.step(60);
     session.backstep(10);
-    EXPECT_EQ(session.resume().reason, Stop::Reason::kEnded);
-    periph::MemorySink expected(3);
-    run_on_vm(program("table5-5"), expected);
-    EXPECT_EQ(session.output(), expected.stream);
+    expect_ends_as_vepro_run(session, "table5-5");
   }
 }
 
@@ -207,10 +213,7 @@ TEST(Session, AnInterruptStopsABackstepsReplay) {
   EXPECT_FALSE(interrupt) << "the interrupt was taken";
   EXPECT_EQ(session.executed(), 0u);
   session.set_interrupt(nullptr);
-  EXPECT_EQ(session.resume().reason, Stop::Reason::kEnded);
-  periph::MemorySink expected(3);
-  run_on_vm(program("table5-5"), expected);
-  EXPECT_EQ(session.output(), expected.stream);
+  expect_ends_as_vepro_run(session, "table5-5");
 }
 
 TEST(Session, BackstepPastTheStartIsAFreshSession) {
@@ -275,6 +278,16 @@ int64_t eval(const std::string& text, Session& session) {
   return Expression::parse(text, session.symbols()).evaluate(session.context());
 }
 
+// The message of the error `text` is refused with, or "no error".
+std::string error_of(const std::string& text, Session& session) {
+  try {
+    eval(text, session);
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
 TEST(Expression, OperatorsAndOperands) {
   Session session(program("calls"), options());
   session.step(4);  // PLC loaded, n = 0
@@ -295,14 +308,7 @@ TEST(Expression, OperatorsAndOperands) {
 
 TEST(Expression, MistakesAreExplained) {
   Session session(program("calls"), options());
-  auto error = [&](const std::string& text) {
-    try {
-      eval(text, session);
-    } catch (const std::exception& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
+  auto error = [&](const std::string& text) { return error_of(text, session); };
   EXPECT_EQ(error("dept"), "column 1: no symbol, register or flag 'dept' (did you mean 'depth'?)");
   EXPECT_EQ(error("1 +"), "column 4: expected an operand");
   EXPECT_EQ(error("(1"), "column 3: expected ')'");
@@ -364,14 +370,7 @@ TEST(Expression, SixtyFourBitLiteralsAndWrappingArithmetic) {
 // Deep nesting used to overflow the stack (SIGSEGV); now it is refused at a depth no program needs.
 TEST(Expression, DeepNestingIsRefusedNotACrash) {
   Session session(program("calls"), options());
-  auto error = [&](const std::string& text) {
-    try {
-      eval(text, session);
-    } catch (const std::exception& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
+  auto error = [&](const std::string& text) { return error_of(text, session); };
   const std::string too_deep = "the expression nests deeper than 256 levels";
   EXPECT_NE(error(std::string(3800, '(') + "1" + std::string(3800, ')')).find(too_deep), std::string::npos);
   for (char op : {'-', '!', '@'})
