@@ -5,4 +5,9 @@ add_library(vepro_debugger stepper.cpp checkpoints.cpp symbols.cpp expression.cp
             commands.cpp commands_state.cpp commands_control.cpp line_reader.cpp)
 target_include_directories(vepro_debugger PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(vepro_debugger PUBLIC vepro_vm nlohmann_json::nlohmann_json PRIVATE PkgConfig::LIBEDIT)
+# GCC 12's -Wrestrict false positive inside libstdc++'s operator+ on `"text" + std::string` (GCC bug 105329, as in
+# assembler/CMakeLists.txt): tracer.cpp and views.cpp build messages that way.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(vepro_debugger PRIVATE -Wno-restrict)
+endif()
 add_subdirectory(dap)
