@@ -96,10 +96,13 @@ class RawBuilder {
       } else {
         arc_points(arc, 0, steps, out);
       }
-    } else if (r_ * -turn_sin / (1 + turn_cos) <= shorter / 2) {
+    } else if (1 + turn_cos > 0 && r_ * -turn_sin <= (1 + turn_cos) * shorter / 2) {
       // Right turn: the two offset lines meet at the miter point (r tan(θ/2) from p along both), which trims
       // both locally. Used only within the first half of both segments, so the raw curve never runs backwards
       // along an offset line: pieces beyond a segment's end would be farther than r from it and look valid.
+      // (tan(θ/2) = -sin / (1 + cos) is compared multiplied out: at a near reversal the dot product of two unit
+      // vectors can round below -1, and the quotient's sign then let a miter 170,000 counts away through; fuzz
+      // input in tests/amobs/fuzz_regression_test.cpp, NearReversalOfATracedSliver.)
       emit(p + (r_ / (1 + turn_cos)) * (n_in + n_out), in_side, out);
     } else if (turn_cos >= 0) {
       // A turn of up to 90 degrees whose miter lies beyond half a segment (the radius exceeds the radius of

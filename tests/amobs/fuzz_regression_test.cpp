@@ -140,5 +140,15 @@ TEST(FuzzRegression, RetracedStretchesOfTouchingSets) {
       "00000000000000000000000000000000000000000000ffffffffffff00000000000000ff0608");
 }
 
+// Traced slivers whose rings turn back on themselves: at one vertex the two unit directions' dot product rounded
+// to -1 - 2.2e-16, and the miter test's quotient -sin / (1 + cos) came out negative, so a miter point 173,562
+// counts beyond r entered the raw loop and the linked curve (r = 37).
+TEST(FuzzRegression, NearReversalOfATracedSliver) {
+  expect_fuzz_band(
+      "0100f0f010000000000000020000010000000010102e00100200000200000002000001000049000010000020000030000040"
+      "0010000020007c01004002400030020030f0102f00000000ffffffffffffffff00020000010000000010102e001002000002"
+      "0000000200000100004900001000002000003000004000007c010040024003002003");
+}
+
 }  // namespace
 }  // namespace vepro::amobs
