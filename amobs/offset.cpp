@@ -91,7 +91,8 @@ std::vector<Polyline> offset(std::span<const Polyline> base_sets, double radius,
   if (!touching) return without_interference(std::move(curves), tree, reach);
   // e(j) (accuracy) measures from the samples' region, so the last check does too (a fuzz input kept a point
   // 1640 counts from a retraced stretch of the samples at r = 2035).
-  return without_interference(std::move(curves), SegmentTree(segments_of(samples)), reach);
+  const SegmentTree reference(segments_of(samples));
+  return without_strays(without_interference(std::move(curves), reference, reach), reference, r + options.tolerance);
 }
 
 }  // namespace vepro::amobs

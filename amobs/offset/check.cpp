@@ -1,6 +1,8 @@
 // The last check of every output point against the base, and the base segments it and the queries use.
 #include "stages.h"
 
+#include <algorithm>
+
 namespace vepro::amobs::detail {
 
 // Every base segment.
@@ -55,6 +57,20 @@ std::vector<Polyline> without_interference(std::vector<Polyline> curves, const S
     keep_run();
   }
   return out;
+}
+
+// Where closed sets touch, the offsets are built from the regularized chords and measured from the regularized
+// samples, and the two regions can differ (an edge that cancels in one survives in the other): a thin ring of
+// the chords then gave a loop 25 counts beyond r from the samples' region (fuzz input in docs/amobs.md, "Open
+// limits"). A curve with a point farther than `beyond` from every base segment offsets no part of that region
+// and is dropped (an offset's points lie within 3ε/4 of r, Output).
+std::vector<Polyline> without_strays(std::vector<Polyline> curves, const SegmentTree& tree, double beyond) {
+  std::uint32_t witness = SegmentTree::kNoWitness;  // a curve's points in order are near the same base
+  std::erase_if(curves, [&](const Polyline& curve) {
+    return std::any_of(curve.points.begin(), curve.points.end(),
+                       [&](Point p) { return !tree.any_within(p, beyond, witness); });
+  });
+  return curves;
 }
 
 }  // namespace vepro::amobs::detail

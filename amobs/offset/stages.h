@@ -102,5 +102,6 @@ std::vector<Polyline> linked_curves(const std::vector<BaseSet>& sets, const std:
 // ---- check.cpp: the last check ----
 std::vector<Segment> segments_of(const std::vector<BaseSet>& sets);
 std::vector<Polyline> without_interference(std::vector<Polyline> curves, const SegmentTree& tree, double reach);
+std::vector<Polyline> without_strays(std::vector<Polyline> curves, const SegmentTree& tree, double beyond);
 
 }  // namespace vepro::amobs::detail

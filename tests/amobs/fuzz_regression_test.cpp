@@ -150,5 +150,14 @@ TEST(FuzzRegression, NearReversalOfATracedSliver) {
       "0000000200000100004900001000002000003000004000007c010040024003002003");
 }
 
+// Five closed sets that touch and retrace themselves (r = 37): a thin triangular ring of
+// the regularized chords, absent from the samples' region, gave a three-point loop 25 counts beyond r from it.
+TEST(FuzzRegression, RingOfTheChordsOnly) {
+  expect_fuzz_band(
+      "0100f0f010000000000000020000010000000010102e00100200000000000202000000770049000010000020000030010000"
+      "0000010001007c01000040fefefef600d064f3d165f7d200000000f600000000000000000000000000000000000000000000"
+      "001b00000000000000ababc4c4c4c4c4c4c4c4d4c4c4c4c4c4c44100c4c4c4010040024003002003");
+}
+
 }  // namespace
 }  // namespace vepro::amobs
