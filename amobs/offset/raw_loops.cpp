@@ -142,9 +142,9 @@ class RawBuilder {
   // points for 202 base points), and nearly all of them lie inside the swept region.
   void arc_points(const Arc& arc, int from, int to, RawLoop& out) const {
     constexpr int kSplit = 16;  // shorter arcs (every arc at small radii) are not worth more queries
-    const double half_width = r_ * arc.theta * (to - from) / arc.steps / 2;
+    const double half_width = arc.r * arc.theta * (to - from) / arc.steps / 2;
     if (tree_ && to - from >= 2 && reach_ > half_width &&
-        tree_->any_within(arc.p + r_ * arc.direction(0.5 * (from + to)), reach_ - half_width, witness_)) {
+        tree_->any_within(arc.p + arc.r * arc.direction(0.5 * (from + to)), reach_ - half_width, witness_)) {
       emit(arc.at(to), arc.side(to), out);
       return;
     }
