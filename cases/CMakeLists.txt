@@ -3,7 +3,7 @@
 add_library(vepro_cases STATIC
   svg_path.cpp svg_attributes.cpp svg_document.cpp polyline.cpp svg_region.cpp region_union.cpp svg_import.cpp
   pocketing.cpp finishing.cpp case_files.cpp
-  stream_csv.cpp stream_parts.cpp gcode.cpp plot.cpp plot_render.cpp viewer.cpp summary_table.cpp progress.cpp)
+  stream_csv.cpp stream_parts.cpp gcode.cpp gcode_fit.cpp plot.cpp plot_render.cpp viewer.cpp summary_table.cpp progress.cpp)
 target_include_directories(vepro_cases PUBLIC ${PROJECT_SOURCE_DIR})
 # The importer reads XML with pugixml and unions the material region with Clipper 6 (Debian libpugixml-dev,
 # libpolyclipping-dev; scripts/setup.sh installs both).

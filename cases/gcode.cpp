@@ -1,6 +1,7 @@
 // Setpoint stream CSV to G-code, streamed row by row: integer counts in, millimetres with enough decimals out.
 #include "gcode.h"
 
+#include "gcode_fit.h"
 #include "stream_csv.h"
 
 #include "peripherals/plc.h"
@@ -79,6 +80,23 @@ class Writer {
     out_.write(line_.data(), static_cast<std::streamsize>(line_.size()));
     last_ = p;
   }
+
+  // One G2/G3 line from the last point to p about `center` (XY, counts): X and Y always (an end on the start is a
+  // full circle), Z where it changes, I and J relative to the start (G91.1).
+  void arc(const FittedMove& move, const std::array<std::int64_t, 3>& p, bool has_z, const std::string& feed) {
+    line_.assign(move.clockwise ? "G2 X" : "G3 X");
+    append_mm(line_, p[0]);
+    line_ += " Y";
+    append_mm(line_, p[1]);
+    if (has_z && (*last_)[2] != p[2]) line_ += " Z", append_mm(line_, p[2]);
+    line_ += " I";
+    append_mm(line_, move.center[0] - (*last_)[0]);
+    line_ += " J";
+    append_mm(line_, move.center[1] - (*last_)[1]);
+    line_ += ' ', line_ += feed, line_ += '\n';
+    out_.write(line_.data(), static_cast<std::streamsize>(line_.size()));
+    last_ = p;
+  }
   const std::optional<std::array<std::int64_t, 3>>& last() const { return last_; }
 
  private:
@@ -144,6 +162,12 @@ int gcode_decimals(double counts_per_mm) {
 
 namespace {
 
+// A stream the program cannot make safe G-code of (a tool change below the clearance plane); the CSV reader names
+// the line.
+struct UnsafeStream : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 // One setpoint as the G-code writer needs it; plc and event are absent when the stream has no such column
 // (or, for the event, no event at this setpoint).
 struct Row {
@@ -152,8 +176,9 @@ struct Row {
   std::optional<std::int64_t> plc, event;
 };
 
-// The program: the preamble on construction, a line per moving setpoint (rapid runs merged), the machine words
-// of PLC changes, and the end. Both the CSV reader and the in-memory stream feed it rows.
+// The program: the preamble on construction, the moves (rapid runs merged into G0 lines, feed runs fitted with
+// G1/G2/G3 moves), the machine words of PLC changes, and the end. Both the CSV reader and the in-memory stream
+// feed it rows.
 class Program {
  public:
   Program(std::ostream& out, const GcodeOptions& options, bool has_z)
@@ -162,42 +187,37 @@ class Program {
       throw std::invalid_argument("feed must be a positive number of mm/min");
     if (!(options.plunge_feed_mm_per_min >= 0 && std::isfinite(options.plunge_feed_mm_per_min)))
       throw std::invalid_argument("plunge feed must be a positive number of mm/min");
+    if (!(options.tolerance_mm >= 0 && std::isfinite(options.tolerance_mm)))
+      throw std::invalid_argument("G-code tolerance must be a finite number of mm >= 0");
+    tolerance_ = options.tolerance_mm * options.counts_per_mm;
     feed_ = f_word(options.feed_mm_per_min);
     plunge_ = options.plunge_feed_mm_per_min > 0 ? f_word(options.plunge_feed_mm_per_min) : feed_;
-    out << "(VEPRO setpoint stream, " << options.counts_per_mm << " counts/mm: G0 rapid, G1 cutting moves)\n"
-        << "G17 G21 G90 G94\n" << feed_ << '\n';
+    out << "(VEPRO setpoint stream, " << options.counts_per_mm << " counts/mm: G0 rapid, G1/G2/G3 cutting moves within "
+        << options.tolerance_mm << " mm)\n"
+        << "G17 G21 G90 G91.1 G94\n" << feed_ << '\n';
   }
 
   void row(const Row& r) {
     const std::array<std::int64_t, 3>& p = r.p;
     if (r.plc) {
-      if (*r.plc != plc_.value_or(0)) {
-        flush();
-        out_ << "(PLC " << *r.plc << ")\n";
-        const periph::PlcState next = periph::decode_plc(static_cast<std::uint32_t>(*r.plc));
-        if (next.tool != machine_.tool && next.tool != 0) out_ << "T" << next.tool << " M6\n";
-        if (next.spindle_rpm != 0 && (next.spindle_rpm != machine_.spindle_rpm || next.clockwise != machine_.clockwise))
-          out_ << "S" << next.spindle_rpm << (next.clockwise ? " M3" : " M4") << '\n';
-        if (next.spindle_rpm == 0 && machine_.spindle_rpm != 0) out_ << "M5\n";
-        if (next.coolant != machine_.coolant) out_ << (next.coolant ? "M8\n" : "M9\n");
-        machine_ = next;
-      }
+      if (*r.plc != plc_.value_or(0)) machine_words(*r.plc);
       plc_ = r.plc;
     }
     // The first setpoint is where the tool is when the stream starts: a positioning move, not a cut, unless it
     // lies below the clearance plane. G0 only where the whole move lies at or above the plane.
-    const std::optional<std::array<std::int64_t, 3>> previous = pending_ ? pending_ : writer_.last();
+    const std::optional<std::array<std::int64_t, 3>> previous = position();
     if (!previous || *previous != p) {
       bool g0 = r.rapid || setpoints_ == 0;
       if (g0 && options_.clearance_z && has_z_)
         g0 = p[2] >= *options_.clearance_z && (!previous || (*previous)[2] >= *options_.clearance_z);
       if (g0) {
-        if (!(pending_ && writer_.last() && on_the_way(*writer_.last(), *pending_, p))) flush();
+        flush_feed();
+        if (!(pending_ && writer_.last() && on_the_way(*writer_.last(), *pending_, p))) flush_rapid();
         pending_ = p;
       } else {
-        flush();
+        flush_rapid();
         const bool descends = previous && has_z_ && (p[2] < (*previous)[2] || (p[0] == (*previous)[0] && p[1] == (*previous)[1]));
-        writer_.move(false, p, has_z_, descends ? plunge_ : feed_);
+        feed_move(p, descends ? plunge_ : feed_);
       }
     }
     if (r.event) {
@@ -222,20 +242,73 @@ class Program {
     std::snprintf(text, sizeof text, "F%g", f);
     return text;
   }
+
+  // Where the tool is once every move so far is written.
+  std::optional<std::array<std::int64_t, 3>> position() const {
+    if (pending_) return pending_;
+    if (!run_.empty()) return run_.back();
+    return writer_.last();
+  }
+
+  // A new PLC word: a comment and the machine words it means. A new tool is changed with the spindle stopped and
+  // its length offset taken (G43 H n); the spindle restarts after it.
+  void machine_words(std::int64_t word) {
+    flush();
+    out_ << "(PLC " << word << ")\n";
+    const periph::PlcState next = periph::decode_plc(static_cast<std::uint32_t>(word));
+    const bool tool_change = next.tool != machine_.tool && next.tool != 0;
+    if (tool_change) {
+      const auto& at = writer_.last();
+      if (at && has_z_ && options_.clearance_z && (*at)[2] < *options_.clearance_z)
+        throw UnsafeStream("tool change to T" + std::to_string(next.tool) + " below the clearance plane (Z " +
+                                 std::to_string((*at)[2]) + " counts)");
+      if (machine_.spindle_rpm != 0) out_ << "M5\n";
+      out_ << "T" << next.tool << " M6\nG43 H" << next.tool << '\n';
+    }
+    const bool restart = tool_change && next.spindle_rpm != 0;
+    if (next.spindle_rpm != 0 && (restart || next.spindle_rpm != machine_.spindle_rpm || next.clockwise != machine_.clockwise))
+      out_ << "S" << next.spindle_rpm << (next.clockwise ? " M3" : " M4") << '\n';
+    if (next.spindle_rpm == 0 && machine_.spindle_rpm != 0 && !tool_change) out_ << "M5\n";
+    if (next.coolant != machine_.coolant) out_ << (next.coolant ? "M8\n" : "M9\n");
+    machine_ = next;
+  }
+
+  // Feed moves at one F gather into a run, fitted when it ends.
+  void feed_move(const std::array<std::int64_t, 3>& p, const std::string& feed) {
+    if (!run_.empty() && run_feed_ != &feed) flush_feed();
+    if (run_.empty()) run_.push_back(*writer_.last());
+    run_.push_back(p);
+    run_feed_ = &feed;
+  }
+  void flush_feed() {
+    if (run_.empty()) return;
+    for (const FittedMove& m : fit_moves(run_, tolerance_, has_z_)) {
+      if (m.arc) writer_.arc(m, run_[m.end], has_z_, *run_feed_);
+      else writer_.move(false, run_[m.end], has_z_, *run_feed_);
+    }
+    run_.clear();
+  }
   // The DCU splits a rapid move into SIL steps; a straight run of rapid rows becomes one G0 line.
-  void flush() {
+  void flush_rapid() {
     if (pending_) writer_.move(true, *pending_, has_z_, "");
     pending_.reset();
+  }
+  void flush() {
+    flush_feed();
+    flush_rapid();
   }
 
   std::ostream& out_;
   const GcodeOptions& options_;
   bool has_z_;
   Writer writer_;
+  double tolerance_ = 0;  // counts
   std::string feed_, plunge_;
   std::optional<std::int64_t> plc_;
   periph::PlcState machine_;  // what the G-code has switched on so far
-  std::optional<std::array<std::int64_t, 3>> pending_;
+  std::optional<std::array<std::int64_t, 3>> pending_;  // the end of the rapid run not yet written
+  std::vector<CountPoint3> run_;                         // the feed run not yet written, from where it starts
+  const std::string* run_feed_ = nullptr;                // its F word
   std::size_t setpoints_ = 0;
 };
 
@@ -261,7 +334,11 @@ void write_gcode(std::istream& in, std::ostream& out, const GcodeOptions& option
     r.rapid = integer(field(columns.rapid), "rapid", number, 0, 1) == 1;
     if (columns.plc >= 0) r.plc = integer(field(columns.plc), "plc", number, 0, UINT32_MAX);
     if (columns.event >= 0 && !field(columns.event).empty()) r.event = integer(field(columns.event), "event", number, INT32_MIN, INT32_MAX);
-    program.row(r);
+    try {
+      program.row(r);
+    } catch (const UnsafeStream& e) {
+      throw StreamCsvError(number, e.what());
+    }
   }
   if (program.setpoints() == 0) throw StreamCsvError(number, "the stream has no setpoints");
   program.end();

@@ -1,4 +1,4 @@
-// `vepro gcode`: a setpoint stream CSV as RS-274 (G-code) for LinuxCNC and other controllers: G0 rapid, G1 feed moves.
+// `vepro gcode`: a setpoint stream CSV as RS-274 (G-code) for LinuxCNC and other controllers: G0 rapids, G1/G2/G3 feed moves.
 #pragma once
 
 #include <cstdint>
@@ -16,6 +16,7 @@ struct GcodeOptions {
   double plunge_feed_mm_per_min = 0;  // F of feed moves that descend or only move in Z; 0: the feed
   std::optional<std::int64_t> clearance_z;  // counts: a rapid row that does not lie wholly at or above it is
                                             // written as a feed move (G0 only above the clearance plane)
+  double tolerance_mm = 0.005;  // how far a setpoint may lie from the fitted G1/G2/G3 path; 0: a G1 per setpoint
 };
 
 // Decimals that keep every count: k for counts_per_mm = 10^k (exact), else one more than its digits (within
@@ -24,16 +25,21 @@ int gcode_decimals(double counts_per_mm);
 
 // Reads the CSV `vepro run` writes (header t,x,y[,z],plc,rapid,event; columns by name, x y rapid required) row
 // by row and writes millimetres: the first setpoint as G0 (where the stream starts; G1 when it lies below the
-// clearance plane), then one line per setpoint that moves, G0 when its rapid flag is set (and, with a clearance
-// plane, the move lies at or above it), else G1 with F on every line (the plunge feed for descents and Z-only
-// moves); unchanged coordinates are left out (modal). A change of the PLC word becomes a comment and the
-// machine words it means: T n M6 for a new tool, S rpm M3/M4 for the spindle, M5 when it stops, M8/M9 for
-// coolant; the program ends with M5 M9 where needed and M2. Every event becomes a comment. Throws StreamCsvError (cases/stream_csv.h) naming the line for
-// a malformed row, an axis column other than x y z, or an empty stream; std::invalid_argument for bad options.
+// clearance plane), then the moves: a straight run of rapid setpoints as one G0 (when the move lies at or above
+// the clearance plane, if one is given; else as feed moves); a run of feed setpoints at one F (the plunge feed
+// for descents and Z-only moves, else the feed) as the fewest G1 lines and G2/G3 arcs (XY, helical with Z) that
+// keep every setpoint within the tolerance of the path (cases/gcode_fit.h), F on every line; unchanged
+// coordinates of G0/G1 are left out (modal). A change of the PLC word ends a run and becomes a comment and the
+// machine words it means: a new tool M5 (if the spindle runs), T n M6, G43 H n, then S rpm M3/M4 again; S rpm
+// M3/M4 for a new spindle speed, M5 when it stops, M8/M9 for coolant; the program ends with M5 M9 where needed
+// and M2. Every event ends a run and becomes a comment. Throws StreamCsvError (cases/stream_csv.h) naming the
+// line for a malformed row, an axis column other than x y z, an empty stream, or a tool change below the
+// clearance plane; std::invalid_argument for bad options.
 void write_gcode(std::istream& stream_csv, std::ostream& out, const GcodeOptions& options);
 
 // The same program from the stream in memory (2 or 3 axes; its PLC words and events as the CSV would carry
-// them), without writing and parsing the CSV. Throws std::invalid_argument for an empty stream or bad options.
+// them), without writing and parsing the CSV. Throws std::invalid_argument for an empty stream or bad options,
+// std::runtime_error for a tool change below the clearance plane.
 void write_gcode(const periph::SetpointBlock& stream, std::ostream& out, const GcodeOptions& options);
 
 }  // namespace vepro::cases

@@ -1,10 +1,12 @@
 // `vepro check`: a setpoint stream against the safe-motion rules (and, with the base sets, against gouges).
 #include "command.h"
 #include "input_file.h"
+#include "job_options.h"
 
 #include "cases/stream_csv.h"
 #include "jobs/check.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iostream>
@@ -19,7 +21,25 @@ using namespace vepro;
 struct CheckArgs {
   std::string input, base;
   jobs::CheckOptions options;
+  // The options a job.json gives when they are not on the command line.
+  CLI::Option *stock_top = nullptr, *clearance = nullptr, *safe_z = nullptr, *base_option = nullptr, *tool_diameter = nullptr,
+              *cpm = nullptr;
 };
+
+// The job's values for the options not given; a pocket job's walls are its base.csv, at its smallest tool's radius.
+void take_job_values(CheckArgs& a, const cli::JobInput& input) {
+  const jobs::JobDescription& job = *input.job;
+  if (a.stock_top->count() == 0) a.options.stock_top = job.stock_top;
+  if (a.clearance->count() == 0) a.options.clearance = job.clearance;
+  if (a.safe_z->count() == 0) a.options.safe_z = job.safe_z;
+  if (a.cpm->count() == 0) a.options.counts_per_mm = job.counts_per_mm;
+  if (job.kind != "pocket") return;
+  if (a.tool_diameter->count() == 0) {
+    a.options.tool_diameter = job.tools.front().diameter;
+    for (const jobs::JobTool& t : job.tools) a.options.tool_diameter = std::min(a.options.tool_diameter, t.diameter);
+  }
+  if (a.base_option->count() == 0) a.base = (input.folder / "base.csv").string();
+}
 
 // base.csv (set,x,y; a set is closed when its last point repeats its first) back into sets.
 std::vector<cases::BaseSet> read_base(std::istream& in, const std::string& name) {
@@ -45,6 +65,10 @@ std::vector<cases::BaseSet> read_base(std::istream& in, const std::string& name)
 
 int run_check(CheckArgs& a) {
   using namespace vepro::cli;
+  const std::optional<JobInput> input = job_input("check", a.input);
+  if (!input) return kExitInputError;
+  if (input->job) take_job_values(a, *input);
+  a.input = input->stream;
   std::ifstream in;
   if (!open_input(in, "check", a.input)) return kExitInputError;
   std::vector<jobs::Setpoint> stream;
@@ -83,13 +107,16 @@ vepro::cli::RegisterCommand reg{66, [](CLI::App& app, int& rc) {
   static CheckArgs a;
   a.options.safe_z = std::numeric_limits<double>::quiet_NaN();
   auto* sub = app.add_subcommand("check", "Check a setpoint stream for safe motion (rapids, start/end height, gouges); exit 1 on a violation");
-  sub->add_option("stream", a.input, "stream CSV as vepro run writes it")->required();
-  sub->add_option("--stock-top", a.options.stock_top, "Z of the stock top, mm")->capture_default_str();
-  sub->add_option("--clearance", a.options.clearance, "clearance plane above the stock top, mm")->capture_default_str();
-  sub->add_option("--safe-z", a.options.safe_z, "absolute Z the stream must start and end at or above, mm (default: the clearance plane)");
-  sub->add_option("--base", a.base, "base.csv of a pocketing job: no cut below the stock top outside it or nearer than the tool radius - 10 um to a wall");
-  sub->add_option("--tool-diameter", a.options.tool_diameter, "tool diameter, mm (with --base)");
-  sub->add_option("--cpm", a.options.counts_per_mm, "counts per mm")->capture_default_str();
+  sub->add_option("stream", a.input,
+                  "stream CSV as vepro run writes it, or a job folder (its stream.csv); a job.json there gives the defaults "
+                  "of the options below (and a pocket job's base.csv and tool diameter)")
+      ->required();
+  a.stock_top = sub->add_option("--stock-top", a.options.stock_top, "Z of the stock top, mm")->capture_default_str();
+  a.clearance = sub->add_option("--clearance", a.options.clearance, "clearance plane above the stock top, mm")->capture_default_str();
+  a.safe_z = sub->add_option("--safe-z", a.options.safe_z, "absolute Z the stream must start and end at or above, mm (default: the clearance plane)");
+  a.base_option = sub->add_option("--base", a.base, "base.csv of a pocketing job: no cut below the stock top outside it or nearer than the tool radius - 10 um to a wall");
+  a.tool_diameter = sub->add_option("--tool-diameter", a.options.tool_diameter, "tool diameter, mm (with --base)");
+  a.cpm = sub->add_option("--cpm", a.options.counts_per_mm, "counts per mm")->capture_default_str();
   sub->callback([&rc] { rc = run_check(a); });
 }};
 

@@ -1,6 +1,7 @@
-// `vepro gcode`: exports the setpoint stream CSV of `vepro run` as G-code (G0 rapid, G1 cutting moves, mm).
+// `vepro gcode`: exports the setpoint stream CSV of `vepro run` or a job folder as G-code (G0 rapid, G1/G2/G3 cutting moves, mm).
 #include "command.h"
 #include "input_file.h"
+#include "job_options.h"
 #include "output_file.h"
 
 #include "cases/gcode.h"
@@ -17,10 +18,25 @@ struct GcodeArgs {
   std::string stream, output;
   vepro::cases::GcodeOptions options;
   double clearance_z = std::numeric_limits<double>::quiet_NaN();  // mm
+  // The options a job.json gives when they are not on the command line.
+  CLI::Option *cpm = nullptr, *feed = nullptr, *plunge_feed = nullptr, *clearance = nullptr, *tolerance = nullptr;
 };
 
-int export_gcode(const GcodeArgs& args) {
+// The job's values for the options not given.
+void take_job_values(GcodeArgs& args, const vepro::jobs::JobDescription& job) {
+  if (args.cpm->count() == 0) args.options.counts_per_mm = job.counts_per_mm;
+  if (args.feed->count() == 0) args.options.feed_mm_per_min = job.feed;
+  if (args.plunge_feed->count() == 0) args.options.plunge_feed_mm_per_min = job.plunge_feed;
+  if (args.clearance->count() == 0) args.clearance_z = job.stock_top + job.clearance;
+  if (args.tolerance->count() == 0) args.options.tolerance_mm = job.gcode_tolerance;
+}
+
+int export_gcode(GcodeArgs& args) {
   using namespace vepro::cli;
+  const std::optional<JobInput> input = job_input("gcode", args.stream);
+  if (!input) return kExitInputError;
+  if (input->job) take_job_values(args, *input->job);
+  args.stream = input->stream;
   std::ifstream in;
   if (!open_input(in, "gcode", args.stream)) return kExitInputError;
   if (!output_spares_inputs("gcode", "-o", args.output, {&args.stream})) return kExitUsage;
@@ -36,6 +52,9 @@ int export_gcode(const GcodeArgs& args) {
   } catch (const vepro::cases::StreamCsvError& e) {
     std::cerr << "vepro gcode: error: " << args.stream << ":" << e.line << ": " << e.what() << '\n';
     return kExitInputError;
+  } catch (const std::invalid_argument& e) {  // an option out of range, from job.json (the command line checks its own)
+    std::cerr << "vepro gcode: error: " << e.what() << '\n';
+    return kExitInputError;
   }
   if (!out.finish()) {
     std::cerr << "vepro gcode: error: " << out.name() << ": cannot write\n";
@@ -46,17 +65,24 @@ int export_gcode(const GcodeArgs& args) {
 
 vepro::cli::RegisterCommand reg{67, [](CLI::App& app, int& rc) {
   static GcodeArgs args;
-  auto* sub = app.add_subcommand("gcode", "Export a setpoint stream CSV (of `vepro run`) as G-code: G0 rapid, G1 cutting moves, mm");
-  sub->add_option("stream", args.stream, "setpoint stream CSV (t,x,y,z,plc,rapid,event)")->required();
+  auto* sub = app.add_subcommand("gcode", "Export a setpoint stream CSV (of `vepro run`) or a job folder as G-code: G0 rapid, G1/G2/G3 cutting moves, mm");
+  sub->add_option("stream", args.stream,
+                  "setpoint stream CSV (t,x,y,z,plc,rapid,event), or a job folder (its stream.csv); a job.json there gives "
+                  "the defaults of the options below")
+      ->required();
   sub->add_option("-o,--output", args.output, "output G-code file (.ngc; - for standard output)")->required();
-  sub->add_option("--cpm", args.options.counts_per_mm, "encoder counts per mm of the stream (the cases: 1000)")
+  args.cpm = sub->add_option("--cpm", args.options.counts_per_mm, "encoder counts per mm of the stream (the cases: 1000)")
       ->check(CLI::Range(1.0, 1e9));
-  sub->add_option("--feed", args.options.feed_mm_per_min, "feed rate F of the G1 moves, mm/min (default 1000)")
+  args.feed = sub->add_option("--feed", args.options.feed_mm_per_min, "feed rate F of the cutting moves, mm/min (default 1000)")
       ->check(CLI::PositiveNumber);
-  sub->add_option("--plunge-feed", args.options.plunge_feed_mm_per_min, "feed of descents and Z-only moves, mm/min (default: --feed)")
+  args.plunge_feed = sub->add_option("--plunge-feed", args.options.plunge_feed_mm_per_min, "feed of descents and Z-only moves, mm/min (default: --feed)")
       ->check(CLI::PositiveNumber);
-  sub->add_option("--clearance-z", args.clearance_z,
+  args.clearance = sub->add_option("--clearance-z", args.clearance_z,
                   "absolute Z of the clearance plane, mm: G0 only for rapid moves wholly at or above it, G1 below");
+  args.tolerance = sub->add_option("--gcode-tolerance", args.options.tolerance_mm,
+                                   "how far a setpoint may lie from the G1/G2/G3 path, mm; 0: one G1 per setpoint")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
   sub->callback([&rc] {
     try {
       rc = export_gcode(args);

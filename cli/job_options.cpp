@@ -22,6 +22,10 @@ void add_machine_options(CLI::App& sub, jobs::JobSettings& job, const char* feed
   sub.add_option("--rapid-feed", job.rapid_feed, "the machine's rapid rate, mm/min: only for the time estimate")->capture_default_str();
   sub.add_option("--spindle", job.spindle_rpm, "spindle speed, rpm (S, M3); 0: no spindle words")->check(CLI::Range(0, 16777215))->capture_default_str();
   sub.add_option(tool_option, job.tool, "tool number (T n M6), 0..63; 0: no tool change")->check(CLI::Range(0, 63))->capture_default_str();
+  sub.add_option("--gcode-tolerance", job.gcode_tolerance,
+                 "job.ngc: how far a setpoint may lie from the G1/G2/G3 path, mm; 0: one G1 per setpoint")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
 }
 
 void add_svg_options(CLI::App& sub, SvgInput& svg, const char* size_help, const char* step_help) {
@@ -58,6 +62,28 @@ void print_svg_error(const std::string& input, const cases::SvgError& e) {
 void place_job(jobs::JobSettings& job, const std::string& output, const std::string& input) {
   job.dir = output;
   job.name = std::filesystem::path(input).stem().string();
+}
+
+std::optional<JobInput> job_input(const char* command, const std::string& input) {
+  namespace fs = std::filesystem;
+  JobInput in;
+  std::error_code ec;
+  const bool folder = fs::is_directory(input, ec);
+  in.folder = folder ? fs::path(input) : fs::path(input).parent_path();
+  in.stream = folder ? (in.folder / "stream.csv").string() : input;
+  const fs::path json = in.folder / "job.json";
+  if (!folder && !fs::exists(json, ec)) return in;
+  if (folder && !fs::exists(json, ec)) {
+    std::cerr << "vepro " << command << ": error: " << json.string() << ": no such file (a job folder of vepro pocket or vepro finish has one)\n";
+    return std::nullopt;
+  }
+  try {
+    in.job = jobs::read_job_json(json);
+  } catch (const jobs::JobJsonError& e) {
+    std::cerr << "vepro " << command << ": error: " << e.what() << '\n';
+    return std::nullopt;
+  }
+  return in;
 }
 
 int job_exit_code(const char* command, const jobs::JobResult& result, const jobs::JobSettings& job) {

@@ -6,6 +6,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include <filesystem>
+#include <optional>
 #include <string>
 
 namespace vepro::cli {
@@ -19,7 +21,8 @@ struct SvgInput {
 // -o,--output: the job folder, which may not be standard output.
 void add_job_folder_option(CLI::App& sub, std::string& output);
 
-// --feed, --plunge-feed, --rapid-feed, --spindle and the tool number (`tool_option`: its name differs by command).
+// --feed, --plunge-feed, --rapid-feed, --spindle, --gcode-tolerance and the tool number (`tool_option`: its name
+// differs by command).
 void add_machine_options(CLI::App& sub, jobs::JobSettings& job, const char* feed_help, const char* plunge_help,
                          const char* tool_option);
 
@@ -34,6 +37,18 @@ void print_svg_error(const std::string& input, const cases::SvgError& e);
 
 // The job's folder is `output`, its name the input's stem.
 void place_job(jobs::JobSettings& job, const std::string& output, const std::string& input);
+
+// The stream a command reads and the job it belongs to: a job folder (its stream.csv and job.json, which must be
+// there) or a stream file (with the job.json beside it, if there is one).
+struct JobInput {
+  std::string stream;                        // the stream CSV to read
+  std::filesystem::path folder;              // where it lies (its job.json, base.csv)
+  std::optional<jobs::JobDescription> job;   // its job.json
+};
+
+// The input resolved as above; nullopt with the error printed (`vepro <command>: error: FILE: key 'k': why`) for
+// a folder without job.json or a job.json that cannot be read.
+std::optional<JobInput> job_input(const char* command, const std::string& input);
 
 // kExitOk, or kExitInternal with why when the written job's stream fails the safe-motion check.
 int job_exit_code(const char* command, const jobs::JobResult& result, const jobs::JobSettings& job);

@@ -134,6 +134,11 @@ JobResult write_finish_job(std::vector<CountPoint> profile, const FinishOptions&
   folder.compressed_bytes = files.image_bytes[0] + files.image_bytes[1];
   auto& curve = folder.base_curves.emplace_back();  // the profile the passes follow, in its XZ plane at Y 0
   for (const CountPoint& q : base) curve.push_back({double(q.x), 0, double(q.y)});
+  // Each pass descends straight onto the profile from the clearance plane.
+  folder.description.kind = "finish";
+  folder.description.tools = {{settings.tool, o.tool_diameter, o.shape == ToolShape::kBall ? "ball" : "flat", {}}};
+  folder.description.entry = "plunge";
+  folder.description.plunge_entries_allowed = true;
   return run_job_folder(folder, settings, log);
 }
 

@@ -96,6 +96,21 @@ cases::Box stock_box(const std::vector<Setpoint>& points, const CheckOptions& ch
   return box;
 }
 
+// job.json: what the folder says of the job, with the values every job command has.
+JobDescription describe_job(const JobFolder& folder, const JobSettings& settings) {
+  JobDescription job = folder.description;
+  job.counts_per_mm = folder.check.counts_per_mm;
+  job.stock_top = folder.check.stock_top;
+  job.clearance = folder.check.clearance;
+  job.safe_z = folder.check.safe_z;
+  job.feed = settings.feed;
+  job.plunge_feed = settings.plunge_feed;
+  job.rapid_feed = settings.rapid_feed;
+  job.spindle_rpm = settings.spindle_rpm;
+  job.gcode_tolerance = settings.gcode_tolerance;
+  return job;
+}
+
 std::vector<BaseSet> pocket_sets(const PocketPlan& plan) {
   std::vector<BaseSet> all;
   for (const Region& r : plan.regions) all.insert(all.end(), r.sets.begin(), r.sets.end());
@@ -228,9 +243,11 @@ JobResult run_job_folder(const JobFolder& folder, const JobSettings& settings, s
     g.feed_mm_per_min = settings.feed;
     g.plunge_feed_mm_per_min = settings.plunge_feed;
     g.clearance_z = std::llround((folder.check.stock_top + folder.check.clearance) * folder.check.counts_per_mm);
+    g.tolerance_mm = settings.gcode_tolerance;
     cases::write_gcode(stream, out, g);  // as `vepro gcode stream.csv` writes it (tests/cases/gcode_test.cpp)
     closed(out, dir / "job.ngc");
   }
+  write_job_json(dir / "job.json", describe_job(folder, settings));
   lap("gcode");
 
   // Time at the feeds: descents at the plunge feed, the other cuts at the feed, rapids at the rapid rate.
@@ -319,6 +336,11 @@ JobResult write_pocket_job(const PocketPlan& plan, const PocketOptions& options,
     if (set.closed && !set.points.empty()) curve.push_back(curve.front());
   }
   folder.offsets = plan.offsets.get();
+  folder.description.kind = "pocket";
+  folder.description.tools = {{settings.tool, options.tool_diameter, "flat", options.depth}};
+  folder.description.entry = options.entry == Entry::kPlunge ? "plunge" : "ramp";
+  folder.description.plunge_entries_allowed = options.entry == Entry::kPlunge;
+  folder.description.allowance = options.allowance;
   JobResult result = run_job_folder(folder, settings, log);
   result.stage_seconds.insert(result.stage_seconds.begin(), {"base+walls", base_seconds});
   return result;

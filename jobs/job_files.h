@@ -2,6 +2,7 @@
 #pragma once
 
 #include "check.h"
+#include "job_json.h"
 #include "pocket_plan.h"
 
 #include <array>
@@ -21,6 +22,7 @@ struct JobSettings {
   double rapid_feed = 5000;        // mm/min, only for the time estimate (the machine's G0 rate)
   std::uint32_t spindle_rpm = 0;   // 0: no spindle words
   std::uint32_t tool = 0;          // 0: no tool change
+  double gcode_tolerance = 0.005;  // mm: how far job.ngc's path may lie from a setpoint (cases/gcode.h)
   bool plots = true;
 };
 
@@ -40,10 +42,14 @@ struct JobFolder {
   std::size_t base_points = 0, compressed_bytes = 0;
   vm::OffsetMemo* offsets = nullptr;  // the planner's offsets, handed to the VM (none: it computes them)
   std::vector<std::vector<std::array<double, 3>>> base_curves;  // counts, shown in view.html
+  // job.json's kind, tools, entry and allowance; run_job_folder adds the heights, feeds, spindle and tolerance
+  // from the check options and the settings.
+  JobDescription description;
 };
 
 // Writes layout.vasm and job.vasm into settings.dir, assembles them in process (job.vbin, job.lst), runs the
-// image on one kernel (stream.csv), checks the stream, writes job.ngc, the plots, view.html and summary.txt.
+// image on one kernel (stream.csv), checks the stream, writes job.ngc, job.json, the plots, view.html and
+// summary.txt.
 JobResult run_job_folder(const JobFolder& folder, const JobSettings& settings, std::ostream& log);
 
 // base.csv (set,x,<second_axis>) and the two ΔY10 images bcur-x.dy10 and bcur-<second_axis>.dy10 of the sets
@@ -59,7 +65,7 @@ std::uint32_t spindle_word(const JobSettings& settings);
 
 // Writes into settings.dir: base.csv (set,x,y counts), bcur-x.dy10 / bcur-y.dy10, layout.vasm, job.vasm (the
 // generic pocketing program), job.vbin and job.lst (assembled in process), stream.csv (run on one kernel),
-// job.ngc, the plots (job-{top,iso,front}.{svg,png}), the 3D viewer (view.html) and summary.txt; checks the stream (check_stream with the
+// job.ngc, job.json, the plots (job-{top,iso,front}.{svg,png}), the 3D viewer (view.html) and summary.txt; checks the stream (check_stream with the
 // walls) and returns the report. Throws std::runtime_error naming the file or the assembler diagnostics.
 JobResult write_pocket_job(const PocketPlan& plan, const PocketOptions& options, const JobSettings& settings,
                            std::ostream& log);

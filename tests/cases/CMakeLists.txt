@@ -2,7 +2,7 @@
 # bar; in separate executables that need the whole `vepro` binary, the import and plot subcommands, and the batch
 # driver with LinuxCNC's rs274 and HAL reading its outputs (skipped when linuxcnc-uspace is not installed).
 add_executable(vepro_cases_tests
-  svg_path_test.cpp svg_import_test.cpp cases_test.cpp plot_test.cpp viewer_test.cpp gcode_test.cpp table_progress_test.cpp)
+  svg_path_test.cpp svg_import_test.cpp cases_test.cpp plot_test.cpp viewer_test.cpp gcode_test.cpp gcode_fit_test.cpp table_progress_test.cpp)
 target_link_libraries(vepro_cases_tests PRIVATE vepro_cases PkgConfig::CAIRO nlohmann_json::nlohmann_json GTest::gtest_main)  # cairo decodes the plots' PNGs
 target_compile_definitions(vepro_cases_tests PRIVATE VEPRO_CASES_DRAWINGS="${PROJECT_SOURCE_DIR}/examples/cases")
 gtest_discover_tests(vepro_cases_tests DISCOVERY_TIMEOUT 60)
@@ -26,6 +26,7 @@ gtest_discover_tests(vepro_cases_cli_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(vepro_cases_linuxcnc_tests linuxcnc_test.cpp)
 target_link_libraries(vepro_cases_linuxcnc_tests PRIVATE GTest::gtest_main)
+target_include_directories(vepro_cases_linuxcnc_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(vepro_cases_linuxcnc_tests PRIVATE VEPRO_EXECUTABLE="$<TARGET_FILE:vepro>"
                            VEPRO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(vepro_cases_linuxcnc_tests vepro vepro_gen_cases)

@@ -1,11 +1,15 @@
-// G-code export: G0/G1 by the rapid flag, modal coordinates, decimals that keep every count, comments, errors.
+// G-code export: G0/G1 by the rapid flag, modal coordinates, decimals that keep every count, comments, errors;
+// feed runs fitted with lines and arcs, tool changes.
 #include "cases/gcode.h"
 #include "cases/stream_csv.h"
 #include "peripherals/setpoint_io.h"
 
 #include <gtest/gtest.h>
 
+#include <array>
+#include <cmath>
 #include <sstream>
+#include <vector>
 
 namespace vepro::cases {
 namespace {
@@ -24,7 +28,25 @@ GcodeOptions options(double counts_per_mm, double feed) {
   return o;
 }
 
-constexpr const char* kPreamble = "(VEPRO setpoint stream, 1000 counts/mm: G0 rapid, G1 cutting moves)\nG17 G21 G90 G94\nF1000\n";
+constexpr const char* kPreamble =
+    "(VEPRO setpoint stream, 1000 counts/mm: G0 rapid, G1/G2/G3 cutting moves within 0.005 mm)\nG17 G21 G90 G91.1 G94\nF1000\n";
+
+// A CSV stream of rows "x,y,z,plc,rapid" (t counts up, no events).
+std::string stream_csv(const std::vector<std::array<std::int64_t, 5>>& rows) {
+  std::string csv = "t,x,y,z,plc,rapid,event\n";
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    csv += std::to_string(i);
+    for (std::int64_t v : rows[i]) csv += ',' + std::to_string(v);
+    csv += ",\n";
+  }
+  return csv;
+}
+
+std::size_t count(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
 
 TEST(Gcode, RapidRowsAreG0CuttingRowsG1AndOnlyChangedAxesAreWritten) {
   const std::string out = gcode(
@@ -33,13 +55,13 @@ TEST(Gcode, RapidRowsAreG0CuttingRowsG1AndOnlyChangedAxesAreWritten) {
       "1,1500,0,25000,0,1,\n"
       "2,1500,-2001,17500,0,1,\n"
       "3,1500,-2001,17500,0,0,\n"   // no motion: no line
-      "4,1501,-2001,17500,0,0,\n"
+      "4,1601,-2001,17500,0,0,\n"   // then back: two lines
       "5,-7,-2001,17500,0,0,\n");
   EXPECT_EQ(out, std::string(kPreamble) +
                      "G0 X0 Y0 Z25\n"  // the start of the stream: a positioning move even though rapid = 0
                      "G0 X1.5\n"
                      "G0 Y-2.001 Z17.5\n"
-                     "G1 X1.501 F1000\n"
+                     "G1 X1.601 F1000\n"
                      "G1 X-0.007 F1000\n"
                      "M2\n");
 }
@@ -107,7 +129,7 @@ TEST(Gcode, SafeMotionWordsWithAClearancePlane) {
                                 "5,3000,0,-1000," + p + ",0,\n"
                                 "6,3000,0,5000," + p + ",1,\n",   // a rapid retract from depth: G1 too
                                 o);
-  EXPECT_NE(out.find("T3 M6\nS12000 M3\n"), std::string::npos) << out;
+  EXPECT_NE(out.find("T3 M6\nG43 H3\nS12000 M3\n"), std::string::npos) << out;
   EXPECT_NE(out.find("G0 X0 Y0 Z5\nG0 X2\nG0 Z2\nG1 Z-1 F250\nG1 X3 F900\nG1 Z5 F250\nM5\nM2\n"), std::string::npos) << out;
 }
 
@@ -144,6 +166,70 @@ TEST(Gcode, TheStreamInMemoryGivesTheProgramOfItsCsv) {
   periph::SetpointBlock empty;
   empty.dim = 3;
   EXPECT_THROW(write_gcode(empty, from_memory, o), std::invalid_argument);
+}
+
+// A feed run at one F is fitted: a straight edge is one G1, an arc one G2/G3 with I J from its start; rapids stay
+// G0 and are never merged with feed moves; a descent (plunge feed) and a PLC change split runs.
+TEST(Gcode, FeedRunsBecomeFewLinesAndArcs) {
+  GcodeOptions o;
+  o.plunge_feed_mm_per_min = 300;
+  o.clearance_z = 2000;
+  std::vector<std::array<std::int64_t, 5>> rows{{0, 0, 5000, 0, 1}, {0, 0, 2000, 0, 1}};
+  for (int z = 1950; z >= -1000; z -= 50) rows.push_back({0, 0, z, 0, 0});          // a straight plunge
+  for (int x = 50; x <= 20000; x += 50) rows.push_back({x, 0, -1000, 0, 0});        // a 20 mm edge
+  for (int i = 1; i <= 300; ++i) {                                                  // a half circle, clockwise
+    const double a = 3.141592653589793 * (1 - i / 300.0);
+    rows.push_back({std::llround(30000 + 10000 * std::cos(a)), std::llround(10000 * std::sin(a)), -1000, 0, 0});
+  }
+  const std::uint32_t spindle = (1u << 24) | 9000;
+  for (int x = 40050; x <= 42000; x += 50) rows.push_back({x, 0, -1000, x < 41000 ? 0 : spindle, 0});  // split at the PLC word
+  rows.push_back({42000, 0, 5000, spindle, 1});
+  rows.push_back({0, 0, 5000, spindle, 1});
+  const std::string out = gcode(stream_csv(rows), o);
+  EXPECT_NE(out.find("G0 X0 Y0 Z5\nG0 Z2\nG1 Z-1 F300\nG1 X20 F1000\nG2 X40 Y0 I10 J0 F1000\nG1 X40.95 F1000\n(PLC 16786216)\n"
+                     "S9000 M3\nG1 X42 F1000\nG1 Z5 F300\nG0 X0\nM5\nM2\n"),
+            std::string::npos)
+      << out;
+  o.tolerance_mm = 0;  // one G1 per setpoint
+  EXPECT_EQ(count(gcode(stream_csv(rows), o), "G1 "), rows.size() - 3);
+}
+
+// Every tool change, however many, stops the spindle, changes the tool, takes its length offset and restarts
+// the spindle, at the height the stream changes it (above the clearance plane).
+TEST(Gcode, ToolChangesStopTheSpindleAndTakeTheToolsLengthOffset) {
+  GcodeOptions o;
+  o.clearance_z = 2000;
+  const auto word = [](std::uint32_t tool, std::uint32_t rpm) { return std::int64_t((tool << 26) | (rpm ? 1u << 24 : 0) | rpm); };
+  std::vector<std::array<std::int64_t, 5>> rows{{0, 0, 5000, word(1, 18000), 1}};
+  const std::uint32_t tools[] = {1, 2, 3, 2, 5};
+  for (std::size_t k = 0; k < std::size(tools); ++k) {
+    const std::int64_t w = word(tools[k], 18000);
+    rows.push_back({0, 0, 5000, w, 1});
+    rows.push_back({0, 0, -500, w, 0});
+    rows.push_back({std::int64_t(1000 * (k + 1)), 0, -500, w, 0});
+    rows.push_back({std::int64_t(1000 * (k + 1)), 0, 5000, w, 0});
+  }
+  rows.push_back({0, 0, 5000, word(5, 0), 1});
+  const std::string out = gcode(stream_csv(rows), o);
+  EXPECT_EQ(count(out, " M6\n"), 5u) << out;
+  EXPECT_EQ(count(out, "G43 H"), 5u) << out;
+  EXPECT_NE(out.find("(PLC " + std::to_string(word(1, 18000)) + ")\nT1 M6\nG43 H1\nS18000 M3\nG0 X0 Y0 Z5\n"), std::string::npos) << out;
+  for (std::uint32_t t : {2, 3, 5})
+    EXPECT_NE(out.find("G1 Z5 F1000\n(PLC " + std::to_string(word(t, 18000)) + ")\nM5\nT" + std::to_string(t) + " M6\nG43 H" +
+                       std::to_string(t) + "\nS18000 M3\n"),
+              std::string::npos)
+        << "tool " << t << ":\n" << out;
+  EXPECT_NE(out.find("(PLC " + std::to_string(word(5, 0)) + ")\nM5\nG0 X0\nM2\n"), std::string::npos) << out;
+  // A tool change below the clearance plane is refused at its row.
+  rows.insert(rows.begin() + 3, {0, 0, -500, word(4, 18000), 0});
+  EXPECT_EQ(error_line(stream_csv(rows)), 0) << "no clearance plane: nothing known about the height";
+  try {
+    gcode(stream_csv(rows), o);
+    ADD_FAILURE() << "a tool change below the clearance plane was written";
+  } catch (const StreamCsvError& e) {
+    EXPECT_EQ(e.line, 5u);
+    EXPECT_NE(std::string(e.what()).find("tool change to T4 below the clearance plane"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -1,9 +1,12 @@
 // The batch driver end to end on the finishing cases, and a real consumer of its streams: LinuxCNC's rs274
 // interpreter reading the `vepro gcode` export.
+#include "tests/support/gcode_path.h"
+
 #include <gtest/gtest.h>
 
 #include <unistd.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -122,37 +125,29 @@ TEST_F(LinuxCncTest, BatchRunsTheSphereAsZigZagPassesOnTheHemisphere) {
   EXPECT_LT(image, zstd);
 }
 
-// rs274 prints every canonical move as NAME(x, y, z, a, b, c) in mm with four decimals.
-TEST_F(LinuxCncTest, Rs274ReadsTheGcodeExportAndItsMovesMatchTheStream) {
+// rs274 interprets the export (lines, arcs with I J, helical Z) and every setpoint lies within the G-code
+// tolerance of the interpreted path (plus rs274's printed 0.1 um); the export is far shorter than the stream.
+TEST_F(LinuxCncTest, Rs274ReadsTheGcodeExportAndEverySetpointLiesOnItsPath) {
   if (!on_path("rs274")) GTEST_SKIP() << "rs274 not found: install linuxcnc-uspace (scripts/setup.sh)";
   run_case("handset");
   const fs::path stream = dir_ / "out" / "handset" / "stream.csv", ngc = dir_ / "handset.ngc", canon = dir_ / "canon.txt";
-  ASSERT_EQ(shell(std::string(VEPRO_EXECUTABLE) + " gcode " + stream.string() + " -o " + ngc.string()), 0) << log();
-  ASSERT_EQ(shell("rs274 -g " + ngc.string() + " " + canon.string() + " </dev/null"), 0) << log();
-
-  std::vector<Setpoint> moves;  // the stream's setpoints that move the tool, the first one a traverse
-  for (const Setpoint& p : read_stream(stream))
-    if (moves.empty() || p.x != moves.back().x || p.y != moves.back().y || p.z != moves.back().z)
-      moves.push_back({p.x, p.y, p.z, p.rapid || moves.empty()});
-  std::ifstream in(canon);
-  std::size_t next = 0;
-  for (std::string line; std::getline(in, line);) {
-    const bool traverse = line.find("STRAIGHT_TRAVERSE(") != std::string::npos;
-    if (!traverse && line.find("STRAIGHT_FEED(") == std::string::npos) continue;
-    double x = 0, y = 0, z = 0;
-    ASSERT_EQ(std::sscanf(line.c_str() + line.find('(') + 1, "%lf, %lf, %lf", &x, &y, &z), 3) << line;
-    ASSERT_LT(next, moves.size()) << "more canonical moves than setpoints: " << line;
-    // A straight run of rapid setpoints is one G0 line: skip the rapid setpoints on the way to its end.
-    while (traverse && next + 1 < moves.size() && moves[next].rapid &&
-           (std::fabs(x * 1000 - moves[next].x) > 1 || std::fabs(y * 1000 - moves[next].y) > 1 || std::fabs(z * 1000 - moves[next].z) > 1))
-      ++next;
-    const Setpoint& p = moves[next++];
-    ASSERT_EQ(traverse, p.rapid) << line;
-    ASSERT_LE(std::fabs(x * 1000 - p.x), 1) << line;
-    ASSERT_LE(std::fabs(y * 1000 - p.y), 1) << line;
-    ASSERT_LE(std::fabs(z * 1000 - p.z), 1) << line;
+  for (const double tolerance : {0.005, 0.02}) {
+    ASSERT_EQ(shell(std::string(VEPRO_EXECUTABLE) + " gcode " + stream.string() + " -o " + ngc.string() + " --gcode-tolerance " +
+                    std::to_string(tolerance)),
+              0)
+        << log();
+    ASSERT_EQ(shell("rs274 -g " + ngc.string() + " " + canon.string() + " </dev/null"), 0) << log();
+    std::size_t traverses = 0;
+    const std::vector<vepro::test::PathMove> path = vepro::test::read_canon(canon.string(), 1000, &traverses);
+    std::vector<std::array<double, 3>> points;
+    for (const Setpoint& p : read_stream(stream)) points.push_back({double(p.x), double(p.y), double(p.z)});
+    EXPECT_LE(vepro::test::largest_deviation(points, path), tolerance * 1000 + 0.2);
+    EXPECT_LT(path.size() * 5, points.size()) << "moves of " << points.size() << " setpoints";
+    EXPECT_GT(traverses, 1u);
+    std::size_t arcs = 0;
+    for (const auto& m : path) arcs += m.arc;
+    EXPECT_GT(arcs, 0u);
   }
-  EXPECT_EQ(next, moves.size());
 }
 
 }  // namespace

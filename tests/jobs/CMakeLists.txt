@@ -7,6 +7,7 @@ gtest_discover_tests(vepro_jobs_tests TEST_PREFIX "jobs." DISCOVERY_TIMEOUT 60 P
 
 add_executable(vepro_jobs_cli_tests cli_test.cpp)
 target_link_libraries(vepro_jobs_cli_tests PRIVATE GTest::gtest_main)
+target_include_directories(vepro_jobs_cli_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(vepro_jobs_cli_tests PRIVATE VEPRO_EXECUTABLE="$<TARGET_FILE:vepro>"
                            VEPRO_CORPUS_DIR="${VEPRO_CORPUS_DIR}" VEPRO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(vepro_jobs_cli_tests vepro)

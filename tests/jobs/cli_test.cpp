@@ -1,8 +1,12 @@
-// `vepro pocket` and `vepro check` as a user runs them: the job folder, exit codes, and the G-code read by rs274.
+// `vepro pocket`, `vepro finish`, `vepro check` and `vepro gcode` as a user runs them: the job folder and its
+// job.json, exit codes, and the G-code read by rs274.
+#include "tests/support/gcode_path.h"
+
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -10,6 +14,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace fs = std::filesystem;
 
@@ -31,6 +36,13 @@ struct Cli : ::testing::Test {
     t << in.rdbuf();
     return t.str();
   }
+  std::string read(const fs::path& file) {
+    std::ifstream in(file, std::ios::binary);
+    std::ostringstream t;
+    t << in.rdbuf();
+    return t.str();
+  }
+  void write(const fs::path& file, const std::string& text) { std::ofstream(file, std::ios::binary) << text; }
   std::string icon(const std::string& name) { return (fs::path(VEPRO_CORPUS_DIR) / "mdi_svg" / "svg" / (name + ".svg")).string(); }
   fs::path dir;
   const std::string vepro = VEPRO_EXECUTABLE;
@@ -43,12 +55,17 @@ bool on_path(const char* program) { return std::system((std::string("command -v 
 TEST_F(Cli, PocketWritesTheWholeJobFolderAndCheckPassesIt) {
   ASSERT_EQ(shell(vepro + " pocket " + icon("puzzle") + " --size 80 -o " + (dir / "job").string() +
                   " --tool-diameter 3 --depth 2 --step-down 1 --spindle 12000 --tool 2"), 0) << log();
-  for (const char* f : {"job.vasm", "layout.vasm", "job.vbin", "job.lst", "base.csv", "stream.csv", "job.ngc", "summary.txt",
+  for (const char* f : {"job.vasm", "layout.vasm", "job.vbin", "job.lst", "base.csv", "stream.csv", "job.ngc", "job.json", "summary.txt",
                         "job-top.png", "job-iso.svg", "job-front.png", "view.html", "bcur-x.dy10"})
     EXPECT_TRUE(fs::exists(dir / "job" / f)) << f;
   EXPECT_EQ(shell(vepro + " check " + (dir / "job" / "stream.csv").string() + " --stock-top 0 --clearance 2 --safe-z 5 --base " +
                   (dir / "job" / "base.csv").string() + " --tool-diameter 3"), 0) << log();
   EXPECT_NE(log().find("passed"), std::string::npos);
+  // job.json gives every value: the folder or its stream alone pass with the walls of base.csv.
+  for (const fs::path& input : {dir / "job", dir / "job" / "stream.csv"}) {
+    EXPECT_EQ(shell(vepro + " check " + input.string()), 0) << log();
+    EXPECT_NE(log().find("passed"), std::string::npos) << log();
+  }
   // The folder reassembles and reruns to the same stream with the documented commands.
   ASSERT_EQ(shell(vepro + " asm " + (dir / "job" / "job.vasm").string() + " -o " + (dir / "again.vbin").string()), 0) << log();
   ASSERT_EQ(shell(vepro + " run " + (dir / "again.vbin").string() + " -o " + (dir / "again.csv").string() + " --kernels 1"), 0) << log();
@@ -102,4 +119,96 @@ TEST_F(Cli, Rs274ReadsThePocketGcodeAndNoTraverseGoesBelowTheClearancePlane) {
   EXPECT_TRUE(spindle);
   EXPECT_TRUE(tool_change);
   EXPECT_TRUE(feed_rate);
+}
+
+// rs274 interprets job.ngc, arcs and helical ramps included: every setpoint of the stream lies within the job's
+// G-code tolerance (5 um) of the interpreted path (plus rs274's printed 0.1 um).
+TEST_F(Cli, EverySetpointOfAPocketLiesOnTheInterpretedGcodePath) {
+  if (!on_path("rs274")) GTEST_SKIP() << "rs274 not found: install linuxcnc-uspace (scripts/setup.sh)";
+  ASSERT_EQ(shell(vepro + " pocket " + icon("puzzle") + " --size 50 -o " + (dir / "job").string() +
+                  " --tool-diameter 3 --depth 2 --step-down 1 --spindle 12000 --tool 2"), 0) << log();
+  ASSERT_EQ(shell("rs274 -g " + (dir / "job" / "job.ngc").string() + " " + (dir / "canon.txt").string() + " </dev/null"), 0) << log();
+  const std::vector<vepro::test::PathMove> path = vepro::test::read_canon((dir / "canon.txt").string(), 1000);
+  std::ifstream in(dir / "job" / "stream.csv");
+  std::vector<std::array<double, 3>> points;
+  std::string line;
+  std::getline(in, line);
+  while (std::getline(in, line)) {
+    long long t = 0, x = 0, y = 0, z = 0;
+    ASSERT_EQ(std::sscanf(line.c_str(), "%lld,%lld,%lld,%lld", &t, &x, &y, &z), 4) << line;
+    points.push_back({double(x), double(y), double(z)});
+  }
+  EXPECT_LE(vepro::test::largest_deviation(points, path), 5.2);
+  std::size_t arcs = 0, helical = 0;
+  for (const auto& m : path) arcs += m.arc, helical += m.arc && m.start[2] != m.end[2];
+  EXPECT_GT(arcs, 0u);
+  EXPECT_GT(helical, 0u) << "the ramps along the passes' arcs";
+  EXPECT_LT(path.size() * 10, points.size());
+}
+
+// A finish job's stream checked on its own fails (stock top 0, clearance 2 say nothing of this profile); with its
+// job.json it passes with no option typed.
+TEST_F(Cli, CheckReadsAFinishJobsValuesFromItsJobJson) {
+  std::string profile = "x,z\n";
+  for (int i = 0; i <= 60; ++i) profile += std::to_string(i) + "," + std::to_string(10 + 3 * std::sin(i / 8.0)) + "\n";
+  write(dir / "profile.csv", profile);
+  ASSERT_EQ(shell(vepro + " finish " + (dir / "profile.csv").string() + " -o " + (dir / "job").string() +
+                  " --tool-diameter 6 --length 20 --stepover 1"), 0) << log();
+  EXPECT_EQ(shell(vepro + " check " + (dir / "job").string()), 0) << log();
+  EXPECT_NE(log().find("passed"), std::string::npos) << log();
+  fs::copy_file(dir / "job" / "stream.csv", dir / "alone.csv");
+  EXPECT_EQ(shell(vepro + " check " + (dir / "alone.csv").string()), 1) << log();
+  // An explicit option overrides job.json: a safe height above everything the stream reaches.
+  EXPECT_EQ(shell(vepro + " check " + (dir / "job").string() + " --safe-z 1000"), 1) << log();
+  EXPECT_NE(log().find("row 1: the stream starts at Z"), std::string::npos) << log();
+}
+
+// `vepro gcode JOB/` writes the folder's own job.ngc from job.json: the ramps at the plunge feed, the cuts at the
+// feed; an option given overrides its value.
+TEST_F(Cli, GcodeOfAJobFolderTakesTheFeedsFromItsJobJson) {
+  ASSERT_EQ(shell(vepro + " pocket " + icon("puzzle") + " --size 30 -o " + (dir / "job").string() +
+                  " --tool-diameter 3 --depth 1 --feed 900 --plunge-feed 250 --gcode-tolerance 0.01"), 0) << log();
+  ASSERT_EQ(shell(vepro + " gcode " + (dir / "job").string() + " -o " + (dir / "again.ngc").string()), 0) << log();
+  const std::string again = read(dir / "again.ngc");
+  EXPECT_EQ(again, read(dir / "job" / "job.ngc"));
+  EXPECT_NE(again.find(" F250\n"), std::string::npos);
+  EXPECT_NE(again.find(" F900\n"), std::string::npos);
+  EXPECT_NE(again.find("within 0.01 mm"), std::string::npos);
+  ASSERT_EQ(shell(vepro + " gcode " + (dir / "job" / "stream.csv").string() + " -o " + (dir / "other.ngc").string() + " --plunge-feed 123"), 0) << log();
+  const std::string other = read(dir / "other.ngc");
+  EXPECT_EQ(other.find(" F250\n"), std::string::npos);
+  EXPECT_NE(other.find(" F123\n"), std::string::npos);
+}
+
+// A job.json that is not the job's is an input error naming the file and the key.
+TEST_F(Cli, AMalformedJobJsonNamesTheFileAndTheKey) {
+  ASSERT_EQ(shell(vepro + " pocket " + icon("puzzle") + " --size 30 -o " + (dir / "job").string() + " --tool-diameter 3 --depth 1"), 0) << log();
+  const fs::path json = dir / "job" / "job.json";
+  const std::string good = read(json);
+  const auto broken = [&](const std::string& from, const std::string& to) {
+    std::string text = good;
+    const std::size_t at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    if (at != std::string::npos) text.replace(at, from.size(), to);
+    write(json, text);
+  };
+  broken("\"plunge\": 300.0", "\"plunge\": \"fast\"");
+  EXPECT_EQ(shell(vepro + " check " + (dir / "job").string()), 1);
+  EXPECT_NE(log().find(json.string() + ": key 'feeds.plunge': expected a number"), std::string::npos) << log();
+  EXPECT_EQ(shell(vepro + " gcode " + (dir / "job").string() + " -o " + (dir / "x.ngc").string()), 1);
+  EXPECT_NE(log().find("key 'feeds.plunge'"), std::string::npos) << log();
+  broken("\"stock_top\"", "\"stock_top_mm\"");
+  EXPECT_EQ(shell(vepro + " check " + (dir / "job" / "stream.csv").string()), 1);
+  EXPECT_NE(log().find("key 'stock_top': missing"), std::string::npos) << log();
+  broken("\"diameter\": 3.0", "\"diameter\": -3");
+  EXPECT_EQ(shell(vepro + " check " + (dir / "job").string()), 1);
+  EXPECT_NE(log().find("key 'tools[0].diameter'"), std::string::npos) << log();
+  write(json, "{\"format\": ");
+  EXPECT_EQ(shell(vepro + " check " + (dir / "job").string()), 1);
+  EXPECT_NE(log().find(json.string() + ": not JSON"), std::string::npos) << log();
+  fs::remove(json);
+  EXPECT_EQ(shell(vepro + " check " + (dir / "job").string()), 1);
+  EXPECT_NE(log().find("job.json: no such file"), std::string::npos) << log();
+  EXPECT_EQ(shell(vepro + " check " + (dir / "job" / "stream.csv").string() + " --base " + (dir / "job" / "base.csv").string() +
+                  " --tool-diameter 3"), 0) << "a stream without job.json beside it takes the options: " << log();
 }
