@@ -197,7 +197,14 @@ class Fitter {
     }
     if (std::fabs(sweep - turned) > 1e-6) return std::nullopt;  // the points turned another way round
     for (std::size_t i = s + 1; i < e; ++i) {
-      const double f = std::clamp(angle[i - s], 0.0, sweep) / sweep;
+      if (angle[i - s] < 0 || angle[i - s] > sweep) {  // beyond an end of the arc: its distance to that end
+        const std::size_t end = angle[i - s] < 0 ? s : e;
+        const double dx = double(p_[i][0] - p_[end][0]), dy = double(p_[i][1] - p_[end][1]), dz = z(i) - z(end);
+        if (dx * dx + dy * dy + dz * dz > tol_ * tol_) return std::nullopt;
+        continue;
+      }
+      // The distance to the arc's point at the same angle: at least the distance to the arc.
+      const double f = angle[i - s] / sweep;
       const double dr = std::hypot(ux(i), uy(i)) - (r0 + (r1 - r0) * f);
       const double dz = z(i) - (z(s) + (z(e) - z(s)) * f);
       if (dr * dr + dz * dz > tol_ * tol_) return std::nullopt;

@@ -168,6 +168,15 @@ TEST(GcodeFit, AReversalIsNeverMergedAway) {
   EXPECT_GE(fit_checked(jog).size(), 3u);
 }
 
+TEST(GcodeFit, APointPastAnArcsEndIsMeasuredToThatEnd) {
+  // The last but one point lies 3.4 counts outside the circle and 4.4 counts past the end's angle: within
+  // tolerance of the circle, 5.4 counts from the arc's end.
+  Points p = arc(0, 0, 10000, 0, 1.0, 0, 0);
+  ASSERT_EQ(p.back(), (CountPoint3{5403, 8415, 0}));
+  p.insert(p.end() - 1, CountPoint3{5401, 8420, 0});
+  fit_checked(p);
+}
+
 TEST(GcodeFit, ToleranceZeroIsOneLinePerPoint) {
   const Points p = line({0, 0, 0}, {1000, 0, 0}, 10);
   const auto moves = fit_moves(p, 0, true);

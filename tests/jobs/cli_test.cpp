@@ -86,8 +86,8 @@ TEST_F(Cli, ClearOutcomesForAToolTooBigAndBadOptions) {
   EXPECT_EQ(shell(vepro + " pocket " + (dir / "missing.svg").string() + " -o " + (dir / "j").string() + " --tool-diameter 1 --depth 1"), 1);
 }
 
-// rs274 prints every canonical move: no traverse (G0) may start or end below the clearance plane, and every feed
-// move has a feed rate.
+// rs274 prints every canonical move: no traverse (G0) may start or end below the clearance plane (the Z of a
+// line or arc before it), and every feed move has a feed rate.
 TEST_F(Cli, Rs274ReadsThePocketGcodeAndNoTraverseGoesBelowTheClearancePlane) {
   if (!on_path("rs274")) GTEST_SKIP() << "rs274 not found: install linuxcnc-uspace (scripts/setup.sh)";
   ASSERT_EQ(shell(vepro + " pocket " + icon("key") + " --size 60 -o " + (dir / "job").string() +
@@ -102,12 +102,22 @@ TEST_F(Cli, Rs274ReadsThePocketGcodeAndNoTraverseGoesBelowTheClearancePlane) {
     if (line.find("CHANGE_TOOL") != std::string::npos) tool_change = true;
     if (line.find("SET_FEED_RATE(250") != std::string::npos) feed_rate = true;
     const bool traverse = line.find("STRAIGHT_TRAVERSE(") != std::string::npos;
+    if (line.find("ARC_FEED(") != std::string::npos) {  // ARC_FEED(x, y, cx, cy, rotation, z, ...)
+      double ignored[4];
+      int rotation = 0;
+      ASSERT_EQ(std::sscanf(line.c_str() + line.find('(') + 1, "%lf, %lf, %lf, %lf, %d, %lf", &ignored[0], &ignored[1], &ignored[2],
+                            &ignored[3], &rotation, &z), 6) << line;
+      ++feeds;
+      continue;
+    }
     if (!traverse && line.find("STRAIGHT_FEED(") == std::string::npos) continue;
     double x = 0, y = 0, nz = 0;
     ASSERT_EQ(std::sscanf(line.c_str() + line.find('(') + 1, "%lf, %lf, %lf", &x, &y, &nz), 3) << line;
     if (traverse) {
       ++traverses;
-      if (traverses > 1) ASSERT_GE(z, 2.0 - 1e-9) << line;  // the first traverse starts at rs274's origin
+      if (traverses > 1) {
+        ASSERT_GE(z, 2.0 - 1e-9) << line;  // the first traverse starts at rs274's origin
+      }
       ASSERT_GE(nz, 2.0 - 1e-9) << line;
     } else {
       ++feeds;
