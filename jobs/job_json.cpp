@@ -76,13 +76,14 @@ constexpr double kLargestMm = 1e6;
 }  // namespace
 
 void write_job_json(const std::filesystem::path& file, const JobDescription& job) {
-  json tools = json::array();
+  using ordered = nlohmann::ordered_json;  // keys in the order docs/formats.md lists them
+  ordered tools = ordered::array();
   for (const JobTool& t : job.tools) {
-    json tool = {{"number", t.number}, {"diameter", t.diameter}, {"shape", t.shape}};
+    ordered tool = {{"number", t.number}, {"diameter", t.diameter}, {"shape", t.shape}};
     if (t.depth) tool["depth"] = *t.depth;
     tools.push_back(tool);
   }
-  const json document = {
+  const ordered document = {
       {"format", kFormat},
       {"version", kVersion},
       {"kind", job.kind},

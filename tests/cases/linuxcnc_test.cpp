@@ -125,8 +125,8 @@ TEST_F(LinuxCncTest, BatchRunsTheSphereAsZigZagPassesOnTheHemisphere) {
   EXPECT_LT(image, zstd);
 }
 
-// rs274 interprets the export (lines, arcs with I J, helical Z) and every setpoint lies within the G-code
-// tolerance of the interpreted path (plus rs274's printed 0.1 um); the export is far shorter than the stream.
+// rs274 interprets the export and every setpoint lies within the G-code tolerance of the interpreted path (plus
+// rs274's printed 0.1 um); the export is far shorter than the stream.
 TEST_F(LinuxCncTest, Rs274ReadsTheGcodeExportAndEverySetpointLiesOnItsPath) {
   if (!on_path("rs274")) GTEST_SKIP() << "rs274 not found: install linuxcnc-uspace (scripts/setup.sh)";
   run_case("handset");
@@ -143,10 +143,7 @@ TEST_F(LinuxCncTest, Rs274ReadsTheGcodeExportAndEverySetpointLiesOnItsPath) {
     for (const Setpoint& p : read_stream(stream)) points.push_back({double(p.x), double(p.y), double(p.z)});
     EXPECT_LE(vepro::test::largest_deviation(points, path), tolerance * 1000 + 0.2);
     EXPECT_LT(path.size() * 5, points.size()) << "moves of " << points.size() << " setpoints";
-    EXPECT_GT(traverses, 1u);
-    std::size_t arcs = 0;
-    for (const auto& m : path) arcs += m.arc;
-    EXPECT_GT(arcs, 0u);
+    EXPECT_GT(traverses, 1u);  // (the Handset's passes lie in XZ planes: lines only; tests/jobs/cli_test.cpp has a pocket's arcs)
   }
 }
 
