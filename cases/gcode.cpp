@@ -273,8 +273,10 @@ class Program {
     machine_ = next;
   }
 
-  // Feed moves at one F gather into a run, fitted when it ends.
+  // Feed moves at one F gather into a run, fitted when it ends. A stream that starts below the clearance plane
+  // starts with a G1 to its first setpoint, from wherever the tool is.
   void feed_move(const std::array<std::int64_t, 3>& p, const std::string& feed) {
+    if (!writer_.last()) return writer_.move(false, p, has_z_, feed);
     if (!run_.empty() && run_feed_ != &feed) flush_feed();
     if (run_.empty()) run_.push_back(*writer_.last());
     run_.push_back(p);

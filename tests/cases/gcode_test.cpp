@@ -133,6 +133,14 @@ TEST(Gcode, SafeMotionWordsWithAClearancePlane) {
   EXPECT_NE(out.find("G0 X0 Y0 Z5\nG0 X2\nG0 Z2\nG1 Z-1 F250\nG1 X3 F900\nG1 Z5 F250\nM5\nM2\n"), std::string::npos) << out;
 }
 
+// A stream that starts below the clearance plane starts with a feed move to its first setpoint.
+TEST(Gcode, AStreamStartingBelowTheClearancePlaneStartsWithAFeedMove) {
+  GcodeOptions o;
+  o.clearance_z = 2000;
+  const std::string out = gcode(stream_csv({{0, 0, -1000, 0, 0}, {1000, 0, -1000, 0, 0}, {2000, 0, -1000, 0, 0}, {2000, 0, 5000, 0, 0}}), o);
+  EXPECT_NE(out.find("F1000\nG1 X0 Y0 Z-1 F1000\nG1 X2 F1000\nG1 Z5 F1000\nM2\n"), std::string::npos) << out;
+}
+
 // A job writes its G-code from the stream in memory: the program must be the one `vepro gcode` makes of the
 // stream's CSV, PLC words, events, rapid runs and the clearance plane included.
 TEST(Gcode, TheStreamInMemoryGivesTheProgramOfItsCsv) {
