@@ -13,3 +13,9 @@ target_compile_definitions(bench_rabbit PRIVATE VEPRO_SOURCE_DIR="${PROJECT_SOUR
 add_executable(bench_svg_import bench_svg_import.cpp)
 target_link_libraries(bench_svg_import PRIVATE vepro_cases benchmark::benchmark)
 target_compile_definitions(bench_svg_import PRIVATE VEPRO_CORPUS_DIR="${VEPRO_CORPUS_DIR}")
+
+# G-code export at several tolerances (lines, bytes, CPU seconds); reads the main job's out/rabbit/stream.csv
+# or a stream given on the command line.
+add_executable(bench_gcode bench_gcode.cpp)
+target_link_libraries(bench_gcode PRIVATE vepro_cases)
+target_compile_definitions(bench_gcode PRIVATE VEPRO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
