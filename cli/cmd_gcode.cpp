@@ -39,7 +39,8 @@ int export_gcode(GcodeArgs& args) {
   args.stream = input->stream;
   std::ifstream in;
   if (!open_input(in, "gcode", args.stream)) return kExitInputError;
-  if (!output_spares_inputs("gcode", "-o", args.output, {&args.stream})) return kExitUsage;
+  const std::string job_json = input->job ? (input->folder / "job.json").string() : args.stream;
+  if (!output_spares_inputs("gcode", "-o", args.output, {&args.stream, &job_json})) return kExitUsage;
   OutputFile out(args.output);
   if (!out.is_open()) {
     std::cerr << "vepro gcode: error: " << args.output << ": cannot write\n";

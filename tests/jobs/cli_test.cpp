@@ -188,6 +188,8 @@ TEST_F(Cli, GcodeOfAJobFolderTakesTheFeedsFromItsJobJson) {
   const std::string other = read(dir / "other.ngc");
   EXPECT_EQ(other.find(" F250\n"), std::string::npos);
   EXPECT_NE(other.find(" F123\n"), std::string::npos);
+  EXPECT_EQ(shell(vepro + " gcode " + (dir / "job").string() + " -o " + (dir / "job" / "job.json").string()), 2) << "job.json is an input";
+  EXPECT_NE(read(dir / "job" / "job.json").find("\"plunge\": 250"), std::string::npos);
 }
 
 // A job.json that is not the job's is an input error naming the file and the key.
