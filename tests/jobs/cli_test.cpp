@@ -181,7 +181,21 @@ TEST_F(Cli, GcodeOfAJobFolderTakesTheFeedsFromItsJobJson) {
   ASSERT_EQ(shell(vepro + " gcode " + (dir / "job").string() + " -o " + (dir / "again.ngc").string()), 0) << log();
   const std::string again = read(dir / "again.ngc");
   EXPECT_EQ(again, read(dir / "job" / "job.ngc"));
-  EXPECT_NE(again.find(" F250\n"), std::string::npos);
+  // Every descending move (the ramps, helical arcs along the passes among them) at the plunge feed.
+  std::istringstream lines(again);
+  std::size_t ramps = 0;
+  double z = INFINITY;
+  for (std::string line; std::getline(lines, line);) {
+    const std::size_t at = line.find(" Z");
+    if (line.rfind("G0", 0) == 0 || at == std::string::npos) continue;
+    const double next = std::stod(line.substr(at + 2));
+    if (next < z && z != INFINITY) {
+      EXPECT_EQ(line.substr(line.size() - 5), " F250") << line;
+      ramps += line[1] == '2' || line[1] == '3';
+    }
+    z = next;
+  }
+  EXPECT_GT(ramps, 0u) << "helical ramps";
   EXPECT_NE(again.find(" F900\n"), std::string::npos);
   EXPECT_NE(again.find("within 0.01 mm"), std::string::npos);
   ASSERT_EQ(shell(vepro + " gcode " + (dir / "job" / "stream.csv").string() + " -o " + (dir / "other.ngc").string() + " --plunge-feed 123"), 0) << log();
