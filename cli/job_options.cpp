@@ -21,7 +21,8 @@ void add_machine_options(CLI::App& sub, jobs::JobSettings& job, const char* feed
   sub.add_option("--plunge-feed", job.plunge_feed, plunge_help)->capture_default_str();
   sub.add_option("--rapid-feed", job.rapid_feed, "the machine's rapid rate, mm/min: only for the time estimate")->capture_default_str();
   sub.add_option("--spindle", job.spindle_rpm, "spindle speed, rpm (S, M3); 0: no spindle words")->check(CLI::Range(0, 16777215))->capture_default_str();
-  sub.add_option(tool_option, job.tool, "tool number (T n M6), 0..63; 0: no tool change")->check(CLI::Range(0, 63))->capture_default_str();
+  if (tool_option)  // pocket declares its own: a list, one number per tool of a sequence
+    sub.add_option(tool_option, job.tool, "tool number (T n M6), 0..63; 0: no tool change")->check(CLI::Range(0, 63))->capture_default_str();
 }
 
 void add_svg_options(CLI::App& sub, SvgInput& svg, const char* size_help, const char* step_help) {

@@ -2,6 +2,7 @@
 #include "check.h"
 
 #include "cases/stream_csv.h"
+#include "peripherals/plc.h"
 
 #include <charconv>
 #include <cmath>
@@ -24,9 +25,12 @@ std::vector<Setpoint> read_setpoints(std::istream& in) {
   const auto names = split_csv_row(line);
   std::ptrdiff_t col[4] = {-1, -1, -1, -1};  // x y z rapid
   static constexpr const char* kNames[4] = {"x", "y", "z", "rapid"};
-  for (std::size_t i = 0; i < names.size(); ++i)
+  std::ptrdiff_t plc = -1;
+  for (std::size_t i = 0; i < names.size(); ++i) {
     for (int k = 0; k < 4; ++k)
       if (names[i] == kNames[k]) col[k] = static_cast<std::ptrdiff_t>(i);
+    if (names[i] == "plc") plc = static_cast<std::ptrdiff_t>(i);
+  }
   for (int k = 0; k < 4; ++k)
     if (col[k] < 0) throw StreamCsvError(1, std::string("header has no '") + kNames[k] + "' column");
   std::vector<Setpoint> rows;
@@ -43,7 +47,14 @@ std::vector<Setpoint> read_setpoints(std::istream& in) {
         throw StreamCsvError(number, std::string("column ") + kNames[k] + ": '" + std::string(f) + "' is not " +
                                          (k == 3 ? "0 or 1" : "a 32-bit integer"));
     }
-    rows.push_back({v[0], v[1], v[2], v[3] == 1});
+    std::uint32_t word = 0;
+    if (plc >= 0) {
+      const std::string_view f = fields[static_cast<std::size_t>(plc)];
+      const auto r = std::from_chars(f.data(), f.data() + f.size(), word);
+      if (r.ec != std::errc() || r.ptr != f.data() + f.size())
+        throw StreamCsvError(number, "column plc: '" + std::string(f) + "' is not a 32-bit PLC word");
+    }
+    rows.push_back({v[0], v[1], v[2], v[3] == 1, periph::decode_plc(word).tool});
   }
   return rows;
 }
@@ -71,8 +82,14 @@ CheckReport check_stream(std::span<const Setpoint> s, const CheckOptions& o) {
   if (s.front().z < safe) violation(0, "the stream starts at Z " + mm(s.front().z) + ", below the safe height " + mm(safe));
   if (s.back().z < safe) violation(s.size() - 1, "the stream ends at Z " + mm(s.back().z) + ", below the safe height " + mm(safe));
   if (s.front().rapid && s.front().z < clear) violation(0, "a rapid move below the clearance plane " + mm(clear));
-  const double radius = o.tool_diameter / 2 * cpm;
-  const bool walls = o.walls && !o.walls->empty() && radius > 0;
+  // The radius of the tool in the spindle at a row.
+  auto radius_of = [&](std::uint32_t tool) {
+    for (const auto& [number, diameter] : o.tool_diameters)
+      if (number == tool) return diameter / 2 * cpm;
+    return o.tool_diameter / 2 * cpm;
+  };
+  double radius = radius_of(s.front().tool);
+  const bool walls = o.walls && !o.walls->empty() && (radius > 0 || !o.tool_diameters.empty());
   double slack = 0, anchor_x = 0, anchor_y = 0;
   for (std::size_t i = 0; i < s.size(); ++i) {
     const Setpoint& b = s[i];
@@ -87,7 +104,8 @@ CheckReport check_stream(std::span<const Setpoint> s, const CheckOptions& o) {
       if (!b.rapid && a.z > clear && b.z > clear && length > 0)
         violation(i, "a move above the clearance plane flagged as cutting (Z " + mm(b.z) + ")");
     }
-    if (walls && !b.rapid && b.z < top) {
+    if (i > 0 && b.tool != s[i - 1].tool) radius = radius_of(b.tool), slack = 0;
+    if (walls && !b.rapid && b.z < top && radius > 0) {
       // A wall query answers for a disc: a point within `slack` of the last one queried is as far inside and
       // no nearer to a wall than the tool radius allows (its clearance is at least the queried one less the
       // distance), so most setpoints of a pass need no query of their own.

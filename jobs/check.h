@@ -7,6 +7,7 @@
 #include <istream>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace vepro::jobs {
@@ -14,9 +15,11 @@ namespace vepro::jobs {
 struct Setpoint {
   std::int32_t x = 0, y = 0, z = 0;
   bool rapid = false;
+  std::uint32_t tool = 0;  // the tool in the spindle (the PLC word's tool field)
 };
 
-// Reads a stream CSV as `vepro run` writes it (header with x, y, z and rapid; other columns ignored).
+// Reads a stream CSV as `vepro run` writes it (header with x, y, z and rapid; the tool from a plc column when
+// there is one; other columns ignored).
 // Throws cases::StreamCsvError naming the line for a malformed row or missing column.
 std::vector<Setpoint> read_setpoints(std::istream& csv);
 
@@ -25,6 +28,8 @@ struct CheckOptions {
   double clearance = 2;        // mm above the stock top
   double safe_z = 0;           // mm, absolute; NaN: the clearance plane
   double tool_diameter = 0;    // mm; with `walls`: the gouge check
+  // Tool number -> diameter (mm): a row with that tool in the spindle is checked against its radius instead.
+  std::vector<std::pair<std::uint32_t, double>> tool_diameters;
   double counts_per_mm = 1000;
   const Walls* walls = nullptr;  // the base sets of a pocket: no cut below the stock top outside them or nearer
                                  // than R - 10 µm to one

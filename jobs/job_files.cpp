@@ -42,14 +42,22 @@ void data_lines(std::ostream& out, std::uint32_t address, const std::vector<std:
   }
 }
 
-std::string layout_text(const PocketPlan& plan, std::uint32_t spindle_word, std::size_t bx, std::size_t by) {
-  const std::size_t nr = plan.regions.size(), ns = plan.steps.size(), np = plan.passes.size();
-  std::vector<std::int64_t> first, last, region_step, z, step_link, step_pass, radius;
-  for (const Region& r : plan.regions) first.push_back(r.first_element), last.push_back(r.last_element), region_step.push_back(r.first_step);
+std::string layout_text(const PocketPlan& plan, const std::vector<std::uint32_t>& run_words,
+                        const std::vector<std::uint32_t>& stop_words, std::size_t bx, std::size_t by) {
+  const std::size_t nv = plan.visits.size(), ns = plan.steps.size(), np = plan.passes.size();
+  std::vector<std::int64_t> first, last, region_step, region_tool, z, step_link, step_pass, radius, pass_range, range_first,
+      range_last;
+  for (const Visit& v : plan.visits) {
+    const Region& r = plan.regions[v.region];
+    first.push_back(r.first_element), last.push_back(r.last_element), region_step.push_back(v.first_step);
+    region_tool.push_back(v.tool);
+  }
   region_step.push_back(static_cast<std::int64_t>(ns));
   for (const Step& s : plan.steps) z.push_back(s.z), step_link.push_back(s.link_limit), step_pass.push_back(s.first_pass);
   step_pass.push_back(static_cast<std::int64_t>(np));
-  for (const Pass& p : plan.passes) radius.push_back(p.radius);
+  for (const Pass& p : plan.passes) radius.push_back(p.radius), pass_range.push_back(p.first_range);
+  pass_range.push_back(static_cast<std::int64_t>(plan.ranges.size()));
+  for (const Range& r : plan.ranges) range_first.push_back(r.first), range_last.push_back(r.last);
   std::ostringstream o;
   std::uint32_t at = 32;
   auto name = [&](const std::string& n, std::int64_t value) { o << n << std::string(16 - n.size(), ' ') << "EQU " << value << '\n'; };
@@ -60,28 +68,38 @@ std::string layout_text(const PocketPlan& plan, std::uint32_t spindle_word, std:
     at += static_cast<std::uint32_t>(4 * words);
     return here;
   };
-  o << "; Memory layout of a pocketing job, written by `vepro pocket` (docs/cases.md, \"Pocketing jobs\").\n"
-    << "; " << nr << " regions, " << ns << " steps (levels and finishing passes), " << np << " passes.\n";
+  o << "; Memory layout of a pocketing job, written by `vepro pocket` (docs/jobs.md, \"The program\").\n"
+    << "; " << plan.regions.size() << " regions, " << plan.tools.size() << " tools, " << nv << " visits (a region with one tool), " << ns
+    << " steps (levels and finishing passes), " << np << " passes, " << plan.ranges.size() << " ranges.\n";
   name("X0", 0x0), name("Y0", 0x4), name("SafeZ", 0x8), name("ClearZ", 0xC), name("RampSlope", 0x10), name("NRegions", 0x14),
-      name("Spindle", 0x18);
-  const std::uint32_t a_first = table("RegionFirst", nr), a_last = table("RegionLast", nr);
-  const std::uint32_t a_region_step = table("RegionStep", nr + 1), a_z = table("StepZ", ns), a_link = table("StepLink", ns);
+      name("Spindle", 0x18), name("FirstTool", 0x1C);
+  const std::uint32_t a_first = table("RegionFirst", nv), a_last = table("RegionLast", nv);
+  const std::uint32_t a_region_step = table("RegionStep", nv + 1), a_z = table("StepZ", ns), a_link = table("StepLink", ns);
   const std::uint32_t a_step_pass = table("StepPass", ns + 1), a_radius = table("PassRadius", np);
+  const std::uint32_t a_region_tool = table("RegionTool", nv), a_pass_range = table("PassRange", np + 1);
+  const std::uint32_t a_range_first = table("RangeFirst", plan.ranges.size()), a_range_last = table("RangeLast", plan.ranges.size());
+  const std::uint32_t a_run = table("ToolRun", run_words.size()), a_stop = table("ToolStop", stop_words.size());
   table("BcurX", bx / 4), table("BcurY", by / 4);
   name("CodeOrigin", at);
+  const std::uint32_t first_tool = plan.visits.empty() ? 0 : plan.visits.front().tool;
   o << "        DATA     X0, " << plan.x0 << ", " << plan.y0 << ", " << plan.safe_z << ", " << plan.clearance_z << ", "
-    << plan.ramp_per_mille << ", " << nr << ", " << spindle_word << "\n";
-  o << "; regions: first and last element of their base sets in C(2); first step of each region, then the step count\n";
+    << plan.ramp_per_mille << ", " << nv << ", " << run_words[first_tool] << ", " << first_tool << "\n";
+  o << "; visits: first and last element of their region's base sets in C(2); first step of each visit, then the step count\n";
   data_lines(o, a_first, first), data_lines(o, a_last, last), data_lines(o, a_region_step, region_step);
   o << "; steps: cutting level Z (counts); the longest link at depth between the level's loops (SLK); first pass of\n"
     << "; each step, then the pass count\n";
   data_lines(o, a_z, z), data_lines(o, a_link, step_link), data_lines(o, a_step_pass, step_pass);
   o << "; passes: offset radius (counts, negative inside)\n";
   data_lines(o, a_radius, radius);
+  o << "; the tool of each visit (an index into the tool tables)\n";
+  data_lines(o, a_region_tool, region_tool);
+  o << "; the first range of each pass, then the range count; ranges: first and last element of the pass' offset curves\n";
+  data_lines(o, a_pass_range, pass_range), data_lines(o, a_range_first, range_first), data_lines(o, a_range_last, range_last);
+  o << "; tools: the PLC word with the spindle running, and stopped\n";
+  data_lines(o, a_run, {run_words.begin(), run_words.end()}), data_lines(o, a_stop, {stop_words.begin(), stop_words.end()});
   o << "        DY10FILE BcurX, \"bcur-x.dy10\"\n        DY10FILE BcurY, \"bcur-y.dy10\"\n";
   return o.str();
 }
-
 
 // What the plots know of the stock: its top over the XY extent of the cuts, down to the deepest cut.
 cases::Box stock_box(const std::vector<Setpoint>& points, const CheckOptions& check) {
@@ -104,12 +122,27 @@ std::vector<BaseSet> pocket_sets(const PocketPlan& plan) {
 
 }  // namespace
 
-std::uint32_t spindle_word(const JobSettings& settings) {
+std::uint32_t spindle_word(const JobSettings& settings) { return plc_word(settings.spindle_rpm, settings.tool); }
+
+std::uint32_t plc_word(std::uint32_t rpm, std::uint32_t tool) {
   periph::PlcState plc;
-  plc.spindle_rpm = settings.spindle_rpm;
-  plc.clockwise = settings.spindle_rpm > 0;
-  plc.tool = settings.tool;
+  plc.spindle_rpm = rpm;
+  plc.clockwise = rpm > 0;
+  plc.tool = tool;
   return periph::encode_plc(plc);
+}
+
+std::vector<std::uint32_t> tool_numbers(const PocketPlan& plan, const JobSettings& settings) {
+  if (!settings.tool_numbers.empty()) {
+    if (settings.tool_numbers.size() != plan.tools.size())
+      throw std::invalid_argument("--tool: " + std::to_string(settings.tool_numbers.size()) + " tool numbers for " +
+                                  std::to_string(plan.tools.size()) + " tools");
+    return settings.tool_numbers;
+  }
+  if (plan.tools.size() == 1) return {settings.tool};
+  std::vector<std::uint32_t> numbers;
+  for (std::uint32_t i = 1; i <= plan.tools.size(); ++i) numbers.push_back(i);
+  return numbers;
 }
 
 Files write_base(const std::string& second_axis, const std::vector<BaseSet>& sets, const std::filesystem::path& dir) {
@@ -216,7 +249,7 @@ JobResult run_job_folder(const JobFolder& folder, const JobSettings& settings, s
   std::vector<Setpoint> points(stream.size());
   for (std::size_t i = 0; i < stream.size(); ++i) {
     const auto row = stream.row(i);
-    points[i] = {row[0], row[1], row[2], stream.rapid(i)};
+    points[i] = {row[0], row[1], row[2], stream.rapid(i), periph::decode_plc(stream.plc[i]).tool};
   }
   result.check = check_stream(points, folder.check);
   lap("check");
@@ -295,19 +328,32 @@ JobResult write_pocket_job(const PocketPlan& plan, const PocketOptions& options,
   const Files files = write_base("y", pocket_sets(plan), settings.dir);
   const double base_seconds = double(std::clock() - start) / CLOCKS_PER_SEC;
   folder.program = kPocketingProgram;
-  folder.layout = layout_text(plan, spindle_word(settings), files.image_bytes[0], files.image_bytes[1]);
+  const std::vector<std::uint32_t> numbers = tool_numbers(plan, settings);
+  std::vector<std::uint32_t> run_words, stop_words;
+  for (std::uint32_t n : numbers) run_words.push_back(plc_word(settings.spindle_rpm, n)), stop_words.push_back(plc_word(0, n));
+  folder.layout = layout_text(plan, run_words, stop_words, files.image_bytes[0], files.image_bytes[1]);
   const Walls walls(pocket_sets(plan), options.tool_diameter / 2 * options.counts_per_mm);
   folder.check.stock_top = options.stock_top;
   folder.check.clearance = options.clearance;
   folder.check.safe_z = plan.safe_z / options.counts_per_mm;
   folder.check.tool_diameter = options.tool_diameter;
+  for (std::size_t t = 0; t < plan.tools.size(); ++t) folder.check.tool_diameters.emplace_back(numbers[t], plan.tools[t].diameter);
   folder.check.counts_per_mm = options.counts_per_mm;
   folder.check.walls = &walls;
   std::size_t passes = 0;
   for (const Step& s : plan.steps) passes += s.end_pass - s.first_pass;
   std::ostringstream head;
   head << "job " << settings.name << ": pocket, " << plan.regions.size() << " regions, " << plan.levels.size() << " levels, "
-       << passes << " passes, tool " << options.tool_diameter << " mm, stepover " << options.stepover << " mm\n";
+       << passes << " passes, ";
+  if (plan.tools.size() == 1) {
+    head << "tool " << options.tool_diameter << " mm, stepover " << options.stepover << " mm\n";
+  } else {
+    head << "tools";
+    for (std::size_t t = 0; t < plan.tools.size(); ++t) head << (t ? ", " : " ") << plan.tools[t].diameter << " mm (T" << numbers[t] << ")";
+    std::size_t changes = 0;
+    for (std::size_t v = 0; v < plan.visits.size(); ++v) changes += v == 0 || plan.visits[v].tool != plan.visits[v - 1].tool;
+    head << ", " << changes << " tool changes (the first tool's included), " << plan.ranges.size() << " ranges of passes\n";
+  }
   folder.summary = head.str();
   folder.notes = plan.notes;
   folder.base_points = files.base_points;

@@ -21,6 +21,8 @@ struct JobSettings {
   double rapid_feed = 5000;        // mm/min, only for the time estimate (the machine's G0 rate)
   std::uint32_t spindle_rpm = 0;   // 0: no spindle words
   std::uint32_t tool = 0;          // 0: no tool change
+  // The number of each tool of a sequence (PocketPlan::tools); empty: `tool` for one tool, 1, 2, ... for several.
+  std::vector<std::uint32_t> tool_numbers;
   bool plots = true;
 };
 
@@ -56,6 +58,11 @@ Files write_base(const std::string& second_axis, const std::vector<BaseSet>& set
 
 // The PLC word of the job's spindle and tool.
 std::uint32_t spindle_word(const JobSettings& settings);
+// The PLC word of a spindle speed (clockwise when running, 0: stopped) with a tool in the spindle.
+std::uint32_t plc_word(std::uint32_t rpm, std::uint32_t tool);
+// The number of each of the plan's tools (JobSettings::tool_numbers); throws std::invalid_argument when the
+// count differs from the plan's tools.
+std::vector<std::uint32_t> tool_numbers(const PocketPlan& plan, const JobSettings& settings);
 
 // Writes into settings.dir: base.csv (set,x,y counts), bcur-x.dy10 / bcur-y.dy10, layout.vasm, job.vasm (the
 // generic pocketing program), job.vbin and job.lst (assembled in process), stream.csv (run on one kernel),

@@ -2,11 +2,14 @@
 #include "pocket_plan.h"
 
 #include "peripherals/dcu.h"
+#include "raster.h"
 #include "vm/vector_unit.h"
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
+#include <map>
 #include <numbers>
 #include <optional>
 #include <sstream>
@@ -121,11 +124,146 @@ class DryRun {
       limit = std::max(0, static_cast<std::int32_t>(std::floor(*std::min_element(bad.begin(), bad.end()))) - 1);
     }
   }
+  // The program changes tools at the safe height above where the last cut ended.
+  void tool_change() { position_[2] = motion_.safe_z.value_or(position_[2]); }
 
  private:
   periph::Motion motion_;
   std::array<std::int32_t, 3> position_{};
 };
+
+
+constexpr double kRestCell = 100;        // counts: the raster of what the steps swept (rest machining)
+constexpr double kSweptTolerance = 75;   // counts: material thinner than this beside a swept area counts as cut
+constexpr double kBridge = 5000;         // counts: gaps of travel shorter than this between two rest runs are cut through
+
+// One region's passes for one tool, as the program's GCO computes them.
+struct RegionPasses {
+  std::vector<periph::Curve> clearing;
+  std::vector<std::int32_t> radii;
+  std::optional<periph::Curve> finish;
+};
+
+RegionPasses plan_passes(const periph::Curve& base, vm::OffsetMemo& memo, double radius, double allowance, double stepover,
+                         bool finish_pass) {
+  RegionPasses p;
+  auto offset_at = [&](double r) { return memo.offset(base, static_cast<std::int32_t>(std::lround(r))); };
+  for (std::size_t k = 0; k < kMaxPasses; ++k) {
+    const double r = -(radius + allowance + static_cast<double>(k) * stepover);
+    periph::Curve c = offset_at(r);
+    if (c.length() == 0) break;
+    p.radii.push_back(static_cast<std::int32_t>(std::lround(r)));
+    p.clearing.push_back(std::move(c));
+  }
+  if (p.clearing.empty()) return p;
+  if (stepover > radius) {
+    // Passes farther apart than the tool radius can leave a rib at the centre: one more pass just short of
+    // where the region vanishes.
+    double lo = p.radii.back() - stepover, hi = p.radii.back();  // offset(lo) empty, offset(hi) not
+    for (int i = 0; i < 6; ++i) {
+      const double mid = (lo + hi) / 2;
+      (offset_at(mid).length() ? hi : lo) = mid;
+    }
+    if (p.radii.back() - hi > radius / 4) {
+      p.radii.push_back(static_cast<std::int32_t>(std::lround(hi)));
+      p.clearing.push_back(offset_at(hi));
+    }
+  }
+  if (finish_pass) {
+    periph::Curve c = offset_at(-radius);
+    if (c.length()) p.finish = std::move(c);
+  }
+  return p;
+}
+
+// The ranges of a pass' curves where the tool reaches material still to cut (`need`: the cells within the tool
+// radius of it), each run grown by `overlap` of travel at both ends, so it starts and ends in cleared area, and
+// runs less than kBridge apart along a loop joined (cutting through the gap costs less than a retract).
+std::vector<Range> needed_ranges(const periph::Curve& c, const Raster& need, double overlap) {
+  std::vector<Range> out;
+  for (std::size_t piece = 0; piece < c.piece_count(); ++piece) {
+    const auto [b, e] = c.piece(piece);
+    if (e - b < 2) continue;
+    const bool closed = c.at(1, b) == c.at(1, e - 1) && c.at(2, b) == c.at(2, e - 1);
+    const std::size_t m = closed ? e - b - 1 : e - b;  // distinct points, cyclic when closed
+    auto x = [&](std::size_t i) { return double(c.at(1, b + i)); };
+    auto y = [&](std::size_t i) { return double(c.at(2, b + i)); };
+    auto next = [&](std::size_t i) { return closed ? (i + 1) % m : i + 1; };
+    auto prev = [&](std::size_t i) { return closed ? (i + m - 1) % m : i - 1; };
+    auto gap = [&](std::size_t i, std::size_t j) { return std::hypot(x(j) - x(i), y(j) - y(i)); };
+    auto has_prev = [&](std::size_t i) { return closed || i > 0; };
+    auto has_next = [&](std::size_t i) { return closed || i + 1 < m; };
+    std::vector<char> flag(m);
+    std::size_t count = 0;
+    for (std::size_t i = 0; i < m; ++i) count += static_cast<std::size_t>(flag[i] = need.at(x(i), y(i)));
+    if (count == 0) continue;
+    if (count < m) {
+      std::vector<char> grown = flag;
+      auto grow = [&](std::size_t from, bool forward) {
+        double travelled = 0;
+        for (std::size_t k = from, steps = 0; travelled < overlap && steps < m && (forward ? has_next(k) : has_prev(k)); ++steps) {
+          const std::size_t q = forward ? next(k) : prev(k);
+          travelled += gap(k, q);
+          grown[q] = 1, k = q;
+        }
+      };
+      for (std::size_t i = 0; i < m; ++i) {
+        if (!flag[i]) continue;
+        if (!has_prev(i) || !flag[prev(i)]) grow(i, false);
+        if (!has_next(i) || !flag[next(i)]) grow(i, true);
+      }
+      // Short gaps between runs are cut through: a gap starts after a set point and ends before the next one.
+      for (std::size_t i = 0; i < m; ++i) {
+        if (grown[i] || !has_prev(i) || !grown[prev(i)]) continue;
+        double length = gap(prev(i), i);
+        std::size_t k = i, steps = 0;
+        while (!grown[k] && has_next(k) && steps < m) length += gap(k, next(k)), k = next(k), ++steps;
+        if (grown[k] && length < kBridge)
+          for (std::size_t j = i; j != k; j = next(j)) grown[j] = 1;
+      }
+      flag = std::move(grown);
+      count = static_cast<std::size_t>(std::count(flag.begin(), flag.end(), 1));
+    }
+    auto add = [&](std::size_t first, std::size_t last) {
+      if (first == last) (last + 1 < e ? ++last : --first);
+      out.push_back({static_cast<std::uint32_t>(first), static_cast<std::uint32_t>(last)});
+    };
+    if (count == m) {
+      add(b, e - 1);
+      continue;
+    }
+    // Runs in travel order; on a loop from just after a point not cut, so no run is split at the loop's start.
+    std::size_t origin = 0;
+    if (closed)
+      while (flag[origin]) ++origin;
+    for (std::size_t step = 0; step < m; ++step) {
+      const std::size_t i = closed ? (origin + 1 + step) % m : step;
+      if (!flag[i] || (has_prev(i) && flag[prev(i)])) continue;  // not the first point of a run
+      std::size_t last = i, steps = 0;
+      while (has_next(last) && flag[next(last)] && steps < m) last = next(last), ++steps;
+      if (!closed || i <= last) {
+        add(b + i, b + last);
+      } else {  // across the loop's start: to its closing point (= its first), then on from the first
+        add(b + i, e - 1);
+        if (last >= 1) add(b, b + last);
+      }
+    }
+  }
+  return out;
+}
+
+// What rest machining knows of one region: its material, and at each level what the steps so far swept there.
+struct RestState {
+  Box box;
+  Raster inside;
+  std::map<std::int32_t, Raster> cleared;  // by level Z: swept by a step at that level or a deeper one
+};
+
+std::vector<std::vector<CountPoint>> polygons(const std::vector<BaseSet>& sets) {
+  std::vector<std::vector<CountPoint>> p;
+  for (const BaseSet& s : sets) p.push_back(s.points);
+  return p;
+}
 
 }  // namespace
 
@@ -134,10 +272,15 @@ PocketPlan plan_pocket(std::vector<BaseSet> sets, const PocketOptions& o) {
   auto positive = [&](double v, const char* name) {
     if (!(v > 0 && std::isfinite(v))) bad(std::string(name) + " must be a positive number of mm");
   };
-  positive(o.tool_diameter, "--tool-diameter");
-  positive(o.depth, "--depth");
-  positive(o.stepover, "--stepover");
-  if (o.stepover > o.tool_diameter) bad("--stepover must not exceed the tool diameter (material would stay between passes)");
+  const std::vector<SequenceEntry> entries = o.sequence.empty() ? std::vector<SequenceEntry>{{o.tool_diameter, o.depth}} : o.sequence;
+  auto stepover_of = [&](double diameter) { return o.stepover_fraction > 0 ? o.stepover_fraction * diameter : o.stepover; };
+  for (const SequenceEntry& e : entries) {
+    positive(e.diameter, "--tool-diameter");
+    positive(e.depth, "--depth");
+    positive(stepover_of(e.diameter), "--stepover");
+    if (stepover_of(e.diameter) > e.diameter)
+      bad("--stepover must not exceed the tool diameter (material would stay between passes)");
+  }
   if (!(o.step_down >= 0 && std::isfinite(o.step_down))) bad("--step-down must be a positive number of mm");
   if (!(o.allowance >= 0 && std::isfinite(o.allowance))) bad("--allowance must be zero or a positive number of mm");
   if (!(o.clearance > 0 && std::isfinite(o.clearance))) bad("--clearance must be a positive number of mm");
@@ -154,10 +297,25 @@ PocketPlan plan_pocket(std::vector<BaseSet> sets, const PocketOptions& o) {
   plan.clearance_z = counts(o.stock_top + o.clearance, cpm);
   plan.ramp_per_mille =
       o.entry == Entry::kRamp ? std::max<std::int32_t>(1, counts(std::tan(o.ramp_degrees * std::numbers::pi / 180), 1000)) : 0;
-  const double step_down = o.step_down > 0 ? std::min(o.step_down, o.depth) : o.depth;
-  const auto level_count = static_cast<std::size_t>(std::ceil(o.depth / step_down - 1e-9));
-  for (std::size_t k = 1; k <= level_count; ++k)
-    plan.levels.push_back(counts(o.stock_top - std::min(o.depth, static_cast<double>(k) * step_down), cpm));
+  // Levels of one entry: stock top − k·step-down down to its depth.
+  auto levels_of = [&](double depth) {
+    const double step_down = o.step_down > 0 ? std::min(o.step_down, depth) : depth;
+    const auto level_count = static_cast<std::size_t>(std::ceil(depth / step_down - 1e-9));
+    std::vector<std::int32_t> levels;
+    for (std::size_t k = 1; k <= level_count; ++k)
+      levels.push_back(counts(o.stock_top - std::min(depth, static_cast<double>(k) * step_down), cpm));
+    return levels;
+  };
+  std::vector<std::uint32_t> entry_tool;
+  for (const SequenceEntry& e : entries) {
+    auto same = std::find_if(plan.tools.begin(), plan.tools.end(), [&](const Tool& t) { return t.diameter == e.diameter; });
+    if (same == plan.tools.end())
+      same = plan.tools.insert(plan.tools.end(), {e.diameter, static_cast<std::int32_t>(std::lround(e.diameter / 2 * cpm))});
+    entry_tool.push_back(static_cast<std::uint32_t>(same - plan.tools.begin()));
+    for (std::int32_t z : levels_of(e.depth)) plan.levels.push_back(z);
+  }
+  std::sort(plan.levels.begin(), plan.levels.end(), std::greater<>());
+  plan.levels.erase(std::unique(plan.levels.begin(), plan.levels.end()), plan.levels.end());
 
   std::vector<BaseSet> closed;
   for (std::size_t i = 0; i < sets.size(); ++i) {
@@ -169,12 +327,10 @@ PocketPlan plan_pocket(std::vector<BaseSet> sets, const PocketOptions& o) {
   }
   if (closed.empty()) bad("the drawing has no closed outline to pocket");
 
-  const double radius = o.tool_diameter / 2 * cpm, allowance = o.allowance * cpm, stepover = o.stepover * cpm;
+  const double allowance = o.allowance * cpm;
   struct Planned {
     Region region;
-    std::vector<periph::Curve> clearing;
-    std::vector<std::int32_t> radii;
-    std::optional<periph::Curve> finish;
+    std::vector<RegionPasses> passes;  // per tool
   };
   std::vector<Planned> planned;
   for (std::vector<BaseSet>& sets_of_region : split_regions(closed)) {
@@ -183,37 +339,17 @@ PocketPlan plan_pocket(std::vector<BaseSet> sets, const PocketOptions& o) {
     p.region.box = bounding_box(sets_of_region);
     p.region.sets = std::move(sets_of_region);
     const periph::Curve base = base_curve(p.region.sets);
-    auto offset_at = [&](double r) { return plan.offsets->offset(base, static_cast<std::int32_t>(std::lround(r))); };
-    for (std::size_t k = 0; k < kMaxPasses; ++k) {
-      const double r = -(radius + allowance + static_cast<double>(k) * stepover);
-      periph::Curve c = offset_at(r);
-      if (c.length() == 0) break;
-      p.radii.push_back(static_cast<std::int32_t>(std::lround(r)));
-      p.clearing.push_back(std::move(c));
+    bool fits = false;
+    for (const Tool& t : plan.tools) {
+      p.passes.push_back(plan_passes(base, *plan.offsets, t.diameter / 2 * cpm, allowance, stepover_of(t.diameter) * cpm, o.finish_pass));
+      fits = fits || !p.passes.back().clearing.empty();
     }
-    if (p.clearing.empty()) {
+    if (!fits) {
       std::ostringstream note;
-      note << "region " << mm_box(p.region.box, cpm) << ": the " << o.tool_diameter
+      note << "region " << mm_box(p.region.box, cpm) << ": the " << plan.tools.back().diameter
            << " mm tool fits nowhere in it (a smaller tool is needed); not cut";
       plan.notes.push_back(note.str());
       continue;
-    }
-    if (stepover > radius) {
-      // Passes farther apart than the tool radius can leave a rib at the centre: one more pass just short of
-      // where the region vanishes.
-      double lo = p.radii.back() - stepover, hi = p.radii.back();  // offset(lo) empty, offset(hi) not
-      for (int i = 0; i < 6; ++i) {
-        const double mid = (lo + hi) / 2;
-        (offset_at(mid).length() ? hi : lo) = mid;
-      }
-      if (p.radii.back() - hi > radius / 4) {
-        p.radii.push_back(static_cast<std::int32_t>(std::lround(hi)));
-        p.clearing.push_back(offset_at(hi));
-      }
-    }
-    if (o.finish_pass) {
-      periph::Curve c = offset_at(-radius);
-      if (c.length()) p.finish = std::move(c);
     }
     planned.push_back(std::move(p));
   }
@@ -231,38 +367,103 @@ PocketPlan plan_pocket(std::vector<BaseSet> sets, const PocketOptions& o) {
     ordered.push_back(std::move(*next));
     planned.erase(next);
   }
-
-  DryRun dry(plan);
-  const auto cap = static_cast<std::int32_t>(std::lround(o.tool_diameter * cpm));
   std::uint32_t element = 0;
   for (Planned& p : ordered) {
-    Region& region = p.region;
-    region.first_element = element;
-    for (const BaseSet& s : region.sets) element += static_cast<std::uint32_t>(s.points.size() + 1);
-    region.last_element = element - 1;
-    region.first_step = static_cast<std::uint32_t>(plan.steps.size());
-    const Walls walls(region.sets);
-    // The level's passes as the program hands them to the DCU: one curve, outermost pass first.
-    periph::Curve level = p.clearing.front();
-    for (std::size_t k = 1; k < p.clearing.size(); ++k) level = level.concatenated(p.clearing[k]);
-    auto add_step = [&](std::int32_t z, bool finish) {
-      Step step{z, static_cast<std::uint32_t>(plan.passes.size()), 0, finish};
-      const double keep = (finish ? radius : radius + allowance) - kWallTolerance;
-      if (finish) {
-        plan.passes.push_back({static_cast<std::int32_t>(std::lround(-radius))});
-        step.link_limit = dry.pass(*p.finish, z, walls, keep, cap);
-      } else {
-        for (std::int32_t r : p.radii) plan.passes.push_back({r});
-        step.link_limit = dry.pass(level, z, walls, keep, cap);
-      }
-      step.end_pass = static_cast<std::uint32_t>(plan.passes.size());
-      plan.steps.push_back(step);
-    };
-    for (std::int32_t z : plan.levels) add_step(z, false);
-    if (p.finish) add_step(plan.levels.back(), true);
-    region.end_step = static_cast<std::uint32_t>(plan.steps.size());
-    plan.regions.push_back(std::move(region));
+    p.region.first_element = element;
+    for (const BaseSet& s : p.region.sets) element += static_cast<std::uint32_t>(s.points.size() + 1);
+    p.region.last_element = element - 1;
   }
+
+  // Rest machining: every region's material in a raster, and per level what the steps so far swept.
+  const bool rest = entries.size() > 1;
+  std::vector<RestState> rest_state(rest ? ordered.size() : 0);
+  double largest = 0;
+  for (const Tool& t : plan.tools) largest = std::max(largest, double(t.radius));
+  for (std::size_t g = 0; g < rest_state.size(); ++g) {
+    RestState& state = rest_state[g];
+    const double margin = largest + 4 * kRestCell;
+    const Box& b = ordered[g].region.box;
+    state.box = {b.min_x - margin, b.min_y - margin, b.max_x + margin, b.max_y + margin};
+    state.inside = Raster(state.box, kRestCell);
+    state.inside.fill_inside(polygons(ordered[g].region.sets));
+  }
+
+  DryRun dry(plan);
+  std::optional<std::uint32_t> tool_in_spindle;
+  for (std::size_t e = 0; e < entries.size(); ++e) {
+    const std::uint32_t t = entry_tool[e];
+    const double radius = plan.tools[t].diameter / 2 * cpm;
+    const auto cap = static_cast<std::int32_t>(std::lround(plan.tools[t].diameter * cpm));
+    const std::vector<std::int32_t> levels = levels_of(entries[e].depth);
+    for (std::size_t g = 0; g < ordered.size(); ++g) {
+      const RegionPasses& rp = ordered[g].passes[t];
+      if (rp.clearing.empty()) continue;
+      const Walls walls(ordered[g].region.sets);
+      Visit visit{static_cast<std::uint32_t>(g), t, static_cast<std::uint32_t>(plan.steps.size()), 0};
+      auto add_step = [&](std::int32_t z, bool finish) {
+        std::vector<const periph::Curve*> curves;
+        std::vector<std::int32_t> radii;
+        if (finish) {
+          curves.push_back(&*rp.finish), radii.push_back(static_cast<std::int32_t>(std::lround(-radius)));
+        } else {
+          for (std::size_t k = 0; k < rp.clearing.size(); ++k) curves.push_back(&rp.clearing[k]), radii.push_back(rp.radii[k]);
+        }
+        // The ranges each pass cuts: everything, or where the tool reaches what the earlier steps left here.
+        std::vector<std::vector<Range>> ranges(curves.size());
+        std::optional<Raster> need;
+        if (rest) {
+          auto swept = rest_state[g].cleared.find(z);
+          if (swept != rest_state[g].cleared.end() && swept->second.any()) {
+            Raster left = rest_state[g].inside;
+            left.subtract(swept->second);
+            need = left.dilated(radius);
+          }
+        }
+        for (std::size_t k = 0; k < curves.size(); ++k) {
+          if (need) ranges[k] = needed_ranges(*curves[k], *need, radius);
+          else ranges[k] = {{0, static_cast<std::uint32_t>(curves[k]->length() - 1)}};
+        }
+        // The level as the program hands it to the DCU: the ranges of every pass, outermost pass first.
+        std::optional<periph::Curve> level;
+        Step step{z, static_cast<std::uint32_t>(plan.passes.size()), 0, finish};
+        for (std::size_t k = 0; k < curves.size(); ++k) {
+          if (ranges[k].empty()) continue;
+          Pass pass{radii[k], static_cast<std::uint32_t>(plan.ranges.size()), 0};
+          for (const Range& r : ranges[k]) {
+            plan.ranges.push_back(r);
+            const periph::Curve piece = curves[k]->slice(r.first, r.last);
+            level = level ? level->concatenated(piece) : piece;
+          }
+          pass.end_range = static_cast<std::uint32_t>(plan.ranges.size());
+          plan.passes.push_back(pass);
+        }
+        if (!level) return;  // nothing left at this level for this tool
+        if (tool_in_spindle && *tool_in_spindle != t) dry.tool_change();
+        tool_in_spindle = t;
+        const double keep = (finish ? radius : radius + allowance) - kWallTolerance;
+        step.link_limit = dry.pass(*level, z, walls, keep, cap);
+        step.end_pass = static_cast<std::uint32_t>(plan.passes.size());
+        plan.steps.push_back(step);
+        if (rest) {
+          // What this step swept clears its level and every level above it.
+          RestState& state = rest_state[g];
+          Raster swept(state.box, kRestCell);
+          const std::span<const std::int32_t> xs = level->axis(1), ys = level->axis(2);
+          for (std::size_t i = 0; i < xs.size(); ++i) swept.stamp_disc(xs[i], ys[i], radius + kSweptTolerance);
+          for (std::int32_t above : plan.levels) {
+            if (above < z) continue;
+            auto [at, added] = state.cleared.try_emplace(above, swept);
+            if (!added) at->second.unite(swept);
+          }
+        }
+      };
+      for (std::int32_t z : levels) add_step(z, false);
+      if (rp.finish) add_step(levels.back(), true);
+      visit.end_step = static_cast<std::uint32_t>(plan.steps.size());
+      if (visit.end_step > visit.first_step) plan.visits.push_back(visit);
+    }
+  }
+  for (Planned& p : ordered) plan.regions.push_back(std::move(p.region));
   return plan;
 }
 

@@ -14,12 +14,21 @@ namespace vepro::jobs {
 enum class Direction { kClimb, kConventional };
 enum class Entry { kRamp, kPlunge };
 
-// Everything in millimetres (and mm/min, rpm) as a CAM user gives it; docs/cases.md, "Pocketing jobs".
+// One entry of a tool sequence: an end mill and the depth below the stock top it cuts to (thesis Table 5-8).
+struct SequenceEntry {
+  double diameter = 0, depth = 0;  // mm
+};
+
+// Everything in millimetres (and mm/min, rpm) as a CAM user gives it; docs/jobs.md, "vepro pocket".
 struct PocketOptions {
-  double tool_diameter = 0;   // required
-  double depth = 0;           // required: below the stock top
-  double step_down = 0;       // 0: the whole depth in one level
-  double stepover = 0;        // distance between passes, mm (the CLI turns a fraction of D into mm)
+  double tool_diameter = 0;   // required (the first tool of a sequence)
+  double depth = 0;           // required: below the stock top (the deepest entry of a sequence)
+  // Several entries: each cuts, at each of its levels, only what the entries before it left (rest machining).
+  // Empty: one entry, tool_diameter to depth.
+  std::vector<SequenceEntry> sequence;
+  double step_down = 0;       // 0: each entry's whole depth in one level
+  double stepover = 0;        // distance between passes, mm
+  double stepover_fraction = 0;  // > 0: the distance between passes is this fraction of each tool's diameter
   double stock_top = 0;
   double clearance = 2;       // above the stock top: where rapids end
   double safe_z = 0;          // absolute; NaN: stock top + 5
@@ -33,6 +42,17 @@ struct PocketOptions {
 
 struct Pass {
   std::int32_t radius = 0;  // signed offset radius, counts (negative: inside the region)
+  // The pass cuts these ranges of its offset curves: all of them, or with rest machining only the parts that
+  // reach material the earlier tools left.
+  std::uint32_t first_range = 0, end_range = 0;
+};
+// Elements first..last (inclusive) of a pass' offset curves as GCO returns them (closed loops repeat their first point).
+struct Range {
+  std::uint32_t first = 0, last = 0;
+};
+struct Tool {
+  double diameter = 0;      // mm
+  std::int32_t radius = 0;  // counts
 };
 // One cutting level of one region, or its finishing pass. Its passes are cut as one curve: the DCU takes their
 // loops nearest first, so the tool works down one part of the region before it moves to another.
@@ -46,13 +66,21 @@ struct Region {
   std::vector<BaseSet> sets;  // outer contour first, then its islands, oriented for the direction
   Box box;                    // counts
   std::uint32_t first_element = 0, last_element = 0;  // in the base-curve register (closing points included)
+};
+// One region cut with one tool: the steps of one sequence entry in that region. A tool change comes before the
+// first visit of another tool.
+struct Visit {
+  std::uint32_t region = 0, tool = 0;
   std::uint32_t first_step = 0, end_step = 0;
 };
 
 struct PocketPlan {
-  std::vector<Region> regions;  // in cutting order (nearest next)
+  std::vector<Region> regions;  // nearest next from the start
+  std::vector<Tool> tools;      // distinct diameters of the sequence, in the order they first cut
+  std::vector<Visit> visits;    // in cutting order: sequence entry by entry, each over the regions in order
   std::vector<Step> steps;
   std::vector<Pass> passes;
+  std::vector<Range> ranges;
   std::vector<std::int32_t> levels;  // cutting levels, counts, top down
   std::int32_t x0 = 0, y0 = 0, safe_z = 0, clearance_z = 0, ramp_per_mille = 0;
   std::vector<std::string> notes;  // what the planner dropped or changed, for stderr and summary.txt
@@ -66,6 +94,9 @@ struct PocketPlan {
 // offset vanishes (plus one closing pass nearer the centre when the stepover leaves a gap), an optional finish
 // pass, and for every pass the longest link at depth that keeps the tool at least R + allowance − 10 µm from
 // every wall (a dry run of the DCU with the same GCO). Regions the tool fits nowhere are named in `notes`.
+// A sequence plans each entry in turn; a later entry's passes keep only the ranges whose tool reaches material
+// the earlier entries left at that level (a raster of what each step swept), each run extended by the tool
+// radius at both ends so it starts and ends in cleared area.
 // Throws std::invalid_argument for bad options or a drawing without closed sets.
 PocketPlan plan_pocket(std::vector<BaseSet> sets, const PocketOptions& options);
 
