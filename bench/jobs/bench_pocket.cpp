@@ -1,6 +1,8 @@
 // Times `vepro pocket` (import, plan, job folder without plots; CPU and wall time, CPU per stage) per drawing, and compares retracts and rapid length
-// with the planned links at depth against the same job with none (SLK 0: a retract before every loop).
+// with the planned links at depth against the same job with none (SLK 0: a retract before every loop); first the thesis's
+// Rabbit and Flower tool sequences (Table 5-8) with their memory, tool changes, G-code and coverage.
 #include "amobs/keep_memory.h"
+#include "jobs/coverage.h"
 #include "jobs/job_files.h"
 #include "jobs/pocket_plan.h"
 
@@ -13,6 +15,9 @@
 #include <limits>
 #include <sstream>
 #include <string>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 namespace fs = std::filesystem;
 using namespace vepro;
@@ -32,6 +37,68 @@ std::string read(const fs::path& p) {
   return t.str();
 }
 
+// The thesis's sequence jobs (Tables 5-7, 5-8) at 350 mm/min and 2000 rpm, each in a child process so its peak
+// memory is its own.
+struct SequenceJob {
+  std::string name;
+  double size_mm;
+  std::vector<jobs::SequenceEntry> sequence;
+  double thesis_minutes;
+  long thesis_lines;
+};
+
+void run_sequence(const SequenceJob& job, const fs::path& drawing, const fs::path& out) {
+  std::fflush(stdout);
+  const pid_t child = fork();
+  if (child != 0) {
+    int status = 0;
+    waitpid(child, &status, 0);
+    return;
+  }
+  const auto start = std::chrono::steady_clock::now();
+  const std::clock_t cpu_start = std::clock();
+  cases::ImportOptions import;
+  import.size_mm = job.size_mm;
+  import.counts_per_mm = 1000;
+  import.step_um = 100;
+  jobs::PocketOptions o;
+  o.sequence = job.sequence;
+  o.tool_diameter = job.sequence.front().diameter;
+  for (const jobs::SequenceEntry& e : job.sequence) o.depth = std::max(o.depth, e.depth);
+  o.stepover_fraction = 0.5;
+  o.stock_top = 20;
+  o.safe_z = std::numeric_limits<double>::quiet_NaN();
+  jobs::JobSettings s;
+  s.plots = false;
+  s.feed = s.plunge_feed = 350;
+  s.spindle_rpm = 2000;
+  s.dir = out / (job.name + "-sequence");
+  std::ostringstream log;
+  const jobs::PocketPlan plan = jobs::plan_pocket(cases::import_svg(read(drawing), import), o);
+  const jobs::JobResult result = jobs::write_pocket_job(plan, o, s, log);
+  const double cpu = double(std::clock() - cpu_start) / CLOCKS_PER_SEC;
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  long lines = 0, g0 = 0, changes = 0;
+  std::ifstream ngc(s.dir / "job.ngc");
+  for (std::string line; std::getline(ngc, line); ++lines) {
+    g0 += line.rfind("G0 ", 0) == 0;
+    changes += line.find(" M6") != std::string::npos;
+  }
+  std::ifstream csv(s.dir / "stream.csv");
+  const std::vector<jobs::Setpoint> stream = jobs::read_setpoints(csv);
+  std::vector<std::pair<std::uint32_t, double>> tools;
+  const std::vector<std::uint32_t> numbers = jobs::tool_numbers(plan, s);
+  for (std::size_t t = 0; t < plan.tools.size(); ++t) tools.emplace_back(numbers[t], plan.tools[t].diameter);
+  const jobs::Coverage coverage = jobs::measure_coverage(plan, stream, tools, 1000);
+  std::printf("%-8s %7.3f %7.3f %7.0f %8zu %7ld %6ld %9ld %12.1f %8.3f %6s   (thesis: %.0f min, %ld NC lines)\n", job.name.c_str(), cpu, wall,
+              double(usage.ru_maxrss) / 1024, result.stream_setpoints, changes, g0, lines, result.minutes, 100 * coverage.fraction(),
+              result.check.ok() ? "ok" : "FAIL", job.thesis_minutes, job.thesis_lines);
+  std::fflush(stdout);
+  _exit(0);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -41,6 +108,12 @@ int main(int argc, char** argv) {
   // The case's size, and FreeCAD's reference job of ../shared/CAM-NOTES.md (the same drawing at 100 mm, 6 mm tool,
   // 1.5 mm step-down to 3 mm, stepover 50 %: 33 retracts, 26 with "keep tool down").
   std::vector<Drawing> drawings{{"rabbit", rabbit, 244.1, 6}, {"rabbit-100mm", rabbit, 100, 6}};
+  const fs::path flower = fs::path(VEPRO_SOURCE_DIR) / "examples/cases/flower/flower.svg";
+  std::printf("%-8s %7s %7s %7s %8s %7s %6s %9s %12s %8s %6s\n", "sequence", "cpu (s)", "wall", "MB", "setpts", "changes", "G0",
+              "NC lines", "est. (min)", "cut (%)", "check");
+  run_sequence({"rabbit", 244.1, {{6, 2.5}, {4, 2.5}, {2, 2.5}, {2, 3.5}}, 320, 117123}, rabbit, out);
+  run_sequence({"flower", 189.4, {{6, 2}, {4, 2}, {2, 1}, {2, 2.5}, {4, 3.5}, {2, 3.5}}, 420, 191626}, flower, out);
+  std::printf("(cut: of what the smallest tool can reach at the final depth, the share the stream swept there)\n\n");
   const fs::path mdi = fs::path(VEPRO_CORPUS_DIR) / "mdi_svg" / "svg";
   for (const char* icon : {"anchor", "apple", "bell", "bike", "car", "cat", "cloud", "cog", "fire", "fish", "flower",
                            "heart", "home", "key", "leaf", "lock", "phone", "puzzle", "rabbit", "star"})
