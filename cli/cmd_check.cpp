@@ -17,7 +17,7 @@ namespace {
 using namespace vepro;
 
 struct CheckArgs {
-  std::string input, base;
+  std::string input, base, tools;
   jobs::CheckOptions options;
 };
 
@@ -43,6 +43,22 @@ std::vector<cases::BaseSet> read_base(std::istream& in, const std::string& name)
   return sets;
 }
 
+// --tools 1:6,2:4,3:2: tool number and diameter of each tool of a sequence.
+std::vector<std::pair<std::uint32_t, double>> read_tools(const std::string& text) {
+  std::vector<std::pair<std::uint32_t, double>> tools;
+  std::istringstream in(text);
+  for (std::string entry; std::getline(in, entry, ',');) {
+    std::istringstream e(entry);
+    unsigned number = 0;
+    double diameter = 0;
+    char colon = 0;
+    if (!(e >> number >> colon >> diameter) || colon != ':' || !e.eof() || number > 63 || !(diameter > 0 && std::isfinite(diameter)))
+      throw std::invalid_argument("--tools " + text + ": expected NUMBER:DIAMETER entries (1:6,2:4), tool numbers 0..63");
+    tools.emplace_back(number, diameter);
+  }
+  return tools;
+}
+
 int run_check(CheckArgs& a) {
   using namespace vepro::cli;
   std::ifstream in;
@@ -52,8 +68,10 @@ int run_check(CheckArgs& a) {
   std::optional<jobs::Walls> walls;
   try {
     stream = jobs::read_setpoints(in);
+    if (!a.tools.empty()) a.options.tool_diameters = read_tools(a.tools);
     if (!a.base.empty()) {
-      if (!(a.options.tool_diameter > 0)) throw std::invalid_argument("--base needs --tool-diameter");
+      if (!(a.options.tool_diameter > 0) && a.options.tool_diameters.empty()) throw std::invalid_argument("--base needs --tool-diameter or --tools");
+      if (!(a.options.tool_diameter > 0)) a.options.tool_diameter = a.options.tool_diameters.front().second;
       std::ifstream b;
       if (!open_input(b, "check", a.base)) return kExitInputError;
       base = read_base(b, a.base);
@@ -89,6 +107,8 @@ vepro::cli::RegisterCommand reg{66, [](CLI::App& app, int& rc) {
   sub->add_option("--safe-z", a.options.safe_z, "absolute Z the stream must start and end at or above, mm (default: the clearance plane)");
   sub->add_option("--base", a.base, "base.csv of a pocketing job: no cut below the stock top outside it or nearer than the tool radius - 10 um to a wall");
   sub->add_option("--tool-diameter", a.options.tool_diameter, "tool diameter, mm (with --base)");
+  sub->add_option("--tools", a.tools,
+                  "NUMBER:DIAMETER,... of a tool sequence (1:6,2:4): each row is checked against the tool in the spindle (the plc column's tool)");
   sub->add_option("--cpm", a.options.counts_per_mm, "counts per mm")->capture_default_str();
   sub->callback([&rc] { rc = run_check(a); });
 }};

@@ -37,20 +37,27 @@ mkdir -p "$out"
 "$gen" -o "$out/data" >/dev/null   # the finishing cases' base curves, offset tables and start positions (docs/cases.md)
 sizes="$out/sizes.csv"
 echo "case,base_commands,base_bytes,compressed_bytes,stream_commands,stream_bytes,image_bytes,zstd_bytes" >"$sizes"
+machining="$out/machining.csv"   # the pocketing jobs as a machine runs them (scripts/readme-table.sh)
+echo "case,tool_changes,g0,nc_lines,minutes" >"$machining"
 
-# Pocketing: `vepro pocket` on the drawing, as a user would on their own (docs/cases.md, "Pocketing jobs"):
-# one 6 mm (Rabbit) or 4 mm (Flower) end mill, 3.5 mm deep in two levels, stock top at Z 20 (Table 5-7's
-# workpiece), climb, ramped entries. Its job folder holds the layout, the program, the stream, G-code and plots.
+# Pocketing: `vepro pocket` on the drawing, as a user would on their own (docs/jobs.md): the thesis's tool
+# sequences (Table 5-8; each entry DIAMETER:DEPTH cuts to its depth what the earlier ones left, T1 6 mm, T2 4 mm,
+# T3 2 mm) at Table 5-7's feed (350 mm/min, which the thesis gives for all moves, so the descents too) and spindle
+# (2000 rpm), stock top at Z 20 (Table 5-7's workpiece), climb, ramped entries. Its job folder holds the layout,
+# the program, the stream, G-code and plots.
 pocket_job() {
-  local name=$1 dir=$2 size tool
-  case "$name" in rabbit) size=244.1 tool=6 ;; flower) size=189.4 tool=4 ;; esac
+  local name=$1 dir=$2 size sequence
+  case "$name" in
+    rabbit) size=244.1 sequence=6:2.5,4:2.5,2:2.5,2:3.5 ;;
+    flower) size=189.4 sequence=6:2,4:2,2:1,2:2.5,4:3.5,2:3.5 ;;
+  esac
   "$vepro" pocket "$here/$name/$name.svg" --size "$size" --step "$step" -o "$dir" \
-    --tool-diameter "$tool" --depth 3.5 --step-down 1.75 --stock-top 20 --clearance 2 \
-    --feed 1200 --plunge-feed 400 --spindle 18000 --tool 1
+    --sequence "$sequence" --tool 1,2,3 --stock-top 20 --clearance 2 \
+    --feed 350 --plunge-feed 350 --spindle 2000
   for view in top iso front; do for ext in svg png; do mv "$dir/job-$view.$ext" "$dir/$name-$view.$ext"; done; done
   mv "$dir/job.vbin" "$dir/$name.vbin"
   mv "$dir/job.lst" "$dir/$name.lst"
-  "$vepro" check "$dir/stream.csv" --stock-top 20 --clearance 2 --safe-z 25 --base "$dir/base.csv" --tool-diameter "$tool"
+  "$vepro" check "$dir/stream.csv" --stock-top 20 --clearance 2 --safe-z 25 --base "$dir/base.csv" --tools 1:6,2:4,3:2
 }
 
 # Finishing (thesis Table 5-3): the generated XZ base curves, 1000 points each, one after the other in
@@ -127,6 +134,12 @@ for name in "${cases[@]}"; do
   base_points=$(($(wc -l <"$dir/base.csv") - 1)) stream_points=$(($(wc -l <"$dir/stream.csv") - 1))
   compressed=$(($(stat -c %s "$dir"/bcur-?.dy10 | paste -sd+)))
   echo "$name,$base_points,$((base_points * 8)),$compressed,$stream_points,$((stream_points * 12)),$(stat -c %s "$dir/$name.vbin"),$zstd_bytes" >>"$sizes"
+  if [ -f "$dir/summary.txt" ]; then
+    # The pocketing job as a machine runs it: tool changes (T n M6), rapid moves and lines of its G-code, the estimated time.
+    changes=$(grep -c ' M6' "$dir/job.ngc" || true) g0=$(grep -c '^G0' "$dir/job.ngc" || true) lines=$(wc -l <"$dir/job.ngc")
+    minutes=$(sed -n 's/^estimated machining time: \([0-9.]*\) min.*/\1/p' "$dir/summary.txt")
+    echo "$name,$changes,$g0,$lines,$minutes" >>"$machining"
+  fi
 done
 echo
 "$vepro" plot --table "$sizes" | tee "$out/table.txt"
