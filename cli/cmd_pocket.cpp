@@ -72,6 +72,10 @@ void read_tools(PocketArgs& a) {
     if (a.plan.depth == 0) throw std::invalid_argument("--depth is required");
     for (const std::string& d : split(a.tool_diameter, ',')) entries.push_back({number(d, "--tool-diameter"), a.plan.depth});
   }
+  for (const jobs::SequenceEntry& e : entries)
+    if (!(e.diameter > 0) || !(e.depth > 0))
+      throw std::invalid_argument(std::string(a.sequence.empty() ? "--tool-diameter and --depth" : "--sequence " + a.sequence) +
+                                  ": diameters and depths must be positive mm");
   a.plan.tool_diameter = entries.front().diameter;
   a.plan.depth = 0;
   for (const jobs::SequenceEntry& e : entries) a.plan.depth = std::max(a.plan.depth, e.depth);

@@ -69,6 +69,34 @@ TEST_F(Cli, ClearOutcomesForAToolTooBigAndBadOptions) {
   EXPECT_EQ(shell(vepro + " pocket " + (dir / "missing.svg").string() + " -o " + (dir / "j").string() + " --tool-diameter 1 --depth 1"), 1);
 }
 
+TEST_F(Cli, ASequenceJobChangesToolsAndTheCheckTakesEachRowsTool) {
+  const std::string job = (dir / "job").string(), icon_file = icon("puzzle");
+  ASSERT_EQ(shell(vepro + " pocket " + icon_file + " --size 50 -o " + job + " --sequence 3:1,1:1 --tool 4,7 --spindle 9000"), 0) << log();
+  std::ifstream ngc(dir / "job" / "job.ngc");
+  std::string changes;
+  for (std::string line; std::getline(ngc, line);)
+    if (line.find(" M6") != std::string::npos) changes += line + ";";
+  EXPECT_EQ(changes, "T4 M6;T7 M6;");
+  const std::string check = vepro + " check " + job + "/stream.csv --safe-z 5 --base " + job + "/base.csv";
+  EXPECT_EQ(shell(check + " --tools 4:3,7:1"), 0) << log();
+  EXPECT_EQ(shell(check + " --tool-diameter 3"), 1) << log();  // the 1 mm tool's cuts are gouges for a 3 mm one
+  EXPECT_NE(log().find("a gouge"), std::string::npos) << log();
+  // --tool-diameter 3,1 is the same sequence, each tool to --depth.
+  ASSERT_EQ(shell(vepro + " pocket " + icon_file + " --size 50 -o " + (dir / "again").string() +
+                  " --tool-diameter 3,1 --depth 1 --tool 4,7 --spindle 9000"), 0) << log();
+  EXPECT_EQ(shell("cmp " + job + "/stream.csv " + (dir / "again" / "stream.csv").string()), 0);
+  // Bad sequences are refused before any work, naming the option.
+  const std::pair<const char*, const char*> refused[] = {
+      {"--sequence 3:1,1", "--sequence"}, {"--sequence 3:x", "--sequence"}, {"--sequence 3:1 --tool-diameter 3", "--sequence"},
+      {"--sequence 3:1,1:1 --tool 4", "--tool 4"}, {"--sequence 3:1,1:1 --depth 1", "--depth"},
+      {"--tool-diameter 3,,1 --depth 1", "--tool-diameter"}, {"--sequence 3:1,-1:1", "--sequence"}};
+  for (const auto& [args, named] : refused) {
+    EXPECT_EQ(shell(vepro + " pocket " + icon_file + " --size 50 -o " + (dir / "bad").string() + " " + args), 2) << args << log();
+    EXPECT_NE(log().find(named), std::string::npos) << args << log();
+    EXPECT_FALSE(fs::exists(dir / "bad")) << args;
+  }
+}
+
 // rs274 prints every canonical move: no traverse (G0) may start or end below the clearance plane, and every feed
 // move has a feed rate.
 TEST_F(Cli, Rs274ReadsThePocketGcodeAndNoTraverseGoesBelowTheClearancePlane) {
