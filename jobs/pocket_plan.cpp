@@ -444,8 +444,8 @@ PocketPlan plan_pocket(std::vector<BaseSet> sets, const PocketOptions& o) {
         step.link_limit = dry.pass(*level, z, walls, keep, cap);
         step.end_pass = static_cast<std::uint32_t>(plan.passes.size());
         plan.steps.push_back(step);
-        if (rest) {
-          // What this step swept clears its level and every level above it.
+        if (rest && e + 1 < entries.size()) {
+          // What this step swept clears its level and every level above it (for the entries after it).
           RestState& state = rest_state[g];
           Raster swept(state.box, kRestCell);
           const std::span<const std::int32_t> xs = level->axis(1), ys = level->axis(2);

@@ -75,6 +75,7 @@ void run_sequence(const SequenceJob& job, const fs::path& drawing, const fs::pat
   s.dir = out / (job.name + "-sequence");
   std::ostringstream log;
   const jobs::PocketPlan plan = jobs::plan_pocket(cases::import_svg(read(drawing), import), o);
+  const double plan_seconds = double(std::clock() - cpu_start) / CLOCKS_PER_SEC;
   const jobs::JobResult result = jobs::write_pocket_job(plan, o, s, log);
   const double cpu = double(std::clock() - cpu_start) / CLOCKS_PER_SEC;
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -95,6 +96,9 @@ void run_sequence(const SequenceJob& job, const fs::path& drawing, const fs::pat
   std::printf("%-8s %7.3f %7.3f %7.0f %8zu %7ld %6ld %9ld %12.1f %8.3f %6s   (thesis: %.0f min, %ld NC lines)\n", job.name.c_str(), cpu, wall,
               double(usage.ru_maxrss) / 1024, result.stream_setpoints, changes, g0, lines, result.minutes, 100 * coverage.fraction(),
               result.check.ok() ? "ok" : "FAIL", job.thesis_minutes, job.thesis_lines);
+  std::string stages = "    import+plan " + std::to_string(plan_seconds).substr(0, 5);
+  for (const auto& [stage, t] : result.stage_seconds) stages += ", " + stage + " " + std::to_string(t).substr(0, 5);
+  std::printf("%s\n", stages.c_str());
   std::fflush(stdout);
   _exit(0);
 }
