@@ -9,13 +9,14 @@
 
 namespace vepro::jobs {
 
-Coverage measure_coverage(const PocketPlan& plan, std::span<const Setpoint> stream,
-                          const std::vector<std::pair<std::uint32_t, double>>& tool_diameters, double cpm, double cell) {
+namespace {
+
+// Reach of a tool of radius r_min against the cells swept by the setpoints that `counts` accepts.
+template <class Counts>
+Coverage measure(const PocketPlan& plan, std::span<const Setpoint> stream,
+                 const std::vector<std::pair<std::uint32_t, double>>& tool_diameters, double cpm, double cell, double r_min,
+                 Counts counts) {
   Coverage c;
-  if (plan.tools.empty() || plan.levels.empty()) return c;
-  double smallest = plan.tools.front().diameter;
-  for (const Tool& t : plan.tools) smallest = std::min(smallest, t.diameter);
-  const double r_min = smallest / 2 * cpm, floor_z = plan.levels.back();
   auto radius_of = [&](std::uint32_t tool) {
     for (const auto& [number, diameter] : tool_diameters)
       if (number == tool) return diameter / 2 * cpm;
@@ -44,13 +45,35 @@ Coverage measure_coverage(const PocketPlan& plan, std::span<const Setpoint> stre
     reach = reach.dilated(r_min);
     reach.intersect(inside);
     for (const Setpoint& s : stream)
-      if (!s.rapid && s.z <= floor_z && s.x >= box.min_x && s.x <= box.max_x && s.y >= box.min_y && s.y <= box.max_y)
+      if (!s.rapid && counts(s) && s.x >= box.min_x && s.x <= box.max_x && s.y >= box.min_y && s.y <= box.max_y)
         swept.stamp_disc(s.x, s.y, radius_of(s.tool));
     swept.intersect(reach);
     c.reachable_mm2 += static_cast<double>(reach.count()) * reach.cell_area_mm2(cpm);
     c.swept_mm2 += static_cast<double>(swept.count()) * swept.cell_area_mm2(cpm);
   }
   return c;
+}
+
+}  // namespace
+
+Coverage measure_coverage(const PocketPlan& plan, std::span<const Setpoint> stream,
+                          const std::vector<std::pair<std::uint32_t, double>>& tool_diameters, double cpm, double cell) {
+  if (plan.tools.empty() || plan.levels.empty()) return {};
+  double smallest = plan.tools.front().diameter;
+  for (const Tool& t : plan.tools) smallest = std::min(smallest, t.diameter);
+  const double floor_z = plan.levels.back();
+  return measure(plan, stream, tool_diameters, cpm, cell, smallest / 2 * cpm, [&](const Setpoint& s) { return s.z <= floor_z; });
+}
+
+Coverage measure_level_coverage(const PocketPlan& plan, std::span<const Setpoint> stream,
+                                const std::vector<std::pair<std::uint32_t, double>>& tool_diameters, double cpm,
+                                std::int32_t level, double cell) {
+  double smallest = 0;
+  for (const Visit& v : plan.visits)
+    for (std::uint32_t s = v.first_step; s < v.end_step; ++s)
+      if (plan.steps[s].z == level && (smallest == 0 || plan.tools[v.tool].diameter < smallest)) smallest = plan.tools[v.tool].diameter;
+  if (smallest == 0) return {};
+  return measure(plan, stream, tool_diameters, cpm, cell, smallest / 2 * cpm, [&](const Setpoint& s) { return s.z == level; });
 }
 
 }  // namespace vepro::jobs

@@ -24,5 +24,10 @@ struct Coverage {
 Coverage measure_coverage(const PocketPlan& plan, std::span<const Setpoint> stream,
                           const std::vector<std::pair<std::uint32_t, double>>& tool_diameters, double counts_per_mm,
                           double cell_counts = 50);
+// The same at one level of the plan, for what was cut there: the smallest tool with a step at that level, and only
+// the setpoints at that Z (so the levels below, which also clear it, do not hide what its own steps left).
+Coverage measure_level_coverage(const PocketPlan& plan, std::span<const Setpoint> stream,
+                                const std::vector<std::pair<std::uint32_t, double>>& tool_diameters, double counts_per_mm,
+                                std::int32_t level, double cell_counts = 50);
 
 }  // namespace vepro::jobs

@@ -96,6 +96,13 @@ void run_sequence(const SequenceJob& job, const fs::path& drawing, const fs::pat
   std::printf("%-8s %7.3f %7.3f %7.0f %8zu %7ld %6ld %9ld %12.1f %8.3f %6s   (thesis: %.0f min, %ld NC lines)\n", job.name.c_str(), cpu, wall,
               double(usage.ru_maxrss) / 1024, result.stream_setpoints, changes, g0, lines, result.minutes, 100 * coverage.fraction(),
               result.check.ok() ? "ok" : "FAIL", job.thesis_minutes, job.thesis_lines);
+  std::string levels = "    cut (%) at each level, of the reach of its smallest tool, by the setpoints at that level:";
+  for (std::int32_t z : plan.levels) {
+    char cell[64];
+    std::snprintf(cell, sizeof cell, " Z %.2f: %.3f", z / 1000.0, 100 * jobs::measure_level_coverage(plan, stream, tools, 1000, z).fraction());
+    levels += cell;
+  }
+  std::printf("%s\n", levels.c_str());
   std::string stages = "    import+plan " + std::to_string(plan_seconds).substr(0, 5);
   for (const auto& [stage, t] : result.stage_seconds) stages += ", " + stage + " " + std::to_string(t).substr(0, 5);
   std::printf("%s\n", stages.c_str());

@@ -135,6 +135,8 @@ TEST(Sequence, EachEntryCutsToItsDepthWhatTheEarlierEntriesLeft) {
   const Job job = run_job(sets, sequence({{6, 1}, {2, 1}, {2, 2}}), "depths");
   ASSERT_TRUE(job.result.check.ok()) << job.result.check.violations.front();
   ASSERT_EQ(job.plan.levels, (std::vector<std::int32_t>{-1000, -2000}));
+  // At the upper level the 6 mm tool and the 2 mm tool's rest cut everything the 2 mm tool reaches there.
+  EXPECT_GE(measure_level_coverage(job.plan, job.stream, numbered(job.plan), 1000, -1000).fraction(), 0.995);
   ASSERT_EQ(job.plan.visits.size(), 3u);
   EXPECT_EQ(job.plan.visits[1].tool, job.plan.visits[2].tool);
   std::int32_t deepest = 0;
