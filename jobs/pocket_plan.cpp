@@ -345,8 +345,10 @@ PocketPlan plan_pocket(std::vector<BaseSet> sets, const PocketOptions& o) {
       fits = fits || !p.passes.back().clearing.empty();
     }
     if (!fits) {
+      double smallest = plan.tools.front().diameter;
+      for (const Tool& t : plan.tools) smallest = std::min(smallest, t.diameter);
       std::ostringstream note;
-      note << "region " << mm_box(p.region.box, cpm) << ": the " << plan.tools.back().diameter
+      note << "region " << mm_box(p.region.box, cpm) << ": the " << smallest
            << " mm tool fits nowhere in it (a smaller tool is needed); not cut";
       plan.notes.push_back(note.str());
       continue;
@@ -463,6 +465,12 @@ PocketPlan plan_pocket(std::vector<BaseSet> sets, const PocketOptions& o) {
       if (visit.end_step > visit.first_step) plan.visits.push_back(visit);
     }
   }
+  for (std::size_t t = 0; t < plan.tools.size(); ++t)
+    if (std::none_of(plan.visits.begin(), plan.visits.end(), [&](const Visit& v) { return v.tool == t; })) {
+      std::ostringstream note;
+      note << "the " << plan.tools[t].diameter << " mm tool has nothing to cut (it fits nowhere, or the tools before it left nothing it reaches); no tool change for it";
+      plan.notes.push_back(note.str());
+    }
   for (Planned& p : ordered) plan.regions.push_back(std::move(p.region));
   return plan;
 }
