@@ -67,13 +67,8 @@ Coverage measure_coverage(const PocketPlan& plan, std::span<const Setpoint> stre
 
 Coverage measure_level_coverage(const PocketPlan& plan, std::span<const Setpoint> stream,
                                 const std::vector<std::pair<std::uint32_t, double>>& tool_diameters, double cpm,
-                                std::int32_t level, double cell) {
-  double smallest = 0;
-  for (const Visit& v : plan.visits)
-    for (std::uint32_t s = v.first_step; s < v.end_step; ++s)
-      if (plan.steps[s].z == level && (smallest == 0 || plan.tools[v.tool].diameter < smallest)) smallest = plan.tools[v.tool].diameter;
-  if (smallest == 0) return {};
-  return measure(plan, stream, tool_diameters, cpm, cell, smallest / 2 * cpm, [&](const Setpoint& s) { return s.z == level; });
+                                std::int32_t level, double reach_diameter, double cell) {
+  return measure(plan, stream, tool_diameters, cpm, cell, reach_diameter / 2 * cpm, [&](const Setpoint& s) { return s.z == level; });
 }
 
 }  // namespace vepro::jobs

@@ -24,10 +24,11 @@ struct Coverage {
 Coverage measure_coverage(const PocketPlan& plan, std::span<const Setpoint> stream,
                           const std::vector<std::pair<std::uint32_t, double>>& tool_diameters, double counts_per_mm,
                           double cell_counts = 50);
-// The same at one level of the plan, for what was cut there: the smallest tool with a step at that level, and only
-// the setpoints at that Z (so the levels below, which also clear it, do not hide what its own steps left).
+// The same at one level of the plan for a tool of `reach_diameter` (mm; the smallest tool of the sequence entries
+// that cut at that level), with only the setpoints at that Z: the levels below, which also clear it, do not hide
+// what the steps at the level left.
 Coverage measure_level_coverage(const PocketPlan& plan, std::span<const Setpoint> stream,
                                 const std::vector<std::pair<std::uint32_t, double>>& tool_diameters, double counts_per_mm,
-                                std::int32_t level, double cell_counts = 50);
+                                std::int32_t level, double reach_diameter, double cell_counts = 50);
 
 }  // namespace vepro::jobs

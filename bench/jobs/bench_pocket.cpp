@@ -6,6 +6,7 @@
 #include "jobs/job_files.h"
 #include "jobs/pocket_plan.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -96,10 +97,20 @@ void run_sequence(const SequenceJob& job, const fs::path& drawing, const fs::pat
   std::printf("%-8s %7.3f %7.3f %7.0f %8zu %7ld %6ld %9ld %12.1f %8.3f %6s   (thesis: %.0f min, %ld NC lines)\n", job.name.c_str(), cpu, wall,
               double(usage.ru_maxrss) / 1024, result.stream_setpoints, changes, g0, lines, result.minutes, 100 * coverage.fraction(),
               result.check.ok() ? "ok" : "FAIL", job.thesis_minutes, job.thesis_lines);
-  std::string levels = "    cut (%) at each level, of the reach of its smallest tool, by the setpoints at that level:";
+  // Each entry cuts one level, at its depth: the smallest tool of the entries at a level is the one whose reach counts.
+  std::string levels = "    cut (%) at each level, of the reach of the smallest tool cutting there, by the setpoints at that level:";
   for (std::int32_t z : plan.levels) {
-    char cell[64];
-    std::snprintf(cell, sizeof cell, " Z %.2f: %.3f", z / 1000.0, 100 * jobs::measure_level_coverage(plan, stream, tools, 1000, z).fraction());
+    double smallest = 0;
+    for (const jobs::SequenceEntry& e : job.sequence)
+      if (std::lround((o.stock_top - e.depth) * 1000) == z && (smallest == 0 || e.diameter < smallest)) smallest = e.diameter;
+    // A level no step cuts (its entries found nothing left: the cuts below it cleared it) has nothing to measure.
+    const bool cut = std::any_of(plan.steps.begin(), plan.steps.end(), [&](const jobs::Step& st) { return st.z == z; });
+    char cell[80];
+    if (cut)
+      std::snprintf(cell, sizeof cell, " Z %.2f (%g mm): %.3f", z / 1000.0, smallest,
+                    100 * jobs::measure_level_coverage(plan, stream, tools, 1000, z, smallest).fraction());
+    else
+      std::snprintf(cell, sizeof cell, " Z %.2f: no step", z / 1000.0);
     levels += cell;
   }
   std::printf("%s\n", levels.c_str());

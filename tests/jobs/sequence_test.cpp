@@ -136,7 +136,7 @@ TEST(Sequence, EachEntryCutsToItsDepthWhatTheEarlierEntriesLeft) {
   ASSERT_TRUE(job.result.check.ok()) << job.result.check.violations.front();
   ASSERT_EQ(job.plan.levels, (std::vector<std::int32_t>{-1000, -2000}));
   // At the upper level the 6 mm tool and the 2 mm tool's rest cut everything the 2 mm tool reaches there.
-  EXPECT_GE(measure_level_coverage(job.plan, job.stream, numbered(job.plan), 1000, -1000).fraction(), 0.995);
+  EXPECT_GE(measure_level_coverage(job.plan, job.stream, numbered(job.plan), 1000, -1000, 2).fraction(), 0.995);
   ASSERT_EQ(job.plan.visits.size(), 3u);
   EXPECT_EQ(job.plan.visits[1].tool, job.plan.visits[2].tool);
   std::int32_t deepest = 0;
