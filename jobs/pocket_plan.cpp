@@ -379,11 +379,10 @@ PocketPlan plan_pocket(std::vector<BaseSet> sets, const PocketOptions& o) {
   // Rest machining: every region's material in a raster, and per level what the steps so far swept.
   const bool rest = entries.size() > 1;
   std::vector<RestState> rest_state(rest ? ordered.size() : 0);
-  double largest = 0;
-  for (const Tool& t : plan.tools) largest = std::max(largest, double(t.radius));
   for (std::size_t g = 0; g < rest_state.size(); ++g) {
+    // Every pass lies inside its region; a swept disc reaching beyond the grid is clipped to it.
     RestState& state = rest_state[g];
-    const double margin = largest + 4 * kRestCell;
+    const double margin = 4 * kRestCell;
     const Box& b = ordered[g].region.box;
     state.box = {b.min_x - margin, b.min_y - margin, b.max_x + margin, b.max_y + margin};
     state.inside = Raster(state.box, kRestCell);
