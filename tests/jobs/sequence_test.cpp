@@ -157,3 +157,27 @@ TEST(Sequence, TheCheckMeasuresEachRowAgainstTheToolInTheSpindle) {
   o.tool_diameters = numbered(job.plan);
   EXPECT_TRUE(check_stream(job.stream, o).ok());
 }
+
+TEST(Sequence, TheFirstEntryIsPlannedAsTheOneToolJob) {
+  const auto sets = drawing(kSlotted, 40);
+  PocketOptions one = sequence({{6, 1}});
+  one.sequence.clear(), one.stepover = 3, one.stepover_fraction = 0;
+  const PocketPlan alone = plan_pocket(sets, one), both = plan_pocket(sets, sequence({{6, 1}, {2, 1}}));
+  ASSERT_EQ(alone.visits.size(), 1u);
+  ASSERT_EQ(both.visits.size(), 2u);
+  ASSERT_EQ(alone.steps.size(), 1u);
+  EXPECT_EQ(both.steps[0].z, alone.steps[0].z);
+  EXPECT_EQ(both.steps[0].link_limit, alone.steps[0].link_limit);
+  ASSERT_EQ(both.steps[0].end_pass, alone.steps[0].end_pass);
+  for (std::uint32_t p = 0; p < alone.steps[0].end_pass; ++p) {
+    EXPECT_EQ(both.passes[p].radius, alone.passes[p].radius);
+    ASSERT_EQ(both.passes[p].end_range - both.passes[p].first_range, 1u);  // one range: all of the pass' curves
+    EXPECT_EQ(both.ranges[both.passes[p].first_range].first, 0u);
+    EXPECT_EQ(both.ranges[both.passes[p].first_range].last, alone.ranges[alone.passes[p].first_range].last);
+  }
+  // The 2 mm tool's passes keep only parts of its curves.
+  std::size_t whole = 0;
+  for (std::uint32_t p = both.steps[1].first_pass; p < both.steps[1].end_pass; ++p)
+    whole += both.passes[p].end_range - both.passes[p].first_range == 1 && both.ranges[both.passes[p].first_range].first == 0;
+  EXPECT_LT(whole, both.steps[1].end_pass - both.steps[1].first_pass);
+}
