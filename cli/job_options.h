@@ -22,7 +22,7 @@ struct SvgInput {
 void add_job_folder_option(CLI::App& sub, std::string& output);
 
 // --feed, --plunge-feed, --rapid-feed, --spindle, --gcode-tolerance and the tool number (`tool_option`: its name
-// differs by command).
+// differs by command; nullptr: the command declares its own).
 void add_machine_options(CLI::App& sub, jobs::JobSettings& job, const char* feed_help, const char* plunge_help,
                          const char* tool_option);
 
