@@ -1,5 +1,6 @@
 // `vepro dap`: the Debug Adapter Protocol server for editors, on stdin/stdout or for one TCP client (--port).
 #include "command.h"
+#include "number_option.h"
 
 #include <unistd.h>
 
@@ -56,8 +57,7 @@ RegisterCommand reg{46, [](CLI::App& app, int& rc) {
   static DapOptions options;
   static const std::string where = "dap";
   auto* sub = app.add_subcommand("dap", "Debug Adapter Protocol server for editors (VS Code, nvim-dap, dape) on stdio");
-  sub->add_option("--port", options.port, "serve one TCP client on 127.0.0.1:PORT instead (0: any free port)")
-      ->check(CLI::Range(0, 65535));
+  add_number(*sub, "--port", options.port, "serve one TCP client on 127.0.0.1:PORT instead (0: any free port)", whole(0, 65535));
   sub->callback(guarded("dap", where, rc, [] { return dap(options); }));
 }};
 

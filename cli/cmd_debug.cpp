@@ -1,6 +1,6 @@
 // `vepro debug`: the step-through debugger, interactive (line editing, history) or from a script (diff-able).
 #include "command.h"
-#include "step_limit.h"
+#include "number_option.h"
 #include "program_file.h"
 
 #include <unistd.h>
@@ -119,14 +119,11 @@ RegisterCommand reg{45, [](CLI::App& app, int& rc) {
   auto* sub = app.add_subcommand("debug", "Step through a VEPRO object file (.vbin): breakpoints, watches, backstep, views");
   sub->add_option("program", options.input, "object file")->required();
   sub->add_option("--script", options.script, "run the commands of FILE (as does a non-terminal stdin), echoing each");
-  sub->add_option("--kernels", options.kernels, "kernels of the machine, the master included (1..16)")
-      ->check(CLI::Range(1, 16));
-  sub->add_option("--max-steps", options.max_steps, "instruction limit per kernel, 0..2^63-1 (0: none; default 1000000000)")
-      ->check(CLI::Validator(check_max_steps, "0..2^63-1"));
+  add_number(*sub, "--kernels", options.kernels, "kernels of the machine, the master included", whole(1, 16));
+  add_number(*sub, "--max-steps", options.max_steps, "instruction limit per kernel (0: none)", ranges::max_steps());
   sub->add_option("--safe-z", options.safe_z, "register (number or DEF name) holding the absolute Z of rapid moves");
-  sub->add_option("--checkpoint-memory", options.checkpoint_mib,
-                  "MiB the backstep checkpoints may hold (default 256; 0: none, every backstep replays from the start)")
-      ->check(CLI::Range(size_t{0}, size_t{1} << 20));
+  add_number(*sub, "--checkpoint-memory", options.checkpoint_mib,
+             "MiB the backstep checkpoints may hold (0: none, every backstep replays from the start)", whole(0, 1 << 20, "MiB"));
   sub->add_option("--source-dir", options.source_dirs, "where to look for the source files (after the .vbin's folder)");
   sub->callback(guarded("debug", options.input, rc, [] { return debug(options); }));
 }};

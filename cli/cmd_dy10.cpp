@@ -1,5 +1,6 @@
 // `vepro dy10 encode|decode|info`: CSV trajectories to ΔY10 images and containers, back, and their statistics.
 #include "command.h"
+#include "number_option.h"
 #include "output_file.h"
 #include "dy10/container.h"
 #include "dy10/dy10.h"
@@ -91,22 +92,14 @@ void write_words(const std::string& path, std::span<const uint32_t> words) {
   write_text(path, bytes);
 }
 
-std::optional<int> parse_order(const std::string& text) {
-  if (text == "auto") return std::nullopt;
-  int order = -1;
-  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), order);
-  if (ec != std::errc{} || end != text.data() + text.size() || order < 0 || order > dy::kMaxOrder)
-    throw UsageError(fmt::format("--order {}: expected 0..{} or auto", text, dy::kMaxOrder));
-  return order;
-}
-
 struct EncodeOptions {
-  std::string input, output, order = "auto", axis;
+  std::string input, output, axis;
+  std::optional<int> order;  // none: auto
 };
 
 void encode_file(const EncodeOptions& o) {
   if (!is_stdout(o.output) && same_file(o.output, o.input)) throw UsageError(fmt::format("-o {} would overwrite the input", o.output));
-  const std::optional<int> order = parse_order(o.order);
+  const std::optional<int> order = o.order;
   std::vector<dy::Axis> columns = read_csv(o.input);
   if (!o.axis.empty()) {
     const auto it = std::find_if(columns.begin(), columns.end(), [&](const dy::Axis& a) { return a.name == o.axis; });
@@ -180,11 +173,7 @@ void decode_file(const DecodeOptions& o) {
   }
   if (axes[0].samples.empty()) throw InputError(fmt::format("{}: there are no samples to feed along", o.input));
   std::vector<int64_t> feeds;
-  if (o.feed_const) {
-    if (*o.feed_const == 0) throw UsageError("--feed-const 0 never reaches the end");
-    if (*o.feed_const < -o.f_max || *o.feed_const > o.f_max)
-      throw UsageError(fmt::format("--feed-const {} is outside [-{}, {}]", *o.feed_const, o.f_max, o.f_max));
-  } else {
+  if (!o.feed_const) {  // --feed-const is checked against --f-max while parsing
     feeds = read_feed_profile(o.feed_profile);
     for (std::size_t i = 0; i < feeds.size(); ++i)
       if (feeds[i] < -o.f_max || feeds[i] > o.f_max)
@@ -289,7 +278,9 @@ RegisterCommand reg{40, [](CLI::App& app, int& rc) {
   auto* e = dy10->add_subcommand("encode", "CSV (header row, one column per axis) to a ΔY10 image or container");
   e->add_option("input", enc.input, "CSV file")->required();
   e->add_option("-o,--output", enc.output, "output .dy10 file (- for standard output)")->required();
-  e->add_option("--order", enc.order, "difference order 0..15 or auto (smallest image per axis)");
+  NumberRange order = whole(0, dy::kMaxOrder);
+  order.word = "auto";
+  add_number(*e, "--order", enc.order, "difference order, or auto: the smallest image per axis (default auto)", order);
   e->add_option("--axis", enc.axis, "encode only this column, as one bare image");
   e->callback([&rc] { rc = guarded("encode", enc.input, [] { encode_file(enc); }); });
 
@@ -297,11 +288,18 @@ RegisterCommand reg{40, [](CLI::App& app, int& rc) {
   auto* d = dy10->add_subcommand("decode", "ΔY10 image or container to CSV, optionally interpolated at a feedrate");
   d->add_option("input", dec.input, "ΔY10 file")->required();
   d->add_option("-o,--output", dec.output, "output CSV file (- for standard output)")->required();
-  auto* fc = d->add_option("--feed-const", dec.feed_const, "constant feedrate F in [-f_max, f_max], F != 0");
+  auto* fc = add_number(*d, "--feed-const", dec.feed_const, "constant feedrate F, within --f-max either way, not 0",
+                        whole(-int64_t{INT32_MAX}, INT32_MAX));
   auto* fp = d->add_option("--feed", dec.feed_profile, "CSV with one column: the feedrate of each tick");
   fc->excludes(fp);
-  d->add_option("--f-max", dec.f_max, "the feedrate that reproduces the samples (default 100)")
-      ->check(CLI::Range(int64_t{1}, int64_t{INT32_MAX}));
+  add_number(*d, "--f-max", dec.f_max, "the feedrate that reproduces the samples", whole(1, INT32_MAX));
+  d->parse_complete_callback([] {
+    if (!dec.feed_const) return;
+    const std::string value = std::to_string(*dec.feed_const);
+    if (*dec.feed_const == 0) refuse("dy10 decode", "--feed-const", value, "never reaches the end (must not be 0)");
+    if (*dec.feed_const < -dec.f_max || *dec.feed_const > dec.f_max)
+      refuse("dy10 decode", "--feed-const", value, fmt::format("must be in -{0}..{0}, the --f-max", dec.f_max));
+  });
   d->callback([&rc] { rc = guarded("decode", dec.input, [] { decode_file(dec); }); });
 
   static std::string info_input;

@@ -2,6 +2,7 @@
 #include "command.h"
 #include "input_file.h"
 #include "job_options.h"
+#include "number_option.h"
 
 #include "jobs/finish_job.h"
 
@@ -15,6 +16,8 @@
 namespace {
 
 using namespace vepro;
+
+constexpr int kMaxPasses = 100000;
 
 struct FinishArgs {
   std::string input, output, shape = "ball";
@@ -46,7 +49,6 @@ int run_finish(FinishArgs& a) {
   if (!open_input(in, "finish", a.input)) return kExitInputError;
   std::vector<cases::CountPoint> profile;
   try {
-    if (a.shape != "ball" && a.shape != "flat") throw std::invalid_argument("--tool " + a.shape + ": expected ball or flat");
     a.plan.shape = a.shape == "ball" ? jobs::ToolShape::kBall : jobs::ToolShape::kFlat;
     const bool svg = a.input.size() > 4 && a.input.compare(a.input.size() - 4, 4, ".svg") == 0;
     if (svg) {
@@ -87,22 +89,32 @@ int run_finish(FinishArgs& a) {
 
 vepro::cli::RegisterCommand reg{63, [](CLI::App& app, int& rc) {
   static FinishArgs a;
-  a.svg.strokes = cases::Strokes::centerline;
+  a.svg.strokes = "centerline";
   a.plan.stock_top = std::numeric_limits<double>::quiet_NaN();
   a.plan.safe_z = std::numeric_limits<double>::quiet_NaN();
   auto* sub = app.add_subcommand("finish", "Finish a surface: an XZ profile swept along Y in zig-zag passes, to a safe job folder");
   sub->add_option("profile", a.input, "the profile: CSV with header x,z in mm, or an SVG whose first open set (a stroked path, --strokes centerline) is it, y up = z")->required();
   cli::add_job_folder_option(*sub, a.output);
-  sub->add_option("--tool-diameter", a.plan.tool_diameter, "tool diameter, mm")->required();
-  sub->add_option("--tool", a.shape, "ball (the centre path is the profile offset by the radius) or flat")->capture_default_str();
-  sub->add_option("--length", a.plan.length, "length of the sweep along Y, mm")->required();
-  sub->add_option("--stepover", a.plan.stepover, "largest distance between passes along Y, mm")->required();
-  sub->add_option("--stock-top", a.plan.stock_top, "Z of the stock top, mm (default: the profile's highest point)");
-  sub->add_option("--clearance", a.plan.clearance, "height above the stock top where rapids end, mm")->capture_default_str();
-  sub->add_option("--safe-z", a.plan.safe_z, "absolute Z of rapid travel, start and end, mm (default: stock top + 5)");
-  cli::add_machine_options(*sub, a.job, "cutting feed, mm/min", "feed of descents, mm/min", "--tool-number");
+  cli::add_number(*sub, "--tool-diameter", a.plan.tool_diameter, "tool diameter", cli::ranges::tool_diameter_mm())->required();
+  cli::add_choice(*sub, "--tool", a.shape, "ball (the centre path is the profile offset by the radius) or flat", {"ball", "flat"});
+  cli::add_number(*sub, "--length", a.plan.length, "length of the sweep along Y", cli::real(0.001, 2000, "mm"))->required();
+  cli::add_number(*sub, "--stepover", a.plan.stepover, "largest distance between passes along Y", cli::real(0.001, 100, "mm"))->required();
+  cli::add_number(*sub, "--stock-top", a.plan.stock_top, "Z of the stock top (default: the profile's highest point)", cli::ranges::z_mm());
+  cli::add_number(*sub, "--clearance", a.plan.clearance, "height above the stock top where rapids end", cli::ranges::clearance_mm());
+  cli::add_number(*sub, "--safe-z", a.plan.safe_z, "absolute Z of rapid travel, start and end (default: stock top + 5)", cli::ranges::height_mm());
+  cli::add_machine_options(*sub, a.job, "cutting feed (G-code F)", "feed of descents", "--tool-number");
   cli::add_svg_options(*sub, a.svg, "SVG profile: scale so its larger extent is this many mm (default: 1:1, as vepro import)",
-                       "SVG profile: sampling step, micrometres");
+                       "SVG profile: sampling step");
+  // Passes are length / stepover, each a sweep of the whole profile: checked before any work.
+  sub->parse_complete_callback([] {
+    if (a.plan.length / a.plan.stepover > kMaxPasses)
+      cli::refuse("finish", "--stepover", cli::default_text_of(a.plan.stepover),
+                  "makes " + std::to_string(std::llround(std::ceil(a.plan.length / a.plan.stepover))) + " passes over --length " +
+                      cli::default_text_of(a.plan.length) + ", more than " + std::to_string(kMaxPasses));
+    if (!std::isnan(a.plan.safe_z) && !std::isnan(a.plan.stock_top) && a.plan.safe_z < a.plan.stock_top + a.plan.clearance)
+      cli::refuse("finish", "--safe-z", cli::default_text_of(a.plan.safe_z),
+                  "must lie at or above the clearance plane, --stock-top + --clearance = " + cli::default_text_of(a.plan.stock_top + a.plan.clearance) + " mm");
+  });
   sub->callback([&rc] { rc = run_finish(a); });
 }};
 

@@ -1,6 +1,7 @@
 // `vepro gcode`: exports the setpoint stream CSV of `vepro run` as G-code (G0 rapid, G1 cutting moves, mm).
 #include "command.h"
 #include "input_file.h"
+#include "number_option.h"
 #include "output_file.h"
 
 #include "cases/gcode.h"
@@ -49,14 +50,13 @@ vepro::cli::RegisterCommand reg{67, [](CLI::App& app, int& rc) {
   auto* sub = app.add_subcommand("gcode", "Export a setpoint stream CSV (of `vepro run`) as G-code: G0 rapid, G1 cutting moves, mm");
   sub->add_option("stream", args.stream, "setpoint stream CSV (t,x,y,z,plc,rapid,event)")->required();
   sub->add_option("-o,--output", args.output, "output G-code file (.ngc; - for standard output)")->required();
-  sub->add_option("--cpm", args.options.counts_per_mm, "encoder counts per mm of the stream (the cases: 1000)")
-      ->check(CLI::Range(1.0, 1e9));
-  sub->add_option("--feed", args.options.feed_mm_per_min, "feed rate F of the G1 moves, mm/min (default 1000)")
-      ->check(CLI::PositiveNumber);
-  sub->add_option("--plunge-feed", args.options.plunge_feed_mm_per_min, "feed of descents and Z-only moves, mm/min (default: --feed)")
-      ->check(CLI::PositiveNumber);
-  sub->add_option("--clearance-z", args.clearance_z,
-                  "absolute Z of the clearance plane, mm: G0 only for rapid moves wholly at or above it, G1 below");
+  namespace cli = vepro::cli;
+  cli::add_number(*sub, "--cpm", args.options.counts_per_mm, "encoder counts per mm of the stream (the cases: 1000)", cli::ranges::counts_per_mm());
+  cli::add_number(*sub, "--feed", args.options.feed_mm_per_min, "feed rate F of the G1 moves", cli::ranges::feed_mm_per_min());
+  cli::add_number(*sub, "--plunge-feed", args.options.plunge_feed_mm_per_min, "feed of descents and Z-only moves (default: --feed)",
+                  cli::ranges::feed_mm_per_min());
+  cli::add_number(*sub, "--clearance-z", args.clearance_z,
+                  "absolute Z of the clearance plane: G0 only for rapid moves wholly at or above it, G1 below", cli::ranges::height_mm());
   sub->callback([&rc] {
     try {
       rc = export_gcode(args);

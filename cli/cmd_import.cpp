@@ -1,19 +1,20 @@
 // `vepro import`: an SVG drawing's filled region to AMOBS base sets in counts (CSV set,x,y), see docs/cases.md.
 #include "command.h"
 #include "input_file.h"
+#include "job_options.h"
+#include "number_option.h"
 #include "output_file.h"
 
 #include "cases/svg_import.h"
 
 #include <fstream>
 #include <iostream>
-#include <map>
 #include <sstream>
 
 namespace {
 
 struct ImportArgs {
-  std::string input, output;
+  std::string input, output, strokes = "outline";
   vepro::cases::ImportOptions options;
 };
 
@@ -49,22 +50,29 @@ int run_import(ImportArgs& args) {
 }
 
 vepro::cli::RegisterCommand reg{60, [](CLI::App& app, int& rc) {
-  using vepro::cases::Strokes;
+  namespace cli = vepro::cli;
   static ImportArgs args;
   auto* sub = app.add_subcommand("import", "SVG drawing's filled region to base sets in counts (CSV set,x,y)");
   sub->add_option("drawing", args.input, "SVG file")->required();
-  auto* size = sub->add_option("--size", args.options.size_mm,
-                               "scale so the region's larger extent is this many mm (default: 1:1 at the drawing's size)");
-  sub->add_option("--scale", args.options.scale, "the drawing's physical size times this")->excludes(size);
-  sub->add_option("--strokes", args.options.strokes, "stroked elements: outline (material), centerline (open sets) or ignore")
-      ->transform(CLI::CheckedTransformer(
-          std::map<std::string, Strokes>{{"ignore", Strokes::ignore}, {"outline", Strokes::outline},
-                                         {"centerline", Strokes::centerline}}))
-      ->default_str("outline");
-  sub->add_option("--cpm", args.options.counts_per_mm, "encoder counts per mm")->required();
-  sub->add_option("--step", args.options.step_um, "arc-length sampling step, micrometres")->required();
+  auto* size = cli::add_number(*sub, "--size", args.options.size_mm,
+                               "scale so the region's larger extent is this many mm (default: 1:1 at the drawing's size)", cli::real(0.1, 2000, "mm"));
+  cli::add_number(*sub, "--scale", args.options.scale, "the drawing's physical size times this", cli::real(0.001, 1000, ""))->excludes(size);
+  cli::add_choice(*sub, "--strokes", args.strokes, "stroked elements: outline (material), centerline (open sets) or ignore",
+                  {"outline", "centerline", "ignore"});
+  cli::add_number(*sub, "--cpm", args.options.counts_per_mm, "encoder counts per mm", cli::ranges::counts_per_mm())->required();
+  cli::add_number(*sub, "--step", args.options.step_um, "arc-length sampling step", cli::real(0.01, 10000, "um"))->required();
   sub->add_option("-o,--output", args.output, "output CSV (set,x,y; - for standard output)")->required();
-  sub->callback([&rc] { rc = run_import(args); });
+  // A step below one count would make consecutive samples coincide: --step and --cpm together, before any work.
+  sub->parse_complete_callback([] {
+    if (args.options.step_um / 1000 * args.options.counts_per_mm < 1)
+      cli::refuse("import", "--step", cli::default_text_of(args.options.step_um),
+                  "is less than one count at --cpm " + cli::default_text_of(args.options.counts_per_mm) + " (at least " +
+                      cli::default_text_of(1000 / args.options.counts_per_mm) + " um)");
+  });
+  sub->callback([&rc] {
+    args.options.strokes = cli::strokes_of(args.strokes);
+    rc = run_import(args);
+  });
 }};
 
 }  // namespace

@@ -1,5 +1,6 @@
 // The clients of `vepro serve`: upload (and run), watch (setpoints to CSV), feed (override), status and stop.
 #include "command.h"
+#include "number_option.h"
 
 #include "net/client.h"
 #include "net/stream.h"
@@ -332,9 +333,10 @@ RegisterCommand reg_watch{62, [](CLI::App& app, int& rc) {
   auto* sub = app.add_subcommand("watch", "Write the setpoints a `vepro serve` run streams as CSV, until the run ends");
   add_connection(sub, options.server);
   sub->add_option("-o,--output", options.output, "CSV file (default: standard output)");
-  sub->add_option("--run", options.run, "run to watch (default: the one in progress, or else the next)");
+  add_number(*sub, "--run", options.run, "run to watch (default: the one in progress, or else the next)", whole(1, UINT32_MAX));
   sub->add_option("--instance", options.instance, "the server instance the run belongs to (needed to resume)");
-  sub->add_option("--from", options.from, "resume at this sequence number (with -o: the file must hold exactly that many)");
+  add_number(*sub, "--from", options.from, "resume at this sequence number (with -o: the file must hold exactly that many)",
+             whole(0, INT64_MAX));
   sub->add_flag("--resume", options.resume, "continue the CSV given by -o: trims a torn last row, checks its last row");
   sub->add_flag("--live", options.live, "join the run in progress at its newest setpoint");
   sub->callback([&rc] { rc = watch(options); });
@@ -344,7 +346,7 @@ RegisterCommand reg_feed{63, [](CLI::App& app, int& rc) {
   static FeedOptions options;
   auto* sub = app.add_subcommand("feed", "Set the feed override of `vepro serve`: F of f_max, negative reverses");
   add_connection(sub, options.server);
-  sub->add_option("F", options.feed, "fraction of f_max, -1..1")->required()->check(CLI::Range(-1.0, 1.0));
+  add_number(*sub, "F", options.feed, "the feed override: a fraction of f_max (0: hold)", real(-1, 1, "of f_max"))->required();
   sub->callback([&rc] { rc = feed(options); });
 }};
 

@@ -1,5 +1,6 @@
 // `vepro offset`: AMOBS curve offsets of base sets read from CSV, written as CSV, SVG and an e(j) report.
 #include "command.h"
+#include "number_option.h"
 #include "output_file.h"
 
 #include "amobs/amobs.h"
@@ -165,16 +166,13 @@ RegisterCommand reg{60, [](CLI::App& app, int& rc) {
   static OffsetOptions o;
   auto* sub = app.add_subcommand("offset", "AMOBS curve offsets of base sets (CSV set,x,y in counts)");
   sub->add_option("base", o.input, "input CSV with header set,x,y")->required();
-  sub->add_option("--radius,-r", o.radii, "offset distance(s) in counts, comma-separated; > 0 outside, < 0 inside")
-      ->required()
-      ->delimiter(',')
-      ->allow_extra_args(false);
+  add_number_list(*sub, "--radius,-r", o.radii, "offset distance(s); > 0 outside, < 0 inside", real(-1e7, 1e7, "counts"))->required();
   sub->add_option("-o,--output", o.output, "output CSV radius,curve,x,y (default, or -: standard output; the report then goes to standard error)");
   sub->add_option("--plot", o.plot, "write an SVG plot of the base sets and all offsets");
   sub->add_flag("--report", o.report, "print e(j) (3-25) min/max/mean/std and the run time per radius");
   sub->add_flag("--closed", o.closed, "treat every set as closed (default: closed when its last point repeats the first)");
-  sub->add_option("--tolerance", o.tolerance, "ε in counts (arc chords, interference margin)")->check(CLI::Range(1e-6, 1e9));
-  sub->add_option("--grid", o.grid, "at most N cells per side of the ray-cast grid hash (about sqrt(base points) are used)")->check(CLI::Range(1, 65536));
+  add_number(*sub, "--tolerance", o.tolerance, "\u03b5 (arc chords, interference margin)", real(0.001, 1e6, "counts"));
+  add_number(*sub, "--grid", o.grid, "at most N cells per side of the ray-cast grid hash (about sqrt(base points) are used)", whole(1, 65536));
   sub->callback([&rc] { rc = run(o); });
 }};
 

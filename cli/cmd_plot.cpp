@@ -2,6 +2,7 @@
 // PDF through cairo), optionally one pass or one level; `--table` prints the Table 5-10 style size summary.
 #include "command.h"
 #include "input_file.h"
+#include "number_option.h"
 
 #include "cases/plot.h"
 #include "cases/progress.h"
@@ -16,7 +17,8 @@ namespace {
 using namespace vepro::cases;
 
 struct PlotArgs {
-  std::string stream, output, table, view, stock;
+  std::string stream, output, table, view;
+  std::vector<double> stock;  // X0,Y0,Z0,X1,Y1,Z1 mm, or empty
   bool png = false, pdf = false;
   PlotOptions options;
 };
@@ -39,15 +41,9 @@ bool is_image_file(const std::string& name) {
   return false;
 }
 
-std::optional<Box> parse_stock(const std::string& text) {
+Box stock_box(const std::vector<double>& corners) {
   Box box;
-  std::istringstream in(text);
-  char comma = ',';
-  for (int k = 0; k < 6; ++k) {
-    double& v = k < 3 ? box.min[k] : box.max[k - 3];
-    if (!(in >> v) || (k < 5 && !(in >> comma)) || comma != ',') return std::nullopt;
-  }
-  if (in >> comma) return std::nullopt;
+  for (int k = 0; k < 3; ++k) box.min[k] = corners[k], box.max[k] = corners[k + 3];
   return box;
 }
 
@@ -58,7 +54,7 @@ int plot_stream(PlotArgs& args) {
   if (!read_stream_file(stream, "plot", args.stream)) return kExitInputError;
   std::vector<View> views{View::kTop, View::kIsometric, View::kFront};
   if (!args.view.empty()) views = {*parse_view(args.view)};
-  if (!args.stock.empty()) args.options.stock = parse_stock(args.stock);
+  if (!args.stock.empty()) args.options.stock = stock_box(args.stock);
   std::vector<std::string> extensions{".svg"};
   if (args.png) extensions.push_back(".png");
   if (args.pdf) extensions.push_back(".pdf");
@@ -88,20 +84,19 @@ vepro::cli::RegisterCommand reg{66, [](CLI::App& app, int& rc) {
   sub->add_option("stream", args.stream, "setpoint stream CSV (t,x,y,z,...,plc,rapid)");
   sub->add_option("-o,--output", args.output,
                   "FILE.png|.svg|.pdf: one view into that file; otherwise a prefix: <prefix>-top|iso|front.svg");
-  sub->add_option("--view", args.view, "only this view: top, front, side (Y-Z from +X) or iso")
-      ->check(CLI::IsMember({"top", "front", "side", "iso"}));
-  sub->add_option("--pass", args.options.pass,
-                  "only pass N (1-based; a pass is a run of feed moves between rapids, docs/formats.md)")->check(CLI::PositiveNumber);
-  sub->add_option("--level", args.options.level, "only level N (1 = highest; the passes whose lowest Z is that level's)")
-      ->check(CLI::PositiveNumber);
+  namespace cli = vepro::cli;
+  cli::add_choice(*sub, "--view", args.view, "only this view: top, front, side (Y-Z from +X) or iso", {"top", "front", "side", "iso"});
+  cli::add_number(*sub, "--pass", args.options.pass, "only pass N (1-based; a pass is a run of feed moves between rapids, docs/formats.md)",
+                  cli::whole(1, INT32_MAX));
+  cli::add_number(*sub, "--level", args.options.level, "only level N (1 = highest; the passes whose lowest Z is that level's)",
+                  cli::whole(1, INT32_MAX));
   sub->add_option("--title", args.options.title, "title before the view's name, e.g. the case");
-  sub->add_option("--stock", args.stock, "stock outline X0,Y0,Z0,X1,Y1,Z1 (mm, two opposite corners)")
-      ->check([](const std::string& s) { return parse_stock(s) ? std::string() : "expected six numbers X0,Y0,Z0,X1,Y1,Z1"; });
-  sub->add_option("--cpm", args.options.counts_per_mm, "encoder counts per mm of the stream (default 1000)")->check(CLI::PositiveNumber);
+  cli::add_number_list(*sub, "--stock", args.stock, "stock outline X0,Y0,Z0,X1,Y1,Z1 (two opposite corners)", cli::ranges::height_mm(), 6);
+  cli::add_number(*sub, "--cpm", args.options.counts_per_mm, "encoder counts per mm of the stream", cli::ranges::counts_per_mm());
   sub->add_flag("--png", args.png, "with a prefix: also write PNG images");
   sub->add_flag("--pdf", args.pdf, "with a prefix: also write PDF files");
-  sub->add_option("--width", args.options.width, "image width, pixels")->check(CLI::Range(320, 8192));
-  sub->add_option("--height", args.options.height, "image height, pixels")->check(CLI::Range(240, 8192));
+  cli::add_number(*sub, "--width", args.options.width, "image width, pixels (PNG) or points (SVG, PDF)", cli::whole(320, 8192));
+  cli::add_number(*sub, "--height", args.options.height, "image height, pixels (PNG) or points (SVG, PDF)", cli::whole(240, 8192));
   sub->add_option("--table", args.table,
                   "print the size table of a CSV (case,base_commands,base_bytes,compressed_bytes,stream_commands,"
                   "stream_bytes[,image_bytes][,zstd_bytes]) instead of plotting");

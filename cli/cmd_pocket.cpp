@@ -2,6 +2,7 @@
 #include "command.h"
 #include "input_file.h"
 #include "job_options.h"
+#include "number_option.h"
 
 #include "jobs/pocket_plan.h"
 
@@ -15,22 +16,21 @@ namespace {
 
 using namespace vepro;
 
+constexpr int kMaxLevels = 10000;
+
 struct PocketArgs {
-  std::string input, output, stepover = "0.5", direction = "climb", entry = "ramp";
+  std::string input, output, direction = "climb", entry = "ramp";
+  cli::Quantity stepover{0.5, false};
   cli::SvgInput svg;
   jobs::PocketOptions plan;
   jobs::JobSettings job;
 };
 
-// "0.5" is a fraction of the tool diameter, "2.5mm" a distance.
-double stepover_mm(const std::string& text, double tool_diameter) {
-  const bool mm = text.size() > 2 && text.compare(text.size() - 2, 2, "mm") == 0;
-  double v = 0;
-  std::istringstream in(mm ? text.substr(0, text.size() - 2) : text);
-  if (!(in >> v) || !in.eof() || !(v > 0))
-    throw std::invalid_argument("--stepover " + text + ": expected a fraction of the tool diameter (0.5) or a distance (2.5mm)");
-  if (!mm && v > 1) throw std::invalid_argument("--stepover " + text + ": a fraction of the tool diameter is at most 1 (write 2.5mm for a distance)");
-  return mm ? v : v * tool_diameter;
+// --stepover: a bare number is a fraction of the tool diameter, one written with mm a distance.
+cli::NumberRange stepover_range() {
+  cli::NumberRange r = cli::real(0.01, 1, "of the tool diameter");
+  r.suffix = "mm", r.suffix_min = 0.001, r.suffix_max = 100, r.suffix_unit = "mm";
+  return r;
 }
 
 int run_pocket(PocketArgs& a) {
@@ -41,13 +41,9 @@ int run_pocket(PocketArgs& a) {
   text << in.rdbuf();
   std::vector<cases::BaseSet> sets;
   try {
-    a.plan.stepover = stepover_mm(a.stepover, a.plan.tool_diameter);
-    if (a.direction != "climb" && a.direction != "conventional")
-      throw std::invalid_argument("--direction " + a.direction + ": expected climb or conventional");
+    a.plan.stepover = a.stepover.suffixed ? a.stepover.value : a.stepover.value * a.plan.tool_diameter;
     a.plan.direction = a.direction == "climb" ? jobs::Direction::kClimb : jobs::Direction::kConventional;
-    if (a.entry != "ramp" && a.entry != "plunge") throw std::invalid_argument("--entry " + a.entry + ": expected ramp or plunge");
     a.plan.entry = a.entry == "ramp" ? jobs::Entry::kRamp : jobs::Entry::kPlunge;
-    if (!(a.job.feed > 0) || !(a.job.plunge_feed > 0)) throw std::invalid_argument("--feed and --plunge-feed must be positive mm/min");
     sets = cases::import_svg(text.str(), import_options(a.svg, a.input, a.plan.counts_per_mm));
   } catch (const cases::SvgError& e) {
     print_svg_error(a.input, e);
@@ -81,21 +77,37 @@ vepro::cli::RegisterCommand reg{62, [](CLI::App& app, int& rc) {
   auto* sub = app.add_subcommand("pocket", "Pocket a drawing's filled regions: an SVG to a safe job folder (stream, G-code, plots)");
   sub->add_option("drawing", a.input, "SVG drawing; its filled regions are pocketed")->required();
   cli::add_job_folder_option(*sub, a.output);
-  sub->add_option("--tool-diameter", a.plan.tool_diameter, "end mill diameter, mm")->required();
-  sub->add_option("--depth", a.plan.depth, "pocket depth below the stock top, mm")->required();
-  sub->add_option("--step-down", a.plan.step_down, "depth per level, mm (default: the whole depth)");
-  sub->add_option("--stepover", a.stepover, "distance between passes: a fraction of the tool diameter or a distance like 2.5mm")->capture_default_str();
-  sub->add_option("--stock-top", a.plan.stock_top, "Z of the stock top, mm")->capture_default_str();
-  sub->add_option("--clearance", a.plan.clearance, "height above the stock top where rapids end, mm")->capture_default_str();
-  sub->add_option("--safe-z", a.plan.safe_z, "absolute Z of rapid travel, start and end, mm (default: stock top + 5)");
-  sub->add_option("--allowance", a.plan.allowance, "stock left on the walls, mm")->capture_default_str();
+  cli::add_number(*sub, "--tool-diameter", a.plan.tool_diameter, "end mill diameter", cli::ranges::tool_diameter_mm())->required();
+  cli::add_number(*sub, "--depth", a.plan.depth, "pocket depth below the stock top", cli::real(0.001, 1000, "mm"))->required();
+  cli::add_number(*sub, "--step-down", a.plan.step_down, "depth per level (default: the whole depth)", cli::real(0.001, 1000, "mm"));
+  cli::add_quantity(*sub, "--stepover", a.stepover, "distance between passes: a fraction of the tool diameter (0.5) or a distance (2.5mm)",
+                    stepover_range(), "0.5");
+  cli::add_number(*sub, "--stock-top", a.plan.stock_top, "Z of the stock top", cli::ranges::z_mm());
+  cli::add_number(*sub, "--clearance", a.plan.clearance, "height above the stock top where rapids end", cli::ranges::clearance_mm());
+  cli::add_number(*sub, "--safe-z", a.plan.safe_z, "absolute Z of rapid travel, start and end (default: stock top + 5)", cli::ranges::height_mm());
+  cli::add_number(*sub, "--allowance", a.plan.allowance, "stock left on the walls", cli::real(0, 100, "mm"));
   sub->add_flag("--finish-pass", a.plan.finish_pass, "one last wall pass at full depth, at the tool radius");
-  sub->add_option("--direction", a.direction, "climb or conventional (spindle clockwise, M3)")->capture_default_str();
-  sub->add_option("--entry", a.entry, "ramp (down along the level's first pass, in laps on short loops) or plunge (straight, centre-cutting tools)")->capture_default_str();
-  sub->add_option("--ramp-angle", a.plan.ramp_degrees, "slope of ramped entries, degrees")->capture_default_str();
-  cli::add_machine_options(*sub, a.job, "cutting feed, mm/min (G-code F)", "feed of descents (plunges and ramps), mm/min", "--tool");
+  cli::add_choice(*sub, "--direction", a.direction, "climb or conventional (spindle clockwise, M3)", {"climb", "conventional"});
+  cli::add_choice(*sub, "--entry", a.entry, "ramp (down along the level's first pass, in laps on short loops) or plunge (straight, centre-cutting tools)",
+                  {"ramp", "plunge"});
+  cli::add_number(*sub, "--ramp-angle", a.plan.ramp_degrees, "slope of ramped entries", cli::real(0.1, 45, "degrees"));
+  cli::add_machine_options(*sub, a.job, "cutting feed (G-code F)", "feed of descents (plunges and ramps)", "--tool");
   cli::add_svg_options(*sub, a.svg, "scale the drawing so its larger extent is this many mm (default: 1:1, as vepro import)",
-                       "sampling step along the drawing, micrometres");
+                       "sampling step along the drawing");
+  // Levels are depth / step-down: a level per micrometre of a metre-deep pocket is no job (checked before any work).
+  sub->parse_complete_callback([] {
+    if (a.plan.step_down > 0 && a.plan.depth / a.plan.step_down > kMaxLevels)
+      cli::refuse("pocket", "--step-down", cli::default_text_of(a.plan.step_down),
+                  "makes " + std::to_string(std::llround(std::ceil(a.plan.depth / a.plan.step_down))) + " levels of --depth " +
+                      cli::default_text_of(a.plan.depth) + ", more than " + std::to_string(kMaxLevels));
+    const double stepover_mm = a.stepover.suffixed ? a.stepover.value : a.stepover.value * a.plan.tool_diameter;
+    if (a.stepover.suffixed && stepover_mm > a.plan.tool_diameter)
+      cli::refuse("pocket", "--stepover", cli::default_text_of(stepover_mm) + "mm",
+                  "exceeds --tool-diameter " + cli::default_text_of(a.plan.tool_diameter) + " (material would stay between passes)");
+    if (!std::isnan(a.plan.safe_z) && a.plan.safe_z < a.plan.stock_top + a.plan.clearance)
+      cli::refuse("pocket", "--safe-z", cli::default_text_of(a.plan.safe_z),
+                  "must lie at or above the clearance plane, --stock-top + --clearance = " + cli::default_text_of(a.plan.stock_top + a.plan.clearance) + " mm");
+  });
   sub->callback([&rc] { rc = run_pocket(a); });
 }};
 

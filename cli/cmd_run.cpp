@@ -1,7 +1,7 @@
 // `vepro run`: runs a .vbin on the VM and writes its setpoint stream (csv, hal or bin), with a summary.
 #include "command.h"
 #include "output_file.h"
-#include "step_limit.h"
+#include "number_option.h"
 #include "program_file.h"
 
 #include <unistd.h>
@@ -27,9 +27,9 @@ struct RunOptions {
   std::string output;
   std::string format = "csv";
   int kernels = 1 + static_cast<int>(isa::kMaxKernel);
-  std::string max_steps = "1000000000";
-  std::string feed;            // a fraction of f_max, or per mille with a ‰ suffix
-  std::string feed_per_mille;  // per mille
+  uint64_t max_steps = 1'000'000'000;
+  std::optional<Quantity> feed;        // a fraction of f_max, or per mille (suffixed) with a ‰ suffix
+  std::optional<double> feed_per_mille;  // per mille
   std::string safe_z;
   bool serial = false;
   std::string trace;  // one line per instruction, on the debugger's single-threaded schedule
@@ -62,29 +62,17 @@ class Progress : public periph::SetpointSink {
 };
 
 // The feed as per mille of f_max (1000 = as programmed, negative runs backwards), from `--feed F` (a fraction
-// in -1..1, or F‰ per mille) or `--feed-per-mille N`. A bare number beyond ±1 is refused: it used to mean per
-// mille, so `--feed 1` was 100 % and `--feed 2` 2 ‰.
-int64_t feed_per_mille(const std::string& feed, const std::string& per_mille) {
-  if (!feed.empty() && !per_mille.empty()) throw std::invalid_argument("--feed and --feed-per-mille: give one of them");
-  if (feed.empty() && per_mille.empty()) return periph::kFeedMax;
-  static const std::string kPerMilleSign = "\u2030";  // ‰
-  const bool mille = !per_mille.empty() || (feed.size() > kPerMilleSign.size() && feed.ends_with(kPerMilleSign));
-  const std::string option = per_mille.empty() ? "--feed " + feed : "--feed-per-mille " + per_mille;
-  const std::string number = !per_mille.empty() ? per_mille : mille ? feed.substr(0, feed.size() - kPerMilleSign.size()) : feed;
-  double v = 0;
-  size_t used = 0;
-  try {
-    v = std::stod(number, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != number.size() || !std::isfinite(v)) throw std::invalid_argument(option + " is not a number");
-  if (!mille && std::abs(v) > 1.0)
-    throw std::invalid_argument(option + " is outside -1..1: a fraction of f_max (0.5 = half speed); per mille is --feed " + number + "\u2030 or --feed-per-mille " + number);
-  const double f = mille ? v : v * periph::kFeedMax;
-  if (std::abs(f) > periph::kFeedMax) throw std::invalid_argument(option + " is outside -1000..1000 per mille");
+// in -1..1, or F‰ per mille) or `--feed-per-mille N`, both already within their ranges.
+int64_t feed_per_mille(const std::optional<Quantity>& feed, const std::optional<double>& per_mille) {
+  if (feed && per_mille) throw std::invalid_argument("--feed and --feed-per-mille: give one of them");
+  if (!feed && !per_mille) return periph::kFeedMax;
+  const double f = per_mille ? *per_mille : feed->suffixed ? feed->value : feed->value * periph::kFeedMax;
   const int64_t rounded = std::llround(f);
-  if (rounded == 0) throw std::invalid_argument(option + " is zero (or rounds to 0 per mille): the tool would not move");
+  if (rounded == 0) {
+    const std::string option = per_mille ? "--feed-per-mille " + default_text_of(*per_mille)
+                                         : "--feed " + default_text_of(feed->value) + (feed->suffixed ? "\u2030" : "");
+    throw std::invalid_argument(option + " is zero (or rounds to 0 per mille): the tool would not move");
+  }
   return rounded;
 }
 
@@ -117,7 +105,7 @@ int run(const RunOptions& o) {
     format = periph::parse_stream_format(o.format);
     feed = feed_per_mille(o.feed, o.feed_per_mille);
     options.kernels = o.kernels;
-    options.max_steps = parse_max_steps(o.max_steps);
+    options.max_steps = o.max_steps;
     options.threaded = !o.serial;
     if (!o.safe_z.empty()) options.safe_z_register = safe_z_register(o.safe_z, *program);
   } catch (const std::invalid_argument& e) {
@@ -183,14 +171,16 @@ RegisterCommand reg{40, [](CLI::App& app, int& rc) {
   auto* sub = app.add_subcommand("run", "Run a VEPRO object file (.vbin) on the VM and write its setpoint stream");
   sub->add_option("program", options.input, "object file")->required();
   sub->add_option("-o,--output", options.output, "setpoint stream file (- for standard output)")->required();
-  sub->add_option("--format", options.format, "csv | hal (LinuxCNC halstreamer) | bin (docs/vm.md)")
-      ->check(CLI::IsMember({"csv", "hal", "bin"}));
-  sub->add_option("--kernels", options.kernels, "kernels of the machine, the master included (1..16)")
-      ->check(CLI::Range(1, 16));
-  sub->add_option("--max-steps", options.max_steps, "instruction limit per kernel, 0..2^63-1 (0: none; default 1000000000)")
-      ->check(CLI::Validator(check_max_steps, "0..2^63-1"));
-  sub->add_option("--feed", options.feed, "feedrate: a fraction of f_max in -1..1 (0.5 = half speed), or per mille with a \u2030 suffix (500\u2030); negative runs backwards");
-  sub->add_option("--feed-per-mille", options.feed_per_mille, "feedrate in per mille of f_max, -1000..1000 (500 = half speed)");
+  add_choice(*sub, "--format", options.format, "csv, hal (LinuxCNC halstreamer) or bin (docs/vm.md)", {"csv", "hal", "bin"});
+  add_number(*sub, "--kernels", options.kernels, "kernels of the machine, the master included", whole(1, 16));
+  add_number(*sub, "--max-steps", options.max_steps, "instruction limit per kernel (0: none)", ranges::max_steps());
+  NumberRange feed = real(-1, 1, "of f_max");
+  feed.suffix = "\u2030", feed.suffix_min = -1000, feed.suffix_max = 1000, feed.suffix_unit = "\u2030";
+  add_number_text(*sub, "--feed", [](const Quantity& q) { options.feed = q; },
+                  "feedrate: a fraction of f_max (0.5 = half speed), or per mille with a \u2030 suffix (500\u2030); negative runs backwards",
+                  feed, "");
+  add_number(*sub, "--feed-per-mille", options.feed_per_mille, "feedrate in per mille of f_max (500 = half speed)",
+             real(-1000, 1000, "\u2030"));
   sub->add_option("--safe-z", options.safe_z, "register (number or DEF name) holding the absolute Z of rapid moves; overrides the program's SFZ declaration");
   sub->add_flag("--serial", options.serial, "run every kernel interleaved on one thread");
   sub->add_option("--trace", options.trace, "write one line per executed instruction with what it changed (single-threaded; - for standard output)");

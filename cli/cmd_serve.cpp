@@ -1,6 +1,6 @@
 // `vepro serve`: the VEPRO hardware on the network; uploaded .vbin programs run on the VM, their setpoints stream out.
 #include "command.h"
-#include "step_limit.h"
+#include "number_option.h"
 
 #include "net/messages.h"
 #include "net/server.h"
@@ -139,36 +139,25 @@ RegisterCommand reg{60, [](CLI::App& app, int& rc) {
       ->envname("VEPRO_TOKEN");
   sub->add_option("--watch-token", options.server.watch_token, "read-only token: watch and status only (needs --token)")
       ->envname("VEPRO_WATCH_TOKEN");
-  sub->add_option("--servo-hz", options.server.servo_hz, "setpoints per second; 0 streams unpaced")->capture_default_str();
-  sub->add_option("--max-watchers", options.server.max_watchers, "watch connections served at once")
-      ->capture_default_str()->check(CLI::PositiveNumber);
-  sub->add_option("--max-controllers", options.server.max_controllers,
-                  "feed/stop/status connections at once; a new one replaces the oldest")
-      ->capture_default_str()->check(CLI::PositiveNumber);
-  sub->add_option("--max-uploaders", options.server.max_uploaders, "upload connections at once")
-      ->capture_default_str()->check(CLI::PositiveNumber);
-  sub->add_option("--max-unauthenticated", options.server.max_unauthenticated,
-                  "connections per address before their hello; a new one replaces the oldest")
-      ->capture_default_str()->check(CLI::PositiveNumber);
-  sub->add_option("--handshake-timeout", options.handshake_seconds, "seconds for a new connection's complete hello")
-      ->capture_default_str()->check(CLI::Range(0.001, 3600.0));
-  sub->add_option("--heartbeat", options.heartbeat_seconds, "seconds between heartbeats on a quiet connection")
-      ->capture_default_str()->check(CLI::Range(0.001, 3600.0));
-  sub->add_option("--stall-timeout", options.stall_seconds,
-                  "seconds a watcher's write may hang before it stops holding an unpaced run back")
-      ->capture_default_str()->check(CLI::Range(0.001, 3600.0));
-  sub->add_option("--wrong-token-delay", options.wrong_token_seconds, "seconds before a wrong token is answered")
-      ->capture_default_str()->check(CLI::Range(0.0, 60.0));
-  sub->add_option("--max-run-memory", options.server.max_run_memory, "bytes of setpoints a run may compute")
-      ->capture_default_str()->check(CLI::PositiveNumber);
-  sub->add_option("--max-image", options.server.max_image, "largest program upload in bytes")->capture_default_str();
-  sub->add_option("--idle-timeout", options.idle_seconds, "seconds without a whole frame before a client is dropped")
-      ->capture_default_str()->check(CLI::Range(0.001, 86400.0));
-  sub->add_option("--history", options.server.history, "setpoints kept per run for slow and resuming watchers")
-      ->capture_default_str()->check(CLI::PositiveNumber);
-  sub->add_option("--max-steps", options.max_steps, "instructions per kernel before a run is stopped, 0..2^63-1 (0: no limit)")
-      ->capture_default_str()->check(CLI::Validator(check_max_steps, "0..2^63-1"));
-  sub->add_option("--max-setpoints", options.max_setpoints, "setpoints a run may emit")->capture_default_str();
+  add_number(*sub, "--servo-hz", options.server.servo_hz, "setpoints per second; 0 streams unpaced", whole(0, 1000000, "Hz"));
+  add_number(*sub, "--max-watchers", options.server.max_watchers, "watch connections served at once", whole(1, 4096));
+  add_number(*sub, "--max-controllers", options.server.max_controllers,
+             "feed/stop/status connections at once; a new one replaces the oldest", whole(1, 4096));
+  add_number(*sub, "--max-uploaders", options.server.max_uploaders, "upload connections at once", whole(1, 4096));
+  add_number(*sub, "--max-unauthenticated", options.server.max_unauthenticated,
+             "connections per address before their hello; a new one replaces the oldest", whole(1, 4096));
+  add_number(*sub, "--handshake-timeout", options.handshake_seconds, "seconds for a new connection's complete hello", real(0.001, 3600, "s"));
+  add_number(*sub, "--heartbeat", options.heartbeat_seconds, "seconds between heartbeats on a quiet connection", real(0.001, 3600, "s"));
+  add_number(*sub, "--stall-timeout", options.stall_seconds,
+             "seconds a watcher's write may hang before it stops holding an unpaced run back", real(0.001, 3600, "s"));
+  add_number(*sub, "--wrong-token-delay", options.wrong_token_seconds, "seconds before a wrong token is answered", real(0, 60, "s"));
+  add_number(*sub, "--max-run-memory", options.server.max_run_memory, "bytes of setpoints a run may compute",
+             whole(1024, uint64_t{1} << 36, "bytes"));
+  add_number(*sub, "--max-image", options.server.max_image, "largest program upload", whole(64, uint64_t{1} << 30, "bytes"));
+  add_number(*sub, "--idle-timeout", options.idle_seconds, "seconds without a whole frame before a client is dropped", real(0.001, 86400, "s"));
+  add_number(*sub, "--history", options.server.history, "setpoints kept per run for slow and resuming watchers", whole(1, 1 << 24));
+  add_number(*sub, "--max-steps", options.max_steps, "instructions per kernel before a run is stopped (0: no limit)", ranges::max_steps());
+  add_number(*sub, "--max-setpoints", options.max_setpoints, "setpoints a run may emit", whole(1, uint64_t{1} << 40));
   sub->callback(guarded("serve", options.server.listen, rc, [] { return serve(options); }));
 }};
 

@@ -1,6 +1,7 @@
 // `vepro view`: a setpoint stream (and its base curves) as one self-contained HTML page with a 3D viewer.
 #include "command.h"
 #include "input_file.h"
+#include "number_option.h"
 
 #include "cases/viewer.h"
 
@@ -66,13 +67,12 @@ vepro::cli::RegisterCommand reg{68, [](CLI::App& app, int& rc) {
   sub->add_option("stream", args.stream, "setpoint stream CSV (t,x,y,z,plc,rapid,event)")->required();
   sub->add_option("-o,--output", args.output, "output page (.html)")->required();
   sub->add_option("--base", args.base, "base curves to show: base.csv (set,x,y or set,x,z counts) of the job");
-  sub->add_option("--base-z", args.base_z, "Z of XY base curves, mm (default: the deepest feed move)");
+  namespace cli = vepro::cli;
+  cli::add_number(*sub, "--base-z", args.base_z, "Z of XY base curves (default: the deepest feed move)", cli::ranges::height_mm());
   sub->add_option("--title", args.options.title, "title of the page, e.g. the case");
-  sub->add_option("--cpm", args.options.counts_per_mm, "encoder counts per mm of the stream (default 1000)")
-      ->check(CLI::Range(1.0, 1e9));
-  sub->add_option("--max-points", args.options.max_vertices,
-                  "at most this many points drawn (display only: figures and readout cover the whole stream)")
-      ->check(CLI::Range(1000, 50000000));
+  cli::add_number(*sub, "--cpm", args.options.counts_per_mm, "encoder counts per mm of the stream", cli::ranges::counts_per_mm());
+  cli::add_number(*sub, "--max-points", args.options.max_vertices,
+                  "at most this many points drawn (display only: figures and readout cover the whole stream)", cli::whole(1000, 50000000));
   sub->callback([&rc] { rc = write_page(args); });
 }};
 

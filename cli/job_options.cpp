@@ -2,12 +2,16 @@
 #include "job_options.h"
 
 #include "command.h"
+#include "number_option.h"
 
 #include <filesystem>
 #include <iostream>
-#include <map>
 
 namespace vepro::cli {
+
+cases::Strokes strokes_of(const std::string& name) {
+  return name == "ignore" ? cases::Strokes::ignore : name == "centerline" ? cases::Strokes::centerline : cases::Strokes::outline;
+}
 
 void add_job_folder_option(CLI::App& sub, std::string& output) {
   sub.add_option("-o,--output", output, "job folder (created): job.vasm, layout.vasm, job.vbin, stream.csv, job.ngc, plots, summary.txt")
@@ -17,32 +21,26 @@ void add_job_folder_option(CLI::App& sub, std::string& output) {
 
 void add_machine_options(CLI::App& sub, jobs::JobSettings& job, const char* feed_help, const char* plunge_help,
                          const char* tool_option) {
-  sub.add_option("--feed", job.feed, feed_help)->capture_default_str();
-  sub.add_option("--plunge-feed", job.plunge_feed, plunge_help)->capture_default_str();
-  sub.add_option("--rapid-feed", job.rapid_feed, "the machine's rapid rate, mm/min: only for the time estimate")->capture_default_str();
-  sub.add_option("--spindle", job.spindle_rpm, "spindle speed, rpm (S, M3); 0: no spindle words")->check(CLI::Range(0, 16777215))->capture_default_str();
-  sub.add_option(tool_option, job.tool, "tool number (T n M6), 0..63; 0: no tool change")->check(CLI::Range(0, 63))->capture_default_str();
+  add_number(sub, "--feed", job.feed, feed_help, ranges::feed_mm_per_min());
+  add_number(sub, "--plunge-feed", job.plunge_feed, plunge_help, ranges::feed_mm_per_min());
+  add_number(sub, "--rapid-feed", job.rapid_feed, "the machine's rapid rate: only for the time estimate", real(10, 200000, "mm/min"));
+  add_number(sub, "--spindle", job.spindle_rpm, "spindle speed (S, M3); 0: no spindle words", whole(0, 100000, "rpm"));
+  add_number(sub, tool_option, job.tool, "tool number (T n M6); 0: no tool change", whole(0, 63));
 }
 
 void add_svg_options(CLI::App& sub, SvgInput& svg, const char* size_help, const char* step_help) {
-  auto* size = sub.add_option("--size", svg.size, size_help);
-  sub.add_option("--scale", svg.scale, "the drawing's physical size times this (as vepro import)")->excludes(size);
-  const std::map<std::string, cases::Strokes> strokes{
-      {"ignore", cases::Strokes::ignore}, {"outline", cases::Strokes::outline}, {"centerline", cases::Strokes::centerline}};
-  std::string shown;
-  for (const auto& [name, value] : strokes)
-    if (value == svg.strokes) shown = name;
-  sub.add_option("--strokes", svg.strokes, "stroked elements: outline (material), centerline (open sets) or ignore (as vepro import)")
-      ->transform(CLI::CheckedTransformer(strokes))
-      ->default_str(shown);
-  sub.add_option("--step", svg.step_um, step_help)->capture_default_str();
+  auto* size = add_number(sub, "--size", svg.size, size_help, real(0.1, 2000, "mm"));
+  add_number(sub, "--scale", svg.scale, "the drawing's physical size times this (as vepro import)", real(0.001, 1000, ""))->excludes(size);
+  add_choice(sub, "--strokes", svg.strokes, "stroked elements: outline (material), centerline (open sets) or ignore (as vepro import)",
+             {"outline", "centerline", "ignore"});
+  add_number(sub, "--step", svg.step_um, step_help, ranges::step_um());
 }
 
 cases::ImportOptions import_options(const SvgInput& svg, const std::string& input, double counts_per_mm) {
   cases::ImportOptions import;
   import.size_mm = svg.size;
   import.scale = svg.scale;
-  import.strokes = svg.strokes;
+  import.strokes = strokes_of(svg.strokes);
   import.warn = [input](const cases::SvgWarning& w) {
     std::cerr << input << ':' << w.where.line << ':' << w.where.column << ": warning: " << w.message << '\n';
   };

@@ -11,10 +11,14 @@
 namespace vepro::cli {
 
 // How a drawing given to a job command is imported (as `vepro import` does).
+// --size and --scale are 0 when not given (1:1); --strokes is outline, centerline or ignore.
 struct SvgInput {
   double size = 0, scale = 0, step_um = 100;
-  cases::Strokes strokes = cases::Strokes::outline;  // its value when the options are added is the default shown
+  std::string strokes = "outline";  // its value when the options are added is the default shown
 };
+
+// The import mode --strokes names.
+cases::Strokes strokes_of(const std::string& name);
 
 // -o,--output: the job folder, which may not be standard output.
 void add_job_folder_option(CLI::App& sub, std::string& output);

@@ -1,5 +1,6 @@
 // The `vepro` command: one binary, one subcommand per tool (asm, disasm, run, debug, dy10, offset, ...).
 #include "command.h"
+#include "number_option.h"
 
 #include "amobs/keep_memory.h"
 
@@ -15,6 +16,24 @@ std::vector<Command>& command_registry() {
   static std::vector<Command> registry;
   return registry;
 }
+
+namespace {
+
+// CLI11's own parse errors ("--depth is required", "The following arguments were not expected: x") in the form of
+// every other error: `vepro <cmd>: error: ...`, with where the options are listed.
+std::string usage_error(const CLI::App& app, const CLI::ParseError& e) {
+  std::string path;
+  for (const CLI::App* sub = &app;;) {
+    const auto parsed = sub->get_subcommands();
+    if (parsed.empty()) break;
+    sub = parsed.front();
+    path += (path.empty() ? "" : " ") + sub->get_name();
+  }
+  const std::string where = path.empty() ? "vepro" : "vepro " + path;
+  return where + ": error: " + e.what() + " (" + where + " --help lists the options)";
+}
+
+}  // namespace
 }  // namespace vepro::cli
 
 int main(int argc, char** argv) {
@@ -29,20 +48,34 @@ int main(int argc, char** argv) {
   std::sort(commands.begin(), commands.end(), [](const Command& a, const Command& b) { return a.order < b.order; });
   for (const Command& c : commands) c.add(app, exit_code);
 
-  // CLI11 would take an unknown first word for a missing subcommand ("A subcommand is required").
-  if (argc > 1 && argv[1][0] != '-') {
+  if (argc == 2 && std::string(argv[1]) == "--list-numeric-options") {  // hidden: for the CLI property test
+    list_numeric_options(app, std::cout);
+    return kExitOk;
+  }
+  // CLI11 would take an unknown first word, or an unknown option before any, for a missing subcommand.
+  if (argc > 1) {
     const std::string word = argv[1];
-    auto subs = app.get_subcommands([&word](CLI::App* sub) { return sub->get_name() == word; });
-    if (subs.empty()) {
-      std::cerr << "vepro: error: unknown subcommand '" << word << "' (vepro --help lists them)\n";
+    if (word[0] != '-') {
+      auto subs = app.get_subcommands([&word](CLI::App* sub) { return sub->get_name() == word; });
+      if (subs.empty()) {
+        std::cerr << "vepro: error: unknown subcommand '" << word << "' (vepro --help lists them)\n";
+        return kExitUsage;
+      }
+    } else if (word != "-h" && word != "--help" && word != "--version") {
+      std::cerr << "vepro: error: unknown option '" << word << "' (vepro --help lists the subcommands, vepro --version prints the version)\n";
       return kExitUsage;
     }
   }
 
   try {
     app.parse(argc, argv);
+  } catch (const OptionValueError& e) {
+    std::cerr << e.what() << '\n';
+    return kExitUsage;
   } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? kExitOk : kExitUsage;
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    std::cerr << usage_error(app, e) << '\n';
+    return kExitUsage;
   } catch (const std::exception& e) {
     std::cerr << "vepro: internal error: " << e.what() << '\n';
     return kExitInternal;

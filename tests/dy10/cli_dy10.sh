@@ -48,9 +48,9 @@ expect() {  # expect CODE MESSAGE command...
 printf 'X\n1\n2x\n' > bad.csv
 expect 1 "vepro dy10 encode: error: bad.csv:3: column 1 ('X'): '2x' is not a 64-bit integer" \
   "$vepro" dy10 encode bad.csv -o out.dy10
-expect 2 "--order 16: expected 0..15 or auto" "$vepro" dy10 encode two.csv -o out.dy10 --order 16
+expect 2 "vepro dy10 encode: error: --order 16: must be in 0..15, or auto" "$vepro" dy10 encode two.csv -o out.dy10 --order 16
 head -c 20 x.dy10 > cut.dy10
 expect 1 "vepro dy10 decode: error: cut.dy10: word 1:" "$vepro" dy10 decode cut.dy10 -o out.csv
 expect 1 "vepro dy10 info: error: two.csv:" "$vepro" dy10 info two.csv
-expect 2 "--feed-const 0 never reaches the end" "$vepro" dy10 decode two.dy10 -o out.csv --feed-const 0
+expect 2 "vepro dy10 decode: error: --feed-const 0: never reaches the end" "$vepro" dy10 decode two.dy10 -o out.csv --feed-const 0
 echo "cli_dy10: ok"
