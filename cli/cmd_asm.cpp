@@ -1,5 +1,6 @@
 // `vepro asm`: assembles a .vasm source into a .vbin object file, optionally with a listing.
 #include "command.h"
+#include "file_options.h"
 #include "output_file.h"
 
 #include "assembler/assembler.h"
@@ -39,11 +40,13 @@ std::string default_output(const std::string& input) {
 
 int run(const AsmOptions& o) {
   const std::string output = o.output.empty() ? default_output(o.input) : o.output;
-  if (!output_spares_inputs("asm", "-o", output, {&o.input}) || !output_spares_inputs("asm", "-l", o.listing, {&o.input, &output}))
-    return kExitUsage;
-  if (is_stdout(output) && is_stdout(o.listing)) {
-    std::cerr << "vepro asm: error: -o - and -l - would both write to standard output\n";
-    return kExitUsage;
+  // -o and -l were checked against the source and each other while parsing; the default -o only here.
+  if (o.output.empty()) {
+    if (!output_spares_inputs("asm", "-o", output, {&o.input})) return kExitUsage;
+    if (!o.listing.empty() && !is_stdout(o.listing) && same_file(o.listing, output)) {
+      std::cerr << "vepro asm: error: -l " << o.listing << ": and the default -o " << output << " name the same file\n";
+      return kExitUsage;
+    }
   }
   assembler::Options options;
   options.include_dirs = o.include_dirs;
@@ -70,9 +73,9 @@ int run(const AsmOptions& o) {
 RegisterCommand reg{10, [](CLI::App& app, int& rc) {
   static AsmOptions options;
   auto* sub = app.add_subcommand("asm", "Assemble a VEPRO source (.vasm) into an object file (.vbin)");
-  sub->add_option("source", options.input, "source file")->required();
-  sub->add_option("-o,--output", options.output, "object file (default: the source name with .vbin; - for standard output)");
-  sub->add_option("-l,--listing", options.listing, "write a listing: address, encoding words, source line (- for standard output)");
+  add_input(*sub, "source", options.input, "source file")->required();
+  add_output(*sub, "-o,--output", options.output, "object file (default: the source name with .vbin; - for standard output)");
+  add_output(*sub, "-l,--listing", options.listing, "write a listing: address, encoding words, source line (- for standard output)");
   sub->add_option("-I,--include", options.include_dirs, "directory searched by INCLUDE, DATAFILE and DY10FILE");
   sub->callback(guarded("asm", options.input, rc, [] { return run(options); }));
 }};

@@ -1,5 +1,6 @@
 // `vepro check`: a setpoint stream against the safe-motion rules (and, with the base sets, against gouges).
 #include "command.h"
+#include "file_options.h"
 #include "input_file.h"
 #include "number_option.h"
 
@@ -84,12 +85,12 @@ vepro::cli::RegisterCommand reg{66, [](CLI::App& app, int& rc) {
   static CheckArgs a;
   a.options.safe_z = std::numeric_limits<double>::quiet_NaN();
   auto* sub = app.add_subcommand("check", "Check a setpoint stream for safe motion (rapids, start/end height, gouges); exit 1 on a violation");
-  sub->add_option("stream", a.input, "stream CSV as vepro run writes it")->required();
+  cli::add_input(*sub, "stream", a.input, "stream CSV as vepro run writes it")->required();
   cli::add_number(*sub, "--stock-top", a.options.stock_top, "Z of the stock top", cli::ranges::z_mm());
   cli::add_number(*sub, "--clearance", a.options.clearance, "clearance plane above the stock top", cli::ranges::clearance_mm());
   cli::add_number(*sub, "--safe-z", a.options.safe_z, "absolute Z the stream must start and end at or above (default: the clearance plane)",
                   cli::ranges::height_mm());
-  sub->add_option("--base", a.base, "base.csv of a pocketing job: no cut below the stock top outside it or nearer than the tool radius - 10 um to a wall");
+  cli::add_input(*sub, "--base", a.base, "base.csv of a pocketing job: no cut below the stock top outside it or nearer than the tool radius - 10 um to a wall");
   cli::add_number(*sub, "--tool-diameter", a.options.tool_diameter, "tool diameter (with --base)", cli::ranges::tool_diameter_mm());
   cli::add_number(*sub, "--cpm", a.options.counts_per_mm, "counts per mm of the stream", cli::ranges::counts_per_mm());
   sub->callback([&rc] { rc = run_check(a); });

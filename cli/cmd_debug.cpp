@@ -1,5 +1,6 @@
 // `vepro debug`: the step-through debugger, interactive (line editing, history) or from a script (diff-able).
 #include "command.h"
+#include "file_options.h"
 #include "number_option.h"
 #include "program_file.h"
 
@@ -117,8 +118,8 @@ int debug(const DebugOptions& o) {
 RegisterCommand reg{45, [](CLI::App& app, int& rc) {
   static DebugOptions options;
   auto* sub = app.add_subcommand("debug", "Step through a VEPRO object file (.vbin): breakpoints, watches, backstep, views");
-  sub->add_option("program", options.input, "object file")->required();
-  sub->add_option("--script", options.script, "run the commands of FILE (as does a non-terminal stdin), echoing each");
+  add_input(*sub, "program", options.input, "object file")->required();
+  add_input(*sub, "--script", options.script, "run the commands of FILE (as does a non-terminal stdin), echoing each");
   add_number(*sub, "--kernels", options.kernels, "kernels of the machine, the master included", whole(1, 16));
   add_number(*sub, "--max-steps", options.max_steps, "instruction limit per kernel (0: none)", ranges::max_steps());
   sub->add_option("--safe-z", options.safe_z, "register (number or DEF name) holding the absolute Z of rapid moves");

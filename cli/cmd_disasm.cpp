@@ -1,5 +1,6 @@
 // `vepro disasm`: prints a .vbin object file as source that reassembles to the identical file.
 #include "command.h"
+#include "file_options.h"
 #include "output_file.h"
 #include "program_file.h"
 
@@ -19,7 +20,6 @@ struct DisasmOptions {
 };
 
 int run(const DisasmOptions& o) {
-  if (!output_spares_inputs("disasm", "-o", o.output, {&o.input})) return kExitUsage;
   std::optional<object::Program> program = load_program("disasm", o.input);
   if (!program) return kExitInputError;
   const std::string text = assembler::disassemble(*program);
@@ -39,8 +39,8 @@ int run(const DisasmOptions& o) {
 RegisterCommand reg{20, [](CLI::App& app, int& rc) {
   static DisasmOptions options;
   auto* sub = app.add_subcommand("disasm", "Disassemble an object file (.vbin) into source that reassembles identically");
-  sub->add_option("object", options.input, "object file")->required();
-  sub->add_option("-o,--output", options.output, "source file to write (default, or -: standard output)");
+  add_input(*sub, "object", options.input, "object file")->required();
+  add_output(*sub, "-o,--output", options.output, "source file to write (default, or -: standard output)");
   sub->callback(guarded("disasm", options.input, rc, [] { return run(options); }));
 }};
 

@@ -1,5 +1,6 @@
 // `vepro dy10 encode|decode|info`: CSV trajectories to ΔY10 images and containers, back, and their statistics.
 #include "command.h"
+#include "file_options.h"
 #include "number_option.h"
 #include "output_file.h"
 #include "dy10/container.h"
@@ -98,7 +99,6 @@ struct EncodeOptions {
 };
 
 void encode_file(const EncodeOptions& o) {
-  if (!is_stdout(o.output) && same_file(o.output, o.input)) throw UsageError(fmt::format("-o {} would overwrite the input", o.output));
   const std::optional<int> order = o.order;
   std::vector<dy::Axis> columns = read_csv(o.input);
   if (!o.axis.empty()) {
@@ -148,9 +148,6 @@ struct DecodeOptions {
 };
 
 void decode_file(const DecodeOptions& o) {
-  for (const std::string* in : {&o.input, &o.feed_profile})
-    if (!in->empty() && !is_stdout(o.output) && same_file(o.output, *in))
-      throw UsageError(fmt::format("-o {} would overwrite the input {}", o.output, *in));
   const std::vector<uint32_t> words = dy::read_word_file(o.input);
   const std::vector<dy::ContainerAxis> axes = read_axes(o.input, words);
   std::string csv;
@@ -276,8 +273,8 @@ RegisterCommand reg{40, [](CLI::App& app, int& rc) {
 
   static EncodeOptions enc;
   auto* e = dy10->add_subcommand("encode", "CSV (header row, one column per axis) to a ΔY10 image or container");
-  e->add_option("input", enc.input, "CSV file")->required();
-  e->add_option("-o,--output", enc.output, "output .dy10 file (- for standard output)")->required();
+  add_input(*e, "input", enc.input, "CSV file")->required();
+  add_output(*e, "-o,--output", enc.output, "output .dy10 file (- for standard output)")->required();
   NumberRange order = whole(0, dy::kMaxOrder);
   order.word = "auto";
   add_number(*e, "--order", enc.order, "difference order, or auto: the smallest image per axis (default auto)", order);
@@ -286,14 +283,14 @@ RegisterCommand reg{40, [](CLI::App& app, int& rc) {
 
   static DecodeOptions dec;
   auto* d = dy10->add_subcommand("decode", "ΔY10 image or container to CSV, optionally interpolated at a feedrate");
-  d->add_option("input", dec.input, "ΔY10 file")->required();
-  d->add_option("-o,--output", dec.output, "output CSV file (- for standard output)")->required();
+  add_input(*d, "input", dec.input, "ΔY10 file")->required();
+  add_output(*d, "-o,--output", dec.output, "output CSV file (- for standard output)")->required();
   auto* fc = add_number(*d, "--feed-const", dec.feed_const, "constant feedrate F, within --f-max either way, not 0",
                         whole(-int64_t{INT32_MAX}, INT32_MAX));
-  auto* fp = d->add_option("--feed", dec.feed_profile, "CSV with one column: the feedrate of each tick");
+  auto* fp = add_input(*d, "--feed", dec.feed_profile, "CSV with one column: the feedrate of each tick");
   fc->excludes(fp);
   add_number(*d, "--f-max", dec.f_max, "the feedrate that reproduces the samples", whole(1, INT32_MAX));
-  d->parse_complete_callback([] {
+  after_parse(*d, [] {
     if (!dec.feed_const) return;
     const std::string value = std::to_string(*dec.feed_const);
     if (*dec.feed_const == 0) refuse("dy10 decode", "--feed-const", value, "never reaches the end (must not be 0)");

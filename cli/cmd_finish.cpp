@@ -1,5 +1,6 @@
 // `vepro finish`: a user's XZ profile (CSV or SVG) swept along Y into a safe zig-zag finishing job folder (docs/cases.md).
 #include "command.h"
+#include "file_options.h"
 #include "input_file.h"
 #include "job_options.h"
 #include "number_option.h"
@@ -93,7 +94,7 @@ vepro::cli::RegisterCommand reg{63, [](CLI::App& app, int& rc) {
   a.plan.stock_top = std::numeric_limits<double>::quiet_NaN();
   a.plan.safe_z = std::numeric_limits<double>::quiet_NaN();
   auto* sub = app.add_subcommand("finish", "Finish a surface: an XZ profile swept along Y in zig-zag passes, to a safe job folder");
-  sub->add_option("profile", a.input, "the profile: CSV with header x,z in mm, or an SVG whose first open set (a stroked path, --strokes centerline) is it, y up = z")->required();
+  cli::add_input(*sub, "profile", a.input, "the profile: CSV with header x,z in mm, or an SVG whose first open set (a stroked path, --strokes centerline) is it, y up = z")->required();
   cli::add_job_folder_option(*sub, a.output);
   cli::add_number(*sub, "--tool-diameter", a.plan.tool_diameter, "tool diameter", cli::ranges::tool_diameter_mm())->required();
   cli::add_choice(*sub, "--tool", a.shape, "ball (the centre path is the profile offset by the radius) or flat", {"ball", "flat"});
@@ -106,7 +107,7 @@ vepro::cli::RegisterCommand reg{63, [](CLI::App& app, int& rc) {
   cli::add_svg_options(*sub, a.svg, "SVG profile: scale so its larger extent is this many mm (default: 1:1, as vepro import)",
                        "SVG profile: sampling step");
   // Passes are length / stepover, each a sweep of the whole profile: checked before any work.
-  sub->parse_complete_callback([] {
+  cli::after_parse(*sub, [] {
     if (a.plan.length / a.plan.stepover > kMaxPasses)
       cli::refuse("finish", "--stepover", cli::default_text_of(a.plan.stepover),
                   "makes " + std::to_string(std::llround(std::ceil(a.plan.length / a.plan.stepover))) + " passes over --length " +

@@ -1,5 +1,6 @@
 // `vepro gcode`: exports the setpoint stream CSV of `vepro run` as G-code (G0 rapid, G1 cutting moves, mm).
 #include "command.h"
+#include "file_options.h"
 #include "input_file.h"
 #include "number_option.h"
 #include "output_file.h"
@@ -24,7 +25,6 @@ int export_gcode(const GcodeArgs& args) {
   using namespace vepro::cli;
   std::ifstream in;
   if (!open_input(in, "gcode", args.stream)) return kExitInputError;
-  if (!output_spares_inputs("gcode", "-o", args.output, {&args.stream})) return kExitUsage;
   OutputFile out(args.output);
   if (!out.is_open()) {
     std::cerr << "vepro gcode: error: " << args.output << ": cannot write\n";
@@ -48,8 +48,8 @@ int export_gcode(const GcodeArgs& args) {
 vepro::cli::RegisterCommand reg{67, [](CLI::App& app, int& rc) {
   static GcodeArgs args;
   auto* sub = app.add_subcommand("gcode", "Export a setpoint stream CSV (of `vepro run`) as G-code: G0 rapid, G1 cutting moves, mm");
-  sub->add_option("stream", args.stream, "setpoint stream CSV (t,x,y,z,plc,rapid,event)")->required();
-  sub->add_option("-o,--output", args.output, "output G-code file (.ngc; - for standard output)")->required();
+  vepro::cli::add_input(*sub, "stream", args.stream, "setpoint stream CSV (t,x,y,z,plc,rapid,event)")->required();
+  vepro::cli::add_output(*sub, "-o,--output", args.output, "output G-code file (.ngc; - for standard output)")->required();
   namespace cli = vepro::cli;
   cli::add_number(*sub, "--cpm", args.options.counts_per_mm, "encoder counts per mm of the stream (the cases: 1000)", cli::ranges::counts_per_mm());
   cli::add_number(*sub, "--feed", args.options.feed_mm_per_min, "feed rate F of the G1 moves", cli::ranges::feed_mm_per_min());

@@ -1,5 +1,6 @@
 // `vepro import`: an SVG drawing's filled region to AMOBS base sets in counts (CSV set,x,y), see docs/cases.md.
 #include "command.h"
+#include "file_options.h"
 #include "input_file.h"
 #include "job_options.h"
 #include "number_option.h"
@@ -20,7 +21,6 @@ struct ImportArgs {
 
 int run_import(ImportArgs& args) {
   using namespace vepro::cli;
-  if (!output_spares_inputs("import", "-o", args.output, {&args.input})) return kExitUsage;
   std::ifstream in;
   if (!open_input(in, "import", args.input)) return kExitInputError;
   std::ostringstream text;
@@ -53,7 +53,7 @@ vepro::cli::RegisterCommand reg{60, [](CLI::App& app, int& rc) {
   namespace cli = vepro::cli;
   static ImportArgs args;
   auto* sub = app.add_subcommand("import", "SVG drawing's filled region to base sets in counts (CSV set,x,y)");
-  sub->add_option("drawing", args.input, "SVG file")->required();
+  cli::add_input(*sub, "drawing", args.input, "SVG file")->required();
   auto* size = cli::add_number(*sub, "--size", args.options.size_mm,
                                "scale so the region's larger extent is this many mm (default: 1:1 at the drawing's size)", cli::real(0.1, 2000, "mm"));
   cli::add_number(*sub, "--scale", args.options.scale, "the drawing's physical size times this", cli::real(0.001, 1000, ""))->excludes(size);
@@ -61,9 +61,9 @@ vepro::cli::RegisterCommand reg{60, [](CLI::App& app, int& rc) {
                   {"outline", "centerline", "ignore"});
   cli::add_number(*sub, "--cpm", args.options.counts_per_mm, "encoder counts per mm", cli::ranges::counts_per_mm())->required();
   cli::add_number(*sub, "--step", args.options.step_um, "arc-length sampling step", cli::real(0.01, 10000, "um"))->required();
-  sub->add_option("-o,--output", args.output, "output CSV (set,x,y; - for standard output)")->required();
+  cli::add_output(*sub, "-o,--output", args.output, "output CSV (set,x,y; - for standard output)")->required();
   // A step below one count would make consecutive samples coincide: --step and --cpm together, before any work.
-  sub->parse_complete_callback([] {
+  cli::after_parse(*sub, [] {
     if (args.options.step_um / 1000 * args.options.counts_per_mm < 1)
       cli::refuse("import", "--step", cli::default_text_of(args.options.step_um),
                   "is less than one count at --cpm " + cli::default_text_of(args.options.counts_per_mm) + " (at least " +

@@ -1,5 +1,6 @@
 // The clients of `vepro serve`: upload (and run), watch (setpoints to CSV), feed (override), status and stop.
 #include "command.h"
+#include "file_options.h"
 #include "number_option.h"
 
 #include "net/client.h"
@@ -323,7 +324,7 @@ RegisterCommand reg_upload{61, [](CLI::App& app, int& rc) {
   static UploadOptions options;
   auto* sub = app.add_subcommand("upload", "Upload a .vbin program to `vepro serve` and run it");
   add_connection(sub, options.server);
-  sub->add_option("program", options.program, "object file (.vbin)")->required();
+  add_input(*sub, "program", options.program, "object file (.vbin)")->required();
   sub->add_flag("--no-run", options.no_run, "upload only; start it later with another upload");
   sub->callback([&rc] { rc = upload(options); });
 }};
@@ -332,7 +333,7 @@ RegisterCommand reg_watch{62, [](CLI::App& app, int& rc) {
   static WatchOptions options;
   auto* sub = app.add_subcommand("watch", "Write the setpoints a `vepro serve` run streams as CSV, until the run ends");
   add_connection(sub, options.server);
-  sub->add_option("-o,--output", options.output, "CSV file (default: standard output)");
+  add_output(*sub, "-o,--output", options.output, "CSV file (default: standard output)");
   add_number(*sub, "--run", options.run, "run to watch (default: the one in progress, or else the next)", whole(1, UINT32_MAX));
   sub->add_option("--instance", options.instance, "the server instance the run belongs to (needed to resume)");
   add_number(*sub, "--from", options.from, "resume at this sequence number (with -o: the file must hold exactly that many)",

@@ -1,5 +1,6 @@
 // `vepro offset`: AMOBS curve offsets of base sets read from CSV, written as CSV, SVG and an e(j) report.
 #include "command.h"
+#include "file_options.h"
 #include "number_option.h"
 #include "output_file.h"
 
@@ -108,9 +109,6 @@ void write_curves(std::ostream& out, double radius, const std::vector<amobs::Pol
 }
 
 int run(const OffsetOptions& o) {
-  if (!output_spares_inputs("offset", "-o", o.output, {&o.input}) ||
-      !output_spares_inputs("offset", "--plot", o.plot, {&o.input, &o.output}))
-    return kExitUsage;
   try {
     const std::vector<amobs::Polyline> base = read_base_sets(o);
     const amobs::Options options{.tolerance = o.tolerance, .grid = o.grid};
@@ -165,10 +163,10 @@ int run(const OffsetOptions& o) {
 RegisterCommand reg{60, [](CLI::App& app, int& rc) {
   static OffsetOptions o;
   auto* sub = app.add_subcommand("offset", "AMOBS curve offsets of base sets (CSV set,x,y in counts)");
-  sub->add_option("base", o.input, "input CSV with header set,x,y")->required();
+  add_input(*sub, "base", o.input, "input CSV with header set,x,y")->required();
   add_number_list(*sub, "--radius,-r", o.radii, "offset distance(s); > 0 outside, < 0 inside", real(-1e7, 1e7, "counts"))->required();
-  sub->add_option("-o,--output", o.output, "output CSV radius,curve,x,y (default, or -: standard output; the report then goes to standard error)");
-  sub->add_option("--plot", o.plot, "write an SVG plot of the base sets and all offsets");
+  add_output(*sub, "-o,--output", o.output, "output CSV radius,curve,x,y (default, or -: standard output; the report then goes to standard error)");
+  add_output(*sub, "--plot", o.plot, "write an SVG plot of the base sets and all offsets");
   sub->add_flag("--report", o.report, "print e(j) (3-25) min/max/mean/std and the run time per radius");
   sub->add_flag("--closed", o.closed, "treat every set as closed (default: closed when its last point repeats the first)");
   add_number(*sub, "--tolerance", o.tolerance, "\u03b5 (arc chords, interference margin)", real(0.001, 1e6, "counts"));

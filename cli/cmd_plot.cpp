@@ -1,6 +1,7 @@
 // `vepro plot`: top, front, side and isometric views of a setpoint stream with axes, legend and title (PNG, SVG,
 // PDF through cairo), optionally one pass or one level; `--table` prints the Table 5-10 style size summary.
 #include "command.h"
+#include "file_options.h"
 #include "input_file.h"
 #include "number_option.h"
 
@@ -8,6 +9,7 @@
 #include "cases/progress.h"
 #include "cases/summary_table.h"
 
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -47,7 +49,32 @@ Box stock_box(const std::vector<double>& corners) {
   return box;
 }
 
-// One file when -o names one (its extension picks the format), else <prefix>-<view>.svg (.png, .pdf) per view.
+// The files -o names: one file when it ends in .png, .svg or .pdf (the extension picks the format), else
+// <prefix>-<view>.svg (.png, .pdf) per view.
+std::vector<std::string> output_files(const PlotArgs& args) {
+  if (is_image_file(args.output)) return {args.output};
+  std::vector<View> views{View::kTop, View::kIsometric, View::kFront};
+  if (!args.view.empty()) views = {*parse_view(args.view)};
+  std::vector<std::string> files;
+  for (View view : views) {
+    files.push_back(args.output + "-" + view_name(view) + ".svg");
+    if (args.png) files.push_back(args.output + "-" + view_name(view) + ".png");
+    if (args.pdf) files.push_back(args.output + "-" + view_name(view) + ".pdf");
+  }
+  return files;
+}
+
+// -o is a file or a prefix; what could be meant as another kind of file is refused rather than taken as a prefix.
+std::string output_problem(const std::string& output) {
+  namespace fs = std::filesystem;
+  if (output == "-") return "plots are files: give FILE.png, .svg, .pdf or a prefix";
+  if (output.ends_with('/') || fs::is_directory(output)) return "names a folder: give FILE.png, .svg, .pdf or a prefix (folder/name)";
+  const std::string ext = fs::path(output).extension().string();
+  if (!ext.empty() && !is_image_file(output))
+    return "ends in " + ext + ", an image type vepro does not write: give FILE.png, .svg or .pdf (lower case), or a prefix without an extension";
+  return {};
+}
+
 int plot_stream(PlotArgs& args) {
   using namespace vepro::cli;
   std::vector<StreamPoint> stream;
@@ -81,9 +108,10 @@ int plot_stream(PlotArgs& args) {
 vepro::cli::RegisterCommand reg{66, [](CLI::App& app, int& rc) {
   static PlotArgs args;
   auto* sub = app.add_subcommand("plot", "Plot a setpoint stream (views with axes in mm, legend, title) or print a size table");
-  sub->add_option("stream", args.stream, "setpoint stream CSV (t,x,y,z,...,plc,rapid)");
-  sub->add_option("-o,--output", args.output,
-                  "FILE.png|.svg|.pdf: one view into that file; otherwise a prefix: <prefix>-top|iso|front.svg");
+  vepro::cli::add_input(*sub, "stream", args.stream, "setpoint stream CSV (t,x,y,z,...,plc,rapid)");
+  vepro::cli::add_output(*sub, "-o,--output", args.output,
+                  "FILE.png|.svg|.pdf: one view into that file; otherwise a prefix without an extension: <prefix>-top|iso|front.svg",
+                  [](const std::string&) { return output_files(args); });
   namespace cli = vepro::cli;
   cli::add_choice(*sub, "--view", args.view, "only this view: top, front, side (Y-Z from +X) or iso", {"top", "front", "side", "iso"});
   cli::add_number(*sub, "--pass", args.options.pass, "only pass N (1-based; a pass is a run of feed moves between rapids, docs/formats.md)",
@@ -97,9 +125,13 @@ vepro::cli::RegisterCommand reg{66, [](CLI::App& app, int& rc) {
   sub->add_flag("--pdf", args.pdf, "with a prefix: also write PDF files");
   cli::add_number(*sub, "--width", args.options.width, "image width, pixels (PNG) or points (SVG, PDF)", cli::whole(320, 8192));
   cli::add_number(*sub, "--height", args.options.height, "image height, pixels (PNG) or points (SVG, PDF)", cli::whole(240, 8192));
-  sub->add_option("--table", args.table,
+  cli::add_input(*sub, "--table", args.table,
                   "print the size table of a CSV (case,base_commands,base_bytes,compressed_bytes,stream_commands,"
                   "stream_bytes[,image_bytes][,zstd_bytes]) instead of plotting");
+  cli::after_parse(*sub, [] {
+    if (!args.output.empty() && args.table.empty())
+      if (const std::string why = output_problem(args.output); !why.empty()) cli::refuse("plot", "-o", args.output, why);
+  });
   sub->callback([sub, &rc] {
     if (!args.table.empty()) {
       rc = print_table(args);

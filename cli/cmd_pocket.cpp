@@ -1,5 +1,6 @@
 // `vepro pocket`: a user's SVG drawing to a safe, machine-ready pocketing job folder in one command (docs/cases.md).
 #include "command.h"
+#include "file_options.h"
 #include "input_file.h"
 #include "job_options.h"
 #include "number_option.h"
@@ -75,7 +76,7 @@ vepro::cli::RegisterCommand reg{62, [](CLI::App& app, int& rc) {
   static PocketArgs a;
   a.plan.safe_z = std::numeric_limits<double>::quiet_NaN();
   auto* sub = app.add_subcommand("pocket", "Pocket a drawing's filled regions: an SVG to a safe job folder (stream, G-code, plots)");
-  sub->add_option("drawing", a.input, "SVG drawing; its filled regions are pocketed")->required();
+  cli::add_input(*sub, "drawing", a.input, "SVG drawing; its filled regions are pocketed")->required();
   cli::add_job_folder_option(*sub, a.output);
   cli::add_number(*sub, "--tool-diameter", a.plan.tool_diameter, "end mill diameter", cli::ranges::tool_diameter_mm())->required();
   cli::add_number(*sub, "--depth", a.plan.depth, "pocket depth below the stock top", cli::real(0.001, 1000, "mm"))->required();
@@ -95,7 +96,7 @@ vepro::cli::RegisterCommand reg{62, [](CLI::App& app, int& rc) {
   cli::add_svg_options(*sub, a.svg, "scale the drawing so its larger extent is this many mm (default: 1:1, as vepro import)",
                        "sampling step along the drawing");
   // Levels are depth / step-down: a level per micrometre of a metre-deep pocket is no job (checked before any work).
-  sub->parse_complete_callback([] {
+  cli::after_parse(*sub, [] {
     if (a.plan.step_down > 0 && a.plan.depth / a.plan.step_down > kMaxLevels)
       cli::refuse("pocket", "--step-down", cli::default_text_of(a.plan.step_down),
                   "makes " + std::to_string(std::llround(std::ceil(a.plan.depth / a.plan.step_down))) + " levels of --depth " +

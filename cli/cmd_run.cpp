@@ -1,5 +1,6 @@
 // `vepro run`: runs a .vbin on the VM and writes its setpoint stream (csv, hal or bin), with a summary.
 #include "command.h"
+#include "file_options.h"
 #include "output_file.h"
 #include "number_option.h"
 #include "program_file.h"
@@ -89,12 +90,6 @@ int run(const RunOptions& o) {
     std::cerr << "vepro run: error: " << file << ": " << what << '\n';
     return kExitInputError;
   };
-  if (!output_spares_inputs("run", "-o", o.output, {&o.input}) || !output_spares_inputs("run", "--trace", o.trace, {&o.input, &o.output}))
-    return kExitUsage;
-  if (is_stdout(o.output) && is_stdout(o.trace)) {
-    std::cerr << "vepro run: error: -o - and --trace - would both write to standard output\n";
-    return kExitUsage;
-  }
   std::optional<object::Program> program = load_program("run", o.input);
   if (!program) return kExitInputError;
 
@@ -169,8 +164,8 @@ int run(const RunOptions& o) {
 RegisterCommand reg{40, [](CLI::App& app, int& rc) {
   static RunOptions options;
   auto* sub = app.add_subcommand("run", "Run a VEPRO object file (.vbin) on the VM and write its setpoint stream");
-  sub->add_option("program", options.input, "object file")->required();
-  sub->add_option("-o,--output", options.output, "setpoint stream file (- for standard output)")->required();
+  add_input(*sub, "program", options.input, "object file")->required();
+  add_output(*sub, "-o,--output", options.output, "setpoint stream file (- for standard output)")->required();
   add_choice(*sub, "--format", options.format, "csv, hal (LinuxCNC halstreamer) or bin (docs/vm.md)", {"csv", "hal", "bin"});
   add_number(*sub, "--kernels", options.kernels, "kernels of the machine, the master included", whole(1, 16));
   add_number(*sub, "--max-steps", options.max_steps, "instruction limit per kernel (0: none)", ranges::max_steps());
@@ -183,7 +178,7 @@ RegisterCommand reg{40, [](CLI::App& app, int& rc) {
              real(-1000, 1000, "\u2030"));
   sub->add_option("--safe-z", options.safe_z, "register (number or DEF name) holding the absolute Z of rapid moves; overrides the program's SFZ declaration");
   sub->add_flag("--serial", options.serial, "run every kernel interleaved on one thread");
-  sub->add_option("--trace", options.trace, "write one line per executed instruction with what it changed (single-threaded; - for standard output)");
+  add_output(*sub, "--trace", options.trace, "write one line per executed instruction with what it changed (single-threaded; - for standard output)");
   sub->callback(guarded("run", options.input, rc, [] { return run(options); }));
 }};
 

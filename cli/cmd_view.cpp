@@ -1,6 +1,9 @@
 // `vepro view`: a setpoint stream (and its base curves) as one self-contained HTML page with a 3D viewer.
 #include "command.h"
+#include "file_options.h"
+#include "file_options.h"
 #include "input_file.h"
+#include "output_file.h"
 #include "number_option.h"
 
 #include "cases/viewer.h"
@@ -42,20 +45,19 @@ int write_page(ViewArgs& args) {
       return kExitInputError;
     }
   }
-  std::ofstream out(args.output, std::ios::binary);
-  if (!out) {
-    std::cerr << "vepro view: error: " << args.output << ": cannot write\n";
+  OutputFile out(args.output);
+  if (!out.is_open()) {
+    std::cerr << "vepro view: error: " << out.name() << ": cannot write\n";
     return kExitInputError;
   }
   try {
-    write_viewer(out, stream, args.options);
+    write_viewer(out.stream(), stream, args.options);
   } catch (const std::invalid_argument& e) {
     std::cerr << "vepro view: error: " << args.stream << ": " << e.what() << '\n';
     return kExitInputError;
   }
-  out.close();
-  if (!out) {
-    std::cerr << "vepro view: error: " << args.output << ": cannot write\n";
+  if (!out.finish()) {
+    std::cerr << "vepro view: error: " << out.name() << ": cannot write\n";
     return kExitInputError;
   }
   return kExitOk;
@@ -64,9 +66,9 @@ int write_page(ViewArgs& args) {
 vepro::cli::RegisterCommand reg{68, [](CLI::App& app, int& rc) {
   static ViewArgs args;
   auto* sub = app.add_subcommand("view", "Write a 3D viewer of a setpoint stream: one self-contained HTML page (three.js inside)");
-  sub->add_option("stream", args.stream, "setpoint stream CSV (t,x,y,z,plc,rapid,event)")->required();
-  sub->add_option("-o,--output", args.output, "output page (.html)")->required();
-  sub->add_option("--base", args.base, "base curves to show: base.csv (set,x,y or set,x,z counts) of the job");
+  vepro::cli::add_input(*sub, "stream", args.stream, "setpoint stream CSV (t,x,y,z,plc,rapid,event)")->required();
+  vepro::cli::add_output(*sub, "-o,--output", args.output, "output page (.html; - for standard output)")->required();
+  vepro::cli::add_input(*sub, "--base", args.base, "base curves to show: base.csv (set,x,y or set,x,z counts) of the job");
   namespace cli = vepro::cli;
   cli::add_number(*sub, "--base-z", args.base_z, "Z of XY base curves (default: the deepest feed move)", cli::ranges::height_mm());
   sub->add_option("--title", args.options.title, "title of the page, e.g. the case");

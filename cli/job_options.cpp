@@ -2,6 +2,7 @@
 #include "job_options.h"
 
 #include "command.h"
+#include "file_options.h"
 #include "number_option.h"
 
 #include <filesystem>
@@ -14,9 +15,9 @@ cases::Strokes strokes_of(const std::string& name) {
 }
 
 void add_job_folder_option(CLI::App& sub, std::string& output) {
-  sub.add_option("-o,--output", output, "job folder (created): job.vasm, layout.vasm, job.vbin, stream.csv, job.ngc, plots, summary.txt")
+  add_output_folder(sub, "-o,--output", output, "job folder (created): job.vasm, layout.vasm, job.vbin, stream.csv, job.ngc, plots, summary.txt")
       ->required()
-      ->check(CLI::Validator([](const std::string& s) { return s == "-" ? std::string("a job is a folder, not standard output") : std::string(); }, "FOLDER"));
+      ->type_name("FOLDER");
 }
 
 void add_machine_options(CLI::App& sub, jobs::JobSettings& job, const char* feed_help, const char* plunge_help,

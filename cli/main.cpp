@@ -1,5 +1,6 @@
 // The `vepro` command: one binary, one subcommand per tool (asm, disasm, run, debug, dy10, offset, ...).
 #include "command.h"
+#include "file_options.h"
 #include "number_option.h"
 
 #include "amobs/keep_memory.h"
@@ -50,6 +51,7 @@ int main(int argc, char** argv) {
 
   if (argc == 2 && std::string(argv[1]) == "--list-numeric-options") {  // hidden: for the CLI property test
     list_numeric_options(app, std::cout);
+    list_file_options(std::cout);
     return kExitOk;
   }
   // CLI11 would take an unknown first word, or an unknown option before any, for a missing subcommand.

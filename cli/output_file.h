@@ -17,11 +17,12 @@ inline bool same_file(const std::string& a, const std::string& b) {
   namespace fs = std::filesystem;
   std::error_code ea, eb;
   if (fs::exists(a, ea) && fs::exists(b, eb)) return fs::equivalent(a, b, ea) && !ea;
-  const fs::path ca = fs::weakly_canonical(a, ea), cb = fs::weakly_canonical(b, eb);
+  const fs::path ca = fs::weakly_canonical(fs::absolute(a), ea), cb = fs::weakly_canonical(fs::absolute(b), eb);
   return !ea && !eb && ca == cb;
 }
 
 // Refuses (prints why, returns false) an output that would overwrite one of `inputs`. "-" and "" never do.
+// Options declared with file_options.h are checked while parsing; this is for names a command derives itself.
 inline bool output_spares_inputs(const char* command, const char* option, const std::string& output,
                                  std::initializer_list<const std::string*> inputs) {
   if (output.empty() || is_stdout(output)) return true;
