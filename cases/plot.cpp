@@ -113,6 +113,11 @@ Picture project(const std::vector<StreamPoint>& stream, View view, const PlotOpt
   if (options.level > parts.level_z.size())
     throw std::invalid_argument("--level " + std::to_string(options.level) + ": the stream has " +
                                 std::to_string(parts.level_z.size()) + " levels");
+  // Both together select the pass only when it lies on that level: anything else would be an empty picture.
+  if (options.pass && options.level && parts.passes[options.pass - 1].level != options.level)
+    throw std::invalid_argument("--pass " + std::to_string(options.pass) + " lies on level " +
+                                std::to_string(parts.passes[options.pass - 1].level) + ", not on --level " +
+                                std::to_string(options.level) + ": together they select nothing");
   const double mm = 1 / options.counts_per_mm;
   const std::vector<MoveKind> kinds = move_kinds(stream);
   std::vector<Point2> points(stream.size());

@@ -459,4 +459,21 @@ TEST_F(CliProperty, ViewWritesToStandardOutput) {
   EXPECT_NE(slurp(page).find("<!DOCTYPE html>"), std::string::npos);
 }
 
+// `plot --pass N --level M` with pass N on another level is an error, not an empty picture with exit 0.
+TEST_F(CliProperty, PlotPassAndLevelThatSelectNothingAreRefused) {
+  const fs::path dir = root_ / "pass-level";
+  fs::create_directories(dir);
+  const std::string job = (dir / "job").string();
+  ASSERT_EQ(std::system((kVepro + " pocket " + (root_ / "in" / "drawing.svg").string() + " -o " + job +
+                         " --tool-diameter 2 --depth 2 --step-down 1 >/dev/null 2>&1").c_str()), 0);
+  const std::string stream = job + "/stream.csv", picture = (dir / "p.svg").string();
+  const Outcome two = run_vepro({"plot", stream, "-o", picture, "--level", "2", "--pass", "1"}, dir / "stderr", std::chrono::seconds(30));
+  EXPECT_EQ(two.exit_code, 1) << two.err;
+  EXPECT_NE(two.err.find("--pass 1 lies on level 1, not on --level 2: together they select nothing"), std::string::npos) << two.err;
+  EXPECT_FALSE(fs::exists(picture));
+  const Outcome one = run_vepro({"plot", stream, "-o", picture, "--level", "1", "--pass", "1"}, dir / "stderr", std::chrono::seconds(30));
+  EXPECT_EQ(one.exit_code, 0) << one.err;
+  EXPECT_TRUE(fs::exists(picture));
+}
+
 }  // namespace
