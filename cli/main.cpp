@@ -55,6 +55,10 @@ int main(int argc, char** argv) {
     return kExitOk;
   }
   // CLI11 would take an unknown first word, or an unknown option before any, for a missing subcommand.
+  if (argc == 1) {
+    std::cerr << "vepro: error: no subcommand given (vepro --help lists them)\n";
+    return kExitUsage;
+  }
   if (argc > 1) {
     const std::string word = argv[1];
     if (word[0] != '-') {
