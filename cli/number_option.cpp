@@ -110,12 +110,14 @@ Quantity parse_number(const std::string& command, const std::string& option, con
       const auto [ptr, ec] = std::from_chars(begin, end, v);
       in = ec == std::errc{} && ptr == end && v >= r.whole_min;
       q.value = static_cast<double>(v);
+      q.negative = v < 0, q.magnitude = std::uint64_t{0} - static_cast<std::uint64_t>(v);
     } else {
       std::uint64_t v = 0;
       const auto [ptr, ec] = std::from_chars(begin, end, v);
       in = ec == std::errc{} && ptr == end && v <= r.whole_max &&
            (r.whole_min <= 0 || v >= static_cast<std::uint64_t>(r.whole_min));
       q.value = static_cast<double>(v);
+      q.magnitude = v;
     }
     if (!in) refuse(command, option, text, must);
     return q;

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -42,6 +43,13 @@ struct Quantity {
   double value = 0;
   bool suffixed = false;
   bool word = false;  // the range's word was given instead of a number
+  // A whole number exactly (a double holds only 53 bits): its magnitude and sign.
+  std::uint64_t magnitude = 0;
+  bool negative = false;
+  template <class T>
+  T whole_as() const {  // in C++20 the conversion of the wrapped difference is the two's complement value
+    return negative ? static_cast<T>(static_cast<std::int64_t>(std::uint64_t{0} - magnitude)) : static_cast<T>(magnitude);
+  }
 };
 
 // One option of the registry `vepro --list-numeric-options` prints (the CLI property test reads it).
@@ -79,17 +87,25 @@ std::string default_text_of(double value);
 template <class T>
 CLI::Option* add_number(CLI::App& sub, const std::string& names, T& value, const std::string& help, const NumberRange& range) {
   if constexpr (std::is_arithmetic_v<T>) {
+    if (std::is_integral_v<T> && !range.whole) throw std::logic_error(names + ": an integer option needs a whole-number range");
     // A default outside the range (NaN, or 0 for "not given") means something the help says in words.
     const auto shown = static_cast<double>(value);
     const bool meaningful = shown >= range.min && shown <= range.max;
-    return add_number_text(sub, names, [&value](const Quantity& q) { value = static_cast<T>(q.value); }, help, range,
-                           meaningful ? default_text_of(shown) : std::string());
+    return add_number_text(
+        sub, names,
+        [&value](const Quantity& q) {
+          if constexpr (std::is_integral_v<T>) value = q.whole_as<T>();
+          else value = static_cast<T>(q.value);
+        },
+        help, range, meaningful ? default_text_of(shown) : std::string());
   } else {
     using V = typename T::value_type;
+    if (std::is_integral_v<V> && !range.whole) throw std::logic_error(names + ": an integer option needs a whole-number range");
     return add_number_text(
         sub, names,
         [&value, word = !range.word.empty()](const Quantity& q) {
           if (word && q.word) value.reset();
+          else if constexpr (std::is_integral_v<V>) value = q.whole_as<V>();
           else value = static_cast<V>(q.value);
         },
         help, range, value ? default_text_of(static_cast<double>(*value)) : std::string());
