@@ -476,4 +476,27 @@ TEST_F(CliProperty, PlotPassAndLevelThatSelectNothingAreRefused) {
   EXPECT_TRUE(fs::exists(picture));
 }
 
+// The syntax of a number: decimal with an optional sign, point and exponent; nothing else.
+TEST_F(CliProperty, NumbersAreDecimalsAndNothingElse) {
+  const std::string stream = (root_ / "in" / "stream.csv").string();
+  const fs::path err = root_ / "syntax.err";
+  for (const std::string good : {"2", "+2", "2.", ".5", "2.50", "5e-1", "1E1", "+2e0"}) {
+    const Outcome o = run_vepro({"check", stream, "--clearance=" + good}, err, std::chrono::seconds(30));
+    EXPECT_NE(o.exit_code, 2) << good << ": " << o.err;
+  }
+  for (const std::string bad : {"0x10", "1e", "e1", "1 ", " 1", "+", "-", ".", "1.5.2", "1,5", "2mm", "1e+", "nan(1)", "infinity", "\xef\xbc\x91"}) {
+    const Outcome o = run_vepro({"check", stream, "--clearance=" + bad}, err, std::chrono::seconds(30));
+    EXPECT_EQ(o.exit_code, 2) << "'" << bad << "': " << o.err;
+    EXPECT_NE(o.err.find("vepro check: error: --clearance " + bad + ": not a number; must be in 0.01..1000 mm"), std::string::npos) << o.err;
+  }
+  // Whole numbers are digits only: 1e1 and 2.0 are no tool number.
+  for (const std::string bad : {"1e1", "2.0", "0x3"}) {
+    const Outcome o = run_vepro({"pocket", (root_ / "in" / "drawing.svg").string(), "-o", (root_ / "syntax-job").string(), "--tool-diameter", "2",
+                                 "--depth", "1", "--tool=" + bad}, err, std::chrono::seconds(30));
+    EXPECT_EQ(o.exit_code, 2) << bad << ": " << o.err;
+    EXPECT_NE(o.err.find("--tool " + bad + ": not a whole number; must be in 0..63"), std::string::npos) << o.err;
+  }
+  EXPECT_FALSE(fs::exists(root_ / "syntax-job"));
+}
+
 }  // namespace
