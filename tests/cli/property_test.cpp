@@ -250,6 +250,26 @@ std::vector<std::string> full_argv(const std::string& command, const Line& line,
   return argv;
 }
 
+// The command line of `line` with `option` set to `value`: as --option=value, so that "-1" is a value and not an
+// option; a positional value starting with '-' comes after "--", as a shell user writes it.
+std::vector<std::string> edge_argv(const NumberOption& option, const Line& line, const std::string& value, const fs::path& out) {
+  std::vector<std::string> argv = command_words(option.command), named, positional;
+  Line args;
+  for (const Arg& a : line)
+    if (a.name != option.option) args.push_back(a);
+  if (option.option[0] == '-') args.push_back({option.option + "=" + value, ""});
+  else args = with(line, option.option, value);
+  for (const Arg& a : args) {
+    const std::vector<std::string> words = render(Line{a}, out);
+    auto& to = a.name[0] == '-' ? named : positional;
+    to.insert(to.end(), words.begin(), words.end());
+  }
+  argv.insert(argv.end(), named.begin(), named.end());
+  if (!value.empty() && value[0] == '-' && option.option[0] != '-') argv.push_back("--");
+  argv.insert(argv.end(), positional.begin(), positional.end());
+  return argv;
+}
+
 std::string shown(const std::vector<std::string>& argv) {
   std::string s = "vepro";
   for (const std::string& a : argv) s += " '" + a + "'";
@@ -307,29 +327,7 @@ TEST_F(CliProperty, EveryNumericOptionAtTheEdges) {
     std::vector<std::string> failures;
     const auto line = lines.find(c.option.command);
     if (line == lines.end()) return failures;  // reported by the coverage test
-    // --name=value, so that "-1" is a value, not an option; a positional takes the text as it is.
-    Line args = line->second;
-    if (c.option.option[0] == '-') {
-      args.erase(std::remove_if(args.begin(), args.end(), [&](const Arg& a) { return a.name == c.option.option; }), args.end());
-      args.push_back({c.option.option + "=" + c.value, ""});
-    } else {
-      args = with(args, c.option.option, c.value);
-    }
-    std::vector<std::string> argv = command_words(c.option.command);
-    // A positional value starting with '-' follows "--", as a shell user would write it.
-    std::vector<std::string> rest = render(args, out);
-    if (c.option.option[0] != '-' && !c.value.empty() && c.value[0] == '-') {
-      std::vector<std::string> named, positional;
-      // Keep positionals in order after "--"; options (all given with their values) before.
-      for (const Arg& a : args) {
-        std::vector<std::string> one = render(Line{a}, out);
-        (a.name[0] == '-' ? named : positional).insert((a.name[0] == '-' ? named : positional).end(), one.begin(), one.end());
-      }
-      rest = named;
-      rest.push_back("--");
-      rest.insert(rest.end(), positional.begin(), positional.end());
-    }
-    argv.insert(argv.end(), rest.begin(), rest.end());
+    const std::vector<std::string> argv = edge_argv(c.option, line->second, c.value, out);
     const bool inside = in_range(c.option, c.value);
     const auto limit = inside && serves(c.option.command) ? kServerGrace : std::chrono::duration_cast<std::chrono::seconds>(kHang);
     const Outcome o = run_vepro(argv, out / "stderr", std::chrono::duration_cast<std::chrono::milliseconds>(limit));
