@@ -1,7 +1,9 @@
 // `vepro check`: a setpoint stream against the safe-motion rules (and, with the base sets, against gouges).
 #include "command.h"
+#include "file_options.h"
 #include "input_file.h"
 #include "job_options.h"
+#include "number_option.h"
 
 #include "cases/stream_csv.h"
 #include "jobs/check.h"
@@ -38,7 +40,8 @@ void take_job_values(CheckArgs& a, const cli::JobInput& input) {
     a.options.tool_diameter = job.tools.front().diameter;
     for (const jobs::JobTool& t : job.tools) a.options.tool_diameter = std::min(a.options.tool_diameter, t.diameter);
   }
-  if (a.tools_option->count() == 0 && job.tools.size() > 1)  // a sequence: each row against the tool in the spindle
+  // A sequence: each row against the tool in the spindle, unless a diameter or tools are typed.
+  if (a.tools_option->count() == 0 && a.tool_diameter->count() == 0 && job.tools.size() > 1)
     for (const jobs::JobTool& t : job.tools) a.options.tool_diameters.emplace_back(t.number, t.diameter);
   if (a.base_option->count() == 0) a.base = (input.folder / "base.csv").string();
 }
@@ -127,18 +130,19 @@ vepro::cli::RegisterCommand reg{66, [](CLI::App& app, int& rc) {
   static CheckArgs a;
   a.options.safe_z = std::numeric_limits<double>::quiet_NaN();
   auto* sub = app.add_subcommand("check", "Check a setpoint stream for safe motion (rapids, start/end height, gouges); exit 1 on a violation");
-  sub->add_option("stream", a.input,
-                  "stream CSV as vepro run writes it, or a job folder (its stream.csv); a job.json there gives the defaults "
-                  "of the options below (and a pocket job's base.csv and tool diameter)")
+  cli::add_input(*sub, "stream", a.input,
+                 "stream CSV as vepro run writes it, or a job folder (its stream.csv); a job.json there gives the defaults "
+                 "of the options below (and a pocket job's base.csv and tool diameters)")
       ->required();
-  a.stock_top = sub->add_option("--stock-top", a.options.stock_top, "Z of the stock top, mm")->capture_default_str();
-  a.clearance = sub->add_option("--clearance", a.options.clearance, "clearance plane above the stock top, mm")->capture_default_str();
-  a.safe_z = sub->add_option("--safe-z", a.options.safe_z, "absolute Z the stream must start and end at or above, mm (default: the clearance plane)");
-  a.base_option = sub->add_option("--base", a.base, "base.csv of a pocketing job: no cut below the stock top outside it or nearer than the tool radius - 10 um to a wall");
-  a.tool_diameter = sub->add_option("--tool-diameter", a.options.tool_diameter, "tool diameter, mm (with --base)");
+  a.stock_top = cli::add_number(*sub, "--stock-top", a.options.stock_top, "Z of the stock top", cli::ranges::z_mm());
+  a.clearance = cli::add_number(*sub, "--clearance", a.options.clearance, "clearance plane above the stock top", cli::ranges::clearance_mm());
+  a.safe_z = cli::add_number(*sub, "--safe-z", a.options.safe_z, "absolute Z the stream must start and end at or above (default: the clearance plane)",
+                             cli::ranges::height_mm());
+  a.base_option = cli::add_input(*sub, "--base", a.base, "base.csv of a pocketing job: no cut below the stock top outside it or nearer than the tool radius - 10 um to a wall");
+  a.tool_diameter = cli::add_number(*sub, "--tool-diameter", a.options.tool_diameter, "tool diameter (with --base)", cli::ranges::tool_diameter_mm());
   a.tools_option = sub->add_option("--tools", a.tools,
                                    "NUMBER:DIAMETER,... of a tool sequence (1:6,2:4): each row is checked against the tool in the spindle (the plc column's tool)");
-  a.cpm = sub->add_option("--cpm", a.options.counts_per_mm, "counts per mm")->capture_default_str();
+  a.cpm = cli::add_number(*sub, "--cpm", a.options.counts_per_mm, "counts per mm of the stream", cli::ranges::counts_per_mm());
   sub->callback([&rc] { rc = run_check(a); });
 }};
 

@@ -1,7 +1,9 @@
 // `vepro gcode`: exports the setpoint stream CSV of `vepro run` or a job folder as G-code (G0 rapid, G1/G2/G3 cutting moves, mm).
 #include "command.h"
+#include "file_options.h"
 #include "input_file.h"
 #include "job_options.h"
+#include "number_option.h"
 #include "output_file.h"
 
 #include "cases/gcode.h"
@@ -67,23 +69,20 @@ int export_gcode(GcodeArgs& args) {
 vepro::cli::RegisterCommand reg{67, [](CLI::App& app, int& rc) {
   static GcodeArgs args;
   auto* sub = app.add_subcommand("gcode", "Export a setpoint stream CSV (of `vepro run`) or a job folder as G-code: G0 rapid, G1/G2/G3 cutting moves, mm");
-  sub->add_option("stream", args.stream,
-                  "setpoint stream CSV (t,x,y,z,plc,rapid,event), or a job folder (its stream.csv); a job.json there gives "
-                  "the defaults of the options below")
+  vepro::cli::add_input(*sub, "stream", args.stream,
+                        "setpoint stream CSV (t,x,y,z,plc,rapid,event), or a job folder (its stream.csv); a job.json there gives "
+                        "the defaults of the options below")
       ->required();
-  sub->add_option("-o,--output", args.output, "output G-code file (.ngc; - for standard output)")->required();
-  args.cpm = sub->add_option("--cpm", args.options.counts_per_mm, "encoder counts per mm of the stream (the cases: 1000)")
-      ->check(CLI::Range(1.0, 1e9));
-  args.feed = sub->add_option("--feed", args.options.feed_mm_per_min, "feed rate F of the cutting moves, mm/min (default 1000)")
-      ->check(CLI::PositiveNumber);
-  args.plunge_feed = sub->add_option("--plunge-feed", args.options.plunge_feed_mm_per_min, "feed of descents and Z-only moves, mm/min (default: --feed)")
-      ->check(CLI::PositiveNumber);
-  args.clearance = sub->add_option("--clearance-z", args.clearance_z,
-                  "absolute Z of the clearance plane, mm: G0 only for rapid moves wholly at or above it, G1 below");
-  args.tolerance = sub->add_option("--gcode-tolerance", args.options.tolerance_mm,
-                                   "how far a setpoint may lie from the G1/G2/G3 path, mm; 0: one G1 per setpoint")
-      ->check(CLI::Range(0.0, 1.0))
-      ->capture_default_str();
+  vepro::cli::add_output(*sub, "-o,--output", args.output, "output G-code file (.ngc; - for standard output)")->required();
+  namespace cli = vepro::cli;
+  args.cpm = cli::add_number(*sub, "--cpm", args.options.counts_per_mm, "encoder counts per mm of the stream (the cases: 1000)", cli::ranges::counts_per_mm());
+  args.feed = cli::add_number(*sub, "--feed", args.options.feed_mm_per_min, "feed rate F of the cutting moves", cli::ranges::feed_mm_per_min());
+  args.plunge_feed = cli::add_number(*sub, "--plunge-feed", args.options.plunge_feed_mm_per_min, "feed of descents and Z-only moves (default: --feed)",
+                                     cli::ranges::feed_mm_per_min());
+  args.clearance = cli::add_number(*sub, "--clearance-z", args.clearance_z,
+                                   "absolute Z of the clearance plane: G0 only for rapid moves wholly at or above it, G1 below", cli::ranges::height_mm());
+  args.tolerance = cli::add_number(*sub, "--gcode-tolerance", args.options.tolerance_mm,
+                                   "how far a setpoint may lie from the G1/G2/G3 path; 0: one G1 per setpoint", cli::ranges::gcode_tolerance_mm());
   sub->callback([&rc] {
     try {
       rc = export_gcode(args);

@@ -1,22 +1,25 @@
 // `vepro plot`: top, front, side and isometric views of a setpoint stream with axes, legend and title (PNG, SVG,
 // PDF through cairo), optionally one pass or one level; `--table` prints the Table 5-10 style size summary.
 #include "command.h"
+#include "file_options.h"
 #include "input_file.h"
+#include "number_option.h"
 
 #include "cases/plot.h"
 #include "cases/progress.h"
 #include "cases/summary_table.h"
 
+#include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <sstream>
 
 namespace {
 
 using namespace vepro::cases;
 
 struct PlotArgs {
-  std::string stream, output, table, view, stock;
+  std::string stream, output, table, view;
+  std::vector<double> stock;  // X0,Y0,Z0,X1,Y1,Z1 mm, or empty
   bool png = false, pdf = false;
   PlotOptions options;
 };
@@ -39,26 +42,45 @@ bool is_image_file(const std::string& name) {
   return false;
 }
 
-std::optional<Box> parse_stock(const std::string& text) {
+Box stock_box(const std::vector<double>& corners) {
   Box box;
-  std::istringstream in(text);
-  char comma = ',';
-  for (int k = 0; k < 6; ++k) {
-    double& v = k < 3 ? box.min[k] : box.max[k - 3];
-    if (!(in >> v) || (k < 5 && !(in >> comma)) || comma != ',') return std::nullopt;
-  }
-  if (in >> comma) return std::nullopt;
+  for (int k = 0; k < 3; ++k) box.min[k] = corners[k], box.max[k] = corners[k + 3];
   return box;
 }
 
-// One file when -o names one (its extension picks the format), else <prefix>-<view>.svg (.png, .pdf) per view.
+// The files -o names: one file when it ends in .png, .svg or .pdf (the extension picks the format), else
+// <prefix>-<view>.svg (.png, .pdf) per view.
+std::vector<std::string> output_files(const PlotArgs& args) {
+  if (is_image_file(args.output)) return {args.output};
+  std::vector<View> views{View::kTop, View::kIsometric, View::kFront};
+  if (!args.view.empty()) views = {*parse_view(args.view)};
+  std::vector<std::string> files;
+  for (View view : views) {
+    files.push_back(args.output + "-" + view_name(view) + ".svg");
+    if (args.png) files.push_back(args.output + "-" + view_name(view) + ".png");
+    if (args.pdf) files.push_back(args.output + "-" + view_name(view) + ".pdf");
+  }
+  return files;
+}
+
+// -o is a file or a prefix; what could be meant as another kind of file is refused rather than taken as a prefix.
+std::string output_problem(const std::string& output) {
+  namespace fs = std::filesystem;
+  if (output == "-") return "plots are files: give FILE.png, .svg, .pdf or a prefix";
+  if (output.ends_with('/') || fs::is_directory(output)) return "names a folder: give FILE.png, .svg, .pdf or a prefix (folder/name)";
+  const std::string ext = fs::path(output).extension().string();
+  if (!ext.empty() && !is_image_file(output))
+    return "ends in " + ext + ", an image type vepro does not write: give FILE.png, .svg or .pdf (lower case), or a prefix without an extension";
+  return {};
+}
+
 int plot_stream(PlotArgs& args) {
   using namespace vepro::cli;
   std::vector<StreamPoint> stream;
   if (!read_stream_file(stream, "plot", args.stream)) return kExitInputError;
   std::vector<View> views{View::kTop, View::kIsometric, View::kFront};
   if (!args.view.empty()) views = {*parse_view(args.view)};
-  if (!args.stock.empty()) args.options.stock = parse_stock(args.stock);
+  if (!args.stock.empty()) args.options.stock = stock_box(args.stock);
   std::vector<std::string> extensions{".svg"};
   if (args.png) extensions.push_back(".png");
   if (args.pdf) extensions.push_back(".pdf");
@@ -85,26 +107,30 @@ int plot_stream(PlotArgs& args) {
 vepro::cli::RegisterCommand reg{66, [](CLI::App& app, int& rc) {
   static PlotArgs args;
   auto* sub = app.add_subcommand("plot", "Plot a setpoint stream (views with axes in mm, legend, title) or print a size table");
-  sub->add_option("stream", args.stream, "setpoint stream CSV (t,x,y,z,...,plc,rapid)");
-  sub->add_option("-o,--output", args.output,
-                  "FILE.png|.svg|.pdf: one view into that file; otherwise a prefix: <prefix>-top|iso|front.svg");
-  sub->add_option("--view", args.view, "only this view: top, front, side (Y-Z from +X) or iso")
-      ->check(CLI::IsMember({"top", "front", "side", "iso"}));
-  sub->add_option("--pass", args.options.pass,
-                  "only pass N (1-based; a pass is a run of feed moves between rapids, docs/formats.md)")->check(CLI::PositiveNumber);
-  sub->add_option("--level", args.options.level, "only level N (1 = highest; the passes whose lowest Z is that level's)")
-      ->check(CLI::PositiveNumber);
+  vepro::cli::add_input(*sub, "stream", args.stream, "setpoint stream CSV (t,x,y,z,...,plc,rapid)");
+  vepro::cli::add_output(*sub, "-o,--output", args.output,
+                  "FILE.png|.svg|.pdf: one view into that file; otherwise a prefix without an extension: <prefix>-top|iso|front.svg",
+                  [](const std::string&) { return output_files(args); });
+  namespace cli = vepro::cli;
+  cli::add_choice(*sub, "--view", args.view, "only this view: top, front, side (Y-Z from +X) or iso", {"top", "front", "side", "iso"});
+  cli::add_number(*sub, "--pass", args.options.pass, "only pass N (1-based; a pass is a run of feed moves between rapids, docs/formats.md)",
+                  cli::whole(1, INT32_MAX));
+  cli::add_number(*sub, "--level", args.options.level, "only level N (1 = highest; the passes whose lowest Z is that level's)",
+                  cli::whole(1, INT32_MAX));
   sub->add_option("--title", args.options.title, "title before the view's name, e.g. the case");
-  sub->add_option("--stock", args.stock, "stock outline X0,Y0,Z0,X1,Y1,Z1 (mm, two opposite corners)")
-      ->check([](const std::string& s) { return parse_stock(s) ? std::string() : "expected six numbers X0,Y0,Z0,X1,Y1,Z1"; });
-  sub->add_option("--cpm", args.options.counts_per_mm, "encoder counts per mm of the stream (default 1000)")->check(CLI::PositiveNumber);
+  cli::add_number_list(*sub, "--stock", args.stock, "stock outline X0,Y0,Z0,X1,Y1,Z1 (two opposite corners)", cli::ranges::height_mm(), 6);
+  cli::add_number(*sub, "--cpm", args.options.counts_per_mm, "encoder counts per mm of the stream", cli::ranges::counts_per_mm());
   sub->add_flag("--png", args.png, "with a prefix: also write PNG images");
   sub->add_flag("--pdf", args.pdf, "with a prefix: also write PDF files");
-  sub->add_option("--width", args.options.width, "image width, pixels")->check(CLI::Range(320, 8192));
-  sub->add_option("--height", args.options.height, "image height, pixels")->check(CLI::Range(240, 8192));
-  sub->add_option("--table", args.table,
+  cli::add_number(*sub, "--width", args.options.width, "image width, pixels (PNG) or points (SVG, PDF)", cli::whole(320, 8192));
+  cli::add_number(*sub, "--height", args.options.height, "image height, pixels (PNG) or points (SVG, PDF)", cli::whole(240, 8192));
+  cli::add_input(*sub, "--table", args.table,
                   "print the size table of a CSV (case,base_commands,base_bytes,compressed_bytes,stream_commands,"
                   "stream_bytes[,image_bytes][,zstd_bytes]) instead of plotting");
+  cli::after_parse(*sub, [] {
+    if (!args.output.empty() && args.table.empty())
+      if (const std::string why = output_problem(args.output); !why.empty()) cli::refuse("plot", "-o", args.output, why);
+  });
   sub->callback([sub, &rc] {
     if (!args.table.empty()) {
       rc = print_table(args);

@@ -1,7 +1,9 @@
 // `vepro pocket`: a user's SVG drawing to a safe, machine-ready pocketing job folder in one command (docs/cases.md).
 #include "command.h"
+#include "file_options.h"
 #include "input_file.h"
 #include "job_options.h"
+#include "number_option.h"
 
 #include "jobs/pocket_plan.h"
 
@@ -17,34 +19,28 @@ namespace {
 
 using namespace vepro;
 
+constexpr int kMaxLevels = 10000;
+
 struct PocketArgs {
-  std::string input, output, stepover = "0.5", direction = "climb", entry = "ramp";
-  std::string tool_diameter, sequence, tools = "0";
+  std::string input, output, direction = "climb", entry = "ramp";
+  cli::Quantity stepover{0.5, false};
+  std::vector<double> tool_diameters;
+  std::string sequence;
+  std::vector<std::uint32_t> tool_numbers{0};
+  CLI::Option* tool_option = nullptr;
   cli::SvgInput svg;
   jobs::PocketOptions plan;
   jobs::JobSettings job;
 };
 
-// "0.5" is a fraction of the tool diameter, "2.5mm" a distance.
-double stepover_mm(const std::string& text, double tool_diameter) {
-  const bool mm = text.size() > 2 && text.compare(text.size() - 2, 2, "mm") == 0;
-  double v = 0;
-  std::istringstream in(mm ? text.substr(0, text.size() - 2) : text);
-  if (!(in >> v) || !in.eof() || !(v > 0))
-    throw std::invalid_argument("--stepover " + text + ": expected a fraction of the tool diameter (0.5) or a distance (2.5mm)");
-  if (!mm && v > 1) throw std::invalid_argument("--stepover " + text + ": a fraction of the tool diameter is at most 1 (write 2.5mm for a distance)");
-  return mm ? v : v * tool_diameter;
+// --stepover: a bare number is a fraction of the tool diameter, one written with mm a distance.
+cli::NumberRange stepover_range() {
+  cli::NumberRange r = cli::real(0.01, 1, "of the tool diameter");
+  r.suffix = "mm", r.suffix_min = 0.001, r.suffix_max = 100, r.suffix_unit = "mm";
+  return r;
 }
 
-// A whole number or decimal, finite, the whole text (no trailing junk).
-double number(const std::string& text, const std::string& what) {
-  double v = 0;
-  const char* end = text.data() + text.size();
-  const auto r = std::from_chars(text.data(), end, v);
-  if (text.empty() || r.ec != std::errc() || r.ptr != end || !std::isfinite(v))
-    throw std::invalid_argument(what + ": '" + text + "' is not a number");
-  return v;
-}
+cli::NumberRange depth_range() { return cli::real(0.001, 1000, "mm"); }
 
 std::vector<std::string> split(const std::string& text, char separator) {
   std::vector<std::string> parts;
@@ -55,27 +51,25 @@ std::vector<std::string> split(const std::string& text, char separator) {
 }
 
 // --tool-diameter 6 or 6,4,2 (each tool to --depth), or --sequence 6:2.5,4:2.5,2:3.5 (diameter:depth); --tool
-// numbers one per distinct diameter, in the order they first appear.
+// numbers one per distinct diameter, in the order they first appear. Refused while parsing, naming the option.
 void read_tools(PocketArgs& a) {
-  if (a.sequence.empty() == a.tool_diameter.empty())
-    throw std::invalid_argument(a.sequence.empty() ? "--tool-diameter D (or --sequence D:DEPTH,...) is required"
-                                                   : "--tool-diameter and --sequence exclude each other (--sequence gives the diameters)");
+  if (a.sequence.empty() == a.tool_diameters.empty())
+    cli::refuse("pocket", a.sequence.empty() ? "--tool-diameter" : "--sequence", a.sequence,
+                a.sequence.empty() ? "--tool-diameter D (or --sequence D:DEPTH,...) is required"
+                                   : "--tool-diameter and --sequence exclude each other (--sequence gives the diameters)");
   std::vector<jobs::SequenceEntry> entries;
   if (!a.sequence.empty()) {
     for (const std::string& entry : split(a.sequence, ',')) {
       const std::vector<std::string> parts = split(entry, ':');
-      if (parts.size() != 2) throw std::invalid_argument("--sequence " + a.sequence + ": expected DIAMETER:DEPTH entries (6:2.5,4:2.5)");
-      entries.push_back({number(parts[0], "--sequence diameter"), number(parts[1], "--sequence depth")});
+      if (parts.size() != 2) cli::refuse("pocket", "--sequence", a.sequence, "expected DIAMETER:DEPTH entries (6:2.5,4:2.5)");
+      entries.push_back({cli::parse_number("pocket", "--sequence", parts[0], cli::ranges::tool_diameter_mm()).value,
+                         cli::parse_number("pocket", "--sequence", parts[1], depth_range()).value});
     }
-    if (a.plan.depth != 0) throw std::invalid_argument("--depth and --sequence exclude each other (each entry gives its depth)");
+    if (a.plan.depth != 0) cli::refuse("pocket", "--depth", cli::default_text_of(a.plan.depth), "--depth and --sequence exclude each other (each entry gives its depth)");
   } else {
-    if (a.plan.depth == 0) throw std::invalid_argument("--depth is required");
-    for (const std::string& d : split(a.tool_diameter, ',')) entries.push_back({number(d, "--tool-diameter"), a.plan.depth});
+    if (a.plan.depth == 0) cli::refuse("pocket", "--depth", "", "--depth is required with --tool-diameter");
+    for (double d : a.tool_diameters) entries.push_back({d, a.plan.depth});
   }
-  for (const jobs::SequenceEntry& e : entries)
-    if (!(e.diameter > 0) || !(e.depth > 0))
-      throw std::invalid_argument(std::string(a.sequence.empty() ? "--tool-diameter and --depth" : "--sequence " + a.sequence) +
-                                  ": diameters and depths must be positive mm");
   a.plan.tool_diameter = entries.front().diameter;
   a.plan.depth = 0;
   for (const jobs::SequenceEntry& e : entries) a.plan.depth = std::max(a.plan.depth, e.depth);
@@ -83,19 +77,15 @@ void read_tools(PocketArgs& a) {
   std::vector<double> distinct;
   for (const jobs::SequenceEntry& e : entries)
     if (std::find(distinct.begin(), distinct.end(), e.diameter) == distinct.end()) distinct.push_back(e.diameter);
-  std::vector<std::uint32_t> numbers;
-  for (const std::string& n : split(a.tools, ',')) {
-    const double v = number(n, "--tool");
-    if (!(v >= 0 && v <= 63 && v == std::floor(v))) throw std::invalid_argument("--tool " + n + ": a tool number is a whole number 0..63");
-    numbers.push_back(static_cast<std::uint32_t>(v));
-  }
+  std::string given;
+  for (std::uint32_t n : a.tool_numbers) given += (given.empty() ? "" : ",") + std::to_string(n);
   if (distinct.size() == 1) {
-    if (numbers.size() != 1) throw std::invalid_argument("--tool " + a.tools + ": one tool, one number");
-    a.job.tool = numbers.front();
-  } else if (a.tools != "0") {
-    if (numbers.size() != distinct.size())
-      throw std::invalid_argument("--tool " + a.tools + ": " + std::to_string(distinct.size()) + " tools need as many numbers");
-    a.job.tool_numbers = numbers;
+    if (a.tool_numbers.size() != 1) cli::refuse("pocket", "--tool", given, "one tool, one number");
+    a.job.tool = a.tool_numbers.front();
+  } else if (a.tool_option->count() > 0) {
+    if (a.tool_numbers.size() != distinct.size())
+      cli::refuse("pocket", "--tool", given, std::to_string(distinct.size()) + " tools need as many numbers");
+    a.job.tool_numbers = a.tool_numbers;
   }
 }
 
@@ -107,16 +97,11 @@ int run_pocket(PocketArgs& a) {
   text << in.rdbuf();
   std::vector<cases::BaseSet> sets;
   try {
-    read_tools(a);
-    a.plan.stepover = stepover_mm(a.stepover, a.plan.tool_diameter);
+    a.plan.stepover = a.stepover.suffixed ? a.stepover.value : a.stepover.value * a.plan.tool_diameter;
     // A fraction of the diameter applies to each tool of a sequence.
-    if (!a.plan.sequence.empty() && a.stepover.find("mm") == std::string::npos) a.plan.stepover_fraction = number(a.stepover, "--stepover");
-    if (a.direction != "climb" && a.direction != "conventional")
-      throw std::invalid_argument("--direction " + a.direction + ": expected climb or conventional");
+    if (!a.plan.sequence.empty() && !a.stepover.suffixed) a.plan.stepover_fraction = a.stepover.value;
     a.plan.direction = a.direction == "climb" ? jobs::Direction::kClimb : jobs::Direction::kConventional;
-    if (a.entry != "ramp" && a.entry != "plunge") throw std::invalid_argument("--entry " + a.entry + ": expected ramp or plunge");
     a.plan.entry = a.entry == "ramp" ? jobs::Entry::kRamp : jobs::Entry::kPlunge;
-    if (!(a.job.feed > 0) || !(a.job.plunge_feed > 0)) throw std::invalid_argument("--feed and --plunge-feed must be positive mm/min");
     sets = cases::import_svg(text.str(), import_options(a.svg, a.input, a.plan.counts_per_mm));
   } catch (const cases::SvgError& e) {
     print_svg_error(a.input, e);
@@ -148,28 +133,46 @@ vepro::cli::RegisterCommand reg{62, [](CLI::App& app, int& rc) {
   static PocketArgs a;
   a.plan.safe_z = std::numeric_limits<double>::quiet_NaN();
   auto* sub = app.add_subcommand("pocket", "Pocket a drawing's filled regions: an SVG to a safe job folder (stream, G-code, plots)");
-  sub->add_option("drawing", a.input, "SVG drawing; its filled regions are pocketed")->required();
+  cli::add_input(*sub, "drawing", a.input, "SVG drawing; its filled regions are pocketed")->required();
   cli::add_job_folder_option(*sub, a.output);
-  sub->add_option("--tool-diameter", a.tool_diameter,
-                  "end mill diameter, mm; several (6,4,2): each smaller tool cuts only what the larger ones left");
+  cli::add_number_list(*sub, "--tool-diameter", a.tool_diameters,
+                       "end mill diameter; several (6,4,2): each smaller tool cuts only what the larger ones left",
+                       cli::ranges::tool_diameter_mm());
   sub->add_option("--sequence", a.sequence,
-                  "tool sequence DIAMETER:DEPTH,... (6:2.5,4:2.5,2:3.5): each entry cuts to its depth what the earlier ones left");
-  sub->add_option("--depth", a.plan.depth, "pocket depth below the stock top, mm (with --tool-diameter)");
-  sub->add_option("--step-down", a.plan.step_down, "depth per level, mm (default: the whole depth)");
-  sub->add_option("--stepover", a.stepover, "distance between passes: a fraction of the tool diameter or a distance like 2.5mm")->capture_default_str();
-  sub->add_option("--stock-top", a.plan.stock_top, "Z of the stock top, mm")->capture_default_str();
-  sub->add_option("--clearance", a.plan.clearance, "height above the stock top where rapids end, mm")->capture_default_str();
-  sub->add_option("--safe-z", a.plan.safe_z, "absolute Z of rapid travel, start and end, mm (default: stock top + 5)");
-  sub->add_option("--allowance", a.plan.allowance, "stock left on the walls, mm")->capture_default_str();
+                  "tool sequence DIAMETER:DEPTH,... in mm (6:2.5,4:2.5,2:3.5): each entry cuts to its depth what the earlier ones left");
+  cli::add_number(*sub, "--depth", a.plan.depth, "pocket depth below the stock top (with --tool-diameter)", depth_range());
+  cli::add_number(*sub, "--step-down", a.plan.step_down, "depth per level (default: the whole depth)", cli::real(0.001, 1000, "mm"));
+  cli::add_quantity(*sub, "--stepover", a.stepover, "distance between passes: a fraction of the tool diameter (0.5) or a distance (2.5mm)",
+                    stepover_range(), "0.5");
+  cli::add_number(*sub, "--stock-top", a.plan.stock_top, "Z of the stock top", cli::ranges::z_mm());
+  cli::add_number(*sub, "--clearance", a.plan.clearance, "height above the stock top where rapids end", cli::ranges::clearance_mm());
+  cli::add_number(*sub, "--safe-z", a.plan.safe_z, "absolute Z of rapid travel, start and end (default: stock top + 5)", cli::ranges::height_mm());
+  cli::add_number(*sub, "--allowance", a.plan.allowance, "stock left on the walls", cli::real(0, 100, "mm"));
   sub->add_flag("--finish-pass", a.plan.finish_pass, "one last wall pass at full depth, at the tool radius");
-  sub->add_option("--direction", a.direction, "climb or conventional (spindle clockwise, M3)")->capture_default_str();
-  sub->add_option("--entry", a.entry, "ramp (down along the level's first pass, in laps on short loops) or plunge (straight, centre-cutting tools)")->capture_default_str();
-  sub->add_option("--ramp-angle", a.plan.ramp_degrees, "slope of ramped entries, degrees")->capture_default_str();
-  cli::add_machine_options(*sub, a.job, "cutting feed, mm/min (G-code F)", "feed of descents (plunges and ramps), mm/min", nullptr);
-  sub->add_option("--tool", a.tools, "tool number (T n M6), 0..63, one per distinct diameter (1,2,3); 0: no tool change")
-      ->capture_default_str();
+  cli::add_choice(*sub, "--direction", a.direction, "climb or conventional (spindle clockwise, M3)", {"climb", "conventional"});
+  cli::add_choice(*sub, "--entry", a.entry, "ramp (down along the level's first pass, in laps on short loops) or plunge (straight, centre-cutting tools)",
+                  {"ramp", "plunge"});
+  cli::add_number(*sub, "--ramp-angle", a.plan.ramp_degrees, "slope of ramped entries", cli::real(0.1, 45, "degrees"));
+  cli::add_machine_options(*sub, a.job, "cutting feed (G-code F)", "feed of descents (plunges and ramps)", nullptr);
+  a.tool_option = cli::add_number_list(*sub, "--tool", a.tool_numbers,
+                                       "tool number (T n M6), one per distinct diameter (1,2,3); 0: no tool change", cli::whole(0, 63));
   cli::add_svg_options(*sub, a.svg, "scale the drawing so its larger extent is this many mm (default: 1:1, as vepro import)",
-                       "sampling step along the drawing, micrometres");
+                       "sampling step along the drawing");
+  // Levels are depth / step-down: a level per micrometre of a metre-deep pocket is no job (checked before any work).
+  cli::after_parse(*sub, [] {
+    read_tools(a);
+    if (a.plan.step_down > 0 && a.plan.depth / a.plan.step_down > kMaxLevels)
+      cli::refuse("pocket", "--step-down", cli::default_text_of(a.plan.step_down),
+                  "makes " + std::to_string(std::llround(std::ceil(a.plan.depth / a.plan.step_down))) + " levels of --depth " +
+                      cli::default_text_of(a.plan.depth) + ", more than " + std::to_string(kMaxLevels));
+    const double stepover_mm = a.stepover.suffixed ? a.stepover.value : a.stepover.value * a.plan.tool_diameter;
+    if (a.stepover.suffixed && stepover_mm > a.plan.tool_diameter)
+      cli::refuse("pocket", "--stepover", cli::default_text_of(stepover_mm) + "mm",
+                  "exceeds --tool-diameter " + cli::default_text_of(a.plan.tool_diameter) + " (material would stay between passes)");
+    if (!std::isnan(a.plan.safe_z) && a.plan.safe_z < a.plan.stock_top + a.plan.clearance)
+      cli::refuse("pocket", "--safe-z", cli::default_text_of(a.plan.safe_z),
+                  "must lie at or above the clearance plane, --stock-top + --clearance = " + cli::default_text_of(a.plan.stock_top + a.plan.clearance) + " mm");
+  });
   sub->callback([&rc] { rc = run_pocket(a); });
 }};
 
