@@ -2,6 +2,8 @@
 // one drawing routine for the PNG (an 8-bit palette written by libpng), SVG and PDF surfaces.
 #include "plot.h"
 
+#include <cerrno>
+#include <cstring>
 #include <cairo-pdf.h>
 #include <cairo-svg.h>
 #include <cairo.h>
@@ -207,7 +209,7 @@ void write_palette_png(cairo_surface_t* surface, const std::string& path) {
     }
   }
   std::unique_ptr<FILE, decltype(&std::fclose)> file(std::fopen(path.c_str(), "wb"), std::fclose);
-  if (!file) throw std::runtime_error(path + ": cannot open for writing");
+  if (!file) throw std::runtime_error(path + ": cannot open for writing: " + std::strerror(errno));
   std::vector<png_color> plte;  // before setjmp: nothing with a destructor is made after it
   for (Colour c : palette) plte.push_back({png_byte(c.r), png_byte(c.g), png_byte(c.b)});
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);

@@ -1,5 +1,6 @@
 // `vepro asm`: assembles a .vasm source into a .vbin object file, optionally with a listing.
 #include "command.h"
+#include "file_error.h"
 #include "output_file.h"
 
 #include "assembler/assembler.h"
@@ -57,11 +58,11 @@ int run(const AsmOptions& o) {
   }
   const std::vector<std::byte> bytes = object::write(*result.program);
   if (!write_file(output, bytes.data(), bytes.size())) {
-    std::cerr << "vepro asm: error: " << output << ": cannot write the object file\n";
+    std::cerr << "vepro asm: error: " << output << ": cannot write the object file: " << errno_text() << '\n';
     return kExitInputError;
   }
   if (!o.listing.empty() && !write_file(o.listing, result.listing.data(), result.listing.size())) {
-    std::cerr << "vepro asm: error: " << o.listing << ": cannot write the listing\n";
+    std::cerr << "vepro asm: error: " << o.listing << ": cannot write the listing: " << errno_text() << '\n';
     return kExitInputError;
   }
   return kExitOk;

@@ -1,5 +1,6 @@
 // `vepro debug`: the step-through debugger, interactive (line editing, history) or from a script (diff-able).
 #include "command.h"
+#include "file_error.h"
 #include "step_limit.h"
 #include "program_file.h"
 
@@ -97,8 +98,10 @@ int debug(const DebugOptions& o) {
   }
   std::ifstream script;
   if (!o.script.empty()) {
-    script.open(o.script);
-    if (!script) return input_error(o.script, "cannot open the script");
+    std::string why = unreadable_reason(o.script);
+    if (why.empty()) script.open(o.script);
+    if (why.empty() && !script) why = errno_text();
+    if (!why.empty()) return input_error(o.script, "cannot open the script: " + why);
   }
   debugger::Debugger debugger(*session);
   std::cout << debugger::banner(*session);

@@ -1,5 +1,6 @@
 // `vepro disasm`: prints a .vbin object file as source that reassembles to the identical file.
 #include "command.h"
+#include "file_error.h"
 #include "output_file.h"
 #include "program_file.h"
 
@@ -30,7 +31,7 @@ int run(const DisasmOptions& o) {
   std::FILE* f = std::fopen(o.output.c_str(), "wb");
   const bool ok = f && std::fwrite(text.data(), 1, text.size(), f) == text.size();
   if (!f || std::fclose(f) != 0 || !ok) {
-    std::cerr << "vepro disasm: error: " << o.output << ": cannot write the source\n";
+    std::cerr << "vepro disasm: error: " << o.output << ": cannot write the source: " << errno_text() << '\n';
     return kExitInputError;
   }
   return kExitOk;

@@ -1,5 +1,7 @@
 // `vepro dy10 encode|decode|info`: CSV trajectories to ΔY10 images and containers, back, and their statistics.
 #include "command.h"
+#include "file_error.h"
+#include "interrupt.h"
 #include "output_file.h"
 #include "dy10/container.h"
 #include "dy10/dy10.h"
@@ -24,6 +26,11 @@ struct InputError : std::runtime_error {
 struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
+// SIGINT or SIGTERM stopped a long output after `rows` whole rows.
+struct Interrupted {
+  uint64_t rows;
+  std::string output;
+};
 
 std::string trim(std::string_view s) {
   const auto first = s.find_first_not_of(" \t\r");
@@ -44,8 +51,11 @@ std::vector<std::string> split(const std::string& line) {
 
 // A CSV with a header row of names and one int64 per field; blank lines are skipped.
 std::vector<dy::Axis> read_csv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(fmt::format("{}: cannot open for reading", path));
+  std::string why = unreadable_reason(path);
+  std::ifstream in;
+  if (why.empty()) in.open(path);
+  if (why.empty() && !in) why = errno_text();
+  if (!why.empty()) throw InputError(fmt::format("{}: cannot open for reading: {}", path, why));
   std::vector<dy::Axis> columns;
   std::string line;
   for (uint64_t number = 1; std::getline(in, line); ++number) {
@@ -78,9 +88,9 @@ std::vector<dy::Axis> read_csv(const std::string& path) {
 // To the file, or to standard output for "-".
 void write_text(const std::string& path, std::string_view text) {
   OutputFile out(path);
-  if (!out.is_open()) throw InputError(fmt::format("{}: cannot open for writing", path));
+  if (!out.is_open()) throw InputError(fmt::format("{}: cannot open for writing: {}", path, out.why()));
   out.stream().write(text.data(), static_cast<std::streamsize>(text.size()));
-  if (!out.finish()) throw InputError(fmt::format("{}: write error", out.name()));
+  if (!out.finish()) throw InputError(fmt::format("{}: write error: {}", out.name(), errno_text()));
 }
 
 // Little-endian 32-bit words, as dy10::write_word_file writes them.
@@ -160,31 +170,18 @@ void decode_file(const DecodeOptions& o) {
       throw UsageError(fmt::format("-o {} would overwrite the input {}", o.output, *in));
   const std::vector<uint32_t> words = dy::read_word_file(o.input);
   const std::vector<dy::ContainerAxis> axes = read_axes(o.input, words);
-  std::string csv;
-  for (std::size_t a = 0; a < axes.size(); ++a) csv += (a ? "," : "") + axes[a].name;
-  csv += '\n';
-  auto row = [&](auto&& value_of) {
-    for (std::size_t a = 0; a < axes.size(); ++a) fmt::format_to(std::back_inserter(csv), "{}{}", a ? "," : "", value_of(axes[a]));
-    csv += '\n';
-  };
-
   for (const auto& a : axes)
     if (a.samples.size() != axes[0].samples.size())
       throw InputError(fmt::format("{}: axis '{}' has {} samples, '{}' has {}: CSV rows need equal lengths", o.input,
                                    a.name, a.samples.size(), axes[0].name, axes[0].samples.size()));
-
-  if (!o.feed_const && o.feed_profile.empty()) {
-    for (std::size_t k = 0; k < axes[0].samples.size(); ++k) row([k](const dy::ContainerAxis& a) { return a.samples[k]; });
-    write_text(o.output, csv);
-    return;
-  }
-  if (axes[0].samples.empty()) throw InputError(fmt::format("{}: there are no samples to feed along", o.input));
+  const bool interpolated = o.feed_const || !o.feed_profile.empty();
+  if (interpolated && axes[0].samples.empty()) throw InputError(fmt::format("{}: there are no samples to feed along", o.input));
   std::vector<int64_t> feeds;
   if (o.feed_const) {
     if (*o.feed_const == 0) throw UsageError("--feed-const 0 never reaches the end");
     if (*o.feed_const < -o.f_max || *o.feed_const > o.f_max)
       throw UsageError(fmt::format("--feed-const {} is outside [-{}, {}]", *o.feed_const, o.f_max, o.f_max));
-  } else {
+  } else if (!o.feed_profile.empty()) {
     feeds = read_feed_profile(o.feed_profile);
     for (std::size_t i = 0; i < feeds.size(); ++i)
       if (feeds[i] < -o.f_max || feeds[i] > o.f_max)
@@ -192,6 +189,39 @@ void decode_file(const DecodeOptions& o) {
                                      o.f_max, o.f_max));
   }
 
+  // The rows go out in chunks as they are made: a slow feed makes a stream far longer than the image, and its
+  // memory must not grow with it. A signal ends the output after the last whole chunk.
+  OutputFile out(o.output);
+  if (!out.is_open()) throw InputError(fmt::format("{}: cannot open for writing: {}", o.output, out.why()));
+  catch_interrupts();
+  std::string csv;
+  uint64_t rows = 0;
+  auto put_chunk = [&] {
+    out.stream().write(csv.data(), static_cast<std::streamsize>(csv.size()));
+    if (!out.stream()) throw InputError(fmt::format("{}: write error: {}", out.name(), errno_text()));
+    csv.clear();
+  };
+  for (std::size_t a = 0; a < axes.size(); ++a) csv += (a ? "," : "") + axes[a].name;
+  csv += '\n';
+  auto row = [&](auto&& value_of) {
+    for (std::size_t a = 0; a < axes.size(); ++a) fmt::format_to(std::back_inserter(csv), "{}{}", a ? "," : "", value_of(axes[a]));
+    csv += '\n';
+    ++rows;
+    if (csv.size() < (std::size_t{1} << 16)) return;
+    put_chunk();
+    if (!interrupted()) return;
+    if (!out.finish()) throw InputError(fmt::format("{}: write error: {}", out.name(), errno_text()));
+    throw Interrupted{rows, out.name()};
+  };
+  auto finish = [&] {
+    put_chunk();
+    if (!out.finish()) throw InputError(fmt::format("{}: write error: {}", out.name(), errno_text()));
+  };
+
+  if (!interpolated) {
+    for (std::size_t k = 0; k < axes[0].samples.size(); ++k) row([k](const dy::ContainerAxis& a) { return a.samples[k]; });
+    return finish();
+  }
   dy::Interpolator phase(axes[0].samples.size(), o.f_max);
   if (o.feed_const && *o.feed_const < 0) phase.seek(axes[0].samples.size() - 1);
   auto setpoints = [&] {
@@ -212,7 +242,7 @@ void decode_file(const DecodeOptions& o) {
       setpoints();
     }
   }
-  write_text(o.output, csv);
+  finish();
 }
 
 std::string percent(double part, double whole) { return whole == 0 ? "-" : fmt::format("{:.2f}%", 100 * part / whole); }
@@ -266,6 +296,10 @@ int guarded(const char* command, const std::string& file, Body body) {
   } catch (const UsageError& e) {
     std::cerr << "vepro dy10 " << command << ": error: " << e.what() << '\n';
     return kExitUsage;
+  } catch (const Interrupted& e) {
+    std::cerr << "vepro dy10 " << command << ": interrupted by " << interrupt_name() << " after " << e.rows << " rows; "
+              << e.output << " holds them whole\n";
+    return interrupt_exit_code();
   } catch (const InputError& e) {
     std::cerr << "vepro dy10 " << command << ": error: " << e.what() << '\n';
     return kExitInputError;

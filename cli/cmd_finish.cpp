@@ -1,6 +1,7 @@
 // `vepro finish`: a user's XZ profile (CSV or SVG) swept along Y into a safe zig-zag finishing job folder (docs/cases.md).
 #include "command.h"
 #include "input_file.h"
+#include "interrupt.h"
 #include "job_options.h"
 
 #include "jobs/finish_job.h"
@@ -44,6 +45,10 @@ int run_finish(FinishArgs& a) {
   using namespace vepro::cli;
   std::ifstream in;
   if (!open_input(in, "finish", a.input)) return kExitInputError;
+  StagedJobFolder staged;
+  if (const int refused = staged.stage("finish", a.output)) return refused;
+  catch_interrupts();
+  a.job.cancel = &stop_requested;
   std::vector<cases::CountPoint> profile;
   try {
     if (a.shape != "ball" && a.shape != "flat") throw std::invalid_argument("--tool " + a.shape + ": expected ball or flat");
@@ -72,16 +77,22 @@ int run_finish(FinishArgs& a) {
     return kExitInputError;
   }
   place_job(a.job, a.output, a.input);
+  a.job.dir = staged.dir();
   jobs::JobResult result;
   try {
     result = jobs::write_finish_job(std::move(profile), a.plan, a.job, std::cerr);
   } catch (const std::invalid_argument& e) {
+    if (interrupted()) return interrupted_job("finish");
     std::cerr << "vepro finish: error: " << a.input << ": " << e.what() << '\n';
     return kExitInputError;
   } catch (const std::exception& e) {
+    if (interrupted()) return interrupted_job("finish");
     std::cerr << "vepro finish: error: " << e.what() << '\n';
     return kExitInputError;
   }
+  if (interrupted()) return interrupted_job("finish");
+  if (const int failed = staged.commit("finish")) return failed;
+  a.job.dir = a.output;
   return job_exit_code("finish", result, a.job);
 }
 

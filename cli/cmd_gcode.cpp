@@ -1,5 +1,6 @@
 // `vepro gcode`: exports the setpoint stream CSV of `vepro run` as G-code (G0 rapid, G1 cutting moves, mm).
 #include "command.h"
+#include "file_error.h"
 #include "input_file.h"
 #include "output_file.h"
 
@@ -26,7 +27,7 @@ int export_gcode(const GcodeArgs& args) {
   if (!output_spares_inputs("gcode", "-o", args.output, {&args.stream})) return kExitUsage;
   OutputFile out(args.output);
   if (!out.is_open()) {
-    std::cerr << "vepro gcode: error: " << args.output << ": cannot write\n";
+    std::cerr << "vepro gcode: error: " << args.output << ": cannot open for writing: " << out.why() << '\n';
     return kExitInputError;
   }
   try {
@@ -38,7 +39,7 @@ int export_gcode(const GcodeArgs& args) {
     return kExitInputError;
   }
   if (!out.finish()) {
-    std::cerr << "vepro gcode: error: " << out.name() << ": cannot write\n";
+    std::cerr << "vepro gcode: error: " << out.name() << ": cannot write: " << errno_text() << '\n';
     return kExitInputError;
   }
   return kExitOk;

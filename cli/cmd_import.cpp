@@ -1,5 +1,6 @@
 // `vepro import`: an SVG drawing's filled region to AMOBS base sets in counts (CSV set,x,y), see docs/cases.md.
 #include "command.h"
+#include "file_error.h"
 #include "input_file.h"
 #include "output_file.h"
 
@@ -32,7 +33,7 @@ int run_import(ImportArgs& args) {
     OutputFile out(args.output);
     if (out.is_open()) vepro::cases::write_base_csv(out.stream(), sets);
     if (!out.is_open() || !out.finish()) {
-      std::cerr << "vepro import: error: " << out.name() << ": cannot write\n";
+      std::cerr << "vepro import: error: " << out.name() << ": cannot write: " << (out.is_open() ? errno_text() : out.why()) << '\n';
       return kExitInputError;
     }
   } catch (const vepro::cases::SvgError& e) {

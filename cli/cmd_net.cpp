@@ -1,5 +1,6 @@
 // The clients of `vepro serve`: upload (and run), watch (setpoints to CSV), feed (override), status and stop.
 #include "command.h"
+#include "file_error.h"
 
 #include "net/client.h"
 #include "net/stream.h"
@@ -57,14 +58,17 @@ struct UploadOptions {
 };
 
 int upload(const UploadOptions& o) {
-  std::ifstream in(o.program, std::ios::binary);
-  if (!in) {
-    std::cerr << "vepro upload: error: " << o.program << ": cannot open the file\n";
+  std::string why = unreadable_reason(o.program);
+  std::ifstream in;
+  if (why.empty()) in.open(o.program, std::ios::binary);
+  if (why.empty() && !in) why = errno_text();
+  if (!why.empty()) {
+    std::cerr << "vepro upload: error: " << o.program << ": cannot open the file: " << why << '\n';
     return kExitInputError;
   }
   const std::vector<char> raw((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (in.bad()) {
-    std::cerr << "vepro upload: error: " << o.program << ": cannot read the file\n";
+    std::cerr << "vepro upload: error: " << o.program << ": cannot read the file: " << errno_text() << '\n';
     return kExitInputError;
   }
   return with_client("upload", o.server.address, [&] {

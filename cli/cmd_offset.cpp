@@ -1,5 +1,6 @@
 // `vepro offset`: AMOBS curve offsets of base sets read from CSV, written as CSV, SVG and an e(j) report.
 #include "command.h"
+#include "file_error.h"
 #include "output_file.h"
 
 #include "amobs/amobs.h"
@@ -49,8 +50,11 @@ double parse_number(const std::string& field, const std::string& where, const ch
 
 // CSV with header `set,x,y`; rows of one set in order; a set whose last point repeats its first is closed.
 std::vector<amobs::Polyline> read_base_sets(const OffsetOptions& o) {
-  std::ifstream in(o.input);
-  if (!in) throw InputError(o.input + ": cannot open for reading");
+  std::string why = unreadable_reason(o.input);
+  std::ifstream in;
+  if (why.empty()) in.open(o.input);
+  if (why.empty() && !in) why = errno_text();
+  if (!why.empty()) throw InputError(o.input + ": cannot open for reading: " + why);
   std::string line;
   std::size_t number = 0;
   auto strip = [](std::string s) {
@@ -118,7 +122,7 @@ int run(const OffsetOptions& o) {
     std::ofstream file;
     if (!to_stdout) {
       file.open(o.output);
-      if (!file) throw InputError(o.output + ": cannot open for writing");
+      if (!file) throw InputError(o.output + ": cannot open for writing: " + errno_text());
     }
     std::ostream& csv = to_stdout ? std::cout : file;
     std::ostream& report = to_stdout ? std::cerr : std::cout;
@@ -148,7 +152,7 @@ int run(const OffsetOptions& o) {
     }
     if (!o.plot.empty()) {
       std::ofstream svg(o.plot);
-      if (!svg || !(svg << amobs::svg_plot(base, families))) throw InputError(o.plot + ": cannot write");
+      if (!svg || !(svg << amobs::svg_plot(base, families))) throw InputError(o.plot + ": cannot write: " + errno_text());
     }
     if (!csv.flush()) throw InputError((to_stdout ? "standard output" : o.output) + ": write failed");
     return kExitOk;

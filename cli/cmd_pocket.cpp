@@ -1,6 +1,7 @@
 // `vepro pocket`: a user's SVG drawing to a safe, machine-ready pocketing job folder in one command (docs/cases.md).
 #include "command.h"
 #include "input_file.h"
+#include "interrupt.h"
 #include "job_options.h"
 
 #include "jobs/pocket_plan.h"
@@ -37,6 +38,10 @@ int run_pocket(PocketArgs& a) {
   using namespace vepro::cli;
   std::ifstream in;
   if (!open_input(in, "pocket", a.input)) return kExitInputError;
+  StagedJobFolder staged;
+  if (const int refused = staged.stage("pocket", a.output)) return refused;
+  catch_interrupts();
+  a.job.cancel = &stop_requested;
   std::ostringstream text;
   text << in.rdbuf();
   std::vector<cases::BaseSet> sets;
@@ -65,13 +70,18 @@ int run_pocket(PocketArgs& a) {
   }
   for (const std::string& note : plan.notes) std::cerr << "vepro pocket: warning: " << a.input << ": " << note << '\n';
   place_job(a.job, a.output, a.input);
+  a.job.dir = staged.dir();
   jobs::JobResult result;
   try {
     result = jobs::write_pocket_job(plan, a.plan, a.job, std::cerr);
   } catch (const std::exception& e) {
+    if (interrupted()) return interrupted_job("pocket");
     std::cerr << "vepro pocket: error: " << e.what() << '\n';
     return kExitInputError;
   }
+  if (interrupted()) return interrupted_job("pocket");
+  if (const int failed = staged.commit("pocket")) return failed;
+  a.job.dir = a.output;
   return job_exit_code("pocket", result, a.job);
 }
 

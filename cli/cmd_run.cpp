@@ -1,5 +1,7 @@
 // `vepro run`: runs a .vbin on the VM and writes its setpoint stream (csv, hal or bin), with a summary.
 #include "command.h"
+#include "interrupt.h"
+#include "file_error.h"
 #include "output_file.h"
 #include "step_limit.h"
 #include "program_file.h"
@@ -28,6 +30,7 @@ struct RunOptions {
   std::string format = "csv";
   int kernels = 1 + static_cast<int>(isa::kMaxKernel);
   std::string max_steps = "1000000000";
+  std::string max_setpoints = "10000000";  // ~300 MB of CSV: 2.5 times the longest stream of the thesis's cases
   std::string feed;            // a fraction of f_max, or per mille with a ‰ suffix
   std::string feed_per_mille;  // per mille
   std::string safe_z;
@@ -59,6 +62,46 @@ class Progress : public periph::SetpointSink {
   bool drawn_ = false;
   uint64_t rows_ = 0;
   std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+};
+
+// Passes at most `limit` setpoints on (0: any number), in whole rows. Past the limit, or once SIGINT or SIGTERM
+// came, it takes nothing more and asks the VM to stop (the machine still hands over its last block as it ends).
+class BoundedSink : public periph::SetpointSink {
+ public:
+  BoundedSink(periph::SetpointSink& next, uint64_t limit) : next_(next), limit_(limit) {}
+  void write(const periph::SetpointBlock& block) override {
+    if (stopped_ || interrupted()) {
+      stopped_ = true;
+      return;
+    }
+    if (limit_ == 0 || rows_ + block.size() <= limit_) {
+      next_.write(block);
+      rows_ += block.size();
+      return;
+    }
+    write_head(block, static_cast<size_t>(limit_ - rows_));
+    limited_ = stopped_ = true;
+    request_stop();
+  }
+  // Whether the program went on past the limit.
+  bool limited() const { return limited_; }
+  uint64_t rows() const { return rows_; }
+
+ private:
+  void write_head(const periph::SetpointBlock& block, size_t rows) {
+    periph::SetpointBlock head;
+    head.dim = block.dim;
+    head.axes.assign(block.axes.begin(), block.axes.begin() + static_cast<std::ptrdiff_t>(rows * static_cast<size_t>(block.dim)));
+    head.plc.assign(block.plc.begin(), block.plc.begin() + static_cast<std::ptrdiff_t>(rows));
+    head.event.assign(block.event.begin(), block.event.begin() + static_cast<std::ptrdiff_t>(rows));
+    head.flags.assign(block.flags.begin(), block.flags.begin() + static_cast<std::ptrdiff_t>(rows));
+    if (rows > 0) next_.write(head);
+    rows_ += rows;
+  }
+  periph::SetpointSink& next_;
+  uint64_t limit_;
+  uint64_t rows_ = 0;
+  bool stopped_ = false, limited_ = false;
 };
 
 // The feed as per mille of f_max (1000 = as programmed, negative runs backwards), from `--feed F` (a fraction
@@ -113,11 +156,13 @@ int run(const RunOptions& o) {
   periph::StreamFormat format;
   int64_t feed;
   vm::MachineOptions options;
+  uint64_t max_setpoints = 0;
   try {
     format = periph::parse_stream_format(o.format);
     feed = feed_per_mille(o.feed, o.feed_per_mille);
     options.kernels = o.kernels;
     options.max_steps = parse_max_steps(o.max_steps);
+    max_setpoints = parse_max_steps(o.max_setpoints);
     options.threaded = !o.serial;
     if (!o.safe_z.empty()) options.safe_z_register = safe_z_register(o.safe_z, *program);
   } catch (const std::invalid_argument& e) {
@@ -128,13 +173,13 @@ int run(const RunOptions& o) {
   std::ofstream file;
   if (!is_stdout(o.output)) {
     file.open(o.output, std::ios::binary | std::ios::trunc);
-    if (!file) return input_error(o.output, "cannot open the output file");
+    if (!file) return input_error(o.output, "cannot open the output file: " + errno_text());
   }
   std::ostream& out = is_stdout(o.output) ? std::cout : file;
   std::ofstream trace_file;
   if (!o.trace.empty() && !is_stdout(o.trace)) {
     trace_file.open(o.trace, std::ios::trunc);
-    if (!trace_file) return input_error(o.trace, "cannot open the trace file");
+    if (!trace_file) return input_error(o.trace, "cannot open the trace file: " + errno_text());
   }
   std::ostream& trace = is_stdout(o.trace) ? std::cout : trace_file;
   const int dim = static_cast<int>(program->config.dim);
@@ -142,14 +187,17 @@ int run(const RunOptions& o) {
   periph::MemorySink collected(dim);
   const bool resampling = feed != periph::kFeedMax;
   Progress progress(resampling ? static_cast<periph::SetpointSink&>(collected) : writer);
+  BoundedSink bounded(progress, max_setpoints);
+  catch_interrupts();
+  options.cancel = &stop_requested;
 
   auto start = std::chrono::steady_clock::now();
   vm::RunResult result;
   try {
     if (!o.trace.empty()) {
-      result = debugger::run_traced(std::move(*program), progress, options, trace);
+      result = debugger::run_traced(std::move(*program), bounded, options, trace);
     } else {
-      vm::Machine machine(std::move(*program), progress, options);
+      vm::Machine machine(std::move(*program), bounded, options);
       result = machine.run();
     }
   } catch (const std::invalid_argument& e) {
@@ -165,12 +213,27 @@ int run(const RunOptions& o) {
   }
   double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
+  const std::string output_name = is_stdout(o.output) ? "standard output" : o.output;
   std::cerr << "vepro run: " << writer.rows() << " setpoints";
-  if (resampling) std::cerr << " (" << result.setpoints << " before feed " << feed << "/1000)";
+  if (resampling) std::cerr << " (" << bounded.rows() << " before feed " << feed << "/1000)";
+  uint64_t steps = 0;
   std::cerr << ", instructions:";
-  for (size_t k = 0; k < result.instructions.size(); ++k)
+  for (size_t k = 0; k < result.instructions.size(); ++k) {
+    steps += result.instructions[k];
     if (k == 0 || result.instructions[k] > 0) std::cerr << " k" << k << '=' << result.instructions[k];
+  }
   std::fprintf(stderr, ", %.3f s\n", seconds);
+  if (interrupted()) {
+    std::cerr << "vepro run: interrupted by " << interrupt_name() << " after " << writer.rows() << " setpoints and " << steps
+              << " instructions; " << output_name << " holds them in whole rows\n";
+    return interrupt_exit_code();
+  }
+  if (bounded.limited()) {
+    std::cerr << "vepro run: error: " << o.input << ": the program emits more than " << max_setpoints
+              << " setpoints (--max-setpoints; 0: no limit), stopped after " << steps << " instructions; " << output_name
+              << " holds the first " << bounded.rows() << " in whole rows\n";
+    return kExitStepLimit;
+  }
   if (result.fault) {
     std::cerr << "vepro run: error: " << o.input << ": " << result.fault->message() << '\n';
     return exit_code_of(*result.fault);
@@ -188,6 +251,8 @@ RegisterCommand reg{40, [](CLI::App& app, int& rc) {
   sub->add_option("--kernels", options.kernels, "kernels of the machine, the master included (1..16)")
       ->check(CLI::Range(1, 16));
   sub->add_option("--max-steps", options.max_steps, "instruction limit per kernel, 0..2^63-1 (0: none; default 1000000000)")
+      ->check(CLI::Validator(check_max_steps, "0..2^63-1"));
+  sub->add_option("--max-setpoints", options.max_setpoints, "setpoints the run may write, 0..2^63-1 (0: none; default 10000000); more ends it with exit 4")
       ->check(CLI::Validator(check_max_steps, "0..2^63-1"));
   sub->add_option("--feed", options.feed, "feedrate: a fraction of f_max in -1..1 (0.5 = half speed), or per mille with a \u2030 suffix (500\u2030); negative runs backwards");
   sub->add_option("--feed-per-mille", options.feed_per_mille, "feedrate in per mille of f_max, -1000..1000 (500 = half speed)");

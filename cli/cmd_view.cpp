@@ -1,5 +1,6 @@
 // `vepro view`: a setpoint stream (and its base curves) as one self-contained HTML page with a 3D viewer.
 #include "command.h"
+#include "file_error.h"
 #include "input_file.h"
 
 #include "cases/viewer.h"
@@ -43,7 +44,7 @@ int write_page(ViewArgs& args) {
   }
   std::ofstream out(args.output, std::ios::binary);
   if (!out) {
-    std::cerr << "vepro view: error: " << args.output << ": cannot write\n";
+    std::cerr << "vepro view: error: " << args.output << ": cannot open for writing: " << errno_text() << '\n';
     return kExitInputError;
   }
   try {
@@ -54,7 +55,7 @@ int write_page(ViewArgs& args) {
   }
   out.close();
   if (!out) {
-    std::cerr << "vepro view: error: " << args.output << ": cannot write\n";
+    std::cerr << "vepro view: error: " << args.output << ": cannot write: " << errno_text() << '\n';
     return kExitInputError;
   }
   return kExitOk;

@@ -1,7 +1,9 @@
-// Input files named on the command line: opened, or refused with `vepro <command>: error: <path>: cannot open ...`.
+// Input files named on the command line: opened, or refused with `vepro <command>: error: <path>: cannot open
+// for reading: <why>` (No such file or directory, Is a directory, Permission denied).
 #pragma once
 
 #include "cases/stream_csv.h"
+#include "file_error.h"
 
 #include <fstream>
 #include <iostream>
@@ -12,9 +14,13 @@ namespace vepro::cli {
 
 // Opens `path` into `in`; false (the error printed) when it cannot be read.
 inline bool open_input(std::ifstream& in, const char* command, const std::string& path) {
-  in.open(path, std::ios::binary);
-  if (!in) std::cerr << "vepro " << command << ": error: " << path << ": cannot open for reading\n";
-  return static_cast<bool>(in);
+  std::string why = unreadable_reason(path);
+  if (why.empty()) {
+    in.open(path, std::ios::binary);
+    if (!in) why = errno_text();
+  }
+  if (!why.empty()) std::cerr << "vepro " << command << ": error: " << path << ": cannot open for reading: " << why << '\n';
+  return why.empty();
 }
 
 // A setpoint stream CSV read whole into `stream`; false (the error printed, with the bad line) when it cannot be.

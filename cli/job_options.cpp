@@ -2,7 +2,13 @@
 #include "job_options.h"
 
 #include "command.h"
+#include "file_error.h"
+#include "interrupt.h"
 
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <map>
@@ -58,6 +64,81 @@ void print_svg_error(const std::string& input, const cases::SvgError& e) {
 void place_job(jobs::JobSettings& job, const std::string& output, const std::string& input) {
   job.dir = output;
   job.name = std::filesystem::path(input).stem().string();
+}
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// What every job folder holds, whichever command wrote it: a folder with these may be replaced.
+bool is_job_folder(const fs::path& dir) {
+  std::error_code ec;
+  for (const char* file : {"job.vasm", "layout.vasm", "summary.txt"})
+    if (!fs::is_regular_file(dir / file, ec)) return false;
+  return true;
+}
+
+// `.NAME.vepro-WHAT-PID` beside `output`: hidden, and never one a user's folder is called.
+fs::path sibling(const fs::path& output, const char* what) {
+  return output.parent_path() / ("." + output.filename().string() + ".vepro-" + what + "-" + std::to_string(::getpid()));
+}
+
+}  // namespace
+
+StagedJobFolder::~StagedJobFolder() {
+  std::error_code ec;
+  if (!staged_.empty()) fs::remove_all(staged_, ec);
+}
+
+int StagedJobFolder::stage(const char* command, const std::string& output) {
+  auto refuse = [command, &output](int code, const std::string& why) {
+    std::cerr << "vepro " << command << ": error: -o " << output << ": " << why << '\n';
+    return code;
+  };
+  output_ = fs::path(output).lexically_normal();
+  if (output_.filename().empty()) output_ = output_.parent_path();  // "job/" names the folder "job"
+  if (output_.filename() == "." || output_.filename() == "..") return refuse(kExitUsage, "name the job folder itself");
+  std::error_code ec;
+  const fs::file_status status = fs::symlink_status(output_, ec);
+  if (fs::exists(status)) {
+    if (!fs::is_directory(status)) return refuse(kExitUsage, "exists and is not a folder");
+    if (!fs::is_empty(output_, ec) && !is_job_folder(output_))
+      return refuse(kExitUsage, "is a folder but not a vepro job folder (no job.vasm, layout.vasm, summary.txt): it is left as it is");
+  }
+  const fs::path parent = output_.parent_path().empty() ? fs::path(".") : output_.parent_path();
+  struct stat parent_status {};
+  const int parent_error = ::stat(parent.c_str(), &parent_status) != 0 ? errno : S_ISDIR(parent_status.st_mode) ? 0 : ENOTDIR;
+  if (parent_error != 0)  // missing parents are not made, as no other output makes them
+    return refuse(kExitInputError, "the folder it goes in, " + parent.string() + ": " + errno_text(parent_error));
+  staged_ = sibling(output_, "new");
+  fs::remove_all(staged_, ec);  // left by a process of the same id that was killed
+  if (!fs::create_directory(staged_, ec) || ec) {
+    staged_.clear();
+    return refuse(kExitInputError, "cannot create the job folder: " + ec.message());
+  }
+  return kExitOk;
+}
+
+int StagedJobFolder::commit(const char* command) {
+  std::error_code ec;
+  const fs::path old = sibling(output_, "old");
+  const bool replacing = fs::exists(fs::symlink_status(output_, ec));
+  ec.clear();  // a missing output is no error here
+  if (replacing) fs::rename(output_, old, ec);
+  if (!ec) fs::rename(staged_, output_, ec);
+  if (ec) {
+    std::cerr << "vepro " << command << ": error: -o " << output_.string() << ": cannot put the job folder in place: " << ec.message() << '\n';
+    if (replacing) fs::rename(old, output_, ec);  // the older job stays as it was
+    return kExitInputError;
+  }
+  staged_.clear();
+  if (replacing) fs::remove_all(old, ec);
+  return kExitOk;
+}
+
+int interrupted_job(const char* command) {
+  std::cerr << "vepro " << command << ": interrupted by " << interrupt_name() << ": no job folder written\n";
+  return interrupt_exit_code();
 }
 
 int job_exit_code(const char* command, const jobs::JobResult& result, const jobs::JobSettings& job) {

@@ -6,6 +6,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <filesystem>
 #include <string>
 
 namespace vepro::cli {
@@ -34,6 +35,30 @@ void print_svg_error(const std::string& input, const cases::SvgError& e);
 
 // The job's folder is `output`, its name the input's stem.
 void place_job(jobs::JobSettings& job, const std::string& output, const std::string& input);
+
+// A job folder is written into a temporary sibling and renamed over its name at the end, so a failed or
+// interrupted job leaves no half-written folder, and a job written over an older one leaves none of its files.
+class StagedJobFolder {
+ public:
+  StagedJobFolder() = default;
+  StagedJobFolder(const StagedJobFolder&) = delete;
+  StagedJobFolder& operator=(const StagedJobFolder&) = delete;
+  ~StagedJobFolder();  // removes the temporary folder unless it was committed
+
+  // Checks `output` and makes the temporary folder; kExitOk, or the exit code after printing why: kExitUsage
+  // for an output that is not a folder, or a folder that is neither empty nor a vepro job folder (it is never
+  // deleted); kExitInputError for a missing parent or one that cannot be written, with the system's reason.
+  int stage(const char* command, const std::string& output);
+  const std::filesystem::path& dir() const { return staged_; }
+  // Puts the folder in place of `output` (an older job there is replaced whole); kExitOk or kExitInputError.
+  int commit(const char* command);
+
+ private:
+  std::filesystem::path output_, staged_;
+};
+
+// After SIGINT or SIGTERM: says so (the staged folder is removed) and returns 130 or 143.
+int interrupted_job(const char* command);
 
 // kExitOk, or kExitInternal with why when the written job's stream fails the safe-motion check.
 int job_exit_code(const char* command, const jobs::JobResult& result, const jobs::JobSettings& job);

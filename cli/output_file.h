@@ -1,6 +1,8 @@
 // Output files named on the command line: "-" is standard output, and an output may not be one of the inputs.
 #pragma once
 
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <initializer_list>
@@ -39,8 +41,11 @@ class OutputFile {
  public:
   explicit OutputFile(const std::string& path) : path_(path) {
     if (!is_stdout(path_)) file_.open(path_, std::ios::binary | std::ios::trunc);
+    if (!is_open()) open_errno_ = errno;
   }
   bool is_open() const { return is_stdout(path_) || file_.is_open(); }
+  // Why the file did not open ("No such file or directory", "Is a directory", "Permission denied").
+  std::string why() const { return std::strerror(open_errno_); }
   std::ostream& stream() { return is_stdout(path_) ? std::cout : file_; }
   // For messages: the file's name, or "standard output".
   std::string name() const { return is_stdout(path_) ? "standard output" : path_; }
@@ -54,6 +59,7 @@ class OutputFile {
  private:
   std::string path_;
   std::ofstream file_;
+  int open_errno_ = 0;
 };
 
 }  // namespace vepro::cli

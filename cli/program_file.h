@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "file_error.h"
+
 #include "assembler/assembler.h"
 #include "debugger/symbols.h"
 #include "object/vbin.h"
@@ -16,9 +18,11 @@ namespace vepro::cli {
 
 // The checked program in `path`, or nothing after printing `vepro <command>: error: <path>: <why>`.
 inline std::optional<object::Program> load_program(const char* command, const std::string& path) {
-  const std::optional<std::string> bytes = assembler::read_whole_file(path);
+  std::string why = unreadable_reason(path);
+  const std::optional<std::string> bytes = why.empty() ? assembler::read_whole_file(path) : std::nullopt;
   if (!bytes) {
-    std::cerr << "vepro " << command << ": error: " << path << ": cannot read the object file\n";
+    if (why.empty()) why = errno_text();
+    std::cerr << "vepro " << command << ": error: " << path << ": cannot read the object file: " << why << '\n';
     return std::nullopt;
   }
   auto program = object::read(std::as_bytes(std::span(bytes->data(), bytes->size())));

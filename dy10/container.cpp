@@ -1,6 +1,8 @@
 // The multi-axis ΔY10 container: a directory of named axes followed by their images, plus word-file I/O.
 #include "container.h"
 
+#include <cerrno>
+#include <cstring>
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -154,8 +156,10 @@ std::vector<ContainerAxis> read_container(std::span<const uint32_t> words) {
 }
 
 std::vector<uint32_t> read_word_file(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw Error(fmt::format("{}: cannot open for reading: {}", path.string(), std::strerror(EISDIR)));
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(fmt::format("{}: cannot open for reading", path.string()));
+  if (!in) throw Error(fmt::format("{}: cannot open for reading: {}", path.string(), std::strerror(errno)));
   const std::vector<unsigned char> bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
   if (in.bad()) throw Error(fmt::format("{}: read error", path.string()));
   if (bytes.size() % 4 != 0)
@@ -172,9 +176,9 @@ void write_word_file(const std::filesystem::path& path, std::span<const uint32_t
   for (std::size_t i = 0; i < words.size(); ++i)
     for (int b = 0; b < 4; ++b) bytes[4 * i + b] = static_cast<char>(words[i] >> (8 * b) & 0xFF);
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throw Error(fmt::format("{}: cannot open for writing", path.string()));
+  if (!out) throw Error(fmt::format("{}: cannot open for writing: {}", path.string(), std::strerror(errno)));
   out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-  if (!out.flush()) throw Error(fmt::format("{}: write error", path.string()));
+  if (!out.flush()) throw Error(fmt::format("{}: write error: {}", path.string(), std::strerror(errno)));
 }
 
 }  // namespace vepro::dy10

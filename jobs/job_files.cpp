@@ -12,6 +12,8 @@
 #include "peripherals/setpoint_io.h"
 #include "vm/machine.h"
 
+#include <cerrno>
+#include <cstring>
 #include <climits>
 #include <ctime>
 #include <cmath>
@@ -24,13 +26,13 @@ namespace {
 
 std::ofstream open_out(const std::filesystem::path& path) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throw std::runtime_error(path.string() + ": cannot open for writing");
+  if (!out) throw std::runtime_error(path.string() + ": cannot open for writing: " + std::strerror(errno));
   return out;
 }
 
 void closed(std::ofstream& out, const std::filesystem::path& path) {
   out.close();
-  if (!out) throw std::runtime_error(path.string() + ": write failed");
+  if (!out) throw std::runtime_error(path.string() + ": write failed: " + std::strerror(errno));
 }
 
 // One table as DATA lines of at most 12 words at its address.
@@ -195,6 +197,7 @@ JobResult run_job_folder(const JobFolder& folder, const JobSettings& settings, s
   vm::MachineOptions machine_options;
   machine_options.kernels = 1;
   machine_options.offsets = folder.offsets;
+  machine_options.cancel = settings.cancel;
   vm::RunResult run;
   {
     vm::Machine machine(std::move(*assembled.program), sink, machine_options);

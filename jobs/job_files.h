@@ -5,6 +5,7 @@
 #include "pocket_plan.h"
 
 #include <array>
+#include <atomic>
 #include <filesystem>
 #include <ostream>
 #include <string>
@@ -22,6 +23,7 @@ struct JobSettings {
   std::uint32_t spindle_rpm = 0;   // 0: no spindle words
   std::uint32_t tool = 0;          // 0: no tool change
   bool plots = true;
+  const std::atomic<bool>* cancel = nullptr;  // raised: the job's run stops (vm::MachineOptions::cancel)
 };
 
 struct JobResult {
