@@ -3,7 +3,9 @@
 #include "input_file.h"
 #include "interrupt.h"
 #include "job_options.h"
+#include "step_limit.h"
 
+#include "jobs/job_budget.h"
 #include "jobs/finish_job.h"
 
 #include <algorithm>
@@ -22,6 +24,7 @@ struct FinishArgs {
   cli::SvgInput svg;
   jobs::FinishOptions plan;
   jobs::JobSettings job;
+  std::string max_memory = std::to_string(jobs::kDefaultJobMemory);
 };
 
 // A CSV profile: header x,z (mm), one point per row.
@@ -51,6 +54,7 @@ int run_finish(FinishArgs& a) {
   a.job.cancel = &stop_requested;
   std::vector<cases::CountPoint> profile;
   try {
+    a.job.max_memory = parse_max_steps(a.max_memory);
     if (a.shape != "ball" && a.shape != "flat") throw std::invalid_argument("--tool " + a.shape + ": expected ball or flat");
     a.plan.shape = a.shape == "ball" ? jobs::ToolShape::kBall : jobs::ToolShape::kFlat;
     const bool svg = a.input.size() > 4 && a.input.compare(a.input.size() - 4, 4, ".svg") == 0;
@@ -81,6 +85,9 @@ int run_finish(FinishArgs& a) {
   jobs::JobResult result;
   try {
     result = jobs::write_finish_job(std::move(profile), a.plan, a.job, std::cerr);
+  } catch (const jobs::BudgetError& e) {
+    std::cerr << "vepro finish: error: " << e.what() << '\n';
+    return kExitUsage;
   } catch (const std::invalid_argument& e) {
     if (interrupted()) return interrupted_job("finish");
     std::cerr << "vepro finish: error: " << a.input << ": " << e.what() << '\n';
@@ -111,6 +118,8 @@ vepro::cli::RegisterCommand reg{63, [](CLI::App& app, int& rc) {
   sub->add_option("--stock-top", a.plan.stock_top, "Z of the stock top, mm (default: the profile's highest point)");
   sub->add_option("--clearance", a.plan.clearance, "height above the stock top where rapids end, mm")->capture_default_str();
   sub->add_option("--safe-z", a.plan.safe_z, "absolute Z of rapid travel, start and end, mm (default: stock top + 5)");
+  sub->add_option("--max-memory", a.max_memory, "bytes the job may take, 0..2^63-1 (0: no budget; default 4294967296, 4 GiB): a job whose stream would need more is refused")
+      ->check(CLI::Validator(cli::check_max_steps, "0..2^63-1"));
   cli::add_machine_options(*sub, a.job, "cutting feed, mm/min", "feed of descents, mm/min", "--tool-number");
   cli::add_svg_options(*sub, a.svg, "SVG profile: scale so its larger extent is this many mm (default: 1:1, as vepro import)",
                        "SVG profile: sampling step, micrometres");

@@ -3,7 +3,9 @@
 #include "input_file.h"
 #include "interrupt.h"
 #include "job_options.h"
+#include "step_limit.h"
 
+#include "jobs/job_budget.h"
 #include "jobs/pocket_plan.h"
 
 #include <cmath>
@@ -21,6 +23,7 @@ struct PocketArgs {
   cli::SvgInput svg;
   jobs::PocketOptions plan;
   jobs::JobSettings job;
+  std::string max_memory = std::to_string(jobs::kDefaultJobMemory);
 };
 
 // "0.5" is a fraction of the tool diameter, "2.5mm" a distance.
@@ -53,7 +56,12 @@ int run_pocket(PocketArgs& a) {
     if (a.entry != "ramp" && a.entry != "plunge") throw std::invalid_argument("--entry " + a.entry + ": expected ramp or plunge");
     a.plan.entry = a.entry == "ramp" ? jobs::Entry::kRamp : jobs::Entry::kPlunge;
     if (!(a.job.feed > 0) || !(a.job.plunge_feed > 0)) throw std::invalid_argument("--feed and --plunge-feed must be positive mm/min");
+    a.job.max_memory = parse_max_steps(a.max_memory);
     sets = cases::import_svg(text.str(), import_options(a.svg, a.input, a.plan.counts_per_mm));
+    std::ostringstream sweep;  // refused before the planner takes the memory
+    sweep << "--stepover " << a.stepover << " over " << (a.plan.step_down > 0 ? std::ceil(a.plan.depth / a.plan.step_down - 1e-9) : 1.0)
+          << " levels of the drawing's area";
+    jobs::check_budget(jobs::pocket_setpoints(sets, a.plan), a.job.max_memory, sweep.str());
   } catch (const cases::SvgError& e) {
     print_svg_error(a.input, e);
     return kExitInputError;
@@ -74,6 +82,9 @@ int run_pocket(PocketArgs& a) {
   jobs::JobResult result;
   try {
     result = jobs::write_pocket_job(plan, a.plan, a.job, std::cerr);
+  } catch (const jobs::BudgetError& e) {
+    std::cerr << "vepro pocket: error: " << e.what() << '\n';
+    return kExitUsage;
   } catch (const std::exception& e) {
     if (interrupted()) return interrupted_job("pocket");
     std::cerr << "vepro pocket: error: " << e.what() << '\n';
@@ -103,6 +114,8 @@ vepro::cli::RegisterCommand reg{62, [](CLI::App& app, int& rc) {
   sub->add_option("--direction", a.direction, "climb or conventional (spindle clockwise, M3)")->capture_default_str();
   sub->add_option("--entry", a.entry, "ramp (down along the level's first pass, in laps on short loops) or plunge (straight, centre-cutting tools)")->capture_default_str();
   sub->add_option("--ramp-angle", a.plan.ramp_degrees, "slope of ramped entries, degrees")->capture_default_str();
+  sub->add_option("--max-memory", a.max_memory, "bytes the job may take, 0..2^63-1 (0: no budget; default 4294967296, 4 GiB): a job whose stream would need more is refused")
+      ->check(CLI::Validator(cli::check_max_steps, "0..2^63-1"));
   cli::add_machine_options(*sub, a.job, "cutting feed, mm/min (G-code F)", "feed of descents (plunges and ramps), mm/min", "--tool");
   cli::add_svg_options(*sub, a.svg, "scale the drawing so its larger extent is this many mm (default: 1:1, as vepro import)",
                        "sampling step along the drawing, micrometres");

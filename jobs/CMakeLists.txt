@@ -6,6 +6,6 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${pocketing} ${fi
 file(READ ${pocketing} VEPRO_POCKETING_PROGRAM)
 file(READ ${finishing} VEPRO_FINISHING_PROGRAM)
 configure_file(programs.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/programs.cpp @ONLY)
-add_library(vepro_jobs STATIC geometry.cpp pocket_plan.cpp check.cpp job_files.cpp finish_job.cpp ${CMAKE_CURRENT_BINARY_DIR}/programs.cpp)
+add_library(vepro_jobs STATIC geometry.cpp pocket_plan.cpp check.cpp job_files.cpp job_budget.cpp finish_job.cpp ${CMAKE_CURRENT_BINARY_DIR}/programs.cpp)
 target_include_directories(vepro_jobs PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(vepro_jobs PUBLIC vepro_cases vepro_vm vepro_asm vepro_dy10 vepro_object vepro_peripherals)

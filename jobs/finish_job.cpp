@@ -1,5 +1,6 @@
 // Finishing jobs: the tool-tip base curve of a profile, the pass table, the layout of finishing.vasm, the job folder.
 #include "finish_job.h"
+#include "job_budget.h"
 
 #include "vm/vector_unit.h"
 
@@ -91,7 +92,12 @@ JobResult write_finish_job(std::vector<CountPoint> profile, const FinishOptions&
   }
   const double safe_mm = std::isnan(o.safe_z) ? top_mm + 5 : o.safe_z;
   if (safe_mm < top_mm + o.clearance) bad("--safe-z must lie at or above the clearance plane (stock top + clearance)");
-  const auto passes = static_cast<std::size_t>(std::ceil(o.length / o.stepover - 1e-9)) + 1;
+  // Counted in double first: a tiny stepover makes more passes than any integer holds, and no memory would.
+  const double pass_count = std::ceil(o.length / o.stepover - 1e-9) + 1;
+  std::ostringstream sweep;
+  sweep << "--stepover " << o.stepover << " over --length " << o.length << ": " << pass_count << " passes";
+  check_budget(finish_setpoints(base, pass_count, o.length * cpm / (pass_count - 1)), settings.max_memory, sweep.str());
+  const auto passes = static_cast<std::size_t>(pass_count);
   const auto dy = static_cast<std::int32_t>(std::lround(o.length * cpm / static_cast<double>(passes - 1)));
 
   BaseSet set;

@@ -1,5 +1,6 @@
 // Writing a pocketing job: the memory layout and tables, ΔY10 base curves, assembly, the run, its check and outputs.
 #include "job_files.h"
+#include "job_budget.h"
 
 #include "assembler/assembler.h"
 #include "cases/gcode.h"
@@ -8,6 +9,7 @@
 #include "dy10/container.h"
 #include "dy10/dy10.h"
 #include "object/vbin.h"
+#include "peripherals/fault.h"
 #include "peripherals/plc.h"
 #include "peripherals/setpoint_io.h"
 #include "vm/machine.h"
@@ -193,7 +195,7 @@ JobResult run_job_folder(const JobFolder& folder, const JobSettings& settings, s
   result.image_bytes = image.size();
   lap("assemble");
 
-  periph::MemorySink sink(3);
+  BudgetSink sink(3, setpoint_budget(settings.max_memory));
   vm::MachineOptions machine_options;
   machine_options.kernels = 1;
   machine_options.offsets = folder.offsets;
@@ -201,11 +203,19 @@ JobResult run_job_folder(const JobFolder& folder, const JobSettings& settings, s
   vm::RunResult run;
   {
     vm::Machine machine(std::move(*assembled.program), sink, machine_options);
-    run = machine.run();
+    try {
+      run = machine.run();
+    } catch (const periph::FaultError&) {  // the budget met in the machine's last block, after the run
+      if (!sink.over()) throw;
+    }
   }
+  if (sink.over())
+    throw BudgetError("the job's stream passes " + std::to_string(sink.memory.stream.size()) + " setpoints, more than --max-memory " +
+                      std::to_string(settings.max_memory) + " bytes allows (" + std::to_string(std::uint64_t(kJobBytesPerSetpoint)) +
+                      " bytes per setpoint)");
   if (run.fault) throw std::runtime_error("the job program faulted: " + run.fault->message());
   lap("run");
-  const periph::SetpointBlock& stream = sink.stream;
+  const periph::SetpointBlock& stream = sink.memory.stream;
   result.stream_setpoints = stream.size();
   {
     auto out = open_out(dir / "stream.csv");

@@ -24,6 +24,7 @@ struct JobSettings {
   std::uint32_t tool = 0;          // 0: no tool change
   bool plots = true;
   const std::atomic<bool>* cancel = nullptr;  // raised: the job's run stops (vm::MachineOptions::cancel)
+  std::uint64_t max_memory = 0;               // bytes the job may take (job_budget.h); 0: no budget
 };
 
 struct JobResult {
