@@ -85,7 +85,7 @@ int run_finish(FinishArgs& a) {
   jobs::JobResult result;
   try {
     result = jobs::write_finish_job(std::move(profile), a.plan, a.job, std::cerr);
-  } catch (const jobs::BudgetError& e) {
+  } catch (const jobs::JobOptionError& e) {
     std::cerr << "vepro finish: error: " << e.what() << '\n';
     return kExitUsage;
   } catch (const std::invalid_argument& e) {

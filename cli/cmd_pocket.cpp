@@ -82,7 +82,7 @@ int run_pocket(PocketArgs& a) {
   jobs::JobResult result;
   try {
     result = jobs::write_pocket_job(plan, a.plan, a.job, std::cerr);
-  } catch (const jobs::BudgetError& e) {
+  } catch (const jobs::JobOptionError& e) {
     std::cerr << "vepro pocket: error: " << e.what() << '\n';
     return kExitUsage;
   } catch (const std::exception& e) {

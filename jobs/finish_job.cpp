@@ -60,9 +60,10 @@ std::vector<CountPoint> flat_tip(const std::vector<CountPoint>& p, double radius
 JobResult write_finish_job(std::vector<CountPoint> profile, const FinishOptions& o, const JobSettings& settings,
                            std::ostream& log) {
   auto bad = [](const std::string& what) { throw std::invalid_argument(what); };
+  auto bad_option = [](const std::string& what) { throw JobOptionError(what); };
   for (auto [v, name] : {std::pair{o.tool_diameter, "--tool-diameter"}, std::pair{o.length, "--length"}, std::pair{o.stepover, "--stepover"}})
-    if (!(v > 0 && std::isfinite(v))) bad(std::string(name) + " must be a positive number of mm");
-  if (!(o.clearance > 0)) bad("--clearance must be a positive number of mm");
+    if (!(v > 0 && std::isfinite(v))) bad_option(std::string(name) + " must be a positive number of mm");
+  if (!(o.clearance > 0)) bad_option("--clearance must be a positive number of mm");
   if (profile.size() < 2) bad("the profile needs at least two points");
   if (profile.front().x > profile.back().x) std::reverse(profile.begin(), profile.end());
   for (std::size_t i = 1; i < profile.size(); ++i)
@@ -84,14 +85,19 @@ JobResult write_finish_job(std::vector<CountPoint> profile, const FinishOptions&
     base = flat_tip(profile, radius);
   }
 
-  double top_mm = o.stock_top;
-  if (std::isnan(top_mm)) {
-    std::int32_t top = profile.front().y;
-    for (const CountPoint& q : profile) top = std::max(top, q.y);
-    top_mm = top / cpm;
+  std::int32_t highest = profile.front().y;
+  for (const CountPoint& q : profile) highest = std::max(highest, q.y);
+  const double top_mm = std::isnan(o.stock_top) ? highest / cpm : o.stock_top;
+  // Below the profile, the passes would cut above the stock top and the clearance plane: the stream's check
+  // refuses that, and the fault is the options', not the program's.
+  if (top_mm * cpm < highest) {
+    std::ostringstream why;
+    why << "--stock-top " << top_mm << " lies below the profile's highest point, Z " << highest / cpm
+        << " mm: the passes would run above the stock (give a stock top at or above it; default: that point)";
+    throw JobOptionError(why.str());
   }
   const double safe_mm = std::isnan(o.safe_z) ? top_mm + 5 : o.safe_z;
-  if (safe_mm < top_mm + o.clearance) bad("--safe-z must lie at or above the clearance plane (stock top + clearance)");
+  if (safe_mm < top_mm + o.clearance) bad_option("--safe-z must lie at or above the clearance plane (stock top + clearance)");
   // Counted in double first: a tiny stepover makes more passes than any integer holds, and no memory would.
   const double pass_count = std::ceil(o.length / o.stepover - 1e-9) + 1;
   std::ostringstream sweep;

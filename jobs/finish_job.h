@@ -23,8 +23,8 @@ struct FinishOptions {
 // The tool-tip path over the profile (x ascending, z in counts): a ball tool's centre is the profile offset by
 // the radius (GCO's own offset, run by the program on the profile shifted down by the radius, so the offset is
 // the tip); a flat tool's tip is the highest profile point under its bottom face. Writes the job folder as
-// write_pocket_job does (base.csv is set,x,z) and checks its stream. Throws std::invalid_argument for bad options
-// or a profile that is not a curve over x.
+// write_pocket_job does (base.csv is set,x,z) and checks its stream. Throws JobOptionError (job_budget.h) for bad options
+// or a stream over settings.max_memory, std::invalid_argument for a profile that is not a curve over x.
 JobResult write_finish_job(std::vector<CountPoint> profile, const FinishOptions& options, const JobSettings& settings,
                            std::ostream& log);
 

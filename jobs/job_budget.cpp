@@ -46,7 +46,7 @@ void check_budget(double setpoints, std::uint64_t max_memory, const std::string&
   if (max_memory == 0 || bytes <= double(max_memory)) return;
   char count[32];
   std::snprintf(count, sizeof count, "%.3g", setpoints);
-  throw BudgetError(what + ": about " + count + " setpoints, about " + gib(bytes) + ", more than --max-memory " +
+  throw JobOptionError(what + ": about " + count + " setpoints, about " + gib(bytes) + ", more than --max-memory " +
                     std::to_string(max_memory) + " (" + gib(double(max_memory)) + ") allows");
 }
 

@@ -18,15 +18,16 @@ inline constexpr double kJobBytesPerSetpoint = 160;
 
 inline constexpr std::uint64_t kDefaultJobMemory = std::uint64_t{4} << 30;  // 4 GiB
 
-// A job whose stream would not fit its budget: a bad combination of options, not a bad input.
-struct BudgetError : std::invalid_argument {
+// A job refused for its options, not for its input: a stream over the budget, or options that contradict the
+// input (a stock top below the profile). The commands exit 2 with it.
+struct JobOptionError : std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
 // The most setpoints `max_memory` bytes hold (0: no limit).
 std::uint64_t setpoint_budget(std::uint64_t max_memory);
 
-// Throws BudgetError naming `what` (how the estimate came about) when `setpoints` do not fit `max_memory`.
+// Throws JobOptionError naming `what` (how the estimate came about) when `setpoints` do not fit `max_memory`.
 void check_budget(double setpoints, std::uint64_t max_memory, const std::string& what);
 
 // About how many setpoints a pocket of `sets` makes: every level sweeps each region's area at the stepover,

@@ -210,7 +210,7 @@ JobResult run_job_folder(const JobFolder& folder, const JobSettings& settings, s
     }
   }
   if (sink.over())
-    throw BudgetError("the job's stream passes " + std::to_string(sink.memory.stream.size()) + " setpoints, more than --max-memory " +
+    throw JobOptionError("the job's stream passes " + std::to_string(sink.memory.stream.size()) + " setpoints, more than --max-memory " +
                       std::to_string(settings.max_memory) + " bytes allows (" + std::to_string(std::uint64_t(kJobBytesPerSetpoint)) +
                       " bytes per setpoint)");
   if (run.fault) throw std::runtime_error("the job program faulted: " + run.fault->message());
