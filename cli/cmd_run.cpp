@@ -30,7 +30,7 @@ struct RunOptions {
   std::string format = "csv";
   int kernels = 1 + static_cast<int>(isa::kMaxKernel);
   std::string max_steps = "1000000000";
-  std::string max_setpoints = "10000000";  // ~300 MB of CSV: 2.5 times the longest stream of the thesis's cases
+  std::string max_setpoints = "10000000";  // ~190 MB of 3-axis CSV; 2.5 times the thesis's longest stream (3.9 M)
   std::string feed;            // a fraction of f_max, or per mille with a ‰ suffix
   std::string feed_per_mille;  // per mille
   std::string safe_z;
