@@ -205,6 +205,14 @@ int run(const RunOptions& o) {
     return input_error(o.input, e.what());
   }
   progress.clear();
+  // At feed F ‰ the stream has about 1000/|F| times the rows, all made in memory: bounded by the same limit.
+  const double resampled = static_cast<double>(collected.stream.size()) * periph::kFeedMax / std::abs(static_cast<double>(feed));
+  if (resampling && max_setpoints && resampled > static_cast<double>(max_setpoints)) {
+    std::cerr << "vepro run: error: " << o.input << ": at feed " << feed << "/1000 the " << collected.stream.size()
+              << " setpoints become about " << std::llround(resampled) << ", more than --max-setpoints " << max_setpoints
+              << " (0: no limit); nothing written\n";
+    return kExitStepLimit;
+  }
   if (resampling) writer.write(periph::resample(collected.stream, feed));
   try {
     writer.finish();
