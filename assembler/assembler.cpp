@@ -5,6 +5,8 @@
 #include "assembler/passes.h"
 
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
 
 namespace vepro::assembler {
 namespace pass {
@@ -50,17 +52,20 @@ Result assemble(std::string_view source, const std::string& file_name, const Opt
 
 Result assemble_file(const std::string& path, const Options& options) {
   const FileReader& reader = options.read_file ? options.read_file : FileReader(read_whole_file);
+  errno = 0;
   auto text = reader(path);
   if (!text) {
+    const int error = errno;  // set by the open or read that failed
     Result result;
-    result.diagnostics.push_back({Diagnostic::Severity::error, path, 0, 0, "cannot read the file", {}});
+    result.diagnostics.push_back({Diagnostic::Severity::error, path, 0, 0,
+                                  error ? "cannot read the file: " + std::string(std::strerror(error)) : "cannot read the file", {}});
     return result;
   }
   return assemble(*text, path, options);
 }
 
 std::optional<std::string> read_whole_file(const std::string& path) {
-  std::FILE* f = std::fopen(path.c_str(), "rb");
+  std::FILE* f = std::fopen(path.c_str(), "rb");  // a directory opens, and its first read fails with EISDIR
   if (!f) return std::nullopt;
   std::string text;
   char buf[1 << 16];

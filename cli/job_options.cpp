@@ -16,7 +16,7 @@
 namespace vepro::cli {
 
 void add_job_folder_option(CLI::App& sub, std::string& output) {
-  sub.add_option("-o,--output", output, "job folder (created): job.vasm, layout.vasm, job.vbin, stream.csv, job.ngc, plots, summary.txt")
+  sub.add_option("-o,--output", output, "job folder: job.vasm, layout.vasm, job.vbin, stream.csv, job.ngc, plots, summary.txt; written whole, it replaces an earlier job folder (never another folder); its parent must exist")
       ->required()
       ->check(CLI::Validator([](const std::string& s) { return s == "-" ? std::string("a job is a folder, not standard output") : std::string(); }, "FOLDER"));
 }

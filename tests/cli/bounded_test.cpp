@@ -192,7 +192,7 @@ TEST_F(Bounded, FileErrorsSayWhy) {
   const std::string folder = path("folder"), missing = path("missing");
   for (const std::string& command : {"run " + folder + " -o " + path("s.csv"), "dy10 decode " + folder + " -o " + path("d.csv"),
                                      "dy10 info " + folder, "check " + folder, "pocket " + folder + " -o " + path("j") + " --tool-diameter 3 --depth 1",
-                                     "upload 127.0.0.1:1 " + folder}) {
+                                     "upload 127.0.0.1:1 " + folder, "asm " + folder + " -o " + path("a.vbin")}) {
     const CliRun r = run(command);
     EXPECT_EQ(r.exit_code, 1) << command << '\n' << r.err;
     EXPECT_NE(r.err.find("Is a directory"), std::string::npos) << command << '\n' << r.err;
