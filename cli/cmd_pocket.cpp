@@ -59,8 +59,8 @@ int run_pocket(PocketArgs& a) {
     a.job.max_memory = parse_max_steps(a.max_memory);
     sets = cases::import_svg(text.str(), import_options(a.svg, a.input, a.plan.counts_per_mm));
     std::ostringstream sweep;  // refused before the planner takes the memory
-    sweep << "--stepover " << a.stepover << " over " << (a.plan.step_down > 0 ? std::ceil(a.plan.depth / a.plan.step_down - 1e-9) : 1.0)
-          << " levels of the drawing's area";
+    const double levels = a.plan.step_down > 0 ? std::ceil(a.plan.depth / a.plan.step_down - 1e-9) : 1.0;
+    sweep << "--stepover " << a.stepover << " over " << levels << (levels == 1 ? " level" : " levels") << " of the drawing's area";
     jobs::check_budget(jobs::pocket_setpoints(sets, a.plan), a.job.max_memory, sweep.str());
   } catch (const cases::SvgError& e) {
     print_svg_error(a.input, e);

@@ -103,6 +103,8 @@ JobResult write_finish_job(std::vector<CountPoint> profile, const FinishOptions&
   std::ostringstream sweep;
   sweep << "--stepover " << o.stepover << " over --length " << o.length << ": " << pass_count << " passes";
   check_budget(finish_setpoints(base, pass_count, o.length * cpm / (pass_count - 1)), settings.max_memory, sweep.str());
+  if (!(pass_count <= double(1u << 28)))  // the pass table lies in the 32-bit memory map, 4 bytes a pass
+    throw JobOptionError(sweep.str() + ": more than the 2^28 passes a job's memory map holds");
   const auto passes = static_cast<std::size_t>(pass_count);
   const auto dy = static_cast<std::int32_t>(std::lround(o.length * cpm / static_cast<double>(passes - 1)));
 

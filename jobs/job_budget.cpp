@@ -29,9 +29,10 @@ double area(const std::vector<CountPoint>& points) {
   return std::fabs(twice) / 2;
 }
 
-std::string gib(double bytes) {
+std::string in_units(double bytes) {
+  const bool giga = bytes >= double(std::uint64_t{1} << 30);
   char text[32];
-  std::snprintf(text, sizeof text, "%.1f GiB", bytes / double(std::uint64_t{1} << 30));
+  std::snprintf(text, sizeof text, "%.1f %s", bytes / double(std::uint64_t{1} << (giga ? 30 : 20)), giga ? "GiB" : "MiB");
   return text;
 }
 
@@ -46,8 +47,8 @@ void check_budget(double setpoints, std::uint64_t max_memory, const std::string&
   if (max_memory == 0 || bytes <= double(max_memory)) return;
   char count[32];
   std::snprintf(count, sizeof count, "%.3g", setpoints);
-  throw JobOptionError(what + ": about " + count + " setpoints, about " + gib(bytes) + ", more than --max-memory " +
-                    std::to_string(max_memory) + " (" + gib(double(max_memory)) + ") allows");
+  throw JobOptionError(what + ": about " + count + " setpoints, about " + in_units(bytes) + ", more than --max-memory " +
+                    std::to_string(max_memory) + " (" + in_units(double(max_memory)) + ") allows");
 }
 
 double pocket_setpoints(const std::vector<BaseSet>& sets, const PocketOptions& o) {
@@ -59,7 +60,7 @@ double pocket_setpoints(const std::vector<BaseSet>& sets, const PocketOptions& o
     walls += std::max(double(s.points.size()), length(s.points, s.closed) / kSilCounts);
   }
   const double stepover = o.stepover * cpm;
-  return std::max(1.0, levels) * (swept / std::max(stepover, 1.0) / kSilCounts + walls);
+  return std::max(1.0, levels) * (swept / std::max(stepover, 1e-9) / kSilCounts + walls);
 }
 
 double finish_setpoints(const std::vector<CountPoint>& base, double passes, double pass_spacing_counts) {

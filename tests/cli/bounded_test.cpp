@@ -166,6 +166,17 @@ TEST_F(Bounded, JobFolderIsReplacedWholeAndOtherFoldersAreNot) {
   EXPECT_TRUE(no_staging_left());
 }
 
+TEST_F(Bounded, PocketOverTheMemoryBudgetIsRefusedBeforeAnyWork) {
+  const std::string pocket = "pocket " + write("square.svg", kSquare).string() + " -o " + path("job") + " --tool-diameter 3 --depth 1 ";
+  CliRun r = run(pocket + "--stepover 0.0001mm");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("more than --max-memory 4294967296"), std::string::npos) << r.err;
+  r = run(pocket + "--max-memory 100000");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "job"));
+  EXPECT_TRUE(no_staging_left());
+}
+
 TEST_F(Bounded, FinishOverTheMemoryBudgetIsRefusedBeforeAnyWork) {
   write("profile.csv", "x,z\n0,-2\n10,-1\n20,-3\n40,-2\n");
   const std::string finish = "finish " + path("profile.csv") + " -o " + path("job") + " --tool-diameter 6 --length 40 ";
