@@ -226,7 +226,12 @@ void write_palette_png(cairo_surface_t* surface, const std::string& path) {
   for (int y = 0; y < h; ++y) png_write_row(png, indices.data() + static_cast<std::size_t>(y) * w);
   png_write_end(png, nullptr);
   png_destroy_write_struct(&png, &info);
-  if (std::fflush(file.get()) != 0 || std::ferror(file.get())) throw std::runtime_error(path + ": write failed");
+  if (std::fflush(file.get()) != 0 || std::ferror(file.get())) throw std::runtime_error(path + ": write failed: " + std::strerror(errno));
+}
+
+// Cairo writes SVG and PDF through this rather than opening the file itself, which would lose why it failed.
+cairo_status_t write_to_file(void* file, const unsigned char* data, unsigned int length) {
+  return std::fwrite(data, 1, length, static_cast<FILE*>(file)) == length ? CAIRO_STATUS_SUCCESS : CAIRO_STATUS_WRITE_ERROR;
 }
 
 bool ends_with(const std::string& s, const std::string& suffix) {
@@ -238,15 +243,17 @@ bool ends_with(const std::string& s, const std::string& suffix) {
 void render(const Picture& picture, const std::string& path) {
   using Surface = std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)>;
   const bool png = ends_with(path, ".png");
-  Surface surface(nullptr, cairo_surface_destroy);
+  const bool svg = ends_with(path, ".svg"), pdf = ends_with(path, ".pdf");
+  if (!png && !svg && !pdf) throw std::runtime_error(path + ": the plot's file name must end in .png, .svg or .pdf");
+  std::unique_ptr<FILE, decltype(&std::fclose)> file(png ? nullptr : std::fopen(path.c_str(), "wb"), std::fclose);
+  if (!png && !file) throw std::runtime_error(path + ": cannot open for writing: " + std::strerror(errno));
+  Surface surface(nullptr, cairo_surface_destroy);  // destroyed before the file closes
   if (png)
     surface.reset(cairo_image_surface_create(CAIRO_FORMAT_RGB24, picture.width, picture.height));
-  else if (ends_with(path, ".svg"))
-    surface.reset(cairo_svg_surface_create(path.c_str(), picture.width, picture.height));
-  else if (ends_with(path, ".pdf"))
-    surface.reset(cairo_pdf_surface_create(path.c_str(), picture.width, picture.height));
+  else if (svg)
+    surface.reset(cairo_svg_surface_create_for_stream(write_to_file, file.get(), picture.width, picture.height));
   else
-    throw std::runtime_error(path + ": the plot's file name must end in .png, .svg or .pdf");
+    surface.reset(cairo_pdf_surface_create_for_stream(write_to_file, file.get(), picture.width, picture.height));
   {
     std::unique_ptr<cairo_t, decltype(&cairo_destroy)> cr(cairo_create(surface.get()), cairo_destroy);
     draw(cr.get(), picture);
@@ -256,6 +263,8 @@ void render(const Picture& picture, const std::string& path) {
   if (png) return write_palette_png(surface.get(), path);
   cairo_surface_finish(surface.get());  // writes the SVG / PDF file
   const cairo_status_t status = cairo_surface_status(surface.get());
+  const bool flushed = std::fflush(file.get()) == 0;
+  if (status == CAIRO_STATUS_WRITE_ERROR || !flushed) throw std::runtime_error(path + ": cannot write: " + std::strerror(errno));
   if (status != CAIRO_STATUS_SUCCESS) throw std::runtime_error(path + ": cannot write: " + cairo_status_to_string(status));
 }
 
