@@ -213,6 +213,14 @@ TEST_F(Bounded, FileErrorsSayWhy) {
     EXPECT_EQ(r.exit_code, 1) << command << '\n' << r.err;
     EXPECT_NE(r.err.find("No such file or directory"), std::string::npos) << command << '\n' << r.err;
   }
+  // Outputs too: a missing folder on the way, a directory in place of a file.
+  write("s.csv", "t,x,y,z,plc,rapid,event\n0,0,0,5000,0,0,\n1,1000,0,5000,0,1,\n");
+  for (const std::string& command : {"plot " + path("s.csv") + " -o " + missing + "/p.svg", "gcode " + path("s.csv") + " -o " + missing + "/g.ngc",
+                                     "view " + path("s.csv") + " -o " + missing + "/v.html"}) {
+    const CliRun r = run(command);
+    EXPECT_EQ(r.exit_code, 1) << command << '\n' << r.err;
+    EXPECT_NE(r.err.find("No such file or directory"), std::string::npos) << command << '\n' << r.err;
+  }
   const fs::path program = endless_program();
   const CliRun r = run("run " + program.string() + " -o " + folder + " --max-setpoints 10");
   EXPECT_EQ(r.exit_code, 1) << r.err;
