@@ -19,16 +19,6 @@ double length(const std::vector<CountPoint>& points, bool closed) {
   return sum;
 }
 
-double area(const std::vector<CountPoint>& points) {
-  double twice = 0;
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    const CountPoint& a = points[i];
-    const CountPoint& b = points[(i + 1) % points.size()];
-    twice += double(a.x) * b.y - double(b.x) * a.y;
-  }
-  return std::fabs(twice) / 2;
-}
-
 std::string in_units(double bytes) {
   const bool giga = bytes >= double(std::uint64_t{1} << 30);
   char text[32];
@@ -56,7 +46,7 @@ double pocket_setpoints(const std::vector<BaseSet>& sets, const PocketOptions& o
   const double levels = o.step_down > 0 ? std::ceil(o.depth / o.step_down - 1e-9) : 1;
   double swept = 0, walls = 0;
   for (const BaseSet& s : sets) {
-    if (s.closed) swept += area(s.points);
+    if (s.closed) swept += std::fabs(twice_signed_area(s)) / 2;
     walls += std::max(double(s.points.size()), length(s.points, s.closed) / kSilCounts);
   }
   const double stepover = o.stepover * cpm;

@@ -210,9 +210,9 @@ JobResult run_job_folder(const JobFolder& folder, const JobSettings& settings, s
     }
   }
   if (sink.over())
-    throw JobOptionError("the job's stream passes " + std::to_string(sink.memory.stream.size()) + " setpoints, more than --max-memory " +
-                      std::to_string(settings.max_memory) + " bytes allows (" + std::to_string(std::uint64_t(kJobBytesPerSetpoint)) +
-                      " bytes per setpoint)");
+    throw JobOptionError("the job's stream has more than the " + std::to_string(setpoint_budget(settings.max_memory)) +
+                         " setpoints --max-memory " + std::to_string(settings.max_memory) + " allows (" +
+                         std::to_string(std::uint64_t(kJobBytesPerSetpoint)) + " bytes per setpoint)");
   if (run.fault) throw std::runtime_error("the job program faulted: " + run.fault->message());
   lap("run");
   const periph::SetpointBlock& stream = sink.memory.stream;
