@@ -124,11 +124,17 @@ int StagedJobFolder::commit(const char* command) {
   const fs::path old = sibling(output_, "old");
   const bool replacing = fs::exists(fs::symlink_status(output_, ec));
   ec.clear();  // a missing output is no error here
-  if (replacing) fs::rename(output_, old, ec);
+  bool moved_aside = false;
+  if (replacing) {
+    fs::remove_all(old, ec);  // left by a killed process of the same id
+    fs::rename(output_, old, ec);
+    moved_aside = !ec;
+  }
   if (!ec) fs::rename(staged_, output_, ec);
   if (ec) {
     std::cerr << "vepro " << command << ": error: -o " << output_.string() << ": cannot put the job folder in place: " << ec.message() << '\n';
-    if (replacing) fs::rename(old, output_, ec);  // the older job stays as it was
+    std::error_code ignored;
+    if (moved_aside) fs::rename(old, output_, ignored);  // the older job stays as it was
     return kExitInputError;
   }
   staged_.clear();
