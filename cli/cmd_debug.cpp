@@ -1,5 +1,6 @@
 // `vepro debug`: the step-through debugger, interactive (line editing, history) or from a script (diff-able).
 #include "command.h"
+#include "file_error.h"
 #include "file_options.h"
 #include "number_option.h"
 #include "program_file.h"
@@ -98,8 +99,10 @@ int debug(const DebugOptions& o) {
   }
   std::ifstream script;
   if (!o.script.empty()) {
-    script.open(o.script);
-    if (!script) return input_error(o.script, "cannot open the script");
+    std::string why = unreadable_reason(o.script);
+    if (why.empty()) script.open(o.script);
+    if (why.empty() && !script) why = errno_text();
+    if (!why.empty()) return input_error(o.script, "cannot open the script: " + why);
   }
   debugger::Debugger debugger(*session);
   std::cout << debugger::banner(*session);

@@ -2,9 +2,11 @@
 #include "command.h"
 #include "file_options.h"
 #include "input_file.h"
+#include "interrupt.h"
 #include "job_options.h"
 #include "number_option.h"
 
+#include "jobs/job_budget.h"
 #include "jobs/finish_job.h"
 
 #include <algorithm>
@@ -48,6 +50,10 @@ int run_finish(FinishArgs& a) {
   using namespace vepro::cli;
   std::ifstream in;
   if (!open_input(in, "finish", a.input)) return kExitInputError;
+  StagedJobFolder staged;
+  if (const int refused = staged.stage("finish", a.output)) return refused;
+  catch_interrupts();
+  a.job.cancel = &stop_requested;
   std::vector<cases::CountPoint> profile;
   try {
     a.plan.shape = a.shape == "ball" ? jobs::ToolShape::kBall : jobs::ToolShape::kFlat;
@@ -75,16 +81,25 @@ int run_finish(FinishArgs& a) {
     return kExitInputError;
   }
   place_job(a.job, a.output, a.input);
+  a.job.dir = staged.dir();
   jobs::JobResult result;
   try {
     result = jobs::write_finish_job(std::move(profile), a.plan, a.job, std::cerr);
+  } catch (const jobs::JobOptionError& e) {
+    std::cerr << "vepro finish: error: " << e.what() << '\n';
+    return kExitUsage;
   } catch (const std::invalid_argument& e) {
+    if (interrupted()) return interrupted_job("finish");
     std::cerr << "vepro finish: error: " << a.input << ": " << e.what() << '\n';
     return kExitInputError;
   } catch (const std::exception& e) {
+    if (interrupted()) return interrupted_job("finish");
     std::cerr << "vepro finish: error: " << e.what() << '\n';
     return kExitInputError;
   }
+  if (interrupted()) return interrupted_job("finish");
+  if (const int failed = staged.commit("finish")) return failed;
+  a.job.dir = a.output;
   return job_exit_code("finish", result, a.job);
 }
 
@@ -103,6 +118,9 @@ vepro::cli::RegisterCommand reg{63, [](CLI::App& app, int& rc) {
   cli::add_number(*sub, "--stock-top", a.plan.stock_top, "Z of the stock top (default: the profile's highest point)", cli::ranges::z_mm());
   cli::add_number(*sub, "--clearance", a.plan.clearance, "height above the stock top where rapids end", cli::ranges::clearance_mm());
   cli::add_number(*sub, "--safe-z", a.plan.safe_z, "absolute Z of rapid travel, start and end (default: stock top + 5)", cli::ranges::height_mm());
+  a.job.max_memory = jobs::kDefaultJobMemory;
+  cli::add_number(*sub, "--max-memory", a.job.max_memory, "bytes the job may take (0: no budget): a job whose stream would need more is refused",
+                  cli::whole(0, INT64_MAX, "bytes"));
   cli::add_machine_options(*sub, a.job, "cutting feed (G-code F)", "feed of descents", "--tool-number");
   cli::add_svg_options(*sub, a.svg, "SVG profile: scale so its larger extent is this many mm (default: 1:1, as vepro import)",
                        "SVG profile: sampling step");

@@ -1,5 +1,6 @@
 // `vepro gcode`: exports the setpoint stream CSV of `vepro run` or a job folder as G-code (G0 rapid, G1/G2/G3 cutting moves, mm).
 #include "command.h"
+#include "file_error.h"
 #include "file_options.h"
 #include "input_file.h"
 #include "job_options.h"
@@ -45,7 +46,7 @@ int export_gcode(GcodeArgs& args) {
   if (!output_spares_inputs("gcode", "-o", args.output, {&args.stream, &job_json})) return kExitUsage;
   OutputFile out(args.output);
   if (!out.is_open()) {
-    std::cerr << "vepro gcode: error: " << args.output << ": cannot write\n";
+    std::cerr << "vepro gcode: error: " << args.output << ": cannot open for writing: " << out.why() << '\n';
     return kExitInputError;
   }
   try {
@@ -60,7 +61,7 @@ int export_gcode(GcodeArgs& args) {
     return kExitInputError;
   }
   if (!out.finish()) {
-    std::cerr << "vepro gcode: error: " << out.name() << ": cannot write\n";
+    std::cerr << "vepro gcode: error: " << out.name() << ": cannot write: " << errno_text() << '\n';
     return kExitInputError;
   }
   return kExitOk;

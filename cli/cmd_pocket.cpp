@@ -2,9 +2,11 @@
 #include "command.h"
 #include "file_options.h"
 #include "input_file.h"
+#include "interrupt.h"
 #include "job_options.h"
 #include "number_option.h"
 
+#include "jobs/job_budget.h"
 #include "jobs/pocket_plan.h"
 
 #include <algorithm>
@@ -93,6 +95,10 @@ int run_pocket(PocketArgs& a) {
   using namespace vepro::cli;
   std::ifstream in;
   if (!open_input(in, "pocket", a.input)) return kExitInputError;
+  StagedJobFolder staged;
+  if (const int refused = staged.stage("pocket", a.output)) return refused;
+  catch_interrupts();
+  a.job.cancel = &stop_requested;
   std::ostringstream text;
   text << in.rdbuf();
   std::vector<cases::BaseSet> sets;
@@ -103,6 +109,10 @@ int run_pocket(PocketArgs& a) {
     a.plan.direction = a.direction == "climb" ? jobs::Direction::kClimb : jobs::Direction::kConventional;
     a.plan.entry = a.entry == "ramp" ? jobs::Entry::kRamp : jobs::Entry::kPlunge;
     sets = cases::import_svg(text.str(), import_options(a.svg, a.input, a.plan.counts_per_mm));
+    std::ostringstream sweep;  // refused before the planner takes the memory
+    const double levels = a.plan.step_down > 0 ? std::ceil(a.plan.depth / a.plan.step_down - 1e-9) : 1.0;
+    sweep << "--stepover " << cli::default_text_of(a.stepover.value) << (a.stepover.suffixed ? "mm" : "") << " over " << levels << (levels == 1 ? " level" : " levels") << " of the drawing's area";
+    jobs::check_budget(jobs::pocket_setpoints(sets, a.plan), a.job.max_memory, sweep.str());
   } catch (const cases::SvgError& e) {
     print_svg_error(a.input, e);
     return kExitInputError;
@@ -119,13 +129,21 @@ int run_pocket(PocketArgs& a) {
   }
   for (const std::string& note : plan.notes) std::cerr << "vepro pocket: warning: " << a.input << ": " << note << '\n';
   place_job(a.job, a.output, a.input);
+  a.job.dir = staged.dir();
   jobs::JobResult result;
   try {
     result = jobs::write_pocket_job(plan, a.plan, a.job, std::cerr);
+  } catch (const jobs::JobOptionError& e) {
+    std::cerr << "vepro pocket: error: " << e.what() << '\n';
+    return kExitUsage;
   } catch (const std::exception& e) {
+    if (interrupted()) return interrupted_job("pocket");
     std::cerr << "vepro pocket: error: " << e.what() << '\n';
     return kExitInputError;
   }
+  if (interrupted()) return interrupted_job("pocket");
+  if (const int failed = staged.commit("pocket")) return failed;
+  a.job.dir = a.output;
   return job_exit_code("pocket", result, a.job);
 }
 
@@ -153,6 +171,9 @@ vepro::cli::RegisterCommand reg{62, [](CLI::App& app, int& rc) {
   cli::add_choice(*sub, "--entry", a.entry, "ramp (down along the level's first pass, in laps on short loops) or plunge (straight, centre-cutting tools)",
                   {"ramp", "plunge"});
   cli::add_number(*sub, "--ramp-angle", a.plan.ramp_degrees, "slope of ramped entries", cli::real(0.1, 45, "degrees"));
+  a.job.max_memory = jobs::kDefaultJobMemory;
+  cli::add_number(*sub, "--max-memory", a.job.max_memory, "bytes the job may take (0: no budget): a job whose stream would need more is refused",
+                  cli::whole(0, INT64_MAX, "bytes"));
   cli::add_machine_options(*sub, a.job, "cutting feed (G-code F)", "feed of descents (plunges and ramps)", nullptr);
   a.tool_option = cli::add_number_list(*sub, "--tool", a.tool_numbers,
                                        "tool number (T n M6), one per distinct diameter (1,2,3); 0: no tool change", cli::whole(0, 63));

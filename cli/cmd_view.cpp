@@ -1,6 +1,6 @@
 // `vepro view`: a setpoint stream (and its base curves) as one self-contained HTML page with a 3D viewer.
 #include "command.h"
-#include "file_options.h"
+#include "file_error.h"
 #include "file_options.h"
 #include "input_file.h"
 #include "output_file.h"
@@ -47,7 +47,7 @@ int write_page(ViewArgs& args) {
   }
   OutputFile out(args.output);
   if (!out.is_open()) {
-    std::cerr << "vepro view: error: " << out.name() << ": cannot write\n";
+    std::cerr << "vepro view: error: " << out.name() << ": cannot open for writing: " << out.why() << '\n';
     return kExitInputError;
   }
   try {
@@ -57,7 +57,7 @@ int write_page(ViewArgs& args) {
     return kExitInputError;
   }
   if (!out.finish()) {
-    std::cerr << "vepro view: error: " << out.name() << ": cannot write\n";
+    std::cerr << "vepro view: error: " << out.name() << ": cannot write: " << errno_text() << '\n';
     return kExitInputError;
   }
   return kExitOk;

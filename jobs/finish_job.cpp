@@ -1,5 +1,6 @@
 // Finishing jobs: the tool-tip base curve of a profile, the pass table, the layout of finishing.vasm, the job folder.
 #include "finish_job.h"
+#include "job_budget.h"
 
 #include "vm/vector_unit.h"
 
@@ -59,9 +60,10 @@ std::vector<CountPoint> flat_tip(const std::vector<CountPoint>& p, double radius
 JobResult write_finish_job(std::vector<CountPoint> profile, const FinishOptions& o, const JobSettings& settings,
                            std::ostream& log) {
   auto bad = [](const std::string& what) { throw std::invalid_argument(what); };
+  auto bad_option = [](const std::string& what) { throw JobOptionError(what); };
   for (auto [v, name] : {std::pair{o.tool_diameter, "--tool-diameter"}, std::pair{o.length, "--length"}, std::pair{o.stepover, "--stepover"}})
-    if (!(v > 0 && std::isfinite(v))) bad(std::string(name) + " must be a positive number of mm");
-  if (!(o.clearance > 0)) bad("--clearance must be a positive number of mm");
+    if (!(v > 0 && std::isfinite(v))) bad_option(std::string(name) + " must be a positive number of mm");
+  if (!(o.clearance > 0)) bad_option("--clearance must be a positive number of mm");
   if (profile.size() < 2) bad("the profile needs at least two points");
   if (profile.front().x > profile.back().x) std::reverse(profile.begin(), profile.end());
   for (std::size_t i = 1; i < profile.size(); ++i)
@@ -83,15 +85,27 @@ JobResult write_finish_job(std::vector<CountPoint> profile, const FinishOptions&
     base = flat_tip(profile, radius);
   }
 
-  double top_mm = o.stock_top;
-  if (std::isnan(top_mm)) {
-    std::int32_t top = profile.front().y;
-    for (const CountPoint& q : profile) top = std::max(top, q.y);
-    top_mm = top / cpm;
+  std::int32_t highest = profile.front().y;
+  for (const CountPoint& q : profile) highest = std::max(highest, q.y);
+  const double top_mm = std::isnan(o.stock_top) ? highest / cpm : o.stock_top;
+  // Below the profile, the passes would cut above the stock top and the clearance plane: the stream's check
+  // refuses that, and the fault is the options', not the program's.
+  if (top_mm * cpm < highest) {
+    std::ostringstream why;
+    why << "--stock-top " << top_mm << " lies below the profile's highest point, Z " << highest / cpm
+        << " mm: the passes would run above the stock (give a stock top at or above it; default: that point)";
+    throw JobOptionError(why.str());
   }
   const double safe_mm = std::isnan(o.safe_z) ? top_mm + 5 : o.safe_z;
-  if (safe_mm < top_mm + o.clearance) bad("--safe-z must lie at or above the clearance plane (stock top + clearance)");
-  const auto passes = static_cast<std::size_t>(std::ceil(o.length / o.stepover - 1e-9)) + 1;
+  if (safe_mm < top_mm + o.clearance) bad_option("--safe-z must lie at or above the clearance plane (stock top + clearance)");
+  // Counted in double first: a tiny stepover makes more passes than any integer holds, and no memory would.
+  const double pass_count = std::ceil(o.length / o.stepover - 1e-9) + 1;
+  std::ostringstream sweep;
+  sweep << "--stepover " << o.stepover << " over --length " << o.length << ": " << pass_count << " passes";
+  check_budget(finish_setpoints(base, pass_count, o.length * cpm / (pass_count - 1)), settings.max_memory, sweep.str());
+  if (!(pass_count <= double(1u << 28)))  // the pass table lies in the 32-bit memory map, 4 bytes a pass
+    throw JobOptionError(sweep.str() + ": more than the 2^28 passes a job's memory map holds");
+  const auto passes = static_cast<std::size_t>(pass_count);
   const auto dy = static_cast<std::int32_t>(std::lround(o.length * cpm / static_cast<double>(passes - 1)));
 
   BaseSet set;

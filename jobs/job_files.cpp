@@ -1,5 +1,6 @@
 // Writing a pocketing job: the memory layout and tables, ΔY10 base curves, assembly, the run, its check and outputs.
 #include "job_files.h"
+#include "job_budget.h"
 
 #include "assembler/assembler.h"
 #include "cases/gcode.h"
@@ -8,10 +9,13 @@
 #include "dy10/container.h"
 #include "dy10/dy10.h"
 #include "object/vbin.h"
+#include "peripherals/fault.h"
 #include "peripherals/plc.h"
 #include "peripherals/setpoint_io.h"
 #include "vm/machine.h"
 
+#include <cerrno>
+#include <cstring>
 #include <climits>
 #include <ctime>
 #include <cmath>
@@ -24,13 +28,13 @@ namespace {
 
 std::ofstream open_out(const std::filesystem::path& path) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throw std::runtime_error(path.string() + ": cannot open for writing");
+  if (!out) throw std::runtime_error(path.string() + ": cannot open for writing: " + std::strerror(errno));
   return out;
 }
 
 void closed(std::ofstream& out, const std::filesystem::path& path) {
   out.close();
-  if (!out) throw std::runtime_error(path.string() + ": write failed");
+  if (!out) throw std::runtime_error(path.string() + ": write failed: " + std::strerror(errno));
 }
 
 // One table as DATA lines of at most 12 words at its address.
@@ -239,18 +243,27 @@ JobResult run_job_folder(const JobFolder& folder, const JobSettings& settings, s
   result.image_bytes = image.size();
   lap("assemble");
 
-  periph::MemorySink sink(3);
+  BudgetSink sink(3, setpoint_budget(settings.max_memory));
   vm::MachineOptions machine_options;
   machine_options.kernels = 1;
   machine_options.offsets = folder.offsets;
+  machine_options.cancel = settings.cancel;
   vm::RunResult run;
   {
     vm::Machine machine(std::move(*assembled.program), sink, machine_options);
-    run = machine.run();
+    try {
+      run = machine.run();
+    } catch (const periph::FaultError&) {  // the budget met in the machine's last block, after the run
+      if (!sink.over()) throw;
+    }
   }
+  if (sink.over())
+    throw JobOptionError("the job's stream has more than the " + std::to_string(setpoint_budget(settings.max_memory)) +
+                         " setpoints --max-memory " + std::to_string(settings.max_memory) + " allows (" +
+                         std::to_string(std::uint64_t(kJobBytesPerSetpoint)) + " bytes per setpoint)");
   if (run.fault) throw std::runtime_error("the job program faulted: " + run.fault->message());
   lap("run");
-  const periph::SetpointBlock& stream = sink.stream;
+  const periph::SetpointBlock& stream = sink.memory.stream;
   result.stream_setpoints = stream.size();
   {
     auto out = open_out(dir / "stream.csv");

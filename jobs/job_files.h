@@ -6,6 +6,7 @@
 #include "pocket_plan.h"
 
 #include <array>
+#include <atomic>
 #include <filesystem>
 #include <ostream>
 #include <string>
@@ -26,6 +27,8 @@ struct JobSettings {
   // The number of each tool of a sequence (PocketPlan::tools); empty: `tool` for one tool, 1, 2, ... for several.
   std::vector<std::uint32_t> tool_numbers;
   bool plots = true;
+  const std::atomic<bool>* cancel = nullptr;  // raised: the job's run stops (vm::MachineOptions::cancel)
+  std::uint64_t max_memory = 0;               // bytes the job may take (job_budget.h); 0: no budget
 };
 
 struct JobResult {

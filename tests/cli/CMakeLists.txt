@@ -4,3 +4,11 @@ target_link_libraries(vepro_cli_property_tests PRIVATE GTest::gtest_main Threads
 target_compile_definitions(vepro_cli_property_tests PRIVATE VEPRO_EXECUTABLE="$<TARGET_FILE:vepro>")
 add_dependencies(vepro_cli_property_tests vepro)
 gtest_discover_tests(vepro_cli_property_tests TEST_PREFIX "cli." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "cli" TIMEOUT 600)
+
+# Bounded work and output, and why a file cannot be used.
+add_executable(cli_bounded_test bounded_test.cpp)
+target_link_libraries(cli_bounded_test PRIVATE GTest::gtest_main)
+target_include_directories(cli_bounded_test PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(cli_bounded_test PRIVATE VEPRO_BINARY="$<TARGET_FILE:vepro>")
+add_dependencies(cli_bounded_test vepro)
+gtest_discover_tests(cli_bounded_test TEST_PREFIX "cli." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "cli" TIMEOUT 120)
