@@ -1,7 +1,7 @@
 # vepro_cases: SVG import, the five thesis cases' data generators, stream plots and the 3D viewer page, G-code
 # export, the size table, progress bars.
 add_library(vepro_cases STATIC
-  svg_path.cpp svg_attributes.cpp svg_document.cpp polyline.cpp svg_region.cpp region_union.cpp svg_import.cpp
+  svg_path.cpp svg_attributes.cpp svg_stylesheet.cpp svg_document.cpp polyline.cpp svg_region.cpp region_union.cpp svg_import.cpp
   pocketing.cpp finishing.cpp case_files.cpp
   stream_csv.cpp stream_parts.cpp gcode.cpp plot.cpp plot_render.cpp viewer.cpp summary_table.cpp progress.cpp)
 target_include_directories(vepro_cases PUBLIC ${PROJECT_SOURCE_DIR})

@@ -1,8 +1,9 @@
 // Reads an SVG with pugixml into the shapes a renderer would paint: cascades paint properties (attributes,
-// style=, inheritance), composes transforms and viewports, expands <use>, and turns basic shapes into path data.
+// <style> rules, style=, inheritance), composes transforms and viewports, expands <use>, and turns basic shapes into path data.
 #include "svg_document.h"
 
 #include "svg_attributes.h"
+#include "svg_stylesheet.h"
 
 #include <pugixml.hpp>
 
@@ -132,7 +133,7 @@ class Reader {
     if (!parsed) throw SvgError(position(static_cast<std::size_t>(parsed.offset)), std::string("XML: ") + parsed.description());
     const pugi::xml_node root = document_.document_element();
     if (local_name(root.name()) != "svg") throw SvgError(where(root), "the root element is not <svg>");
-    collect_ids(root);
+    collect_ids_and_sheets(root);
     drawing_.root = where(root);
     root_viewport(root);
     return std::move(drawing_);
@@ -143,10 +144,13 @@ class Reader {
     const auto line = std::upper_bound(line_starts_.begin(), line_starts_.end(), offset) - line_starts_.begin();
     return {static_cast<std::size_t>(line) + 1, offset - (line == 0 ? 0 : line_starts_[line - 1]) + 1};
   }
-  void collect_ids(const pugi::xml_node& node) {
+  // Style sheets apply wherever they are (in <defs> too, as editors write them), so they are read first.
+  void collect_ids_and_sheets(const pugi::xml_node& node) {
     for (pugi::xml_node n = node; n;) {  // depth first without recursion: documents may nest deeply
-      if (n.type() == pugi::node_element)
+      if (n.type() == pugi::node_element) {
         if (const pugi::xml_attribute id = n.attribute("id")) ids_.emplace(id.value(), n);
+        if (local_name(n.name()) == "style") add_sheet(n);
+      }
       if (n.first_child()) {
         n = n.first_child();
         continue;
@@ -155,6 +159,20 @@ class Reader {
       if (!n || n == node) break;
       n = n.next_sibling();
     }
+  }
+
+  void add_sheet(const pugi::xml_node& style) {
+    const auto not_applied = [&](std::size_t offset, const std::string& message) {
+      if (warn_) warn_({position(offset), message});
+    };
+    const std::string_view type = svg::trim(style.attribute("type").value());
+    if (!type.empty() && type != "text/css") {
+      if (warn_) warn_({where(style), "<style type=\"" + std::string(type) + "\"> is not applied: only text/css is"});
+      return;
+    }
+    for (const pugi::xml_node& text : style.children())
+      if (text.type() == pugi::node_pcdata || text.type() == pugi::node_cdata)
+        sheet_.add(text.value(), offset_of(text.value()), not_applied);
   }
 
   std::size_t offset_of(const char* p) const { return static_cast<std::size_t>(p - buffer_.data()); }
@@ -239,8 +257,9 @@ class Reader {
     }
   }
 
-  // Applies presentation attributes, then style= declarations; false when the element and its content are not
-  // rendered (display:none, opacity 0).
+  // Applies presentation attributes, then the style sheets' rules that match (by specificity), then style=
+  // declarations: CSS's cascade, lowest first. False when the element and its content are not rendered
+  // (display:none, opacity 0).
   bool apply_style(const pugi::xml_node& node, Style& style) {
     bool rendered = true;
     for (const pugi::xml_attribute& a : node.attributes()) {
@@ -248,6 +267,16 @@ class Reader {
         rendered &= property(node, a.name(), a.value(), style);
       } catch (const ValueError& e) {
         fail(a, ValueError(e.offset, e.what()));
+      }
+    }
+    if (!sheet_.empty()) {
+      for (const svg::Declaration* d :
+           sheet_.matching(local_name(node.name()), node.attribute("id").value(), node.attribute("class").value())) {
+        try {
+          rendered &= property(node, d->name, d->value, style);
+        } catch (const ValueError& e) {
+          throw SvgError(position(d->offset + e.offset), "<style> rule " + std::string(d->name) + ": " + e.what());
+        }
       }
     }
     if (const pugi::xml_attribute a = node.attribute("style")) {
@@ -306,11 +335,7 @@ class Reader {
     if (contains(kNotRendered, name)) return;
     if (++elements_ > kMaxElements)
       throw SvgError(where(node), "more than " + std::to_string(kMaxElements) + " elements once <use> is expanded");
-    if (name == "style") {
-      if (!svg::trim(node.text().get()).empty() || node.first_child())
-        warn(node, "<style> rules are not applied: styles come from attributes and style= only");
-      return;
-    }
+    if (name == "style") return;  // its rules were read before the walk
     if (contains(kIgnoredDrawn, name)) {
       warn(node, tag(name) + " is ignored: only shapes are imported (convert text to paths)");
       return;
@@ -445,6 +470,7 @@ class Reader {
   std::vector<std::size_t> line_starts_;
   pugi::xml_document document_;
   std::unordered_map<std::string_view, pugi::xml_node> ids_;
+  svg::StyleSheet sheet_;
   std::vector<pugi::xml_node> in_use_;
   double viewport_diagonal_ = 0;
   static constexpr std::size_t kMaxElements = 1'000'000;  // bounds <use> of <use> of ... (exponential growth)

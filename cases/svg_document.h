@@ -75,7 +75,8 @@ struct SvgDrawing {
 };
 
 // Refuses with SvgError: malformed XML, a root that is not <svg>, bad path data, lengths, transforms or points,
-// <use> cycles. Warns (and otherwise ignores) text, images, clip paths, masks, filters, markers, <style> sheets.
+// <use> cycles. Applies <style> rules of type, class and id selectors; warns about (and otherwise ignores) other
+// rules and selectors, text, images, clip paths, masks, filters, markers.
 SvgDrawing read_drawing(std::string_view svg, const WarningSink& warn);
 
 // Line and column of a byte offset in `text`.

@@ -9,8 +9,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
 #include <limits>
 #include <ostream>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -164,6 +166,11 @@ std::vector<BaseSet> import_svg(std::string_view svg, const ImportOptions& optio
                                     [](const Shape& s) { return s.paint.stroke && !s.paint.fill; });
     warn(options, first->where, std::to_string(region.stroke_only) + " stroke-only element" +
                                     (region.stroke_only == 1 ? " " : "s ") + strokes_note(options.strokes));
+  }
+  if (region.clipped) {
+    std::ostringstream size;
+    size << std::setprecision(6) << drawing.width_mm << " x " << drawing.height_mm << " mm";
+    warn(options, drawing.root, "what lies beyond the viewport (" + size.str() + ") is clipped off, as a renderer does");
   }
   Box drawn;
   for (const Polyline& c : region.contours)

@@ -14,8 +14,8 @@ namespace vepro::cases {
 
 struct ImportOptions {
   double size_mm = 0;          // the region's larger extent after scaling; 0: 1:1 (times `scale`)
-  double counts_per_mm = 0;    // encoder counts per millimetre
-  double step_um = 0;          // arc-length spacing of the samples, micrometres
+  double counts_per_mm = 1000;  // encoder counts per millimetre (1 count = 1 µm, as the jobs use)
+  double step_um = 100;         // arc-length spacing of the samples, micrometres (the jobs' default)
   std::size_t max_points = 50'000'000;  // refuse drawings that would sample to more points than this
   double scale = 0;            // with size_mm 0: the drawing's physical size times this (0 means 1)
   Strokes strokes = Strokes::outline;

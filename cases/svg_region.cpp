@@ -32,7 +32,9 @@ class Builder {
       if (stroke && options_.strokes == Strokes::outline) stroke_outline(shape);
       if (stroke && options_.strokes == Strokes::centerline) centerlines(shape, region.centerlines);
     }
-    for (const cl::Path& path : union_nonzero(material_, false)) region.contours.push_back(contour(path));
+    cl::Paths material = union_nonzero(material_, false);
+    if (drawing.width_mm > 0 && drawing.height_mm > 0) region.clipped = clip_to_viewport(drawing, material, region.centerlines);
+    for (const cl::Path& path : material) region.contours.push_back(contour(path));
     return region;
   }
 
@@ -118,6 +120,60 @@ class Builder {
       for (Vec2& p : c.line) p = shape.to_mm(p);
       out.push_back(std::move(c));
     }
+  }
+
+  // A renderer shows only what lies inside the root viewport: what reaches farther out than the flattening
+  // tolerance is cut off at its edges. True when something was.
+  bool clip_to_viewport(const SvgDrawing& drawing, cl::Paths& material, std::vector<Centerline>& centerlines) const {
+    const double slack = options_.tolerance_mm;
+    const auto outside = [&](Vec2 p) {
+      return p.x < -slack || p.y < -slack || p.x > drawing.width_mm + slack || p.y > drawing.height_mm + slack;
+    };
+    const bool material_outside = std::any_of(material.begin(), material.end(), [&](const cl::Path& path) {
+      return std::any_of(path.begin(), path.end(), [&](const cl::IntPoint& q) { return outside(mm(q)); });
+    });
+    const bool lines_outside = std::any_of(centerlines.begin(), centerlines.end(), [&](const Centerline& c) {
+      return std::any_of(c.line.begin(), c.line.end(), outside);
+    });
+    if (!material_outside && !lines_outside) return false;
+    const auto to_grid = [&](Vec2 p) {
+      const double x = (p.x - options_.origin.x) / unit_, y = (p.y - options_.origin.y) / unit_;
+      if (!(std::fabs(x) < kMaxGrid) || !(std::fabs(y) < kMaxGrid))
+        throw SvgError(drawing.root, "the viewport lies too far from the drawing for its resolution");
+      return cl::IntPoint{static_cast<cl::cInt>(std::llround(x)), static_cast<cl::cInt>(std::llround(y))};
+    };
+    const cl::Path viewport{to_grid({0, 0}), to_grid({drawing.width_mm, 0}), to_grid({drawing.width_mm, drawing.height_mm}),
+                            to_grid({0, drawing.height_mm})};
+    if (material_outside) {
+      cl::Clipper clipper;
+      clipper.AddPaths(material, cl::ptSubject, true);
+      clipper.AddPath(viewport, cl::ptClip, true);
+      cl::Paths inside;
+      clipper.Execute(cl::ctIntersection, inside, cl::pftNonZero, cl::pftNonZero);
+      material = union_nonzero(inside, false);  // outer contours each followed by their islands again
+    }
+    if (lines_outside) {
+      std::vector<Centerline> kept;
+      for (Centerline& c : centerlines) {
+        if (std::none_of(c.line.begin(), c.line.end(), outside)) {
+          kept.push_back(std::move(c));
+          continue;
+        }
+        cl::Path path;
+        for (Vec2 p : c.line) path.push_back(to_grid(p));
+        if (c.closed && !c.line.empty()) path.push_back(to_grid(c.line.front()));
+        cl::Clipper clipper;
+        clipper.AddPath(path, cl::ptSubject, false);
+        clipper.AddPath(viewport, cl::ptClip, true);
+        cl::PolyTree tree;
+        clipper.Execute(cl::ctIntersection, tree, cl::pftNonZero, cl::pftNonZero);
+        cl::Paths pieces;
+        cl::OpenPathsFromPolyTree(tree, pieces);
+        for (const cl::Path& piece : pieces) kept.push_back({contour(piece), false});  // the pieces of a cut loop are open
+      }
+      centerlines = std::move(kept);
+    }
+    return true;
   }
 
   Polyline contour(const cl::Path& path) const {

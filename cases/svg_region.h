@@ -1,5 +1,5 @@
 // The material region of a drawing: the union of its filled areas and stroke outlines (Clipper, on a fine
-// integer grid), as closed contours; stroke centrelines when they are asked for instead.
+// integer grid) inside the root viewport, as closed contours; stroke centrelines when they are asked for instead.
 #pragma once
 
 #include "polyline.h"
@@ -26,6 +26,7 @@ struct Region {
   std::vector<Polyline> contours;
   std::vector<Centerline> centerlines;  // Strokes::centerline only, in paint order
   std::size_t stroke_only = 0;          // elements that have a stroke and no fill
+  bool clipped = false;                 // something reached beyond the root viewport and was cut off there
 };
 
 struct RegionOptions {

@@ -61,8 +61,8 @@ vepro::cli::RegisterCommand reg{60, [](CLI::App& app, int& rc) {
           std::map<std::string, Strokes>{{"ignore", Strokes::ignore}, {"outline", Strokes::outline},
                                          {"centerline", Strokes::centerline}}))
       ->default_str("outline");
-  sub->add_option("--cpm", args.options.counts_per_mm, "encoder counts per mm")->required();
-  sub->add_option("--step", args.options.step_um, "arc-length sampling step, micrometres")->required();
+  sub->add_option("--cpm", args.options.counts_per_mm, "encoder counts per mm (as vepro pocket)")->capture_default_str();
+  sub->add_option("--step", args.options.step_um, "arc-length sampling step, micrometres (as vepro pocket)")->capture_default_str();
   sub->add_option("-o,--output", args.output, "output CSV (set,x,y; - for standard output)")->required();
   sub->callback([&rc] { rc = run_import(args); });
 }};

@@ -12,7 +12,7 @@ namespace vepro::cli {
 
 // How a drawing given to a job command is imported (as `vepro import` does).
 struct SvgInput {
-  double size = 0, scale = 0, step_um = 100;
+  double size = 0, scale = 0, step_um = cases::ImportOptions{}.step_um;
   cases::Strokes strokes = cases::Strokes::outline;  // its value when the options are added is the default shown
 };
 

@@ -46,6 +46,16 @@ TEST_F(CliTest, ImportIsOneToOneByDefaultAndReportsStrokesAndIgnoredElements) {
   EXPECT_EQ(run("import " + svg.string() + " --cpm 100 --step 100 --size 5 --scale 2 -o x.csv").exit_code, 2);
 }
 
+TEST_F(CliTest, ImportTakesPocketsDefaultsForCpmAndStep) {
+  const fs::path svg = write("square.svg", "<svg width=\"10mm\" height=\"10mm\" viewBox=\"0 0 10 10\"><path d=\"M0 0 H10 V10 H0 Z\"/></svg>");
+  const Result defaults = run("import " + svg.string() + " -o " + (dir_ / "defaults.csv").string());
+  ASSERT_EQ(defaults.exit_code, 0) << defaults.err;
+  const Result given = run("import " + svg.string() + " --cpm 1000 --step 100 -o " + (dir_ / "given.csv").string());
+  ASSERT_EQ(given.exit_code, 0) << given.err;
+  EXPECT_EQ(read("defaults.csv"), read("given.csv"));
+  EXPECT_NE(read("defaults.csv").find("\n0,10000,100\n"), std::string::npos);  // 1000 counts/mm, a sample every 0.1 mm
+}
+
 TEST_F(CliTest, ImportErrorNamesFileLineAndColumn) {
   const fs::path svg = write("bad.svg", "<svg>\n<path d=\"M0 0 L1 q\"/>\n</svg>");
   const Result r = run("import " + svg.string() + " --size 10 --cpm 100 --step 100 -o " + (dir_ / "out.csv").string());

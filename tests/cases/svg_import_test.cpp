@@ -230,13 +230,81 @@ TEST(SvgImport, UseAndSymbolInstanceTheirTargets) {
 
 TEST(SvgImport, IgnoredContentIsWarnedAboutWithItsLine) {
   const Captured c = import_with_warnings(
-      svg("<style>path { fill: red }</style>\n<text>hi</text>\n<image href=\"x.png\"/>\n"
+      svg("<style>path:hover { fill: red }</style>\n<text>hi</text>\n<image href=\"x.png\"/>\n"
           "<path d=\"M0 0h10v10H0z\" clip-path=\"url(#c)\"/>\n<path d=\"M20 0h10v10H20z\" filter=\"url(#f)\"/>"));
   ASSERT_EQ(c.warnings.size(), 5u);
   for (std::size_t i = 0; i < 5; ++i) EXPECT_EQ(c.warnings[i].where.line, i + 2) << c.warnings[i].message;
-  EXPECT_NE(c.warnings[0].message.find("<style>"), std::string::npos);
+  EXPECT_NE(c.warnings[0].message.find("'path:hover' is not applied"), std::string::npos);
   EXPECT_NE(c.warnings[1].message.find("<text>"), std::string::npos);
   EXPECT_NE(c.warnings[3].message.find("clip-path"), std::string::npos);
+}
+
+// The area of what a drawing fills, in mm².
+double filled_mm2(const std::string& body) { return total_area(import_svg(svg(body), at_1to1())) / 1e6; }
+
+TEST(SvgImport, StyleRulesCascadeAsCss) {
+  const double pi = std::numbers::pi;
+  // An outline circle styled by a class rule in <defs> is a ring, not a disc.
+  const std::string ring = "<defs><style>.outline { fill: none; stroke: #000; stroke-width: 2 }</style></defs>"
+                           "<circle class=\"outline\" cx=\"50\" cy=\"50\" r=\"10\"/>";
+  EXPECT_NEAR(filled_mm2(ring), pi * (11 * 11 - 9 * 9), 0.05);
+  // A rule beats the presentation attribute; id beats class beats type; style= beats them all.
+  const std::string square = "x=\"10\" y=\"10\" width=\"10\" height=\"10\"";
+  EXPECT_EQ(filled_mm2("<rect " + square + "/><style>rect { fill: none }</style><rect x=\"50\" y=\"50\" width=\"1\" "
+                       "height=\"1\" style=\"fill:black\"/>"),
+            1);
+  EXPECT_NEAR(filled_mm2("<style>rect { fill: none } .a { fill: black }</style><rect class=\"a\" " + square + "/>"), 100, 1e-6);
+  EXPECT_NEAR(filled_mm2("<style>#k { fill: black } .a { fill: none }</style><rect id=\"k\" class=\"a\" " + square + "/>"), 100, 1e-6);
+  EXPECT_NEAR(filled_mm2("<style>rect.a { fill: black } .a { fill: none }</style><rect class=\"a\" " + square + "/>"), 100, 1e-6);
+  EXPECT_NEAR(filled_mm2("<style>.a { fill: black }</style><rect class=\"a\" style=\"fill:none\" " + square +
+                         "/><rect x=\"50\" y=\"50\" width=\"1\" height=\"1\"/>"),
+              1, 1e-6);
+  // Among equal specificity the later rule wins, whichever class the element names first; comma groups apply
+  // to each of their selectors; rules inherit like any property.
+  EXPECT_NEAR(filled_mm2("<style>.b { fill: none } .a { fill: black }</style><rect class=\"a b\" " + square + "/>"), 100, 1e-6);
+  EXPECT_NEAR(filled_mm2("<style>.a { fill: black } .b { fill: none }</style><rect class=\"a b\" " + square +
+                         "/><rect x=\"50\" y=\"50\" width=\"1\" height=\"1\"/>"),
+              1, 1e-6);
+  EXPECT_NEAR(filled_mm2("<style>/* off */ g.off, #none { fill: none }</style><g class=\"off\"><rect " + square +
+                         "/></g><rect id=\"none\" x=\"50\" y=\"50\" width=\"5\" height=\"5\"/><rect width=\"1\" height=\"1\"/>"),
+              1, 1e-6);
+}
+
+TEST(SvgImport, StyleRulesNotAppliedAreWarnedAtTheirPosition) {
+  const Captured c = import_with_warnings(
+      svg("<style>\n  .a, g > rect { fill: none }\n  @media print { rect { fill: none } }\n  rect:hover { fill: none }\n"
+          "</style>\n<rect class=\"b\" width=\"10\" height=\"10\"/>"));
+  ASSERT_EQ(c.warnings.size(), 3u);
+  EXPECT_EQ(c.warnings[0].where.line, 3u);
+  EXPECT_EQ(c.warnings[0].where.column, 7u);  // at `g > rect`
+  EXPECT_NE(c.warnings[0].message.find("'g > rect' is not applied"), std::string::npos);
+  EXPECT_EQ(c.warnings[1].where.line, 4u);
+  EXPECT_NE(c.warnings[1].message.find("@media"), std::string::npos);
+  EXPECT_EQ(c.warnings[2].where.line, 5u);
+  EXPECT_NEAR(total_area(c.sets) / 1e6, 100, 1e-6);  // none of those rules applied
+  // A bad value inside a rule is an error at that value.
+  EXPECT_EQ(error_at(svg("<style>\nrect { fill-rule: sideways }</style><rect width=\"1\" height=\"1\"/>")).substr(0, 5), "3:19 ");
+}
+
+TEST(SvgImport, MaterialIsClippedToTheViewport) {
+  // A 20 x 20 mm square half beyond the left edge and a circle around the bottom-right corner: what a renderer
+  // shows is a 10 x 20 mm rectangle and a quarter disc.
+  const Captured c = import_with_warnings(svg("<rect x=\"-10\" y=\"10\" width=\"20\" height=\"20\"/><circle cx=\"100\" cy=\"100\" r=\"10\"/>"));
+  EXPECT_NEAR(total_area(c.sets) / 1e6, 200 + std::numbers::pi * 100 / 4, 0.05);
+  const Bounds b = bounds(c.sets);
+  EXPECT_EQ(b.min_x, 0);
+  EXPECT_EQ(b.min_y, 0);
+  EXPECT_EQ(b.max_x, 100000);
+  ASSERT_EQ(c.warnings.size(), 1u);
+  EXPECT_NE(c.warnings[0].message.find("beyond the viewport (100 x 100 mm) is clipped"), std::string::npos);
+  // Centrelines are cut at the edge too; a drawing inside its viewport is not warned about.
+  ImportOptions centre = at_1to1();
+  centre.strokes = Strokes::centerline;
+  const Captured lines = import_with_warnings(
+      svg("<rect width=\"10\" height=\"10\"/><path d=\"M50 50 H150\" fill=\"none\" stroke=\"black\"/>"), centre);
+  ASSERT_EQ(lines.sets.size(), 2u);
+  EXPECT_EQ(bounds({lines.sets[1]}).max_x, 100000);
+  EXPECT_EQ(import_with_warnings(svg("<rect width=\"100\" height=\"100\"/>")).warnings.size(), 0u);
 }
 
 TEST(SvgImport, ErrorsGiveLineAndColumn) {
