@@ -1,6 +1,8 @@
 // Pass 2, directives: lays out the code and data (ORG, BLOCK, ENTRY, DATA, DATAFILE, DY10FILE, LOC, the declarations).
 #include "assembler/passes.h"
 
+#include "object/config.h"
+
 namespace vepro::assembler::pass {
 
 uint32_t Assembler::config_value(size_t k, uint32_t fallback, int64_t lo, int64_t hi, const char* why) {
@@ -67,11 +69,11 @@ void Assembler::lay_out() {
   c.scz = declared_register(Directive::SCZ, "Zclear");
   c.slk = declared_register(Directive::SLK, "MaxLink");
   c.sra = declared_register(Directive::SRA, "Ramp");
-  if (c.scz == 0)
-    for (auto [reg, d] : {std::pair{c.slk, Directive::SLK}, std::pair{c.sra, Directive::SRA}})
-      if (const uint32_t at = declaration_[static_cast<size_t>(d) - static_cast<size_t>(Directive::DIM)]; reg != 0)
-        error(at, statements_[at].mnemonic_column,
-                          std::string(isa::kDirectives[static_cast<size_t>(d)].name) + " needs a clearance plane: declare SCZ too");
+  // What the VM would refuse of the declarations together (object/config.h), at the declaration it names; each
+  // value's own range was checked above with its column.
+  for (const object::ConfigProblem& problem : object::config_problems(c))
+    if (const uint32_t at = declaration_[static_cast<size_t>(problem.at)]; at != kNone)
+      error(at, statements_[at].mnemonic_column, problem.message);
   if (options_.listing) placed_.resize(statements_.size());
   for (uint32_t k = 0; k < statements_.size(); ++k) {
     if (options_.listing) placed_[k].code_begin = static_cast<uint32_t>(program_.code.size());

@@ -46,7 +46,7 @@ int run_finish(FinishArgs& a) {
   if (!open_input(in, "finish", a.input)) return kExitInputError;
   std::vector<cases::CountPoint> profile;
   try {
-    if (a.shape != "ball" && a.shape != "flat") throw std::invalid_argument("--tool " + a.shape + ": expected ball or flat");
+    if (a.shape != "ball" && a.shape != "flat") throw std::invalid_argument("--tool-shape " + a.shape + ": expected ball or flat");
     a.plan.shape = a.shape == "ball" ? jobs::ToolShape::kBall : jobs::ToolShape::kFlat;
     const bool svg = a.input.size() > 4 && a.input.compare(a.input.size() - 4, 4, ".svg") == 0;
     if (svg) {
@@ -94,13 +94,13 @@ vepro::cli::RegisterCommand reg{63, [](CLI::App& app, int& rc) {
   sub->add_option("profile", a.input, "the profile: CSV with header x,z in mm, or an SVG whose first open set (a stroked path, --strokes centerline) is it, y up = z")->required();
   cli::add_job_folder_option(*sub, a.output);
   sub->add_option("--tool-diameter", a.plan.tool_diameter, "tool diameter, mm")->required();
-  sub->add_option("--tool", a.shape, "ball (the centre path is the profile offset by the radius) or flat")->capture_default_str();
+  sub->add_option("--tool-shape", a.shape, "ball (the centre path is the profile offset by the radius) or flat")->capture_default_str();
   sub->add_option("--length", a.plan.length, "length of the sweep along Y, mm")->required();
   sub->add_option("--stepover", a.plan.stepover, "largest distance between passes along Y, mm")->required();
   sub->add_option("--stock-top", a.plan.stock_top, "Z of the stock top, mm (default: the profile's highest point)");
   sub->add_option("--clearance", a.plan.clearance, "height above the stock top where rapids end, mm")->capture_default_str();
   sub->add_option("--safe-z", a.plan.safe_z, "absolute Z of rapid travel, start and end, mm (default: stock top + 5)");
-  cli::add_machine_options(*sub, a.job, "cutting feed, mm/min", "feed of descents, mm/min", "--tool-number");
+  cli::add_machine_options(*sub, a.job, "cutting feed, mm/min", "feed of descents, mm/min");
   cli::add_svg_options(*sub, a.svg, "SVG profile: scale so its larger extent is this many mm (default: 1:1, as vepro import)",
                        "SVG profile: sampling step, micrometres");
   sub->callback([&rc] { rc = run_finish(a); });

@@ -19,9 +19,8 @@ struct SvgInput {
 // -o,--output: the job folder, which may not be standard output.
 void add_job_folder_option(CLI::App& sub, std::string& output);
 
-// --feed, --plunge-feed, --rapid-feed, --spindle and the tool number (`tool_option`: its name differs by command).
-void add_machine_options(CLI::App& sub, jobs::JobSettings& job, const char* feed_help, const char* plunge_help,
-                         const char* tool_option);
+// --feed, --plunge-feed, --rapid-feed, --spindle and --tool (the tool number), named alike in every job command.
+void add_machine_options(CLI::App& sub, jobs::JobSettings& job, const char* feed_help, const char* plunge_help);
 
 // --size, --scale, --strokes and --step.
 void add_svg_options(CLI::App& sub, SvgInput& svg, const char* size_help, const char* step_help);

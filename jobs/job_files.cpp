@@ -53,21 +53,23 @@ std::string layout_text(const PocketPlan& plan, std::uint32_t spindle_word, std:
   std::ostringstream o;
   std::uint32_t at = 32;
   auto name = [&](const std::string& n, std::int64_t value) { o << n << std::string(16 - n.size(), ' ') << "EQU " << value << '\n'; };
-  auto table = [&](const std::string& n, std::size_t words) {
+  // A table's name and its last byte offset (nLast) for the tables the program loads into curve registers
+  // (MOV C(k),Table,0,#TableLast).
+  auto table = [&](const std::string& n, std::size_t words, bool with_last = true) {
     name(n, at);
-    name(n + "Last", static_cast<std::int64_t>(4 * words) - 1);
+    if (with_last) name(n + "Last", static_cast<std::int64_t>(4 * words) - 1);
     const std::uint32_t here = at;
     at += static_cast<std::uint32_t>(4 * words);
     return here;
   };
-  o << "; Memory layout of a pocketing job, written by `vepro pocket` (docs/cases.md, \"Pocketing jobs\").\n"
+  o << "; Memory layout of a pocketing job, written by `vepro pocket` (docs/jobs.md, \"The program\").\n"
     << "; " << nr << " regions, " << ns << " steps (levels and finishing passes), " << np << " passes.\n";
   name("X0", 0x0), name("Y0", 0x4), name("SafeZ", 0x8), name("ClearZ", 0xC), name("RampSlope", 0x10), name("NRegions", 0x14),
       name("Spindle", 0x18);
   const std::uint32_t a_first = table("RegionFirst", nr), a_last = table("RegionLast", nr);
   const std::uint32_t a_region_step = table("RegionStep", nr + 1), a_z = table("StepZ", ns), a_link = table("StepLink", ns);
   const std::uint32_t a_step_pass = table("StepPass", ns + 1), a_radius = table("PassRadius", np);
-  table("BcurX", bx / 4), table("BcurY", by / 4);
+  table("BcurX", bx / 4, false), table("BcurY", by / 4, false);  // DDY decodes an image from its start
   name("CodeOrigin", at);
   o << "        DATA     X0, " << plan.x0 << ", " << plan.y0 << ", " << plan.safe_z << ", " << plan.clearance_z << ", "
     << plan.ramp_per_mille << ", " << nr << ", " << spindle_word << "\n";

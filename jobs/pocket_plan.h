@@ -14,7 +14,7 @@ namespace vepro::jobs {
 enum class Direction { kClimb, kConventional };
 enum class Entry { kRamp, kPlunge };
 
-// Everything in millimetres (and mm/min, rpm) as a CAM user gives it; docs/cases.md, "Pocketing jobs".
+// Everything in millimetres (and mm/min, rpm) as a CAM user gives it; docs/jobs.md, "vepro pocket".
 struct PocketOptions {
   double tool_diameter = 0;   // required
   double depth = 0;           // required: below the stock top

@@ -1,6 +1,8 @@
 // Wiring of the machine and its two schedulers: one thread per kernel, or every kernel interleaved on one thread.
 #include "machine.h"
 
+#include "object/config.h"
+
 #include <stdexcept>
 #include <string>
 
@@ -13,19 +15,11 @@ constexpr uint64_t kSlice = 1 << 14;  // instructions between an auxiliary kerne
 object::Program validated(object::Program p, const MachineOptions& o) {
   const object::Config& c = p.config;
   auto bad = [](const std::string& what) { throw std::invalid_argument(what); };
-  if (c.dim < 1 || c.dim > periph::kMaxAxis) bad("DIM " + std::to_string(c.dim) + " is outside 1..15");
-  if (c.sil < 1) bad("SIL must be at least 1 count");
-  if (c.wor != 4) bad("WOR " + std::to_string(c.wor) + ": only 4-byte words are supported");
-  if (c.fpl > 31) bad("FPL " + std::to_string(c.fpl) + " is outside 0..31");
-  if (c.ncr < 1 || c.ncr > static_cast<uint32_t>(periph::kRegisterCount)) bad("NCR " + std::to_string(c.ncr) + " is outside 1..1024");
+  if (const auto problems = object::config_problems(c); !problems.empty()) bad(problems.front().message);
   if (o.kernels < 1 || o.kernels > 1 + static_cast<int>(isa::kMaxKernel))
     bad("kernel count " + std::to_string(o.kernels) + " is outside 1..16");
   if (o.safe_z_register && (*o.safe_z_register < 1 || *o.safe_z_register >= periph::kStatusRegister))
     bad("safe-Z register R(" + std::to_string(*o.safe_z_register) + ") is outside R(1)..R(1022)");
-  for (auto [reg, name] : {std::pair{c.sfz, "SFZ"}, std::pair{c.scz, "SCZ"}, std::pair{c.slk, "SLK"}, std::pair{c.sra, "SRA"}})
-    if (reg >= periph::kStatusRegister) bad(std::string(name) + " R(" + std::to_string(reg) + ") is outside R(1)..R(1022)");
-  if (c.scz != 0 && c.dim < 3) bad("SCZ declares a clearance plane in Z, but DIM " + std::to_string(c.dim) + " has no Z axis");
-  if (c.scz == 0 && (c.slk != 0 || c.sra != 0)) bad("SLK and SRA need a clearance plane (SCZ)");
   if (p.code.empty()) bad("the program has no code");
   return p;
 }

@@ -38,7 +38,7 @@ mkdir -p "$out"
 sizes="$out/sizes.csv"
 echo "case,base_commands,base_bytes,compressed_bytes,stream_commands,stream_bytes,image_bytes,zstd_bytes" >"$sizes"
 
-# Pocketing: `vepro pocket` on the drawing, as a user would on their own (docs/cases.md, "Pocketing jobs"):
+# Pocketing: `vepro pocket` on the drawing, as a user would on their own (docs/jobs.md, "vepro pocket"):
 # one 6 mm (Rabbit) or 4 mm (Flower) end mill, 3.5 mm deep in two levels, stock top at Z 20 (Table 5-7's
 # workpiece), climb, ramped entries. Its job folder holds the layout, the program, the stream, G-code and plots.
 pocket_job() {

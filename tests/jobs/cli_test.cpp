@@ -103,3 +103,34 @@ TEST_F(Cli, Rs274ReadsThePocketGcodeAndNoTraverseGoesBelowTheClearancePlane) {
   EXPECT_TRUE(tool_change);
   EXPECT_TRUE(feed_rate);
 }
+
+// What vepro generates assembles without a warning, and the layout's pointer into the docs names a real section.
+TEST_F(Cli, GeneratedProgramsAssembleWithoutWarningsAndPointAtTheirDocs) {
+  const fs::path profile = dir / "profile.csv";
+  std::ofstream(profile) << "x,z\n0,0\n10,2\n20,0\n";
+  ASSERT_EQ(shell(vepro + " pocket " + icon("puzzle") + " --size 30 -o " + (dir / "pocket").string() + " --tool-diameter 3 --depth 1"), 0) << log();
+  ASSERT_EQ(shell(vepro + " finish " + profile.string() + " -o " + (dir / "finish").string() +
+                  " --tool-diameter 3 --length 10 --stepover 2 --tool-shape flat --tool 4"), 0) << log();
+  for (const char* job : {"pocket", "finish"}) {
+    ASSERT_EQ(shell(vepro + " asm " + (dir / job / "job.vasm").string() + " -o " + (dir / "again.vbin").string()), 0) << log();
+    EXPECT_EQ(log().find("warning"), std::string::npos) << job << ": " << log();
+    std::ifstream layout(dir / job / "layout.vasm");
+    std::string first;
+    std::getline(layout, first);  // ... (docs/jobs.md, "Section").
+    const auto open = first.find("(docs/"), comma = first.find(", \"", open), close = first.find("\")", comma);
+    ASSERT_TRUE(open != std::string::npos && comma != std::string::npos && close != std::string::npos) << first;
+    std::ifstream doc(fs::path(VEPRO_SOURCE_DIR) / first.substr(open + 1, comma - open - 1));
+    const std::string section = first.substr(comma + 3, close - comma - 3);
+    bool found = false;
+    for (std::string line; std::getline(doc, line);)
+      found |= line.starts_with("#") && line.find(section) != std::string::npos;
+    EXPECT_TRUE(found) << job << ": " << first;
+  }
+  // finish takes the tool number as pocket does (--tool), the shape as --tool-shape.
+  std::ifstream gcode(dir / "finish" / "job.ngc");
+  std::ostringstream text;
+  text << gcode.rdbuf();
+  EXPECT_NE(text.str().find("T4 M6"), std::string::npos);
+  EXPECT_EQ(shell(vepro + " finish " + profile.string() + " -o " + (dir / "f2").string() +
+                  " --tool-diameter 3 --length 10 --stepover 2 --tool ball"), 2);
+}
