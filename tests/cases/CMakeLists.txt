@@ -47,6 +47,10 @@ set_tests_properties(cases.run_all_gen_cases PROPERTIES TIMEOUT 300)
 
 # The README's case table equals what the batch driver measures now (issue 17: figures that cannot drift). All
 # five cases, about a minute: slow.
+# The README's quick start, run as written on the shipped sample parts (a few seconds).
+add_test(NAME cases.readme_quick_start
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/readme_quick_start.sh $<TARGET_FILE:vepro> ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/readme_quick_start)
 add_test(NAME cases.readme_figures
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/readme_figures.sh $<TARGET_FILE:vepro> ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/readme_figures)
