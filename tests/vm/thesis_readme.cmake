@@ -37,3 +37,13 @@ foreach(summary "vepro run: 166626 setpoints, instructions: k0=817,"
     message(FATAL_ERROR "'${summary}' is not both printed and in the README:\n${err}")
   endif()
 endforeach()
+# The check of Table 5-3's stream the README quotes ("Not machine jobs"): exit 1, its first violation and count.
+execute_process(COMMAND ${VEPRO} check table5-3.csv --stock-top 20 --clearance 2
+                WORKING_DIRECTORY ${OUT} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+string(REGEX MATCH "first `(row [0-9]+: [^`]*)`" quoted "${readme}")
+set(quoted "${CMAKE_MATCH_1}")
+string(REGEX MATCH "violation: [^\n]*" first "${out}${err}")
+string(FIND "${first}" "${quoted}" at)
+if(NOT rc EQUAL 1 OR quoted STREQUAL "" OR NOT at EQUAL 11 OR NOT "${out}${err}" MATCHES "4983 violations")
+  message(FATAL_ERROR "vepro check of table5-3.csv (exit ${rc}) is not what the README quotes ('${quoted}'):\n${out}${err}")
+endif()
