@@ -286,6 +286,24 @@ TEST(SvgImport, StyleRulesNotAppliedAreWarnedAtTheirPosition) {
   EXPECT_EQ(error_at(svg("<style>\nrect { fill-rule: sideways }</style><rect width=\"1\" height=\"1\"/>")).substr(0, 5), "3:19 ");
 }
 
+TEST(SvgImport, StyleSheetsOfArbitraryTextImportOrFailWithAPosition) {
+  // Sheets cut from CSS-like pieces at random: each import succeeds or throws SvgError, never anything else.
+  const char* pieces[] = {"rect", ".a", "#b", "*", ",", " ", "{", "}", ";", ":", "fill", "none", "black", "/*", "*/",
+                          "@media", ">", "[x]", "\n", "fill-rule", "evenodd", "<!--", "-->", "!important", "stroke"};
+  std::uint32_t state = 12345;
+  const auto next = [&] { return state = state * 1664525u + 1013904223u; };
+  for (int round = 0; round < 300; ++round) {
+    std::string css;
+    for (int k = 0, n = static_cast<int>(next() % 24); k < n; ++k) css += pieces[next() % std::size(pieces)];
+    const std::string text = svg("<style><![CDATA[" + css + "]]></style><rect class=\"a\" id=\"b\" width=\"10\" height=\"10\"/>");
+    try {
+      import_svg(text, at_1to1(1000));
+    } catch (const SvgError& e) {
+      EXPECT_GE(e.where.line, 1u) << css;
+    }
+  }
+}
+
 TEST(SvgImport, MaterialIsClippedToTheViewport) {
   // A 20 x 20 mm square half beyond the left edge and a circle around the bottom-right corner: what a renderer
   // shows is a 10 x 20 mm rectangle and a quarter disc.
