@@ -112,7 +112,7 @@ vepro::cli::RegisterCommand reg{63, [](CLI::App& app, int& rc) {
   cli::add_input(*sub, "profile", a.input, "the profile: CSV with header x,z in mm, or an SVG whose first open set (a stroked path, --strokes centerline) is it, y up = z")->required();
   cli::add_job_folder_option(*sub, a.output);
   cli::add_number(*sub, "--tool-diameter", a.plan.tool_diameter, "tool diameter", cli::ranges::tool_diameter_mm())->required();
-  cli::add_choice(*sub, "--tool", a.shape, "ball (the centre path is the profile offset by the radius) or flat", {"ball", "flat"});
+  cli::add_choice(*sub, "--tool-shape", a.shape, "ball (the centre path is the profile offset by the radius) or flat", {"ball", "flat"});
   cli::add_number(*sub, "--length", a.plan.length, "length of the sweep along Y", cli::real(0.001, 2000, "mm"))->required();
   cli::add_number(*sub, "--stepover", a.plan.stepover, "largest distance between passes along Y", cli::real(0.001, 100, "mm"))->required();
   cli::add_number(*sub, "--stock-top", a.plan.stock_top, "Z of the stock top (default: the profile's highest point)", cli::ranges::z_mm());
@@ -121,7 +121,7 @@ vepro::cli::RegisterCommand reg{63, [](CLI::App& app, int& rc) {
   a.job.max_memory = jobs::kDefaultJobMemory;
   cli::add_number(*sub, "--max-memory", a.job.max_memory, "bytes the job may take (0: no budget): a job whose stream would need more is refused",
                   cli::whole(0, INT64_MAX, "bytes"));
-  cli::add_machine_options(*sub, a.job, "cutting feed (G-code F)", "feed of descents", "--tool-number");
+  cli::add_machine_options(*sub, a.job, "cutting feed (G-code F)", "feed of descents", "--tool");
   cli::add_svg_options(*sub, a.svg, "SVG profile: scale so its larger extent is this many mm (default: 1:1, as vepro import)",
                        "SVG profile: sampling step");
   // Passes are length / stepover, each a sweep of the whole profile: checked before any work.

@@ -60,8 +60,8 @@ vepro::cli::RegisterCommand reg{60, [](CLI::App& app, int& rc) {
   cli::add_number(*sub, "--scale", args.options.scale, "the drawing's physical size times this", cli::real(0.001, 1000, ""))->excludes(size);
   cli::add_choice(*sub, "--strokes", args.strokes, "stroked elements: outline (material), centerline (open sets) or ignore",
                   {"outline", "centerline", "ignore"});
-  cli::add_number(*sub, "--cpm", args.options.counts_per_mm, "encoder counts per mm", cli::ranges::counts_per_mm())->required();
-  cli::add_number(*sub, "--step", args.options.step_um, "arc-length sampling step", cli::real(0.01, 10000, "um"))->required();
+  cli::add_number(*sub, "--cpm", args.options.counts_per_mm, "encoder counts per mm (as vepro pocket)", cli::ranges::counts_per_mm());
+  cli::add_number(*sub, "--step", args.options.step_um, "arc-length sampling step (as vepro pocket)", cli::real(0.01, 10000, "um"));
   cli::add_output(*sub, "-o,--output", args.output, "output CSV (set,x,y; - for standard output)")->required();
   // A step below one count would make consecutive samples coincide: --step and --cpm together, before any work.
   cli::after_parse(*sub, [] {

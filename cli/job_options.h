@@ -15,7 +15,7 @@ namespace vepro::cli {
 // How a drawing given to a job command is imported (as `vepro import` does).
 // --size and --scale are 0 when not given (1:1); --strokes is outline, centerline or ignore.
 struct SvgInput {
-  double size = 0, scale = 0, step_um = 100;
+  double size = 0, scale = 0, step_um = cases::ImportOptions{}.step_um;
   std::string strokes = "outline";  // its value when the options are added is the default shown
 };
 

@@ -65,9 +65,11 @@ std::string layout_text(const PocketPlan& plan, const std::vector<std::uint32_t>
   std::ostringstream o;
   std::uint32_t at = 32;
   auto name = [&](const std::string& n, std::int64_t value) { o << n << std::string(16 - n.size(), ' ') << "EQU " << value << '\n'; };
-  auto table = [&](const std::string& n, std::size_t words) {
+  // A table's name and its last byte offset (nLast) for the tables the program loads into curve registers
+  // (MOV C(k),Table,0,#TableLast).
+  auto table = [&](const std::string& n, std::size_t words, bool with_last = true) {
     name(n, at);
-    name(n + "Last", static_cast<std::int64_t>(4 * words) - 1);
+    if (with_last) name(n + "Last", static_cast<std::int64_t>(4 * words) - 1);
     const std::uint32_t here = at;
     at += static_cast<std::uint32_t>(4 * words);
     return here;
@@ -83,7 +85,7 @@ std::string layout_text(const PocketPlan& plan, const std::vector<std::uint32_t>
   const std::uint32_t a_region_tool = table("RegionTool", nv), a_pass_range = table("PassRange", np + 1);
   const std::uint32_t a_range_first = table("RangeFirst", plan.ranges.size()), a_range_last = table("RangeLast", plan.ranges.size());
   const std::uint32_t a_run = table("ToolRun", run_words.size()), a_stop = table("ToolStop", stop_words.size());
-  table("BcurX", bx / 4), table("BcurY", by / 4);
+  table("BcurX", bx / 4, false), table("BcurY", by / 4, false);  // DDY decodes an image from its start
   name("CodeOrigin", at);
   const std::uint32_t first_tool = plan.visits.empty() ? 0 : plan.visits.front().tool;
   o << "        DATA     X0, " << plan.x0 << ", " << plan.y0 << ", " << plan.safe_z << ", " << plan.clearance_z << ", "
