@@ -26,7 +26,8 @@ std::string disassemble(const object::Program& p) {
   const object::Config& c = p.config;
   const std::pair<const char*, uint32_t> declarations[] = {{"DIM", c.dim}, {"DIO", c.dio}, {"FPL", c.fpl}, {"NCR", c.ncr}, {"SIL", c.sil}, {"WOR", c.wor}};
   for (auto [name, value] : declarations) out += std::string(kIndent) + name + " " + std::to_string(value) + "\n";
-  for (auto [reg, name] : {std::pair{c.sfz, "SFZ"}, std::pair{c.scz, "SCZ"}, std::pair{c.slk, "SLK"}, std::pair{c.sra, "SRA"}})
+  for (auto [reg, name] : {std::pair{c.sfz, "SFZ"}, std::pair{c.scz, "SCZ"}, std::pair{c.slk, "SLK"}, std::pair{c.sra, "SRA"},
+                          std::pair{c.smt, "SMT"}, std::pair{c.shx, "SHX"}})
     if (reg != 0) out += std::string(kIndent) + name + " R(" + std::to_string(reg) + ")\n";
 
   // Symbols are sorted by name, so the first name for a value is the one printed.

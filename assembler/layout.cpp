@@ -67,8 +67,11 @@ void Assembler::lay_out() {
   c.scz = declared_register(Directive::SCZ, "Zclear");
   c.slk = declared_register(Directive::SLK, "MaxLink");
   c.sra = declared_register(Directive::SRA, "Ramp");
+  c.smt = declared_register(Directive::SMT, "MaterialTop");
+  c.shx = declared_register(Directive::SHX, "Helix");
   if (c.scz == 0)
-    for (auto [reg, d] : {std::pair{c.slk, Directive::SLK}, std::pair{c.sra, Directive::SRA}})
+    for (auto [reg, d] : {std::pair{c.slk, Directive::SLK}, std::pair{c.sra, Directive::SRA}, std::pair{c.smt, Directive::SMT},
+                          std::pair{c.shx, Directive::SHX}})
       if (const uint32_t at = declaration_[static_cast<size_t>(d) - static_cast<size_t>(Directive::DIM)]; reg != 0)
         error(at, statements_[at].mnemonic_column,
                           std::string(isa::kDirectives[static_cast<size_t>(d)].name) + " needs a clearance plane: declare SCZ too");

@@ -50,7 +50,8 @@ void Assembler::collect(uint32_t index, int depth) {
   if (st.kind == StatementKind::directive) {
     switch (st.directive) {
       case Directive::DIM: case Directive::DIO: case Directive::FPL: case Directive::NCR: case Directive::SIL: case Directive::WOR:
-      case Directive::SFZ: case Directive::SCZ: case Directive::SLK: case Directive::SRA: {
+      case Directive::SFZ: case Directive::SCZ: case Directive::SLK: case Directive::SRA:
+      case Directive::SMT: case Directive::SHX: {
         uint32_t& first = declaration_[static_cast<size_t>(st.directive) - static_cast<size_t>(Directive::DIM)];
         if (first != kNone) error(index, st.mnemonic_column, std::string(st.mnemonic()) + " is declared twice (first at " + where(first) + ")");
         else first = index;

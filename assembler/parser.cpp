@@ -337,7 +337,7 @@ class Parser {
       if (peek() == '"') {
         op.kind = OperandKind::string;
         op.name = string_literal();
-      } else if ((d == Directive::DEF || (d >= Directive::SFZ && d <= Directive::SRA)) && equals_upper(peek_identifier(), "R") && after_identifier() == '(') {
+      } else if ((d == Directive::DEF || (d >= Directive::SFZ && d <= Directive::SHX)) && equals_upper(peek_identifier(), "R") && after_identifier() == '(') {
         identifier();
         op.kind = OperandKind::reg;
         op.expr = parenthesized("after R");

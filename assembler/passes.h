@@ -156,8 +156,8 @@ class Assembler {
 
   std::vector<Symbol> symbols_;
   std::unordered_map<std::string_view, uint32_t> symbol_index_;
-  // DIM DIO FPL NCR SIL WOR, then the register declarations SFZ SCZ SLK SRA: the statement declaring each.
-  std::array<uint32_t, 10> declaration_{kNone, kNone, kNone, kNone, kNone, kNone, kNone, kNone, kNone, kNone};
+  // DIM DIO FPL NCR SIL WOR, then the register declarations SFZ SCZ SLK SRA SMT SHX: the statement declaring each.
+  std::array<uint32_t, 12> declaration_{kNone, kNone, kNone, kNone, kNone, kNone, kNone, kNone, kNone, kNone, kNone, kNone};
   bool loc_mode_ = false;
 
   object::Program program_;
@@ -243,7 +243,7 @@ class Assembler {
 
   uint32_t config_value(size_t k, uint32_t fallback, int64_t lo, int64_t hi, const char* why);
 
-  // SFZ/SCZ/SLK/SRA R(i) or name (a DEF): the register a motion declaration binds; 0 (none) when undeclared or wrong.
+  // SFZ/SCZ/SLK/SRA/SMT/SHX R(i) or name (a DEF): the register a motion declaration binds; 0 (none) when undeclared or wrong.
   uint32_t declared_register(Directive d, const char* example);
 
   void lay_out();

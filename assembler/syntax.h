@@ -54,7 +54,7 @@ struct OperandSyntax {
 };
 
 // In the order of isa::kDirectives.
-enum class Directive : uint8_t { EQU, DEF, BGN, DIM, DIO, FPL, NCR, SIL, WOR, SFZ, SCZ, SLK, SRA, ORG, ENTRY, DATA, DATAFILE, DY10FILE, INCLUDE, LOC };
+enum class Directive : uint8_t { EQU, DEF, BGN, DIM, DIO, FPL, NCR, SIL, WOR, SFZ, SCZ, SLK, SRA, SMT, SHX, ORG, ENTRY, DATA, DATAFILE, DY10FILE, INCLUDE, LOC };
 
 enum class StatementKind : uint8_t { empty, instruction, directive };
 

@@ -97,6 +97,8 @@ inline constexpr Directive kDirectives[] = {
     {"SCZ", "SCZ R(i) | SCZ name", "the register holding the clearance plane: rapids end there, every move below it is a feed move"},
     {"SLK", "SLK R(i) | SLK name", "the register holding the longest link the tool makes at depth instead of retracting (counts, with SCZ)"},
     {"SRA", "SRA R(i) | SRA name", "the register holding the ramp of entries along closed pieces, counts of descent per 1000 of travel (with SCZ)"},
+    {"SMT", "SMT R(i) | SMT name", "the register holding the Z of the material top at the next entry: an entry descends straight to just above it and ramps only below it (with SCZ)"},
+    {"SHX", "SHX R(i) | SHX name", "the register holding the radius of helix entries where a ramp along a closed piece does not fit, counts; 0: such a piece is not cut (with SCZ)"},
     {"ORG", "ORG addr", "code address of the first instruction (once, before any instruction)"},
     {"ENTRY", "ENTRY label", "where the master kernel starts (default: the first instruction)"},
     {"DATA", "DATA addr, v1, v2, ...", "32-bit words into the memory image"},

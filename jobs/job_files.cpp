@@ -44,11 +44,12 @@ void data_lines(std::ostream& out, std::uint32_t address, const std::vector<std:
 
 std::string layout_text(const PocketPlan& plan, std::uint32_t spindle_word, std::size_t bx, std::size_t by) {
   const std::size_t nr = plan.regions.size(), ns = plan.steps.size(), np = plan.passes.size();
-  std::vector<std::int64_t> first, last, region_step, z, step_link, step_pass, radius;
+  std::vector<std::int64_t> first, last, region_step, z, step_link, step_pass, radius, step_top, step_helix;
   for (const Region& r : plan.regions) first.push_back(r.first_element), last.push_back(r.last_element), region_step.push_back(r.first_step);
   region_step.push_back(static_cast<std::int64_t>(ns));
   for (const Step& s : plan.steps) z.push_back(s.z), step_link.push_back(s.link_limit), step_pass.push_back(s.first_pass);
   step_pass.push_back(static_cast<std::int64_t>(np));
+  for (const Step& s : plan.steps) step_top.push_back(s.entry_z), step_helix.push_back(s.helix_radius);
   for (const Pass& p : plan.passes) radius.push_back(p.radius);
   std::ostringstream o;
   std::uint32_t at = 32;
@@ -67,6 +68,7 @@ std::string layout_text(const PocketPlan& plan, std::uint32_t spindle_word, std:
   const std::uint32_t a_first = table("RegionFirst", nr), a_last = table("RegionLast", nr);
   const std::uint32_t a_region_step = table("RegionStep", nr + 1), a_z = table("StepZ", ns), a_link = table("StepLink", ns);
   const std::uint32_t a_step_pass = table("StepPass", ns + 1), a_radius = table("PassRadius", np);
+  const std::uint32_t a_top = table("StepTop", ns), a_helix = table("StepHelix", ns);
   table("BcurX", bx / 4), table("BcurY", by / 4);
   name("CodeOrigin", at);
   o << "        DATA     X0, " << plan.x0 << ", " << plan.y0 << ", " << plan.safe_z << ", " << plan.clearance_z << ", "
@@ -78,6 +80,9 @@ std::string layout_text(const PocketPlan& plan, std::uint32_t spindle_word, std:
   data_lines(o, a_z, z), data_lines(o, a_link, step_link), data_lines(o, a_step_pass, step_pass);
   o << "; passes: offset radius (counts, negative inside)\n";
   data_lines(o, a_radius, radius);
+  o << "; steps: where entries stop descending straight, just above the material left (SMT); helix radius (SHX,\n"
+    << "; counts; negative: no helix fits, a loop no ramp fits is not cut)\n";
+  data_lines(o, a_top, step_top), data_lines(o, a_helix, step_helix);
   o << "        DY10FILE BcurX, \"bcur-x.dy10\"\n        DY10FILE BcurY, \"bcur-y.dy10\"\n";
   return o.str();
 }

@@ -85,8 +85,14 @@ class NullSink : public periph::SetpointSink {
   void write(const periph::SetpointBlock&) override {}
 };
 
+// What a level's dry run settled: the link limit, the helix radius, and the loops no entry fits (left uncut).
+struct StepMotion {
+  std::int32_t link_limit = 0, helix_radius = 0;
+  std::vector<CountPoint> uncut;  // the first point of every loop left uncut
+};
+
 // Replays the program's motion on a DCU that emits nothing, to learn where each pass leaves the tool and which
-// links it would make at depth.
+// links and helices it would make.
 class DryRun {
  public:
   DryRun(const PocketPlan& plan) {
@@ -97,28 +103,45 @@ class DryRun {
     motion_.ramp_per_mille = plan.ramp_per_mille;
     position_ = {plan.x0, plan.y0, plan.safe_z};
   }
-  // The largest link limit, at most `cap`, whose links all keep `clearance` from the walls; runs the curve with it.
-  std::int32_t pass(const periph::Curve& curves, std::int32_t z, const Walls& walls, double clearance, std::int32_t cap) {
-    std::int32_t limit = cap;
+  // The largest link limit, at most `cap`, whose links all keep `clearance` from the walls, and the largest helix
+  // radius from `helix` down to `min_helix` whose helices all keep it too (else -min_helix: those loops are not
+  // cut); runs the curve with them.
+  StepMotion pass(const periph::Curve& curves, std::int32_t z, std::int32_t entry_z, const Walls& walls, double clearance,
+                  std::int32_t cap, std::int32_t helix, std::int32_t min_helix) {
+    StepMotion step{cap, helix, {}};
     for (;;) {
       NullSink sink;
       periph::Dcu dcu({3, 50}, sink);
       std::vector<double> bad;
+      bool bad_helix = false;
+      step.uncut.clear();
       dcu.observe_links([&](std::span<const std::int32_t> a, std::span<const std::int32_t> b) {
         if (walls.segment_clearance(a[0], a[1], b[0], b[1], clearance) < clearance)
           bad.push_back(std::hypot(double(b[0]) - a[0], double(b[1]) - a[1]));
       });
+      dcu.observe_helices([&](const periph::HelixCircle& h) {
+        if (!walls.inside(h.cx, h.cy) || walls.any_closer(h.cx, h.cy, clearance + h.radius)) bad_helix = true;
+      });
+      dcu.observe_skips([&](auto loop) { step.uncut.push_back({loop.front()[0], loop.front()[1]}); });
       std::array<std::int32_t, 3> start = position_, p = position_;
       p[2] = z;
       periph::Motion m = motion_;
-      m.link_limit = limit;
+      m.link_limit = step.link_limit;
+      m.material_z = entry_z;
+      m.helix_radius = step.helix_radius;
       dcu.move_to(start, m);
       dcu.out(curves, p, m);
-      if (bad.empty()) {
+      if (!bad.empty()) {
+        step.link_limit =
+            std::max(0, static_cast<std::int32_t>(std::floor(*std::min_element(bad.begin(), bad.end()))) - 1);
+      } else if (bad_helix) {
+        // Smaller circles, each three quarters of the last, down to the smallest; then none.
+        const std::int32_t smaller = step.helix_radius * 3 / 4;
+        step.helix_radius = step.helix_radius > min_helix ? std::max(smaller, min_helix) : -min_helix;
+      } else {
         position_ = p;
-        return limit;
+        return step;
       }
-      limit = std::max(0, static_cast<std::int32_t>(std::floor(*std::min_element(bad.begin(), bad.end()))) - 1);
     }
   }
 
@@ -128,6 +151,19 @@ class DryRun {
 };
 
 }  // namespace
+
+bool can_enter(std::span<const std::array<std::int32_t, periph::kMaxAxis>> loop, std::int32_t top, std::int32_t ramp_per_mille,
+               std::int32_t helix_radius, const Walls& walls, double clearance) {
+  switch (periph::entry_kind(loop, top, ramp_per_mille, helix_radius)) {
+    case periph::EntryKind::kRamp: return true;
+    case periph::EntryKind::kHelix: {
+      const periph::HelixCircle h = periph::helix_circle(loop, helix_radius);
+      return walls.inside(h.cx, h.cy) && !walls.any_closer(h.cx, h.cy, clearance + h.radius);
+    }
+    case periph::EntryKind::kNone: break;
+  }
+  return false;
+}
 
 PocketPlan plan_pocket(std::vector<BaseSet> sets, const PocketOptions& o) {
   auto bad = [](const std::string& what) { throw std::invalid_argument(what); };
@@ -234,6 +270,8 @@ PocketPlan plan_pocket(std::vector<BaseSet> sets, const PocketOptions& o) {
 
   DryRun dry(plan);
   const auto cap = static_cast<std::int32_t>(std::lround(o.tool_diameter * cpm));
+  const auto helix = static_cast<std::int32_t>(std::lround(kHelixRadius * radius));
+  const auto min_helix = std::max<std::int32_t>(1, static_cast<std::int32_t>(std::lround(kMinHelixRadius * radius)));
   std::uint32_t element = 0;
   for (Planned& p : ordered) {
     Region& region = p.region;
@@ -245,18 +283,29 @@ PocketPlan plan_pocket(std::vector<BaseSet> sets, const PocketOptions& o) {
     // The level's passes as the program hands them to the DCU: one curve, outermost pass first.
     periph::Curve level = p.clearing.front();
     for (std::size_t k = 1; k < p.clearing.size(); ++k) level = level.concatenated(p.clearing[k]);
+    // The material left where a step's entries go in: the stock top for the first level, the floor of the
+    // level above for the others (the finish pass runs on the last level's floor).
+    std::int32_t material_top = counts(o.stock_top, cpm);
     auto add_step = [&](std::int32_t z, bool finish) {
       Step step{z, static_cast<std::uint32_t>(plan.passes.size()), 0, finish};
+      step.entry_z = std::min(plan.clearance_z, material_top + kEntryGap);
       const double keep = (finish ? radius : radius + allowance) - kWallTolerance;
-      if (finish) {
-        plan.passes.push_back({static_cast<std::int32_t>(std::lround(-radius))});
-        step.link_limit = dry.pass(*p.finish, z, walls, keep, cap);
-      } else {
+      if (finish) plan.passes.push_back({static_cast<std::int32_t>(std::lround(-radius))});
+      else
         for (std::int32_t r : p.radii) plan.passes.push_back({r});
-        step.link_limit = dry.pass(level, z, walls, keep, cap);
+      const StepMotion motion = dry.pass(finish ? *p.finish : level, z, step.entry_z, walls, keep, cap, helix, min_helix);
+      step.link_limit = motion.link_limit;
+      step.helix_radius = motion.helix_radius;
+      if (!motion.uncut.empty()) {
+        std::ostringstream note;
+        note << "region " << mm_box(region.box, cpm) << ", level " << z / cpm << " mm: " << motion.uncut.size()
+             << (motion.uncut.size() == 1 ? " loop" : " loops") << " (the first at (" << motion.uncut.front().x / cpm << ", "
+             << motion.uncut.front().y / cpm << ") mm) fit neither a ramp nor a helix clear of the walls; not cut";
+        plan.notes.push_back(note.str());
       }
       step.end_pass = static_cast<std::uint32_t>(plan.passes.size());
       plan.steps.push_back(step);
+      material_top = z;
     };
     for (std::int32_t z : plan.levels) add_step(z, false);
     if (p.finish) add_step(plan.levels.back(), true);

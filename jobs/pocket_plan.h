@@ -2,9 +2,12 @@
 #pragma once
 
 #include "geometry.h"
+#include "peripherals/curve.h"
 #include "vm/offset_memo.h"
 
+#include <array>
 #include <cstdint>
+#include <span>
 #include <memory>
 #include <string>
 #include <vector>
@@ -41,6 +44,8 @@ struct Step {
   std::uint32_t first_pass = 0, end_pass = 0;
   bool finish = false;
   std::int32_t link_limit = 0;  // SLK for the level: longest link made at depth between its loops, counts
+  std::int32_t entry_z = 0;     // SMT: just above the material left (stock top, or the level above): entries ramp below it
+  std::int32_t helix_radius = 0;  // SHX: helix entries of this radius (counts); negative: no helix fits, such loops are not cut
 };
 struct Region {
   std::vector<BaseSet> sets;  // outer contour first, then its islands, oriented for the direction
@@ -68,5 +73,17 @@ struct PocketPlan {
 // every wall (a dry run of the DCU with the same GCO). Regions the tool fits nowhere are named in `notes`.
 // Throws std::invalid_argument for bad options or a drawing without closed sets.
 PocketPlan plan_pocket(std::vector<BaseSet> sets, const PocketOptions& options);
+
+// How far above the material left an entry's straight descent stops and its ramp or helix begins, counts.
+inline constexpr std::int32_t kEntryGap = 100;
+// The helix radius the planner tries first and the smallest it accepts, as fractions of the tool radius: a
+// helix much smaller than the tool would leave the centre of a non-centre-cutting end mill on uncut material.
+inline constexpr double kHelixRadius = 0.5, kMinHelixRadius = 0.25;
+
+// Whether the DCU can enter the closed loop (at its Z, descending from `top`) without plunging: a ramp along it,
+// or a helix of `helix_radius` (SHX) whose circle keeps `clearance` from every wall. A loop no entry fits is
+// left uncut (for a smaller tool of a sequence).
+bool can_enter(std::span<const std::array<std::int32_t, periph::kMaxAxis>> loop, std::int32_t top, std::int32_t ramp_per_mille,
+               std::int32_t helix_radius, const Walls& walls, double clearance);
 
 }  // namespace vepro::jobs

@@ -7,7 +7,7 @@
 
 namespace vepro::object {
 
-// The declarations DIM DIO FPL NCR SIL WOR SFZ SCZ SLK SRA, with the values a program gets when it does not declare them.
+// The declarations DIM DIO FPL NCR SIL WOR SFZ SCZ SLK SRA SMT SHX, with the values a program gets when it does not declare them.
 struct Config {
   uint32_t dim = 3;     // axes, 1..15
   uint32_t dio = 0;     // digital I/O channels, 0..64
@@ -19,6 +19,8 @@ struct Config {
   uint32_t scz = 0;     // R(scz) holds the clearance plane (safe motion, docs/semantics.md); 0: none
   uint32_t slk = 0;     // R(slk) holds the longest link made at depth (counts); 0: none (always retract)
   uint32_t sra = 0;     // R(sra) holds the entry ramp, descent per 1000 counts of travel; 0: none (plunge)
+  uint32_t smt = 0;     // R(smt) holds the Z of the material top at the next entry; 0: none (entries start at the plane)
+  uint32_t shx = 0;     // R(shx) holds the radius of helix entries (counts); 0: none (a piece no ramp fits is plunged)
   bool operator==(const Config&) const = default;
 };
 

@@ -18,7 +18,7 @@ constexpr std::array<std::array<char, 4>, 6> kSections = {{{'C', 'O', 'N', 'F'},
                                                            {'B', 'L', 'K', 'S'}, {'S', 'Y', 'M', 'S'}, {'L', 'I', 'N', 'E'}}};
 constexpr uint32_t kMaxName = 255;
 constexpr uint32_t kMaxDio = 64;
-constexpr size_t kEntryOffset = 20 + 8 + 11 * 4;  // header, CONF tag and length, the eleven config fields before it
+constexpr size_t kEntryOffset = 20 + 8 + 13 * 4;  // header, CONF tag and length, the thirteen config fields before it
 
 std::string hex(uint64_t v) {
   char buf[24];
@@ -104,7 +104,7 @@ void check_header(In& in) {
 
 void dump_config(Out& out, const Program& p) {
   const Config& c = p.config;
-  for (uint32_t v : {c.dim, c.dio, c.fpl, c.ncr, c.sil, c.wor, c.sfz, c.scz, c.slk, c.sra, p.code_origin, p.entry}) out.u32(v);
+  for (uint32_t v : {c.dim, c.dio, c.fpl, c.ncr, c.sil, c.wor, c.sfz, c.scz, c.slk, c.sra, c.smt, c.shx, p.code_origin, p.entry}) out.u32(v);
 }
 
 void load_config(In& in, Program& p) {
@@ -124,6 +124,8 @@ void load_config(In& in, Program& p) {
   field(c.scz, "SCZ", 0, isa::kStatusRegister - 1);
   field(c.slk, "SLK", 0, isa::kStatusRegister - 1);
   field(c.sra, "SRA", 0, isa::kStatusRegister - 1);
+  field(c.smt, "SMT", 0, isa::kStatusRegister - 1);
+  field(c.shx, "SHX", 0, isa::kStatusRegister - 1);
   const size_t at = in.pos;
   p.code_origin = in.u32("code origin");
   if (p.code_origin % 4) in.fail(at, "code origin " + hex(p.code_origin) + " is not a multiple of 4");

@@ -11,7 +11,7 @@
 
 namespace vepro::object {
 
-inline constexpr uint32_t kFormatVersion = 3;  // 2: CONF gained SFZ; 3: SCZ SLK SRA
+inline constexpr uint32_t kFormatVersion = 4;  // 2: CONF gained SFZ; 3: SCZ SLK SRA; 4: SMT SHX
 
 struct LoadError {
   size_t offset;  // byte offset in the file where the inconsistency was found

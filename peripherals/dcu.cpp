@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <cstdlib>
 #include <string>
 #include <vector>
@@ -129,7 +130,7 @@ void Dcu::order_nearest_first(std::vector<std::vector<Point>>& pieces) const {
   }
 }
 
-// One piece under safe motion: a link at depth, or a retract and crossing, then the entry (a ramp along a
+// One piece under safe motion: a link at depth, or a retract and crossing, then the entry (a ramp or helix into a
 // closed flat piece, else a straight plunge at feed) and the piece's points.
 void Dcu::cut_piece(const std::vector<Point>& piece, const Motion& motion, bool flat) {
   const Point& first = piece.front();
@@ -140,7 +141,8 @@ void Dcu::cut_piece(const std::vector<Point>& piece, const Motion& motion, bool 
       line_to(first, motion, 0);
     } else if (first[2] >= *motion.clearance_z) {
       retract_and_cross(first, motion);
-    } else if (motion.ramp_per_mille > 0 && flat && is_closed(piece) && ramp_into(piece, motion)) {
+    } else if (motion.ramp_per_mille > 0 && flat && is_closed(piece)) {
+      enter_loop(piece, motion);  // the entry and the whole loop, or nothing when no entry fits
       return;
     } else {
       retract_and_cross(first, motion);
@@ -181,55 +183,137 @@ void Dcu::retract_and_cross(const Point& target, const Motion& motion) {
   leg(down);
 }
 
-// A ramp entry into a closed loop (loop.back() == loop.front()) at the loop's Z: it starts on the clearance
-// plane the ramp's run before the loop's first point (laps included when the loop is short) and descends
-// along the loop to reach depth exactly at the first point; then one whole lap at depth. The tool ends where
-// the loop starts and ends, so the next pass can link to it. False (nothing done) for a loop of no length.
-bool Dcu::ramp_into(std::span<const Point> loop, const Motion& motion) {
-  const int32_t depth = loop.front()[2], clear = *motion.clearance_z;
-  const size_t segments = loop.size() - 1;
+namespace {
+double loop_perimeter(std::span<const std::array<int32_t, kMaxAxis>> loop) {
   double perimeter = 0;
-  for (size_t i = 0; i < segments; ++i) perimeter += xy_distance(loop[i], loop[i + 1]);
-  if (perimeter <= 0) return false;
-  const double slope = motion.ramp_per_mille / 1000.0;
-  const double run = (static_cast<double>(clear) - depth) / slope;  // XY travel of the descent
-  // A ramp that would circle a tiny loop more than kMaxRampLaps times is a plunge instead: the work of one OUT
-  // stays proportional to its curve whatever the registers hold.
-  if (run / perimeter > kMaxRampLaps) return false;
-  // The start: walking back from the end of the loop by the part of the run that is not whole laps.
-  double back = std::fmod(run, perimeter);
-  size_t seg = segments;  // the ramp starts on segment seg - 1
+  for (size_t i = 0; i + 1 < loop.size(); ++i) perimeter += xy_distance(loop[i], loop[i + 1]);
+  return perimeter;
+}
+double helix_laps(int32_t top, int32_t depth, double slope, double radius) {
+  return (static_cast<double>(top) - depth) / (2 * std::numbers::pi * radius * slope);
+}
+}  // namespace
+
+HelixCircle helix_circle(std::span<const std::array<int32_t, kMaxAxis>> loop, double radius) {
+  const size_t n = loop.size() > 1 ? loop.size() - 1 : loop.size();  // the closing point repeats the first
+  double mx = 0, my = 0;
+  for (size_t i = 0; i < n; ++i) mx += loop[i][0], my += loop[i][1];
+  mx /= static_cast<double>(n), my /= static_cast<double>(n);
+  const double px = loop.front()[0], py = loop.front()[1];
+  const double d = std::hypot(mx - px, my - py);
+  const double ux = d >= 1 ? (mx - px) / d : 1.0, uy = d >= 1 ? (my - py) / d : 0.0;
+  return {px + radius * ux, py + radius * uy, radius};
+}
+
+EntryKind entry_kind(std::span<const std::array<int32_t, kMaxAxis>> loop, int32_t top, int32_t ramp_per_mille,
+                     int32_t helix_radius) {
+  const int32_t depth = loop.front()[2];
+  if (top <= depth) return EntryKind::kRamp;  // no material between: a ramp of no length
+  const double slope = ramp_per_mille / 1000.0, perimeter = loop_perimeter(loop);
+  const double run = (static_cast<double>(top) - depth) / slope;
+  const double circle = 2 * std::numbers::pi * std::abs(static_cast<double>(helix_radius));
+  // A ramp circling a tiny loop more than kMaxRampLaps times would be a plunge in all but name (and the work of
+  // one OUT stays proportional to its curve whatever the registers hold).
+  if (perimeter > 0 && run / perimeter <= kMaxRampLaps && perimeter >= circle) return EntryKind::kRamp;
+  if (helix_radius > 0 && helix_laps(top, depth, slope, helix_radius) <= kMaxRampLaps) return EntryKind::kHelix;
+  return EntryKind::kNone;
+}
+
+// The entry into a closed flat loop below the plane, then one whole lap at depth. The tool reaches the loop's
+// first point either by a link at the Z it is at (the floor of the level above, when it is below the material
+// top and SLK reaches: keep tool down) or by a retract, a crossing and a straight descent at feed from the plane
+// to the material top (SMT); only then it ramps along the loop or descends in a helix, through material only.
+// False (nothing done, the skip observer told) when no entry fits.
+bool Dcu::enter_loop(std::span<const Point> loop, const Motion& motion) {
+  const int32_t depth = loop.front()[2], clear = *motion.clearance_z;
+  int32_t top = motion.material_z ? std::min(*motion.material_z, clear) : clear;
+  const bool keep_down = current_[2] < clear && current_[2] > depth && current_[2] <= top &&
+                         xy_distance(current_, loop.front()) <= motion.link_limit;
+  if (keep_down) top = current_[2];
+  top = std::max(top, depth);
+  const EntryKind kind = entry_kind(loop, top, motion.ramp_per_mille, motion.helix_radius);
+  if (kind == EntryKind::kNone) {
+    if (on_skip_) on_skip_(loop);
+    return false;
+  }
   Point start = loop.front();
-  while (seg > 0) {
-    const Point& a = loop[seg - 1];
-    const Point& b = loop[seg];
+  if (keep_down) {
+    start[2] = current_[2];
+    const auto dim = static_cast<size_t>(config_.dim);
+    if (on_link_) on_link_(std::span<const int32_t>(current_.data(), dim), std::span<const int32_t>(start.data(), dim));
+  } else {
+    start[2] = clear;
+    retract_and_cross(start, motion);
+    start[2] = top;
+  }
+  if (start != current_) line_to(start, motion, 0);
+  if (kind == EntryKind::kRamp) {
+    ramp_along(loop, top, motion);
+    return true;
+  }
+  double twice_area = 0;
+  for (size_t i = 0; i + 1 < loop.size(); ++i)
+    twice_area += static_cast<double>(loop[i][0]) * loop[i + 1][1] - static_cast<double>(loop[i + 1][0]) * loop[i][1];
+  const HelixCircle helix = helix_circle(loop, motion.helix_radius);
+  if (on_helix_) on_helix_(helix);
+  helix_down(loop, helix, twice_area >= 0, top, motion);
+  for (size_t i = 1; i < loop.size(); ++i) line_to(loop[i], motion, 0);
+  return true;
+}
+
+// From the loop's first point at `top`, down along the loop at the ramp's slope until depth (point Q), then one
+// whole lap at depth from Q back to Q, so that every part of the loop is cut at depth.
+void Dcu::ramp_along(std::span<const Point> loop, int32_t top, const Motion& motion) {
+  const int32_t depth = loop.front()[2];
+  const size_t segments = loop.size() - 1;
+  const double slope = motion.ramp_per_mille / 1000.0;
+  const double run = (static_cast<double>(top) - depth) / slope;
+  double travelled = 0;
+  size_t seg = 0;  // Q lies on the segment loop[seg] -> loop[seg + 1]
+  Point q = loop.front();
+  for (size_t i = 0; run > 0; i = (i + 1) % segments) {
+    const Point& a = loop[i];
+    const Point& b = loop[i + 1];
     const double length = xy_distance(a, b);
-    if (length >= back) {
-      const double t = length > 0 ? 1.0 - back / length : 0.0;
-      for (int k = 0; k < config_.dim; ++k) start[k] = static_cast<int32_t>(std::lround(a[k] + t * (static_cast<double>(b[k]) - a[k])));
+    if (travelled + length >= run) {
+      const double t = length > 0 ? (run - travelled) / length : 0.0;
+      for (int k = 0; k < config_.dim; ++k) q[k] = static_cast<int32_t>(std::lround(a[k] + t * (static_cast<double>(b[k]) - a[k])));
+      q[2] = depth;
+      line_to(q, motion, 0);
+      seg = i;
       break;
     }
-    back -= length;
-    --seg;
-  }
-  start[2] = clear;
-  retract_and_cross(start, motion);
-  line_to(start, motion, 0);
-  double travelled = 0;
-  auto descend_to = [&](const Point& q, const Point& from) {
-    travelled += xy_distance(from, q);
-    Point r = q;
-    r[2] = std::max(depth, static_cast<int32_t>(std::lround(clear - travelled * slope)));
+    travelled += length;
+    Point r = b;
+    r[2] = std::max(depth, static_cast<int32_t>(std::lround(top - travelled * slope)));
     if (r != current_) line_to(r, motion, 0);
-  };
-  Point from = start;
-  for (size_t i = seg; i <= segments; ++i) descend_to(loop[i], from), from = loop[i];
-  for (double laps = std::floor(run / perimeter); laps > 0; --laps)
-    for (size_t i = 1; i <= segments; ++i) descend_to(loop[i], from), from = loop[i];
-  if (current_[2] != depth) line_to(loop.front(), motion, 0);  // rounding: arrive at depth at the first point
-  for (size_t i = 1; i <= segments; ++i)
-    if (loop[i] != current_) line_to(loop[i], motion, 0);
-  return true;
+  }
+  for (size_t k = 1; k <= segments; ++k)
+    if (const Point& p = loop[(seg + k) % segments]; p != current_) line_to(p, motion, 0);
+  if (q != current_) line_to(q, motion, 0);
+}
+
+// From the loop's first point at `top`, around the helix circle (the loop's sense of rotation) down to depth,
+// one whole circle at depth, and back to the first point inside the circle.
+void Dcu::helix_down(std::span<const Point> loop, const HelixCircle& helix, bool ccw, int32_t top, const Motion& motion) {
+  const int32_t depth = loop.front()[2];
+  const double slope = motion.ramp_per_mille / 1000.0, two_pi = 2 * std::numbers::pi;
+  const double start_angle = std::atan2(loop.front()[1] - helix.cy, loop.front()[0] - helix.cx);
+  const double descent = (static_cast<double>(top) - depth) / (helix.radius * slope);  // radians to depth
+  // Chords of about 0.2 mm (counts): the SIL interpolation fills them in.
+  const double per_lap = std::clamp(std::ceil(two_pi * helix.radius / 200), 16.0, 1024.0);
+  const double step = two_pi / per_lap;
+  const double total = descent + two_pi;  // the descent and one circle at depth
+  Point p = loop.front();
+  for (double angle = std::min(step, total);; angle = std::min(angle + step, total)) {
+    const double a = start_angle + (ccw ? angle : -angle);
+    p[0] = static_cast<int32_t>(std::lround(helix.cx + helix.radius * std::cos(a)));
+    p[1] = static_cast<int32_t>(std::lround(helix.cy + helix.radius * std::sin(a)));
+    p[2] = std::max(depth, static_cast<int32_t>(std::lround(top - angle * helix.radius * slope)));
+    if (p != current_) line_to(p, motion, 0);
+    if (angle >= total) break;
+  }
+  if (loop.front() != current_) line_to(loop.front(), motion, 0);
 }
 
 void Dcu::move_to(std::span<int32_t> position, const Motion& motion) {

@@ -29,7 +29,22 @@ struct Motion {
   std::optional<int32_t> clearance_z;  // SCZ: rapids end here on the way down; below it every move is a feed move
   int32_t link_limit = 0;          // SLK: a move to the next piece at one Z below the plane, at most this long in XY, stays down
   int32_t ramp_per_mille = 0;      // SRA: enter a closed flat piece by descending along it (counts per 1000 of travel); 0 plunges
+  std::optional<int32_t> material_z;  // SMT: entries descend straight to here (just above the material) and ramp below it
+  int32_t helix_radius = 0;        // SHX: |h| the helix of loops shorter than its circle; > 0 helix, < 0 not cut
 };
+
+// A helix entry into a closed loop: a circle of `radius` through the loop's first point, centred towards the
+// loop's middle (its vertex mean), so that on a small loop the helix stays around the loop. The pocket planner
+// checks the circle's clearance from the walls with the same function.
+struct HelixCircle {
+  double cx = 0, cy = 0, radius = 0;
+};
+HelixCircle helix_circle(std::span<const std::array<int32_t, kMaxAxis>> loop, double radius);
+// How the DCU enters a closed flat loop at its Z from `top` (the Z where the straight descent ends): along the
+// loop when the ramp fits (at most 100 laps, and the loop at least as long as the helix circle), else by the helix
+// when SHX allows one (> 0, at most 100 laps), else not at all (the loop is not cut).
+enum class EntryKind { kRamp, kHelix, kNone };
+EntryKind entry_kind(std::span<const std::array<int32_t, kMaxAxis>> loop, int32_t top, int32_t ramp_per_mille, int32_t helix_radius);
 
 // Only kernel 0 drives it. `position` is the position registers R(1..dim): missing curve axes are read from
 // them and the last point is left in them.
@@ -57,6 +72,11 @@ class Dcu {
   // The pocket planner watches a dry run (OE clear) to keep only links that stay clear of the walls.
   using LinkObserver = std::function<void(std::span<const int32_t> from, std::span<const int32_t> to)>;
   void observe_links(LinkObserver observer) { on_link_ = std::move(observer); }
+  // Called for every helix entry, and for every closed piece neither a ramp nor a helix may enter (not cut).
+  using HelixObserver = std::function<void(const HelixCircle&)>;
+  void observe_helices(HelixObserver observer) { on_helix_ = std::move(observer); }
+  using SkipObserver = std::function<void(std::span<const std::array<int32_t, kMaxAxis>> loop)>;
+  void observe_skips(SkipObserver observer) { on_skip_ = std::move(observer); }
   // Where the tool is, once anything has been output.
   std::optional<std::span<const int32_t>> tool_position() const;
 
@@ -84,7 +104,9 @@ class Dcu {
   void order_nearest_first(std::vector<std::vector<Point>>& pieces) const;
   void cut_piece(const std::vector<Point>& piece, const Motion& motion, bool flat);
   void retract_and_cross(const Point& target, const Motion& motion);
-  bool ramp_into(std::span<const Point> loop, const Motion& motion);
+  bool enter_loop(std::span<const Point> loop, const Motion& motion);
+  void ramp_along(std::span<const Point> loop, int32_t top, const Motion& motion);
+  void helix_down(std::span<const Point> loop, const HelixCircle& helix, bool ccw, int32_t top, const Motion& motion);
   void line_to(const Point& target, const Motion& motion, uint8_t flags);
   void emit(const Point& p, uint8_t flags);
   void flush_block();
@@ -99,6 +121,8 @@ class Dcu {
   bool have_current_ = false;
   uint64_t emitted_ = 0;
   LinkObserver on_link_;
+  HelixObserver on_helix_;
+  SkipObserver on_skip_;
 };
 
 }  // namespace vepro::periph

@@ -207,6 +207,8 @@ periph::Motion Kernel::motion() const {
     m.clearance_z = regs_->r(static_cast<int>(ctx_.clearance_register));
     if (ctx_.link_register) m.link_limit = regs_->r(static_cast<int>(ctx_.link_register));
     if (ctx_.ramp_register) m.ramp_per_mille = regs_->r(static_cast<int>(ctx_.ramp_register));
+    if (ctx_.material_register) m.material_z = regs_->r(static_cast<int>(ctx_.material_register));
+    if (ctx_.helix_register) m.helix_radius = regs_->r(static_cast<int>(ctx_.helix_register));
   }
   return m;
 }

@@ -22,10 +22,11 @@ object::Program validated(object::Program p, const MachineOptions& o) {
     bad("kernel count " + std::to_string(o.kernels) + " is outside 1..16");
   if (o.safe_z_register && (*o.safe_z_register < 1 || *o.safe_z_register >= periph::kStatusRegister))
     bad("safe-Z register R(" + std::to_string(*o.safe_z_register) + ") is outside R(1)..R(1022)");
-  for (auto [reg, name] : {std::pair{c.sfz, "SFZ"}, std::pair{c.scz, "SCZ"}, std::pair{c.slk, "SLK"}, std::pair{c.sra, "SRA"}})
+  for (auto [reg, name] : {std::pair{c.sfz, "SFZ"}, std::pair{c.scz, "SCZ"}, std::pair{c.slk, "SLK"}, std::pair{c.sra, "SRA"},
+                           std::pair{c.smt, "SMT"}, std::pair{c.shx, "SHX"}})
     if (reg >= periph::kStatusRegister) bad(std::string(name) + " R(" + std::to_string(reg) + ") is outside R(1)..R(1022)");
   if (c.scz != 0 && c.dim < 3) bad("SCZ declares a clearance plane in Z, but DIM " + std::to_string(c.dim) + " has no Z axis");
-  if (c.scz == 0 && (c.slk != 0 || c.sra != 0)) bad("SLK and SRA need a clearance plane (SCZ)");
+  if (c.scz == 0 && (c.slk != 0 || c.sra != 0 || c.smt != 0 || c.shx != 0)) bad("SLK, SRA, SMT and SHX need a clearance plane (SCZ)");
   if (p.code.empty()) bad("the program has no code");
   return p;
 }
@@ -53,7 +54,7 @@ Machine::Machine(object::Program program, periph::SetpointSink& sink, MachineOpt
       tmu_(options.kernels),
       dcu_({static_cast<int>(program_.config.dim), static_cast<int32_t>(program_.config.sil)}, sink, options.dcu_block_rows) {
   const object::Config& c = program_.config;
-  KernelContext context{code_, mmu_, tmu_, dcu_, c.fpl, c.dim, safe_z_register(program_, options_), c.scz, c.slk, c.sra,
+  KernelContext context{code_, mmu_, tmu_, dcu_, c.fpl, c.dim, safe_z_register(program_, options_), c.scz, c.slk, c.sra, c.smt, c.shx,
                         options_.max_steps, options_.before_instruction, options_.cancel, options_.offsets};
   for (int k = 0; k < options_.kernels; ++k) kernels_.push_back(std::make_unique<Kernel>(k, context));
   kernels_[0]->begin_program();

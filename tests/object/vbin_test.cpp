@@ -57,7 +57,7 @@ TEST(Vbin, OtherFormatVersionsAreRefused) {
   auto r = read(bytes);
   ASSERT_FALSE(r);
   EXPECT_EQ(r.error().offset, 4u);
-  EXPECT_NE(r.error().reason.find("format version 1, this reader knows version 3"), std::string::npos) << r.error().message();
+  EXPECT_NE(r.error().reason.find("format version 1, this reader knows version 4"), std::string::npos) << r.error().message();
 }
 
 TEST(Vbin, EveryTruncationIsRefused) {

@@ -1,4 +1,4 @@
-// The DCU's safe motion (SCZ, SLK, SRA): rapids only at or above the clearance plane, feed retracts, entries and links.
+// The DCU's safe motion (SCZ, SLK, SRA, SMT, SHX): rapids only at or above the clearance plane, feed retracts, entries and links.
 #include "peripherals/dcu.h"
 
 #include <gtest/gtest.h>
@@ -113,7 +113,11 @@ TEST(SafeMotion, ANearPieceAtTheSameLevelIsLinkedAtDepth) {
   EXPECT_EQ(top, kSafe);
 }
 
-TEST(SafeMotion, ARampDescendsAlongTheLoopReachesDepthAtItsFirstPointThenCutsAWholeLap) {
+double xy_step(const SetpointBlock& s, size_t i) {
+  return std::hypot(double(s.row(i)[0]) - s.row(i - 1)[0], double(s.row(i)[1]) - s.row(i - 1)[1]);
+}
+
+TEST(SafeMotion, ARampDescendsAlongTheLoopFromItsFirstPointThenCutsAWholeLapAtDepth) {
   Drive r;
   r.dcu.move_to(r.pos, safe());  // waiting at the safe height
   r.pos[2] = kDepth;
@@ -122,41 +126,112 @@ TEST(SafeMotion, ARampDescendsAlongTheLoopReachesDepthAtItsFirstPointThenCutsAWh
   const SetpointBlock& s = r.finish();
   expect_rapids_above_plane(s);
   size_t start = 0;
-  while (s.row(start)[2] > kClear || s.rapid(start)) ++start;  // the first row on the plane at feed, or below it
+  while (s.row(start)[2] > kClear || s.rapid(start)) ++start;  // the first feed row on the plane or below it
+  --start;                                                     // where the rapid descent ended
+  EXPECT_EQ(s.row(start)[0], 10000);  // the ramp begins at the loop's first point
+  EXPECT_EQ(s.row(start)[1], 10000);
   int32_t previous = kClear;
   size_t reached = 0;
   double travel = 0;
-  for (size_t i = start; i < s.size() && !reached; ++i) {
+  for (size_t i = start + 1; i < s.size() && !reached; ++i) {
     ASSERT_LE(s.row(i)[2], previous) << "row " << i;  // never climbs during the ramp
     previous = s.row(i)[2];
-    travel += std::hypot(double(s.row(i)[0]) - s.row(i - 1)[0], double(s.row(i)[1]) - s.row(i - 1)[1]);
+    travel += xy_step(s, i);
     if (previous == kDepth) reached = i;
   }
   ASSERT_GT(reached, 0u);
   EXPECT_NEAR(travel, 60000, 100);
-  EXPECT_EQ(s.row(reached)[0], 10000);  // at the loop's first point
-  EXPECT_EQ(s.row(reached)[1], 10000);
   double lap = 0;
   for (size_t i = reached + 1; i < s.size(); ++i) {
     EXPECT_EQ(s.row(i)[2], kDepth);
-    lap += std::hypot(double(s.row(i)[0]) - s.row(i - 1)[0], double(s.row(i)[1]) - s.row(i - 1)[1]);
+    lap += xy_step(s, i);
   }
   EXPECT_NEAR(lap, 16000, 1);
-  EXPECT_EQ(r.pos[0], 10000);  // the tool ends where the loop starts
+  EXPECT_EQ(r.pos[0], s.row(reached)[0]);  // the lap at depth ends where the ramp reached depth
+  EXPECT_EQ(r.pos[1], s.row(reached)[1]);
 }
 
-TEST(SafeMotion, ARampOfMoreThanAHundredLapsIsAPlunge) {
+// SMT: the descent from the plane is straight down to the material top, and the ramp starts only there.
+TEST(SafeMotion, AnEntryDescendsStraightToTheMaterialTopAndRampsOnlyBelowIt) {
+  Drive r;
+  r.dcu.move_to(r.pos, safe());
+  r.pos[2] = kDepth;
+  Motion m = safe(0, 50);
+  m.material_z = 0;  // 1000 counts above the loop: a 20 000-count ramp
+  r.dcu.out(square(10000, 10000, 4000), r.pos, m);
+  const SetpointBlock& s = r.finish();
+  double above_material_xy = 0, ramp = 0;
+  for (size_t i = 1; i < s.size(); ++i) {
+    if (s.row(i)[2] > 0 && !s.rapid(i)) above_material_xy += xy_step(s, i);
+    if (s.row(i - 1)[2] > kDepth && s.row(i)[2] < s.row(i - 1)[2]) ramp += xy_step(s, i);
+  }
+  EXPECT_EQ(above_material_xy, 0);  // between the plane and the material top only straight down
+  EXPECT_NEAR(ramp, 20000, 100);
+}
+
+// SHX: a loop shorter than the helix circle is entered by a helix through its first point.
+TEST(SafeMotion, ALoopShorterThanTheHelixCircleIsEnteredByAHelix) {
+  Drive r;
+  r.dcu.move_to(r.pos, safe());
+  r.pos[2] = kDepth;
+  Motion m = safe(0, 50);
+  m.material_z = 0;
+  m.helix_radius = 1000;
+  std::vector<HelixCircle> helices;
+  r.dcu.observe_helices([&](const HelixCircle& h) { helices.push_back(h); });
+  r.dcu.out(square(10000, 10000, 100), r.pos, m);  // a 400-count loop
+  const SetpointBlock& s = r.finish();
+  ASSERT_EQ(helices.size(), 1u);
+  EXPECT_NEAR(std::hypot(helices[0].cx - 10000, helices[0].cy - 10000), 1000, 1);  // through the first point
+  size_t descending = 0;
+  for (size_t i = 1; i < s.size(); ++i) {
+    const bool down = s.row(i)[2] < s.row(i - 1)[2];
+    if (down && s.row(i)[2] < 0) {
+      ++descending;
+      EXPECT_GT(xy_step(s, i), 0) << "row " << i << " plunges straight down into material";
+      EXPECT_NEAR(std::hypot(s.row(i)[0] - helices[0].cx, s.row(i)[1] - helices[0].cy), 1000, 60) << "row " << i;
+    }
+  }
+  EXPECT_GT(descending, 10u);
+  EXPECT_EQ(s.row(s.size() - 1)[2], kDepth);
+}
+
+// Neither a ramp (the loop is shorter than the helix circle) nor a helix (SHX negative): the loop is not cut.
+TEST(SafeMotion, ALoopNoEntryFitsIsNotCutAndNeverPlunged) {
+  Drive r;
+  r.dcu.move_to(r.pos, safe());
+  r.pos[2] = kDepth;
+  Motion m = safe(0, 50);
+  m.helix_radius = -1000;
+  size_t skipped = 0;
+  r.dcu.observe_skips([&](auto) { ++skipped; });
+  r.dcu.out(square(10000, 10000, 100), r.pos, m);
+  const SetpointBlock& s = r.finish();
+  EXPECT_EQ(skipped, 1u);
+  for (size_t i = 0; i < s.size(); ++i) EXPECT_GE(s.row(i)[2], kClear) << "row " << i;
+}
+
+TEST(SafeMotion, ARampOfMoreThanAHundredLapsIsNotCut) {
   Drive r;
   r.dcu.move_to(r.pos, safe());
   r.pos[2] = kDepth;
   r.dcu.out(square(10000, 10000, 10), r.pos, safe(0, 1));  // 3 m of ramp around a 40-count loop
   const SetpointBlock& s = r.finish();
-  expect_rapids_above_plane(s);
-  EXPECT_LT(s.size(), 1000u);  // the ramp would have been 75,000 laps
-  size_t straight_down = 0;
-  for (size_t i = 1; i < s.size(); ++i)
-    if (!s.rapid(i) && s.row(i)[0] == 10000 && s.row(i)[1] == 10000 && s.row(i)[2] < s.row(i - 1)[2]) ++straight_down;
-  EXPECT_GT(straight_down, 0u);
+  for (size_t i = 0; i < s.size(); ++i) EXPECT_GE(s.row(i)[2], kClear) << "row " << i;
+}
+
+// Keep tool down: from the floor of the level above, within SLK, the tool links at that floor and ramps from it.
+TEST(SafeMotion, TheNextLevelIsEnteredFromTheFloorAboveWithoutRetracting) {
+  Drive r;
+  r.pos = {10000, 10000, 0};
+  r.dcu.move_to(r.pos, safe());
+  r.pos[2] = kDepth;
+  Motion m = safe(/*link=*/3000, 50);
+  m.material_z = 100;
+  r.dcu.out(square(10500, 10000, 4000), r.pos, m);
+  const SetpointBlock& s = r.finish();
+  for (size_t i = 0; i < s.size(); ++i) EXPECT_LE(s.row(i)[2], 0) << "row " << i;
+  EXPECT_EQ(s.row(s.size() - 1)[2], kDepth);
 }
 
 TEST(SafeMotion, AMoveAboveThePlaneIsRapidAndAStraightRiseIsFeedThenRapid) {
