@@ -82,13 +82,16 @@ int run_check(CheckArgs& a) {
 vepro::cli::RegisterCommand reg{66, [](CLI::App& app, int& rc) {
   static CheckArgs a;
   a.options.safe_z = std::numeric_limits<double>::quiet_NaN();
-  auto* sub = app.add_subcommand("check", "Check a setpoint stream for safe motion (rapids, start/end height, gouges); exit 1 on a violation");
+  auto* sub = app.add_subcommand("check", "Check a setpoint stream for safe motion (rapids, start/end height, gouges, plunges into material); exit 1 on a violation");
   sub->add_option("stream", a.input, "stream CSV as vepro run writes it")->required();
   sub->add_option("--stock-top", a.options.stock_top, "Z of the stock top, mm")->capture_default_str();
   sub->add_option("--clearance", a.options.clearance, "clearance plane above the stock top, mm")->capture_default_str();
   sub->add_option("--safe-z", a.options.safe_z, "absolute Z the stream must start and end at or above, mm (default: the clearance plane)");
   sub->add_option("--base", a.base, "base.csv of a pocketing job: no cut below the stock top outside it or nearer than the tool radius - 10 um to a wall");
-  sub->add_option("--tool-diameter", a.options.tool_diameter, "tool diameter, mm (with --base)");
+  sub->add_option("--tool-diameter", a.options.tool_diameter,
+                  "tool diameter, mm (with --base; also how far a cut reaches when judging what material a descent meets)");
+  sub->add_flag("--allow-plunge", a.options.allow_plunge,
+                "straight descents into material are allowed (a centre-cutting tool, or a job made with --entry plunge)");
   sub->add_option("--cpm", a.options.counts_per_mm, "counts per mm")->capture_default_str();
   sub->callback([&rc] { rc = run_check(a); });
 }};

@@ -5,7 +5,9 @@
 
 #include <charconv>
 #include <cmath>
+#include <numbers>
 #include <sstream>
+#include <vector>
 
 namespace vepro::jobs {
 namespace {
@@ -13,6 +15,62 @@ namespace {
 constexpr std::size_t kMaxListed = 20;
 constexpr double kWallTolerance = 10;  // counts (µm)
 constexpr double kCheckReach = 2000;   // counts beyond the tool radius a wall query looks (µm): the disc it answers for
+constexpr double kMaterialCell = 0.25;  // mm: the cells of the material model
+
+// What the tool has cut so far, in square cells over the stream's extent: each cell holds the lowest Z of the
+// tool's end face wholly over it (the lowest tool-centre Z within the tool radius less half a cell diagonal of the
+// cell's centre), the stock top where nothing cut it. Borderline cells count as uncut: a plunge is flagged where
+// the centre of the tool meets a cusp of the last pass.
+class CutFloor {
+ public:
+  CutFloor(std::span<const Setpoint> s, double cell, double radius, double stock_top)
+      : cell_(cell), radius_(std::max(radius - cell * std::numbers::sqrt2 / 2, cell / 2)), top_(static_cast<std::int32_t>(stock_top)) {
+    double min_x = INFINITY, min_y = INFINITY, max_x = -INFINITY, max_y = -INFINITY;
+    for (const Setpoint& p : s)
+      if (!p.rapid && p.z < stock_top)
+        min_x = std::min(min_x, double(p.x)), min_y = std::min(min_y, double(p.y)), max_x = std::max(max_x, double(p.x)),
+        max_y = std::max(max_y, double(p.y));
+    if (!(min_x <= max_x)) return;
+    x0_ = min_x - radius_ - cell, y0_ = min_y - radius_ - cell;
+    nx_ = static_cast<std::int64_t>((max_x - x0_ + radius_) / cell) + 2;
+    ny_ = static_cast<std::int64_t>((max_y - y0_ + radius_) / cell) + 2;
+    floor_.assign(static_cast<std::size_t>(nx_ * ny_), top_);
+  }
+  // The tool centre at (x, y, z): every cell whose centre lies under the end face is cut down to z.
+  void cut(double x, double y, std::int32_t z) {
+    visit(x, y, [&](std::int32_t& f) { f = std::min(f, z); });
+  }
+  // The material left under the tool centre.
+  std::int32_t under_centre(double x, double y) const {
+    const std::int64_t i = index(x, x0_), j = index(y, y0_);
+    return inside(i, j) ? floor_[static_cast<std::size_t>(j * nx_ + i)] : top_;
+  }
+  // The highest material left under the end face.
+  std::int32_t under_face(double x, double y) {
+    std::int32_t high = INT32_MIN;
+    visit(x, y, [&](std::int32_t& f) { high = std::max(high, f); });
+    return high == INT32_MIN ? top_ : high;
+  }
+
+ private:
+  std::int64_t index(double v, double origin) const { return static_cast<std::int64_t>(std::floor((v - origin) / cell_)); }
+  bool inside(std::int64_t i, std::int64_t j) const { return i >= 0 && j >= 0 && i < nx_ && j < ny_; }
+  template <class Visit>
+  void visit(double x, double y, Visit f) {
+    const std::int64_t span = static_cast<std::int64_t>(std::ceil(radius_ / cell_));
+    const std::int64_t ci = index(x, x0_), cj = index(y, y0_);
+    for (std::int64_t j = cj - span; j <= cj + span; ++j)
+      for (std::int64_t i = ci - span; i <= ci + span; ++i) {
+        const double dx = x0_ + (static_cast<double>(i) + 0.5) * cell_ - x, dy = y0_ + (static_cast<double>(j) + 0.5) * cell_ - y;
+        if (dx * dx + dy * dy <= radius_ * radius_ && inside(i, j)) f(floor_[static_cast<std::size_t>(j * nx_ + i)]);
+      }
+  }
+  double cell_, radius_;
+  std::int32_t top_;
+  double x0_ = 0, y0_ = 0;
+  std::int64_t nx_ = 0, ny_ = 0;
+  std::vector<std::int32_t> floor_;
+};
 
 }  // namespace
 
@@ -74,10 +132,39 @@ CheckReport check_stream(std::span<const Setpoint> s, const CheckOptions& o) {
   const double radius = o.tool_diameter / 2 * cpm;
   const bool walls = o.walls && !o.walls->empty() && radius > 0;
   double slack = 0, anchor_x = 0, anchor_y = 0;
+  // A descent is judged against what was cut before it began: its own rows join the model when it ends. Between
+  // descents the model takes a row when the tool has moved a quarter cell since the last one it took.
+  CutFloor floor(s, kMaterialCell * cpm, radius, top);
+  std::vector<std::size_t> descent;
+  bool plunging = false;
+  double taken_x = NAN, taken_y = NAN;
+  std::int32_t taken_z = 0;
   for (std::size_t i = 0; i < s.size(); ++i) {
     const Setpoint& b = s[i];
     if (i > 0) {
       const Setpoint& a = s[i - 1];
+      if (!b.rapid && b.z < a.z) {
+        if (b.x == a.x && b.y == a.y) {
+          const std::int32_t material = floor.under_centre(b.x, b.y);
+          if (b.z < material - kWallTolerance && !plunging) {
+            plunging = true;
+            ++report.plunges;
+            if (!o.allow_plunge)
+              violation(i, "a straight plunge into material at (" + mm(b.x) + ", " + mm(b.y) + "): down to Z " + mm(b.z) +
+                               ", the material left there is at Z " + mm(material) + " (allow it with --allow-plunge for a centre-cutting tool)");
+          }
+        } else if (b.z >= floor.under_face(b.x, b.y)) {
+          report.entry_air_mm += std::hypot(double(b.x) - a.x, double(b.y) - a.y) / cpm;
+        }
+        if (b.z < top) descent.push_back(i);
+      } else {
+        plunging = false;
+        for (std::size_t k : descent) floor.cut(s[k].x, s[k].y, s[k].z);
+        descent.clear();
+        const double quarter = kMaterialCell * cpm / 4;
+        if (!b.rapid && b.z < top && !(std::hypot(b.x - taken_x, b.y - taken_y) < quarter && b.z >= taken_z))
+          floor.cut(b.x, b.y, b.z), taken_x = b.x, taken_y = b.y, taken_z = b.z;
+      }
       const double length = std::sqrt(std::pow(double(b.x) - a.x, 2) + std::pow(double(b.y) - a.y, 2) + std::pow(double(b.z) - a.z, 2));
       (b.rapid ? report.rapid_mm : report.cutting_mm) += length / cpm;
       if (a.z < clear && b.z >= clear) ++report.retracts;
@@ -112,7 +199,8 @@ std::string describe(const CheckReport& r) {
   t.setf(std::ios::fixed);
   t.precision(1);
   t << r.setpoints << " setpoints: cutting " << r.cutting_mm << " mm, rapid " << r.rapid_mm << " mm, " << r.retracts
-    << " retracts, " << r.entries << " entries";
+    << " retracts, " << r.entries << " entries, " << r.plunges << (r.plunges == 1 ? " plunge" : " plunges")
+    << ", entries in air " << r.entry_air_mm << " mm";
   return t.str();
 }
 

@@ -26,6 +26,7 @@ struct CheckOptions {
   double safe_z = 0;           // mm, absolute; NaN: the clearance plane
   double tool_diameter = 0;    // mm; with `walls`: the gouge check
   double counts_per_mm = 1000;
+  bool allow_plunge = false;     // straight descents into material are violations unless allowed (centre-cutting tools)
   const Walls* walls = nullptr;  // the base sets of a pocket: no cut below the stock top outside them or nearer
                                  // than R - 10 µm to one
 };
@@ -34,6 +35,8 @@ struct CheckReport {
   std::size_t setpoints = 0;
   double cutting_mm = 0, rapid_mm = 0;
   std::size_t retracts = 0, entries = 0;  // crossings of the clearance plane upwards and downwards
+  std::size_t plunges = 0;       // straight descents into material (runs of vertical feed rows)
+  double entry_air_mm = 0;       // descending feed moves that end above the material left under the tool centre
   std::size_t violation_count = 0;
   std::vector<std::string> violations;    // the first ones, each naming its row (1-based data row)
   bool ok() const { return violation_count == 0; }
@@ -42,10 +45,12 @@ struct CheckReport {
 // The rules (docs/cases.md, "Safe motion"): the stream starts and ends at or above the safe height; a rapid
 // move lies wholly at or above the clearance plane (so every descent below it is a feed move); a feed move
 // that lies wholly above the plane is a non-cutting move flagged as cutting; with walls, no feed setpoint below
-// the stock top lies outside the pocket or nearer than tool radius − 10 µm to a wall.
+// the stock top lies outside the pocket or nearer than tool radius − 10 µm to a wall; unless plunges are allowed,
+// no straight descent ends more than 10 µm below the material left under the tool centre (the stock top, or the
+// lowest Z at which the tool centre passed within the tool radius, or 0.5 mm without one, before the descent).
 CheckReport check_stream(std::span<const Setpoint> stream, const CheckOptions& options);
 
-// "12 345 setpoints: cutting 1234.5 mm, rapid 67.8 mm, 3 retracts, 4 entries"
+// "12 345 setpoints: cutting 1234.5 mm, rapid 67.8 mm, 3 retracts, 4 entries, 0 plunges, entries in air 1.2 mm"
 std::string describe(const CheckReport& report);
 
 }  // namespace vepro::jobs

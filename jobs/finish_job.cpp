@@ -126,6 +126,8 @@ JobResult write_finish_job(std::vector<CountPoint> profile, const FinishOptions&
   folder.check.clearance = o.clearance;
   folder.check.safe_z = safe_mm;
   folder.check.counts_per_mm = cpm;
+  // A pass starts with a straight descent to the profile at its end: ball and flat finishing tools cut at the centre.
+  folder.check.allow_plunge = true;
   std::ostringstream head;
   head << "job " << settings.name << ": finish, " << passes << " zig-zag passes " << dy / cpm << " mm apart over "
        << o.length << " mm, " << (o.shape == ToolShape::kBall ? "ball" : "flat") << " tool " << o.tool_diameter << " mm\n";

@@ -306,6 +306,7 @@ JobResult write_pocket_job(const PocketPlan& plan, const PocketOptions& options,
   folder.check.clearance = options.clearance;
   folder.check.safe_z = plan.safe_z / options.counts_per_mm;
   folder.check.tool_diameter = options.tool_diameter;
+  folder.check.allow_plunge = options.entry == Entry::kPlunge;
   folder.check.counts_per_mm = options.counts_per_mm;
   folder.check.walls = &walls;
   std::size_t passes = 0;
