@@ -15,6 +15,7 @@ CheckOptions rules() {
   o.stock_top = 0;
   o.clearance = 2;
   o.safe_z = 5;
+  o.allow_plunge = true;  // good() enters by a straight plunge, as a centre-cutting tool may
   return o;
 }
 
@@ -82,6 +83,38 @@ TEST(Check, WithTheWallsACutNearerThanTheToolRadiusOrOutsideThePocketIsAGouge) {
   std::vector<Setpoint> band = good();
   band[4].x = 17005;
   EXPECT_TRUE(check_stream(band, o).ok());
+}
+
+TEST(Check, AStraightPlungeIntoMaterialIsAViolationUnlessAllowed) {
+  CheckOptions o = rules();
+  o.allow_plunge = false;
+  o.tool_diameter = 6;
+  CheckReport r = check_stream(good(), o);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.plunges, 1u);
+  EXPECT_NE(r.violations.front().find("row 4: a straight plunge into material"), std::string::npos) << r.violations.front();
+  // The same entry as a ramp (down 1 mm over 10 mm of travel, in 1 mm steps) is no plunge, and none of it is in air.
+  auto ramped = [](std::int32_t from_z) {
+    std::vector<Setpoint> s = good();
+    std::vector<Setpoint> ramp{{10000, 10000, from_z, false}};
+    for (int k = 1; k <= 10; ++k) ramp.push_back({10000 + 1000 * k, 10000, from_z + (-1000 - from_z) * k / 10, false});
+    s.erase(s.begin() + 3);
+    s.insert(s.begin() + 3, ramp.begin(), ramp.end());
+    return s;
+  };
+  r = check_stream(ramped(0), o);
+  EXPECT_TRUE(r.ok()) << (r.violations.empty() ? "" : r.violations.front());
+  EXPECT_EQ(r.plunges, 0u);
+  EXPECT_NEAR(r.entry_air_mm, 0, 1e-9);
+  // A ramp starting 1 mm above the stock top spends its first half in air.
+  r = check_stream(ramped(1000), o);
+  EXPECT_NEAR(r.entry_air_mm, 5, 1e-9);
+  // A straight descent onto what the tool already cut is not a plunge: down to -1 mm where the tool passed at -1 mm.
+  std::vector<Setpoint> onto = ramped(0);
+  onto.insert(onto.end() - 3, {{12000, 10000, 2000, false}, {12000, 10000, -1000, false}});
+  r = check_stream(onto, o);
+  EXPECT_TRUE(r.ok()) << (r.violations.empty() ? "" : r.violations.front());
+  EXPECT_EQ(r.plunges, 0u);
 }
 
 TEST(Check, MalformedCsvIsRefusedWithItsLine) {
