@@ -101,6 +101,34 @@ cases::Box stock_box(const std::vector<Setpoint>& points, const CheckOptions& ch
   return box;
 }
 
+// The machining time of a stream: moves at their rates (descents at the plunge feed, other cuts at the feed,
+// rapids at the rapid rate), each a trapezoid that starts and ends at rest with kAcceleration. A move ends where
+// the path turns by more than kCornerDegrees or the rate changes; a curve sampled finer than that is one move.
+double machining_minutes(const std::vector<Setpoint>& points, const JobSettings& settings, double cpm) {
+  const double corner_cos = std::cos(kCornerDegrees * 3.14159265358979323846 / 180);
+  double seconds = 0, length = 0, rate = 0;  // the move under way: mm and mm/s
+  std::array<double, 3> heading{};
+  auto end_move = [&] {
+    if (length <= 0) return;
+    const double a = kAcceleration;
+    seconds += length >= rate * rate / a ? length / rate + rate / a : 2 * std::sqrt(length / a);
+    length = 0;
+  };
+  for (std::size_t i = 1; i < points.size(); ++i) {
+    const Setpoint &p = points[i - 1], &q = points[i];
+    const std::array<double, 3> d{(double(q.x) - p.x) / cpm, (double(q.y) - p.y) / cpm, (double(q.z) - p.z) / cpm};
+    const double step = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    if (step == 0) continue;
+    const double r = (q.rapid ? settings.rapid_feed : q.z < p.z ? settings.plunge_feed : settings.feed) / 60;
+    const std::array<double, 3> u{d[0] / step, d[1] / step, d[2] / step};
+    if (r != rate || u[0] * heading[0] + u[1] * heading[1] + u[2] * heading[2] < corner_cos) end_move(), rate = r;
+    heading = u;
+    length += step;
+  }
+  end_move();
+  return seconds / 60;
+}
+
 std::vector<BaseSet> pocket_sets(const PocketPlan& plan) {
   std::vector<BaseSet> all;
   for (const Region& r : plan.regions) all.insert(all.end(), r.sets.begin(), r.sets.end());
@@ -238,14 +266,7 @@ JobResult run_job_folder(const JobFolder& folder, const JobSettings& settings, s
   }
   lap("gcode");
 
-  // Time at the feeds: descents at the plunge feed, the other cuts at the feed, rapids at the rapid rate.
-  double plunge_mm = 0;
-  for (std::size_t i = 1; i < points.size(); ++i)
-    if (!points[i].rapid && points[i].z < points[i - 1].z)
-      plunge_mm += std::sqrt(std::pow(double(points[i].x) - points[i - 1].x, 2) + std::pow(double(points[i].y) - points[i - 1].y, 2) +
-                             std::pow(double(points[i].z) - points[i - 1].z, 2)) / folder.check.counts_per_mm;
-  result.minutes = (result.check.cutting_mm - plunge_mm) / settings.feed + plunge_mm / settings.plunge_feed +
-                   result.check.rapid_mm / settings.rapid_feed;
+  result.minutes = machining_minutes(points, settings, folder.check.counts_per_mm);
 
   if (settings.plots) {
     std::vector<cases::StreamPoint> plot(points.size());
@@ -277,7 +298,8 @@ JobResult run_job_folder(const JobFolder& folder, const JobSettings& settings, s
   summary.precision(1);
   summary << folder.summary << "stream: " << describe(result.check) << "\n"
           << "estimated machining time: " << result.minutes << " min (feed " << settings.feed << ", plunge "
-          << settings.plunge_feed << ", rapid " << settings.rapid_feed << " mm/min)\n"
+          << settings.plunge_feed << ", rapid " << settings.rapid_feed << " mm/min, acceleration " << kAcceleration
+          << " mm/s²)\n"
           << "check: " << (result.check.ok() ? "passed" : std::to_string(result.check.violation_count) + " violations") << "\n";
   for (const std::string& v : result.check.violations) summary << "  " << v << '\n';
   for (const std::string& n : folder.notes) summary << "note: " << n << '\n';

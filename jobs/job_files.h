@@ -24,10 +24,14 @@ struct JobSettings {
   bool plots = true;
 };
 
+// The time estimate's machine: every move accelerates from rest and stops again at this rate, mm/s²; a move ends
+// where the path turns by more than kCornerDegrees.
+inline constexpr double kAcceleration = 500, kCornerDegrees = 20;
+
 struct JobResult {
   CheckReport check;
   std::size_t base_points = 0, base_bytes = 0, compressed_bytes = 0, image_bytes = 0, stream_setpoints = 0;
-  double minutes = 0;  // estimated machining time at the feeds
+  double minutes = 0;  // estimated machining time at the feeds, with accelerations (kAcceleration)
   std::vector<std::pair<std::string, double>> stage_seconds;  // CPU time of each stage, for the benchmark
 };
 

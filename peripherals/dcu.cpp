@@ -236,6 +236,10 @@ bool Dcu::enter_loop(std::span<const Point> loop, const Motion& motion) {
     if (on_skip_) on_skip_(loop);
     return false;
   }
+  if (kind == EntryKind::kRamp && !keep_down) {
+    ramp_to_first_point(loop, top, motion);
+    return true;
+  }
   Point start = loop.front();
   if (keep_down) {
     start[2] = current_[2];
@@ -261,7 +265,53 @@ bool Dcu::enter_loop(std::span<const Point> loop, const Motion& motion) {
   return true;
 }
 
-// From the loop's first point at `top`, down along the loop at the ramp's slope until depth (point Q), then one
+// From the plane: a crossing to where the ramp starts (the ramp's run before the loop's first point, laps
+// included), straight down to `top`, along the loop down to depth exactly at the first point, then one whole lap
+// at depth: the tool ends where the loop starts and ends, so the next pass can link to it.
+void Dcu::ramp_to_first_point(std::span<const Point> loop, int32_t top, const Motion& motion) {
+  const int32_t depth = loop.front()[2];
+  const size_t segments = loop.size() - 1;
+  const double perimeter = loop_perimeter(loop);
+  const double slope = motion.ramp_per_mille / 1000.0;
+  const double run = (static_cast<double>(top) - depth) / slope;
+  double back = perimeter > 0 ? std::fmod(run, perimeter) : 0;
+  size_t seg = segments;  // the ramp starts on segment seg - 1
+  Point start = loop.front();
+  while (seg > 0 && back > 0) {
+    const Point& a = loop[seg - 1];
+    const Point& b = loop[seg];
+    const double length = xy_distance(a, b);
+    if (length >= back) {
+      const double t = length > 0 ? 1.0 - back / length : 0.0;
+      for (int k = 0; k < config_.dim; ++k) start[k] = static_cast<int32_t>(std::lround(a[k] + t * (static_cast<double>(b[k]) - a[k])));
+      break;
+    }
+    back -= length;
+    --seg;
+  }
+  start[2] = *motion.clearance_z;
+  retract_and_cross(start, motion);
+  start[2] = top;
+  if (start != current_) line_to(start, motion, 0);
+  double travelled = 0;
+  auto descend_to = [&](const Point& q, const Point& from) {
+    travelled += xy_distance(from, q);
+    Point r = q;
+    r[2] = std::max(depth, static_cast<int32_t>(std::lround(top - travelled * slope)));
+    if (r != current_) line_to(r, motion, 0);
+  };
+  Point from = start;
+  if (run > 0) {
+    for (size_t i = seg; i <= segments; ++i) descend_to(loop[i], from), from = loop[i];
+    for (double laps = perimeter > 0 ? std::floor(run / perimeter) : 0; laps > 0; --laps)
+      for (size_t i = 1; i <= segments; ++i) descend_to(loop[i], from), from = loop[i];
+  }
+  if (current_[2] != depth || current_ != loop.front()) line_to(loop.front(), motion, 0);  // rounding: arrive at depth
+  for (size_t i = 1; i <= segments; ++i)
+    if (loop[i] != current_) line_to(loop[i], motion, 0);
+}
+
+// Keep tool down: from the loop's first point at `top`, down along the loop at the ramp's slope until depth (point Q), then one
 // whole lap at depth from Q back to Q, so that every part of the loop is cut at depth.
 void Dcu::ramp_along(std::span<const Point> loop, int32_t top, const Motion& motion) {
   const int32_t depth = loop.front()[2];

@@ -105,6 +105,7 @@ class Dcu {
   void cut_piece(const std::vector<Point>& piece, const Motion& motion, bool flat);
   void retract_and_cross(const Point& target, const Motion& motion);
   bool enter_loop(std::span<const Point> loop, const Motion& motion);
+  void ramp_to_first_point(std::span<const Point> loop, int32_t top, const Motion& motion);
   void ramp_along(std::span<const Point> loop, int32_t top, const Motion& motion);
   void helix_down(std::span<const Point> loop, const HelixCircle& helix, bool ccw, int32_t top, const Motion& motion);
   void line_to(const Point& target, const Motion& motion, uint8_t flags);

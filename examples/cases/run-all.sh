@@ -109,7 +109,8 @@ LAYOUT
   "$vepro" plot "$dir/stream.csv" -o "$dir/$name" --png --title "$name"
   "$vepro" view "$dir/stream.csv" -o "$dir/view.html" --base "$dir/base.csv" --title "$name"
   "$vepro" gcode "$dir/stream.csv" -o "$dir/job.ngc" --feed 1200 --plunge-feed 400 --clearance-z "$(awk "BEGIN { print $clear / 1000 }")"
-  "$vepro" check "$dir/stream.csv" --stock-top "$(awk "BEGIN { print $top / 1000 }")" --clearance 2
+  # Finishing passes begin with a straight descent onto the profile: the ball end mill cuts at its centre.
+  "$vepro" check "$dir/stream.csv" --stock-top "$(awk "BEGIN { print $top / 1000 }")" --clearance 2 --allow-plunge
 }
 
 for name in "${cases[@]}"; do

@@ -117,7 +117,7 @@ double xy_step(const SetpointBlock& s, size_t i) {
   return std::hypot(double(s.row(i)[0]) - s.row(i - 1)[0], double(s.row(i)[1]) - s.row(i - 1)[1]);
 }
 
-TEST(SafeMotion, ARampDescendsAlongTheLoopFromItsFirstPointThenCutsAWholeLapAtDepth) {
+TEST(SafeMotion, ARampDescendsAlongTheLoopReachesDepthAtItsFirstPointThenCutsAWholeLap) {
   Drive r;
   r.dcu.move_to(r.pos, safe());  // waiting at the safe height
   r.pos[2] = kDepth;
@@ -127,13 +127,10 @@ TEST(SafeMotion, ARampDescendsAlongTheLoopFromItsFirstPointThenCutsAWholeLapAtDe
   expect_rapids_above_plane(s);
   size_t start = 0;
   while (s.row(start)[2] > kClear || s.rapid(start)) ++start;  // the first feed row on the plane or below it
-  --start;                                                     // where the rapid descent ended
-  EXPECT_EQ(s.row(start)[0], 10000);  // the ramp begins at the loop's first point
-  EXPECT_EQ(s.row(start)[1], 10000);
   int32_t previous = kClear;
   size_t reached = 0;
   double travel = 0;
-  for (size_t i = start + 1; i < s.size() && !reached; ++i) {
+  for (size_t i = start; i < s.size() && !reached; ++i) {
     ASSERT_LE(s.row(i)[2], previous) << "row " << i;  // never climbs during the ramp
     previous = s.row(i)[2];
     travel += xy_step(s, i);
@@ -141,14 +138,15 @@ TEST(SafeMotion, ARampDescendsAlongTheLoopFromItsFirstPointThenCutsAWholeLapAtDe
   }
   ASSERT_GT(reached, 0u);
   EXPECT_NEAR(travel, 60000, 100);
+  EXPECT_EQ(s.row(reached)[0], 10000);  // at the loop's first point
+  EXPECT_EQ(s.row(reached)[1], 10000);
   double lap = 0;
   for (size_t i = reached + 1; i < s.size(); ++i) {
     EXPECT_EQ(s.row(i)[2], kDepth);
     lap += xy_step(s, i);
   }
   EXPECT_NEAR(lap, 16000, 1);
-  EXPECT_EQ(r.pos[0], s.row(reached)[0]);  // the lap at depth ends where the ramp reached depth
-  EXPECT_EQ(r.pos[1], s.row(reached)[1]);
+  EXPECT_EQ(r.pos[0], 10000);  // the tool ends where the loop starts
 }
 
 // SMT: the descent from the plane is straight down to the material top, and the ramp starts only there.
