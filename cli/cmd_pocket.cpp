@@ -91,7 +91,7 @@ vepro::cli::RegisterCommand reg{62, [](CLI::App& app, int& rc) {
   sub->add_option("--allowance", a.plan.allowance, "stock left on the walls, mm")->capture_default_str();
   sub->add_flag("--finish-pass", a.plan.finish_pass, "one last wall pass at full depth, at the tool radius");
   sub->add_option("--direction", a.direction, "climb or conventional (spindle clockwise, M3)")->capture_default_str();
-  sub->add_option("--entry", a.entry, "ramp (down along the level's first pass, in laps on short loops) or plunge (straight, centre-cutting tools)")->capture_default_str();
+  sub->add_option("--entry", a.entry, "ramp: straight down to just above the material left, then down along the level's first loop at --ramp-angle, a helix (radius a quarter to half the tool's) where a ramp does not fit, and a loop neither fits is not cut (named on stderr and in summary.txt), never plunged; plunge: straight down at the plunge feed (centre-cutting tools only)")->capture_default_str();
   sub->add_option("--ramp-angle", a.plan.ramp_degrees, "slope of ramped entries, degrees")->capture_default_str();
   cli::add_machine_options(*sub, a.job, "cutting feed, mm/min (G-code F)", "feed of descents (plunges and ramps), mm/min", "--tool");
   cli::add_svg_options(*sub, a.svg, "scale the drawing so its larger extent is this many mm (default: 1:1, as vepro import)",
