@@ -105,13 +105,17 @@ void draw_path(cairo_t* cr, const Picture& p) {
   }
   cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
   cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
-  for (const Stroke& s : p.strokes) {  // stream order: later moves over earlier ones
-    colour(cr, kind_colour(s.kind), s.kind == MoveKind::kRapid ? 0.85 : 1);  // rapids a little lighter than cuts
-    cairo_set_line_width(cr, s.kind == MoveKind::kRapid ? 0.9 : 1.1);
-    cairo_move_to(cr, s.points[0].x, s.points[0].y);
-    for (std::size_t i = 1; i < s.points.size(); ++i) cairo_line_to(cr, s.points[i].x, s.points[i].y);
-    cairo_stroke(cr);
-  }
+  // Stream order, later moves over earlier ones, then the entries over everything: in the top view a ramp lies
+  // on its loop and would vanish under the lap cut after it.
+  for (bool entries : {false, true})
+    for (const Stroke& s : p.strokes) {
+      if ((s.kind == MoveKind::kPlunge) != entries) continue;
+      colour(cr, kind_colour(s.kind), s.kind == MoveKind::kRapid ? 0.85 : 1);  // rapids a little lighter than cuts
+      cairo_set_line_width(cr, s.kind == MoveKind::kRapid ? 0.9 : entries ? 1.6 : 1.1);
+      cairo_move_to(cr, s.points[0].x, s.points[0].y);
+      for (std::size_t i = 1; i < s.points.size(); ++i) cairo_line_to(cr, s.points[i].x, s.points[i].y);
+      cairo_stroke(cr);
+    }
   cairo_restore(cr);
 }
 

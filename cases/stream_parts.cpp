@@ -7,16 +7,32 @@
 
 namespace vepro::cases {
 
+// An entry is a run of feed moves going down that begins after a rapid or after at least kSettled level moves
+// (the floor of the level above, where the tool goes on down without a retract). Up to kStall level moves
+// inside the run (a Z step that rounds to zero on a short segment of a ramp) belong to it when it goes on down.
 std::vector<MoveKind> move_kinds(const std::vector<StreamPoint>& stream) {
+  constexpr std::size_t kSettled = 3, kStall = 2;
   std::vector<MoveKind> kinds(stream.size(), MoveKind::kRapid);
-  bool entering = true;  // since the last rapid, every feed move went down
+  bool entering = false, may_enter = true;  // in an entry; a descent here would begin one
+  std::size_t level = 0;                    // level moves since the last descent
   for (std::size_t i = 1; i < stream.size(); ++i) {
     if (stream[i].rapid) {
-      entering = true;
+      entering = false, may_enter = true, level = 0;
       continue;
     }
-    entering = entering && stream[i].z < stream[i - 1].z;
-    kinds[i] = entering ? MoveKind::kPlunge : MoveKind::kCut;
+    kinds[i] = MoveKind::kCut;
+    if (stream[i].z < stream[i - 1].z) {
+      if (entering && level > 0)
+        for (std::size_t k = i - level; k < i; ++k) kinds[k] = MoveKind::kPlunge;  // the stall was part of it
+      entering = entering || may_enter || level >= kSettled;
+      if (entering) kinds[i] = MoveKind::kPlunge;
+      may_enter = false, level = 0;
+    } else if (stream[i].z == stream[i - 1].z) {
+      ++level;
+      if (level > kStall) entering = false;
+    } else {
+      entering = false, may_enter = false, level = 0;
+    }
   }
   return kinds;
 }
@@ -26,7 +42,7 @@ const char* move_kind_name(MoveKind kind) {
     case MoveKind::kRapid:
       return "rapid";
     case MoveKind::kPlunge:
-      return "plunge-entry";
+      return "entry";
     case MoveKind::kCut:
       break;
   }

@@ -9,12 +9,13 @@
 
 namespace vepro::cases {
 
-// The kind of the move that ends at a setpoint: rapid by its flag; the feed moves going down in Z that begin a
-// pass (after a rapid, up to its first feed move that does not descend) are its plunge or ramp entry; every other
-// feed move cuts (a surface pass going down hill cuts).
+// The kind of the move that ends at a setpoint: rapid by its flag; a run of feed moves going down in Z that begins
+// after a rapid or after at least three level moves (the floor of the level above) is an entry (plunge, ramp or
+// helix), with up to two level moves inside it when it goes on down; every other feed move cuts (a surface pass
+// going down hill after climbing cuts).
 enum class MoveKind : std::uint8_t { kCut = 0, kRapid = 1, kPlunge = 2 };
 std::vector<MoveKind> move_kinds(const std::vector<StreamPoint>& stream);  // [0] is kRapid: no move ends there
-const char* move_kind_name(MoveKind kind);                                 // "cut", "rapid", "plunge-entry"
+const char* move_kind_name(MoveKind kind);                                 // "cut", "rapid", "entry"
 
 // The stream carries no pass index, so passes and levels are defined by what it holds: a pass is a maximal run of
 // feed moves between rapid moves (a retract-separated piece of cutting; passes linked at depth stay one piece), its

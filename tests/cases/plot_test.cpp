@@ -103,9 +103,12 @@ TEST(Plot, PassesAreRetractSeparatedPiecesAndLevelsTheirLowestZ) {
   const auto s = two_passes();
   using enum MoveKind;
   EXPECT_EQ(move_kinds(s), (std::vector<MoveKind>{kRapid, kCut, kCut, kCut, kCut, kRapid, kRapid, kPlunge, kCut}));
-  // Only a pass' first descent is its entry: a later feed move going down cuts.
-  const std::vector<StreamPoint> hill{{0, 0, 10, true}, {0, 0, 5, false}, {0, 0, 2, false}, {5, 0, 2, false}, {9, 0, 1, false}};
-  EXPECT_EQ(move_kinds(hill), (std::vector<MoveKind>{kRapid, kPlunge, kPlunge, kCut, kCut}));
+  // A descent after a rapid is an entry, level moves inside it too when it goes on down (a Z step rounded to
+  // zero); a descent after a rise cuts; one from at least three level moves is an entry (the tool kept down).
+  const std::vector<StreamPoint> hill{{0, 0, 10, true}, {0, 0, 5, false}, {1, 0, 5, false}, {2, 0, 2, false}, {5, 0, 2, false},
+                                      {6, 0, 2, false}, {7, 0, 2, false}, {9, 0, 1, false}, {9, 0, 3, false}, {9, 0, 2, false}};
+  EXPECT_EQ(move_kinds(hill),
+            (std::vector<MoveKind>{kRapid, kPlunge, kPlunge, kPlunge, kCut, kCut, kCut, kPlunge, kCut, kCut}));
   const StreamFigures f = measure(s, 1000);
   EXPECT_EQ(f.setpoints, 9u);
   EXPECT_DOUBLE_EQ(f.cutting_mm, 400 + 100 + 100);
