@@ -96,13 +96,15 @@ TEST(Pocket, AnIslandIsOneRegionAndClimbRunsTheWallCounterClockwiseAndTheIslandC
 }
 
 TEST(Pocket, SeparatePocketsAreFinishedOneAfterTheOtherAndPassesLinkAtDepth) {
-  // Two 20 mm squares, two levels: the tool retracts only between levels and between pockets.
+  // Two 20 mm squares, two levels: the tool retracts only between pockets (the second level is entered from the
+  // floor of the first without a retract).
   const auto sets = drawing("M0 0H20V20H0Z M60 0H80V20H60Z", 80);
   const Job job = run_job(sets, tool(6, 2, 1), "two");
   ASSERT_EQ(job.plan.regions.size(), 2u);
   EXPECT_TRUE(job.result.check.ok()) << job.result.check.violations.front();
-  EXPECT_EQ(job.result.check.retracts, 2u * 2u);
-  EXPECT_EQ(job.result.check.entries, 2u * 2u);
+  EXPECT_EQ(job.result.check.retracts, 2u);
+  EXPECT_EQ(job.result.check.entries, 2u);
+  EXPECT_EQ(job.result.check.plunges, 0u);
   // Pocket by pocket: once the tool cuts in the second square it never cuts in the first again.
   bool in_second = false;
   for (const Setpoint& p : job.stream)
@@ -174,6 +176,57 @@ TEST(Pocket, BadOptionsAreRefused) {
   o = tool(6, -1), refused(o);
   o = tool(6), o.safe_z = 1, refused(o);  // below the clearance plane
   o = tool(6), o.clearance = 0, refused(o);
+}
+
+// A round pocket of `radius` mm centred at (50, 50) mm, as 360 points.
+std::vector<BaseSet> round_pocket(double radius) {
+  BaseSet c;
+  c.closed = true;
+  for (int k = 0; k < 360; ++k)
+    c.points.push_back({static_cast<std::int32_t>(std::lround(50000 + radius * 1000 * std::cos(k * M_PI / 180))),
+                        static_cast<std::int32_t>(std::lround(50000 + radius * 1000 * std::sin(k * M_PI / 180)))});
+  return {c};
+}
+
+// Passes at 3.1 and 0.1 mm from the centre of a 6.1 mm circle with a 6 mm tool: the second level starts on the
+// 0.6 mm loop the first one ended on, too short to ramp along; the helix (radius 1.5 mm) fits and is taken.
+TEST(Pocket, ALoopTooShortToRampAlongIsEnteredByAHelixAndNothingPlunges) {
+  const Job job = run_job(round_pocket(6.1), tool(6, 3, 1.5), "helix");
+  ASSERT_TRUE(job.result.check.ok()) << job.result.check.violations.front();
+  EXPECT_EQ(job.result.check.plunges, 0u);
+  EXPECT_TRUE(job.plan.notes.empty()) << job.plan.notes.front();
+  ASSERT_EQ(job.plan.steps.size(), 2u);
+  EXPECT_GT(job.plan.steps[1].helix_radius, 0);
+  // The helix: rows going down between the levels more than 1 mm from the centre, where the 0.1 mm loop is not.
+  std::size_t helix_rows = 0;
+  for (std::size_t i = 1; i < job.stream.size(); ++i) {
+    const Setpoint &a = job.stream[i - 1], &b = job.stream[i];
+    if (!b.rapid && b.z < a.z && b.z < -1500 && b.z > -3000 && std::hypot(b.x - 50000.0, b.y - 50000.0) > 1000) ++helix_rows;
+  }
+  EXPECT_GT(helix_rows, 20u);
+  // Every descending move that travels in XY lies below the material top of its step (0.1 mm gap at most).
+  for (std::size_t i = 1; i < job.stream.size(); ++i) {
+    const Setpoint &a = job.stream[i - 1], &b = job.stream[i];
+    if (b.rapid || b.z >= a.z || (a.x == b.x && a.y == b.y)) continue;
+    const std::int32_t material_top = b.z >= -1500 ? 0 : -1500;
+    EXPECT_LE(a.z, material_top + kEntryGap) << "row " << i + 1 << ": an entry above the material";
+  }
+}
+
+// A 3.1 mm circle with a 6 mm tool: one 0.1 mm loop, no room for a helix clear of the wall: not cut, named in
+// the notes, and the stream never goes below the stock top.
+TEST(Pocket, ALoopNeitherARampNorAHelixFitsIsReportedAndNotCut) {
+  std::vector<BaseSet> sets = round_pocket(3.1);
+  BaseSet big = round_pocket(20).front();  // a second pocket the tool can cut, so the job is not empty
+  for (CountPoint& p : big.points) p.x += 60000;
+  sets.push_back(big);
+  const Job job = run_job(sets, tool(6, 1), "nohelix");
+  ASSERT_TRUE(job.result.check.ok()) << job.result.check.violations.front();
+  EXPECT_EQ(job.result.check.plunges, 0u);
+  ASSERT_FALSE(job.plan.notes.empty());
+  EXPECT_NE(job.plan.notes.front().find("fit neither a ramp nor a helix"), std::string::npos) << job.plan.notes.front();
+  for (const Setpoint& p : job.stream)
+    if (p.z < 0) ASSERT_GT(p.x, 70000) << "cut in the small pocket at (" << p.x << ", " << p.y << ")";
 }
 
 // Public drawings (Material Design Icons, Apache-2.0, fetched by scripts/fetch-corpus.sh): each pocketed at
