@@ -7,6 +7,7 @@
 #include <cmath>
 #include <numbers>
 #include <sstream>
+#include <utility>
 #include <vector>
 
 namespace vepro::jobs {
@@ -18,25 +19,31 @@ constexpr double kCheckReach = 2000;   // counts beyond the tool radius a wall q
 constexpr double kMaterialCell = 0.25;  // mm: the cells of the material model
 
 // What the tool has cut so far, in square cells over the stream's extent: each cell holds the lowest Z of the
-// tool's end face wholly over it (the lowest tool-centre Z within the tool radius less half a cell diagonal of the
-// cell's centre), the stock top where nothing cut it. Borderline cells count as uncut: a plunge is flagged where
-// the centre of the tool meets a cusp of the last pass.
+// tool's end face wholly over it, the stock top where nothing cut it. A tool centre counts as in the middle of
+// its cell, so a cell is cut when its centre lies within the tool radius less a cell diagonal of that middle.
+// Borderline cells count as uncut: a plunge is flagged where the centre of the tool meets a cusp of the last pass.
 class CutFloor {
  public:
   CutFloor(std::span<const Setpoint> s, double cell, double radius, double stock_top)
-      : cell_(cell), radius_(std::max(radius - cell * std::numbers::sqrt2 / 2, cell / 2)), top_(static_cast<std::int32_t>(stock_top)) {
+      : cell_(cell), top_(static_cast<std::int32_t>(stock_top)) {
+    const double reach = std::max(radius - cell * std::numbers::sqrt2, 0.0);
+    const auto span = static_cast<std::int64_t>(std::ceil(reach / cell));
+    for (std::int64_t j = -span; j <= span; ++j)
+      for (std::int64_t i = -span; i <= span; ++i)
+        if (double(i * i + j * j) * cell * cell <= reach * reach) disc_.push_back({i, j});
     double min_x = INFINITY, min_y = INFINITY, max_x = -INFINITY, max_y = -INFINITY;
     for (const Setpoint& p : s)
       if (!p.rapid && p.z < stock_top)
         min_x = std::min(min_x, double(p.x)), min_y = std::min(min_y, double(p.y)), max_x = std::max(max_x, double(p.x)),
         max_y = std::max(max_y, double(p.y));
     if (!(min_x <= max_x)) return;
-    x0_ = min_x - radius_ - cell, y0_ = min_y - radius_ - cell;
-    nx_ = static_cast<std::int64_t>((max_x - x0_ + radius_) / cell) + 2;
-    ny_ = static_cast<std::int64_t>((max_y - y0_ + radius_) / cell) + 2;
+    margin_ = span + 1;
+    x0_ = min_x, y0_ = min_y;
+    nx_ = static_cast<std::int64_t>((max_x - x0_) / cell) + 1 + 2 * margin_;
+    ny_ = static_cast<std::int64_t>((max_y - y0_) / cell) + 1 + 2 * margin_;
     floor_.assign(static_cast<std::size_t>(nx_ * ny_), top_);
   }
-  // The tool centre at (x, y, z): every cell whose centre lies under the end face is cut down to z.
+  // The tool centre at (x, y, z): every cell wholly under the end face is cut down to z.
   void cut(double x, double y, std::int32_t z) {
     visit(x, y, [&](std::int32_t& f) { f = std::min(f, z); });
   }
@@ -53,20 +60,20 @@ class CutFloor {
   }
 
  private:
-  std::int64_t index(double v, double origin) const { return static_cast<std::int64_t>(std::floor((v - origin) / cell_)); }
+  std::int64_t index(double v, double origin) const {
+    return static_cast<std::int64_t>(std::floor((v - origin) / cell_)) + margin_;
+  }
   bool inside(std::int64_t i, std::int64_t j) const { return i >= 0 && j >= 0 && i < nx_ && j < ny_; }
   template <class Visit>
   void visit(double x, double y, Visit f) {
-    const std::int64_t span = static_cast<std::int64_t>(std::ceil(radius_ / cell_));
     const std::int64_t ci = index(x, x0_), cj = index(y, y0_);
-    for (std::int64_t j = cj - span; j <= cj + span; ++j)
-      for (std::int64_t i = ci - span; i <= ci + span; ++i) {
-        const double dx = x0_ + (static_cast<double>(i) + 0.5) * cell_ - x, dy = y0_ + (static_cast<double>(j) + 0.5) * cell_ - y;
-        if (dx * dx + dy * dy <= radius_ * radius_ && inside(i, j)) f(floor_[static_cast<std::size_t>(j * nx_ + i)]);
-      }
+    for (const auto& [di, dj] : disc_)
+      if (inside(ci + di, cj + dj)) f(floor_[static_cast<std::size_t>((cj + dj) * nx_ + ci + di)]);
   }
-  double cell_, radius_;
+  double cell_;
   std::int32_t top_;
+  std::vector<std::pair<std::int64_t, std::int64_t>> disc_;  // cell offsets under the end face
+  std::int64_t margin_ = 0;
   double x0_ = 0, y0_ = 0;
   std::int64_t nx_ = 0, ny_ = 0;
   std::vector<std::int32_t> floor_;
@@ -133,7 +140,7 @@ CheckReport check_stream(std::span<const Setpoint> s, const CheckOptions& o) {
   const bool walls = o.walls && !o.walls->empty() && radius > 0;
   double slack = 0, anchor_x = 0, anchor_y = 0;
   // A descent is judged against what was cut before it began: its own rows join the model when it ends. Between
-  // descents the model takes a row when the tool has moved a quarter cell since the last one it took.
+  // descents the model takes a row when the tool has moved half a cell since the last one it took.
   CutFloor floor(s, kMaterialCell * cpm, radius, top);
   std::vector<std::size_t> descent;
   bool plunging = false;
@@ -161,8 +168,8 @@ CheckReport check_stream(std::span<const Setpoint> s, const CheckOptions& o) {
         plunging = false;
         for (std::size_t k : descent) floor.cut(s[k].x, s[k].y, s[k].z);
         descent.clear();
-        const double quarter = kMaterialCell * cpm / 4;
-        if (!b.rapid && b.z < top && !(std::hypot(b.x - taken_x, b.y - taken_y) < quarter && b.z >= taken_z))
+        const double half_cell = kMaterialCell * cpm / 2;
+        if (!b.rapid && b.z < top && !(std::hypot(b.x - taken_x, b.y - taken_y) < half_cell && b.z >= taken_z))
           floor.cut(b.x, b.y, b.z), taken_x = b.x, taken_y = b.y, taken_z = b.z;
       }
       const double length = std::sqrt(std::pow(double(b.x) - a.x, 2) + std::pow(double(b.y) - a.y, 2) + std::pow(double(b.z) - a.z, 2));
