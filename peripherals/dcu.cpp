@@ -208,6 +208,7 @@ HelixCircle helix_circle(std::span<const std::array<int32_t, kMaxAxis>> loop, do
 EntryKind entry_kind(std::span<const std::array<int32_t, kMaxAxis>> loop, int32_t top, int32_t ramp_per_mille,
                      int32_t helix_radius) {
   const int32_t depth = loop.front()[2];
+  if (ramp_per_mille <= 0) return EntryKind::kNone;
   if (top <= depth) return EntryKind::kRamp;  // no material between: a ramp of no length
   const double slope = ramp_per_mille / 1000.0, perimeter = loop_perimeter(loop);
   const double run = (static_cast<double>(top) - depth) / slope;

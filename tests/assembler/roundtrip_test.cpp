@@ -139,6 +139,19 @@ TEST(RoundTrip, SafeZDeclarationIsStoredAndDisassembled) {
   EXPECT_EQ(disassemble(*none.program).find("SFZ"), std::string::npos);
 }
 
+TEST(RoundTrip, EntryDeclarationsAreStoredAndDisassembled) {
+  Result r = must_assemble("Top DEF R(17)\n        SCZ R(9)\n        SMT Top\n        SHX R(18)\n        END\n");
+  ASSERT_TRUE(r.ok());
+  EXPECT_EQ(r.program->config.smt, 17u);
+  EXPECT_EQ(r.program->config.shx, 18u);
+  const std::string text = disassemble(*r.program);
+  EXPECT_NE(text.find("SMT R(17)\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("SHX R(18)\n"), std::string::npos) << text;
+  expect_disassembly_reassembles(*r.program, "SMT Top");
+  // Without a clearance plane they mean nothing: refused.
+  EXPECT_FALSE(assemble("        SMT R(17)\n        END\n", "test.vasm").ok());
+}
+
 TEST(RoundTrip, TableFiveFiveHasFourKernelBlocks) {
   Result r = assemble_file(std::string(VEPRO_EXAMPLES_DIR) + "/table5-5.vasm");
   ASSERT_TRUE(r.ok());
