@@ -229,6 +229,24 @@ TEST(Pocket, ALoopNeitherARampNorAHelixFitsIsReportedAndNotCut) {
     if (p.z < 0) ASSERT_GT(p.x, 70000) << "cut in the small pocket at (" << p.x << ", " << p.y << ")";
 }
 
+// can_enter: a long loop by its ramp; a short one by a helix only where the circle clears the walls.
+TEST(Pocket, CanEnterSaysWhetherARampOrAHelixClearOfTheWallsFits) {
+  const std::vector<BaseSet> sets = round_pocket(10);
+  const Walls walls(sets);
+  using Loop = std::vector<std::array<std::int32_t, periph::kMaxAxis>>;
+  auto square = [](std::int32_t x, std::int32_t y, std::int32_t a) {
+    Loop l(5);
+    const std::int32_t xs[5] = {x, x + a, x + a, x, x}, ys[5] = {y, y, y + a, y + a, y};
+    for (int k = 0; k < 5; ++k) l[static_cast<std::size_t>(k)][0] = xs[k], l[static_cast<std::size_t>(k)][1] = ys[k], l[static_cast<std::size_t>(k)][2] = -1500;
+    return l;
+  };
+  const double clearance = 3000 - 10;
+  EXPECT_TRUE(can_enter(square(46000, 46000, 8000), 0, 52, 1500, walls, clearance));   // 32 mm: a ramp
+  EXPECT_TRUE(can_enter(square(50000, 50000, 100), 0, 52, 1500, walls, clearance));    // a helix at the centre
+  EXPECT_FALSE(can_enter(square(55000, 50000, 100), 0, 52, 1500, walls, clearance));   // the helix would gouge
+  EXPECT_FALSE(can_enter(square(50000, 50000, 100), 0, 52, -1500, walls, clearance));  // no helix allowed
+}
+
 // Public drawings (Material Design Icons, Apache-2.0, fetched by scripts/fetch-corpus.sh): each pocketed at
 // 60 mm with a 2 mm tool, two levels, and the stream passes the check with the walls.
 TEST(Pocket, PublicIconsBecomeSafeJobs) {
