@@ -69,6 +69,8 @@ void Assembler::lay_out() {
   c.scz = declared_register(Directive::SCZ, "Zclear");
   c.slk = declared_register(Directive::SLK, "MaxLink");
   c.sra = declared_register(Directive::SRA, "Ramp");
+  c.smt = declared_register(Directive::SMT, "MaterialTop");
+  c.shx = declared_register(Directive::SHX, "Helix");
   // What the VM would refuse of the declarations together (object/config.h), at the declaration it names; each
   // value's own range was checked above with its column.
   for (const object::ConfigProblem& problem : object::config_problems(c))

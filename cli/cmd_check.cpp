@@ -25,7 +25,7 @@ struct CheckArgs {
   jobs::CheckOptions options;
   // The options a job.json gives when they are not on the command line.
   CLI::Option *stock_top = nullptr, *clearance = nullptr, *safe_z = nullptr, *base_option = nullptr, *tool_diameter = nullptr,
-              *tools_option = nullptr, *cpm = nullptr;
+              *tools_option = nullptr, *allow_plunge = nullptr, *cpm = nullptr;
 };
 
 // The job's values for the options not given; a pocket job's walls are its base.csv, at its smallest tool's radius.
@@ -35,6 +35,7 @@ void take_job_values(CheckArgs& a, const cli::JobInput& input) {
   if (a.clearance->count() == 0) a.options.clearance = job.clearance;
   if (a.safe_z->count() == 0) a.options.safe_z = job.safe_z;
   if (a.cpm->count() == 0) a.options.counts_per_mm = job.counts_per_mm;
+  if (a.allow_plunge->count() == 0) a.options.allow_plunge = job.plunge_entries_allowed;
   if (job.kind != "pocket") return;
   if (a.tool_diameter->count() == 0) {
     a.options.tool_diameter = job.tools.front().diameter;
@@ -129,7 +130,7 @@ int run_check(CheckArgs& a) {
 vepro::cli::RegisterCommand reg{66, [](CLI::App& app, int& rc) {
   static CheckArgs a;
   a.options.safe_z = std::numeric_limits<double>::quiet_NaN();
-  auto* sub = app.add_subcommand("check", "Check a setpoint stream for safe motion (rapids, start/end height, gouges); exit 1 on a violation");
+  auto* sub = app.add_subcommand("check", "Check a setpoint stream for safe motion (rapids, start/end height, gouges, plunges into material); exit 1 on a violation");
   cli::add_input(*sub, "stream", a.input,
                  "stream CSV as vepro run writes it, or a job folder (its stream.csv); a job.json there gives the defaults "
                  "of the options below (and a pocket job's base.csv and tool diameters)")
@@ -139,7 +140,10 @@ vepro::cli::RegisterCommand reg{66, [](CLI::App& app, int& rc) {
   a.safe_z = cli::add_number(*sub, "--safe-z", a.options.safe_z, "absolute Z the stream must start and end at or above (default: the clearance plane)",
                              cli::ranges::height_mm());
   a.base_option = cli::add_input(*sub, "--base", a.base, "base.csv of a pocketing job: no cut below the stock top outside it or nearer than the tool radius - 10 um to a wall");
-  a.tool_diameter = cli::add_number(*sub, "--tool-diameter", a.options.tool_diameter, "tool diameter (with --base)", cli::ranges::tool_diameter_mm());
+  a.tool_diameter = cli::add_number(*sub, "--tool-diameter", a.options.tool_diameter, "tool diameter (with --base; also how far a cut reaches when judging what material a descent meets)",
+                                    cli::ranges::tool_diameter_mm());
+  a.allow_plunge = sub->add_flag("--allow-plunge", a.options.allow_plunge,
+                                 "straight descents into material are allowed (a centre-cutting tool, or a job made with --entry plunge)");
   a.tools_option = sub->add_option("--tools", a.tools,
                                    "NUMBER:DIAMETER,... of a tool sequence (1:6,2:4): each row is checked against the tool in the spindle (the plc column's tool)");
   a.cpm = cli::add_number(*sub, "--cpm", a.options.counts_per_mm, "counts per mm of the stream", cli::ranges::counts_per_mm());

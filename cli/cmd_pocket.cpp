@@ -168,7 +168,9 @@ vepro::cli::RegisterCommand reg{62, [](CLI::App& app, int& rc) {
   cli::add_number(*sub, "--allowance", a.plan.allowance, "stock left on the walls", cli::real(0, 100, "mm"));
   sub->add_flag("--finish-pass", a.plan.finish_pass, "one last wall pass at full depth, at the tool radius");
   cli::add_choice(*sub, "--direction", a.direction, "climb or conventional (spindle clockwise, M3)", {"climb", "conventional"});
-  cli::add_choice(*sub, "--entry", a.entry, "ramp (down along the level's first pass, in laps on short loops) or plunge (straight, centre-cutting tools)",
+  cli::add_choice(*sub, "--entry", a.entry, "ramp: straight down to just above the material left, then down along the level's first loop at --ramp-angle, a helix "
+                  "(radius a quarter to half the tool's) where a ramp does not fit, and a loop neither fits is not cut (named on stderr "
+                  "and in summary.txt), never plunged; plunge: straight down at the plunge feed (centre-cutting tools only)",
                   {"ramp", "plunge"});
   cli::add_number(*sub, "--ramp-angle", a.plan.ramp_degrees, "slope of ramped entries", cli::real(0.1, 45, "degrees"));
   a.job.max_memory = jobs::kDefaultJobMemory;

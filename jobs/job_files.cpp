@@ -50,7 +50,7 @@ std::string layout_text(const PocketPlan& plan, const std::vector<std::uint32_t>
                         const std::vector<std::uint32_t>& stop_words, std::size_t bx, std::size_t by) {
   const std::size_t nv = plan.visits.size(), ns = plan.steps.size(), np = plan.passes.size();
   std::vector<std::int64_t> first, last, region_step, region_tool, z, step_link, step_pass, radius, pass_range, range_first,
-      range_last;
+      range_last, step_top, step_helix;
   for (const Visit& v : plan.visits) {
     const Region& r = plan.regions[v.region];
     first.push_back(r.first_element), last.push_back(r.last_element), region_step.push_back(v.first_step);
@@ -59,6 +59,7 @@ std::string layout_text(const PocketPlan& plan, const std::vector<std::uint32_t>
   region_step.push_back(static_cast<std::int64_t>(ns));
   for (const Step& s : plan.steps) z.push_back(s.z), step_link.push_back(s.link_limit), step_pass.push_back(s.first_pass);
   step_pass.push_back(static_cast<std::int64_t>(np));
+  for (const Step& s : plan.steps) step_top.push_back(s.entry_z), step_helix.push_back(s.helix_radius);
   for (const Pass& p : plan.passes) radius.push_back(p.radius), pass_range.push_back(p.first_range);
   pass_range.push_back(static_cast<std::int64_t>(plan.ranges.size()));
   for (const Range& r : plan.ranges) range_first.push_back(r.first), range_last.push_back(r.last);
@@ -85,6 +86,7 @@ std::string layout_text(const PocketPlan& plan, const std::vector<std::uint32_t>
   const std::uint32_t a_region_tool = table("RegionTool", nv), a_pass_range = table("PassRange", np + 1);
   const std::uint32_t a_range_first = table("RangeFirst", plan.ranges.size()), a_range_last = table("RangeLast", plan.ranges.size());
   const std::uint32_t a_run = table("ToolRun", run_words.size()), a_stop = table("ToolStop", stop_words.size());
+  const std::uint32_t a_top = table("StepTop", ns), a_helix = table("StepHelix", ns);
   table("BcurX", bx / 4, false), table("BcurY", by / 4, false);  // DDY decodes an image from its start
   name("CodeOrigin", at);
   const std::uint32_t first_tool = plan.visits.empty() ? 0 : plan.visits.front().tool;
@@ -103,6 +105,9 @@ std::string layout_text(const PocketPlan& plan, const std::vector<std::uint32_t>
   data_lines(o, a_pass_range, pass_range), data_lines(o, a_range_first, range_first), data_lines(o, a_range_last, range_last);
   o << "; tools: the PLC word with the spindle running, and stopped\n";
   data_lines(o, a_run, {run_words.begin(), run_words.end()}), data_lines(o, a_stop, {stop_words.begin(), stop_words.end()});
+  o << "; steps: where entries stop descending straight, just above the material left (SMT); helix radius (SHX,\n"
+    << "; counts; negative: no helix fits, a loop no ramp fits is not cut)\n";
+  data_lines(o, a_top, step_top), data_lines(o, a_helix, step_helix);
   o << "        DY10FILE BcurX, \"bcur-x.dy10\"\n        DY10FILE BcurY, \"bcur-y.dy10\"\n";
   return o.str();
 }
@@ -133,6 +138,34 @@ JobDescription describe_job(const JobFolder& folder, const JobSettings& settings
   job.spindle_rpm = settings.spindle_rpm;
   job.gcode_tolerance = settings.gcode_tolerance;
   return job;
+}
+
+// The machining time of a stream: moves at their rates (descents at the plunge feed, other cuts at the feed,
+// rapids at the rapid rate), each a trapezoid that starts and ends at rest with kAcceleration. A move ends where
+// the path turns by more than kCornerDegrees or the rate changes; a curve sampled finer than that is one move.
+double machining_minutes(const std::vector<Setpoint>& points, const JobSettings& settings, double cpm) {
+  const double corner_cos = std::cos(kCornerDegrees * 3.14159265358979323846 / 180);
+  double seconds = 0, length = 0, rate = 0;  // the move under way: mm and mm/s
+  std::array<double, 3> heading{};
+  auto end_move = [&] {
+    if (length <= 0) return;
+    const double a = kAcceleration;
+    seconds += length >= rate * rate / a ? length / rate + rate / a : 2 * std::sqrt(length / a);
+    length = 0;
+  };
+  for (std::size_t i = 1; i < points.size(); ++i) {
+    const Setpoint &p = points[i - 1], &q = points[i];
+    const std::array<double, 3> d{(double(q.x) - p.x) / cpm, (double(q.y) - p.y) / cpm, (double(q.z) - p.z) / cpm};
+    const double step = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    if (step == 0) continue;
+    const double r = (q.rapid ? settings.rapid_feed : q.z < p.z ? settings.plunge_feed : settings.feed) / 60;
+    const std::array<double, 3> u{d[0] / step, d[1] / step, d[2] / step};
+    if (r != rate || u[0] * heading[0] + u[1] * heading[1] + u[2] * heading[2] < corner_cos) end_move(), rate = r;
+    heading = u;
+    length += step;
+  }
+  end_move();
+  return seconds / 60;
 }
 
 std::vector<BaseSet> pocket_sets(const PocketPlan& plan) {
@@ -298,14 +331,7 @@ JobResult run_job_folder(const JobFolder& folder, const JobSettings& settings, s
   write_job_json(dir / "job.json", describe_job(folder, settings));
   lap("gcode");
 
-  // Time at the feeds: descents at the plunge feed, the other cuts at the feed, rapids at the rapid rate.
-  double plunge_mm = 0;
-  for (std::size_t i = 1; i < points.size(); ++i)
-    if (!points[i].rapid && points[i].z < points[i - 1].z)
-      plunge_mm += std::sqrt(std::pow(double(points[i].x) - points[i - 1].x, 2) + std::pow(double(points[i].y) - points[i - 1].y, 2) +
-                             std::pow(double(points[i].z) - points[i - 1].z, 2)) / folder.check.counts_per_mm;
-  result.minutes = (result.check.cutting_mm - plunge_mm) / settings.feed + plunge_mm / settings.plunge_feed +
-                   result.check.rapid_mm / settings.rapid_feed;
+  result.minutes = machining_minutes(points, settings, folder.check.counts_per_mm);
 
   if (settings.plots) {
     std::vector<cases::StreamPoint> plot(points.size());
@@ -337,7 +363,8 @@ JobResult run_job_folder(const JobFolder& folder, const JobSettings& settings, s
   summary.precision(1);
   summary << folder.summary << "stream: " << describe(result.check) << "\n"
           << "estimated machining time: " << result.minutes << " min (feed " << settings.feed << ", plunge "
-          << settings.plunge_feed << ", rapid " << settings.rapid_feed << " mm/min)\n"
+          << settings.plunge_feed << ", rapid " << settings.rapid_feed << " mm/min, acceleration " << kAcceleration
+          << " mm/s²)\n"
           << "check: " << (result.check.ok() ? "passed" : std::to_string(result.check.violation_count) + " violations") << "\n";
   for (const std::string& v : result.check.violations) summary << "  " << v << '\n';
   for (const std::string& n : folder.notes) summary << "note: " << n << '\n';
@@ -370,6 +397,7 @@ JobResult write_pocket_job(const PocketPlan& plan, const PocketOptions& options,
   folder.check.safe_z = plan.safe_z / options.counts_per_mm;
   folder.check.tool_diameter = options.tool_diameter;
   for (std::size_t t = 0; t < plan.tools.size(); ++t) folder.check.tool_diameters.emplace_back(numbers[t], plan.tools[t].diameter);
+  folder.check.allow_plunge = options.entry == Entry::kPlunge;
   folder.check.counts_per_mm = options.counts_per_mm;
   folder.check.walls = &walls;
   std::size_t passes = 0;

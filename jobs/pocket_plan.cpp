@@ -88,8 +88,14 @@ class NullSink : public periph::SetpointSink {
   void write(const periph::SetpointBlock&) override {}
 };
 
+// What a level's dry run settled: the link limit, the helix radius, and the loops no entry fits (left uncut).
+struct StepMotion {
+  std::int32_t link_limit = 0, helix_radius = 0;
+  std::vector<CountPoint> uncut;  // the first point of every loop left uncut
+};
+
 // Replays the program's motion on a DCU that emits nothing, to learn where each pass leaves the tool and which
-// links it would make at depth.
+// links and helices it would make.
 class DryRun {
  public:
   DryRun(const PocketPlan& plan) {
@@ -100,28 +106,45 @@ class DryRun {
     motion_.ramp_per_mille = plan.ramp_per_mille;
     position_ = {plan.x0, plan.y0, plan.safe_z};
   }
-  // The largest link limit, at most `cap`, whose links all keep `clearance` from the walls; runs the curve with it.
-  std::int32_t pass(const periph::Curve& curves, std::int32_t z, const Walls& walls, double clearance, std::int32_t cap) {
-    std::int32_t limit = cap;
+  // The largest link limit, at most `cap`, whose links all keep `clearance` from the walls, and the largest helix
+  // radius from `helix` down to `min_helix` whose helices all keep it too (else -min_helix: those loops are not
+  // cut); runs the curve with them.
+  StepMotion pass(const periph::Curve& curves, std::int32_t z, std::int32_t entry_z, const Walls& walls, double clearance,
+                  std::int32_t cap, std::int32_t helix, std::int32_t min_helix) {
+    StepMotion step{cap, helix, {}};
     for (;;) {
       NullSink sink;
       periph::Dcu dcu({3, 50}, sink);
       std::vector<double> bad;
+      bool bad_helix = false;
+      step.uncut.clear();
       dcu.observe_links([&](std::span<const std::int32_t> a, std::span<const std::int32_t> b) {
         if (walls.segment_clearance(a[0], a[1], b[0], b[1], clearance) < clearance)
           bad.push_back(std::hypot(double(b[0]) - a[0], double(b[1]) - a[1]));
       });
+      dcu.observe_helices([&](const periph::HelixCircle& h) {
+        if (!walls.inside(h.cx, h.cy) || walls.any_closer(h.cx, h.cy, clearance + h.radius)) bad_helix = true;
+      });
+      dcu.observe_skips([&](auto loop) { step.uncut.push_back({loop.front()[0], loop.front()[1]}); });
       std::array<std::int32_t, 3> start = position_, p = position_;
       p[2] = z;
       periph::Motion m = motion_;
-      m.link_limit = limit;
+      m.link_limit = step.link_limit;
+      m.material_z = entry_z;
+      m.helix_radius = step.helix_radius;
       dcu.move_to(start, m);
       dcu.out(curves, p, m);
-      if (bad.empty()) {
+      if (!bad.empty()) {
+        step.link_limit =
+            std::max(0, static_cast<std::int32_t>(std::floor(*std::min_element(bad.begin(), bad.end()))) - 1);
+      } else if (bad_helix) {
+        // Smaller circles, each three quarters of the last, down to the smallest; then none.
+        const std::int32_t smaller = step.helix_radius * 3 / 4;
+        step.helix_radius = step.helix_radius > min_helix ? std::max(smaller, min_helix) : -min_helix;
+      } else {
         position_ = p;
-        return limit;
+        return step;
       }
-      limit = std::max(0, static_cast<std::int32_t>(std::floor(*std::min_element(bad.begin(), bad.end()))) - 1);
     }
   }
   // The program changes tools at the safe height above where the last cut ended.
@@ -267,6 +290,19 @@ std::vector<std::vector<CountPoint>> polygons(const std::vector<BaseSet>& sets) 
 
 }  // namespace
 
+bool can_enter(std::span<const std::array<std::int32_t, periph::kMaxAxis>> loop, std::int32_t top, std::int32_t ramp_per_mille,
+               std::int32_t helix_radius, const Walls& walls, double clearance) {
+  switch (periph::entry_kind(loop, top, ramp_per_mille, helix_radius)) {
+    case periph::EntryKind::kRamp: return true;
+    case periph::EntryKind::kHelix: {
+      const periph::HelixCircle h = periph::helix_circle(loop, helix_radius);
+      return walls.inside(h.cx, h.cy) && !walls.any_closer(h.cx, h.cy, clearance + h.radius);
+    }
+    case periph::EntryKind::kNone: break;
+  }
+  return false;
+}
+
 PocketPlan plan_pocket(std::vector<BaseSet> sets, const PocketOptions& o) {
   auto bad = [](const std::string& what) { throw std::invalid_argument(what); };
   auto positive = [&](double v, const char* name) {
@@ -395,13 +431,21 @@ PocketPlan plan_pocket(std::vector<BaseSet> sets, const PocketOptions& o) {
     const std::uint32_t t = entry_tool[e];
     const double radius = plan.tools[t].diameter / 2 * cpm;
     const auto cap = static_cast<std::int32_t>(std::lround(plan.tools[t].diameter * cpm));
+    const auto helix = static_cast<std::int32_t>(std::lround(kHelixRadius * radius));
+    const auto min_helix = std::max<std::int32_t>(1, static_cast<std::int32_t>(std::lround(kMinHelixRadius * radius)));
     const std::vector<std::int32_t> levels = levels_of(entries[e].depth);
     for (std::size_t g = 0; g < ordered.size(); ++g) {
       const RegionPasses& rp = ordered[g].passes[t];
       if (rp.clearing.empty()) continue;
       const Walls walls(ordered[g].region.sets);
       Visit visit{static_cast<std::uint32_t>(g), t, static_cast<std::uint32_t>(plan.steps.size()), 0};
+      // The material left where a step's entries go in: the stock top for the visit's first level, the level
+      // above for the others, whether or not a step was made there (a level with nothing left was cleared by the
+      // earlier entries; where this tool cut the level above, it cut wherever its footprint met material).
+      std::int32_t material_top = counts(o.stock_top, cpm);
       auto add_step = [&](std::int32_t z, bool finish) {
+        const std::int32_t step_top = material_top;
+        material_top = z;
         std::vector<const periph::Curve*> curves;
         std::vector<std::int32_t> radii;
         if (finish) {
@@ -427,6 +471,7 @@ PocketPlan plan_pocket(std::vector<BaseSet> sets, const PocketOptions& o) {
         // The level as the program hands it to the DCU: the ranges of every pass, outermost pass first.
         std::optional<periph::Curve> level;
         Step step{z, static_cast<std::uint32_t>(plan.passes.size()), 0, finish};
+        step.entry_z = std::min(plan.clearance_z, step_top + kEntryGap);
         for (std::size_t k = 0; k < curves.size(); ++k) {
           if (ranges[k].empty()) continue;
           Pass pass{radii[k], static_cast<std::uint32_t>(plan.ranges.size()), 0};
@@ -442,7 +487,17 @@ PocketPlan plan_pocket(std::vector<BaseSet> sets, const PocketOptions& o) {
         if (tool_in_spindle && *tool_in_spindle != t) dry.tool_change();
         tool_in_spindle = t;
         const double keep = (finish ? radius : radius + allowance) - kWallTolerance;
-        step.link_limit = dry.pass(*level, z, walls, keep, cap);
+        const StepMotion motion = dry.pass(*level, z, step.entry_z, walls, keep, cap, helix, min_helix);
+        step.link_limit = motion.link_limit;
+        step.helix_radius = motion.helix_radius;
+        if (!motion.uncut.empty()) {
+          std::ostringstream note;
+          note << "region " << mm_box(ordered[g].region.box, cpm) << ", level " << z / cpm << " mm, " << plan.tools[t].diameter
+               << " mm tool: " << motion.uncut.size() << (motion.uncut.size() == 1 ? " loop" : " loops") << " (the first at ("
+               << motion.uncut.front().x / cpm << ", " << motion.uncut.front().y / cpm
+               << ") mm) fit neither a ramp nor a helix clear of the walls; not cut";
+          plan.notes.push_back(note.str());
+        }
         step.end_pass = static_cast<std::uint32_t>(plan.passes.size());
         plan.steps.push_back(step);
         if (rest && e + 1 < entries.size()) {

@@ -18,12 +18,15 @@ std::vector<ConfigProblem> config_problems(const Config& c) {
   if (c.sil < 1) bad(Declaration::sil, "SIL must be at least 1 count");
   if (c.wor != isa::kWordBytes) bad(Declaration::wor, "WOR " + std::to_string(c.wor) + ": only 4-byte words are supported");
   for (auto [reg, at, name] : {std::tuple{c.sfz, Declaration::sfz, "SFZ"}, std::tuple{c.scz, Declaration::scz, "SCZ"},
-                               std::tuple{c.slk, Declaration::slk, "SLK"}, std::tuple{c.sra, Declaration::sra, "SRA"}})
+                               std::tuple{c.slk, Declaration::slk, "SLK"}, std::tuple{c.sra, Declaration::sra, "SRA"},
+                               std::tuple{c.smt, Declaration::smt, "SMT"}, std::tuple{c.shx, Declaration::shx, "SHX"}})
     if (reg >= isa::kStatusRegister) bad(at, std::string(name) + " R(" + std::to_string(reg) + ") is outside R(1)..R(1022)");
   if (c.scz != 0 && c.dim < 3)
     bad(Declaration::scz, "SCZ declares a clearance plane in Z, but DIM " + std::to_string(c.dim) + " has no Z axis");
   if (c.scz == 0 && c.slk != 0) bad(Declaration::slk, "SLK needs a clearance plane: declare SCZ too");
   if (c.scz == 0 && c.sra != 0) bad(Declaration::sra, "SRA needs a clearance plane: declare SCZ too");
+  if (c.scz == 0 && c.smt != 0) bad(Declaration::smt, "SMT needs a clearance plane: declare SCZ too");
+  if (c.scz == 0 && c.shx != 0) bad(Declaration::shx, "SHX needs a clearance plane: declare SCZ too");
   return out;
 }
 

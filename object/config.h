@@ -10,7 +10,7 @@
 namespace vepro::object {
 
 // The declaration a problem is reported at (the order of Config's fields).
-enum class Declaration { dim, dio, fpl, ncr, sil, wor, sfz, scz, slk, sra };
+enum class Declaration { dim, dio, fpl, ncr, sil, wor, sfz, scz, slk, sra, smt, shx };  // in the directives' order
 
 struct ConfigProblem {
   Declaration at;

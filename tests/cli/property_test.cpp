@@ -461,10 +461,22 @@ TEST_F(CliProperty, ViewWritesToStandardOutput) {
 TEST_F(CliProperty, PlotPassAndLevelThatSelectNothingAreRefused) {
   const fs::path dir = root_ / "pass-level";
   fs::create_directories(dir);
-  const std::string job = (dir / "job").string();
-  ASSERT_EQ(std::system((kVepro + " pocket " + (root_ / "in" / "drawing.svg").string() + " -o " + job +
-                         " --tool-diameter 2 --depth 2 --step-down 1 >/dev/null 2>&1").c_str()), 0);
-  const std::string stream = job + "/stream.csv", picture = (dir / "p.svg").string();
+  // Two passes, each a square at its own depth (1 and 2 mm), a retract between them: pass 1 on level 1, pass 2 on 2.
+  const std::string stream = (dir / "stream.csv").string();
+  {
+    std::ofstream out(stream);
+    out << "t,x,y,z,plc,rapid,event\n";
+    int t = 0;
+    const auto row = [&](int x, int y, int z, bool rapid) { out << t++ << ',' << x << ',' << y << ',' << z << ",0," << rapid << ",\n"; };
+    row(0, 0, 5000, true);
+    for (const int depth : {-1000, -2000}) {
+      row(0, 0, 2000, true);
+      for (const auto& [x, y] : {std::pair{0, 0}, {4000, 0}, {4000, 4000}, {0, 4000}, {0, 0}}) row(x, y, depth, false);
+      row(0, 0, 2000, false);
+      row(0, 0, 5000, true);
+    }
+  }
+  const std::string picture = (dir / "p.svg").string();
   const Outcome two = run_vepro({"plot", stream, "-o", picture, "--level", "2", "--pass", "1"}, dir / "stderr", std::chrono::seconds(30));
   EXPECT_EQ(two.exit_code, 1) << two.err;
   EXPECT_NE(two.err.find("--pass 1 lies on level 1, not on --level 2: together they select nothing"), std::string::npos) << two.err;
