@@ -1,6 +1,7 @@
 // Pocket planning and the job folder on synthetic drawings (islands, separate pockets, tools too big) and on public icons.
 #include "jobs/job_files.h"
 #include "jobs/pocket_plan.h"
+#include "tests/support/svg_drawing.h"
 #include "vm/vector_unit.h"
 
 #include <gtest/gtest.h>
@@ -17,14 +18,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::vector<BaseSet> drawing(const std::string& d, double size_mm) {
-  const std::string svg = "<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"0 0 100 100\"><path fill-rule=\"evenodd\" d=\"" + d + "\"/></svg>";
-  cases::ImportOptions o;
-  o.size_mm = size_mm;
-  o.counts_per_mm = 1000;
-  o.step_um = 100;
-  return cases::import_svg(svg, o);
-}
+using test::drawing;
 
 PocketOptions tool(double diameter, double depth = 1, double step_down = 0) {
   PocketOptions o;

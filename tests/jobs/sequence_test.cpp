@@ -2,6 +2,7 @@
 #include "jobs/coverage.h"
 #include "jobs/job_files.h"
 #include "jobs/pocket_plan.h"
+#include "tests/support/svg_drawing.h"
 #include "peripherals/plc.h"
 
 #include <gtest/gtest.h>
@@ -18,14 +19,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::vector<BaseSet> drawing(const std::string& d, double size_mm) {
-  const std::string svg = "<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"0 0 100 100\"><path fill-rule=\"evenodd\" d=\"" + d + "\"/></svg>";
-  cases::ImportOptions o;
-  o.size_mm = size_mm;
-  o.counts_per_mm = 1000;
-  o.step_um = 100;
-  return cases::import_svg(svg, o);
-}
+using test::drawing;
 
 PocketOptions sequence(std::vector<SequenceEntry> entries) {
   PocketOptions o;
