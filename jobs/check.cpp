@@ -25,13 +25,11 @@ constexpr double kMaterialCell = 0.25;  // mm: the cells of the material model
 // Borderline cells count as uncut: a plunge is flagged where the centre of the tool meets a cusp of the last pass.
 class CutFloor {
  public:
-  CutFloor(std::span<const Setpoint> s, double cell, double radius, double stock_top)
+  // `largest_radius`: of every tool the stream uses, so the grid's margin holds the widest end face.
+  CutFloor(std::span<const Setpoint> s, double cell, double radius, double largest_radius, double stock_top)
       : cell_(cell), top_(static_cast<std::int32_t>(stock_top)) {
-    const double reach = std::max(radius - cell * std::numbers::sqrt2, 0.0);
-    const auto span = static_cast<std::int64_t>(std::ceil(reach / cell));
-    for (std::int64_t j = -span; j <= span; ++j)
-      for (std::int64_t i = -span; i <= span; ++i)
-        if (double(i * i + j * j) * cell * cell <= reach * reach) disc_.push_back({i, j});
+    const auto span = static_cast<std::int64_t>(std::ceil(std::max(largest_radius, radius) / cell));
+    set_radius(radius);
     double min_x = INFINITY, min_y = INFINITY, max_x = -INFINITY, max_y = -INFINITY;
     for (const Setpoint& p : s)
       if (!p.rapid && p.z < stock_top)
@@ -43,6 +41,15 @@ class CutFloor {
     nx_ = static_cast<std::int64_t>((max_x - x0_) / cell) + 1 + 2 * margin_;
     ny_ = static_cast<std::int64_t>((max_y - y0_) / cell) + 1 + 2 * margin_;
     floor_.assign(static_cast<std::size_t>(nx_ * ny_), top_);
+  }
+  // The tool in the spindle: its end face is what cuts (a tool change in a sequence changes it).
+  void set_radius(double radius) {
+    const double reach = std::max(radius - cell_ * std::numbers::sqrt2, 0.0);
+    const auto span = static_cast<std::int64_t>(std::ceil(reach / cell_));
+    disc_.clear();
+    for (std::int64_t j = -span; j <= span; ++j)
+      for (std::int64_t i = -span; i <= span; ++i)
+        if (double(i * i + j * j) * cell_ * cell_ <= reach * reach) disc_.push_back({i, j});
   }
   // The tool centre at (x, y, z): every cell wholly under the end face is cut down to z.
   void cut(double x, double y, std::int32_t z) {
@@ -158,7 +165,9 @@ CheckReport check_stream(std::span<const Setpoint> s, const CheckOptions& o) {
   double slack = 0, anchor_x = 0, anchor_y = 0;
   // A descent is judged against what was cut before it began: its own rows join the model when it ends. Between
   // descents the model takes a row when the tool has moved half a cell since the last one it took.
-  CutFloor floor(s, kMaterialCell * cpm, radius, top);
+  double largest_radius = radius;
+  for (const auto& [number, diameter] : o.tool_diameters) largest_radius = std::max(largest_radius, diameter / 2 * cpm);
+  CutFloor floor(s, kMaterialCell * cpm, radius, largest_radius, top);
   std::vector<std::size_t> descent;
   bool plunging = false;
   double taken_x = NAN, taken_y = NAN;
@@ -198,7 +207,12 @@ CheckReport check_stream(std::span<const Setpoint> s, const CheckOptions& o) {
       if (!b.rapid && a.z > clear && b.z > clear && length > 0)
         violation(i, "a move above the clearance plane flagged as cutting (Z " + mm(b.z) + ")");
     }
-    if (i > 0 && b.tool != s[i - 1].tool) radius = radius_of(b.tool), slack = 0;
+    if (i > 0 && b.tool != s[i - 1].tool) {
+      radius = radius_of(b.tool), slack = 0;
+      for (std::size_t k : descent) floor.cut(s[k].x, s[k].y, s[k].z);  // the old tool cut these
+      descent.clear();
+      floor.set_radius(radius);
+    }
     if (walls && !b.rapid && b.z < top && radius > 0) {
       // A wall query answers for a disc: a point within `slack` of the last one queried is as far inside and
       // no nearer to a wall than the tool radius allows (its clearance is at least the queried one less the

@@ -128,3 +128,26 @@ TEST(Check, MalformedCsvIsRefusedWithItsLine) {
     EXPECT_NE(std::string(e.what()).find("column z"), std::string::npos);
   }
 }
+
+// In a tool sequence the material model cuts with the tool in the spindle: a 2 mm tool after a 6 mm one clears only
+// its own 2 mm wide path, so its straight descent 2 mm beside that path meets material (a 6 mm end face would have
+// cut it).
+TEST(Check, AfterAToolChangeTheMaterialIsCutByTheNewToolsEndFace) {
+  CheckOptions o = rules();
+  o.allow_plunge = false;
+  o.tool_diameter = 6;
+  o.tool_diameters = {{1, 6}, {2, 2}};
+  std::vector<Setpoint> s{{0, 0, 5000, true, 1}, {0, 0, 5000, true, 2}, {10000, 10000, 5000, true, 2}, {10000, 10000, 2000, true, 2}};
+  for (int k = 0; k <= 10; ++k) s.push_back({10000 + 1000 * k, 10000, -100 * k, false, 2});  // a ramp to -1 mm
+  for (int k = 9; k >= 0; --k) s.push_back({10000 + 1000 * k, 10000, -1000, false, 2});      // and back at depth
+  s.push_back({10000, 10000, 2000, false, 2});
+  s.push_back({10000, 12000, 2000, true, 2});
+  s.push_back({10000, 12000, -1000, false, 2});  // straight down 2 mm beside the 2 mm tool's path
+  s.push_back({10000, 12000, 2000, false, 2});
+  s.push_back({10000, 12000, 5000, true, 2});
+  s.push_back({0, 0, 5000, true, 2});
+  const CheckReport r = check_stream(s, o);
+  EXPECT_EQ(r.plunges, 1u);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.violations.front().find("a straight plunge into material at (10 mm, 12 mm)"), std::string::npos) << r.violations.front();
+}
