@@ -251,11 +251,14 @@ std::vector<Range> needed_ranges(const periph::Curve& c, const Raster& need, dou
       if (first == last) (last + 1 < e ? ++last : --first);
       out.push_back({static_cast<std::uint32_t>(first), static_cast<std::uint32_t>(last)});
     };
-    if (count == m) {
+    // A run across a loop's start would be two ranges, the second beginning at the seam inside material, where the
+    // DCU (taking pieces nearest first) may enter it straight down: such a loop is cut whole, one closed piece
+    // entered by a ramp or a helix like any loop.
+    if (count == m || (closed && flag[0] && flag[m - 1])) {
       add(b, e - 1);
       continue;
     }
-    // Runs in travel order; on a loop from just after a point not cut, so no run is split at the loop's start.
+    // Runs in travel order; on a loop from just after a point not cut.
     std::size_t origin = 0;
     if (closed)
       while (flag[origin]) ++origin;
@@ -264,12 +267,7 @@ std::vector<Range> needed_ranges(const periph::Curve& c, const Raster& need, dou
       if (!flag[i] || (has_prev(i) && flag[prev(i)])) continue;  // not the first point of a run
       std::size_t last = i, steps = 0;
       while (has_next(last) && flag[next(last)] && steps < m) last = next(last), ++steps;
-      if (!closed || i <= last) {
-        add(b + i, b + last);
-      } else {  // across the loop's start: to its closing point (= its first), then on from the first
-        add(b + i, e - 1);
-        if (last >= 1) add(b, b + last);
-      }
+      add(b + i, b + last);  // never across the loop's start (above)
     }
   }
   return out;
@@ -281,6 +279,30 @@ struct RestState {
   Raster inside;
   std::map<std::int32_t, Raster> cleared;  // by level Z: swept by a step at that level or a deeper one
 };
+
+// The highest material a rest step at level `z` meets: the earlier steps cleared each level down from the top
+// (a step clears its level and those above it), so under the step's footprint (its tool discs, two cells wider
+// for the raster's borders) the material still left at `z` (`left`) stands as high as the lowest level above `z`
+// not clearing all of it, or `stock_top`.
+std::int32_t rest_material_top(const RestState& state, const Raster& left, const periph::Curve& level, double radius,
+                               std::int32_t z, const std::vector<std::int32_t>& levels, std::int32_t stock_top) {
+  Raster touched(state.box, kRestCell);
+  const std::span<const std::int32_t> xs = level.axis(1), ys = level.axis(2);
+  for (std::size_t i = 0; i < xs.size(); ++i) touched.stamp_disc(xs[i], ys[i], radius + 2 * kRestCell);
+  touched.intersect(left);
+  if (!touched.any()) return z;  // all of it cleared at this level already
+  std::int32_t top = stock_top;
+  for (std::int32_t above : levels) {  // top down
+    if (above <= z) break;
+    const auto cleared = state.cleared.find(above);
+    if (cleared == state.cleared.end()) break;
+    Raster uncleared = touched;
+    uncleared.subtract(cleared->second);
+    if (uncleared.any()) break;
+    top = above;
+  }
+  return top;
+}
 
 std::vector<std::vector<CountPoint>> polygons(const std::vector<BaseSet>& sets) {
   std::vector<std::vector<CountPoint>> p;
@@ -455,13 +477,13 @@ PocketPlan plan_pocket(std::vector<BaseSet> sets, const PocketOptions& o) {
         }
         // The ranges each pass cuts: everything, or where the tool reaches what the earlier steps left here.
         std::vector<std::vector<Range>> ranges(curves.size());
-        std::optional<Raster> need;
+        std::optional<Raster> need, left;
         if (rest) {
           auto swept = rest_state[g].cleared.find(z);
           if (swept != rest_state[g].cleared.end() && swept->second.any()) {
-            Raster left = rest_state[g].inside;
-            left.subtract(swept->second);
-            need = left.dilated(radius);
+            left = rest_state[g].inside;
+            left->subtract(swept->second);
+            need = left->dilated(radius);
           }
         }
         for (std::size_t k = 0; k < curves.size(); ++k) {
@@ -471,7 +493,7 @@ PocketPlan plan_pocket(std::vector<BaseSet> sets, const PocketOptions& o) {
         // The level as the program hands it to the DCU: the ranges of every pass, outermost pass first.
         std::optional<periph::Curve> level;
         Step step{z, static_cast<std::uint32_t>(plan.passes.size()), 0, finish};
-        step.entry_z = std::min(plan.clearance_z, step_top + kEntryGap);
+
         for (std::size_t k = 0; k < curves.size(); ++k) {
           if (ranges[k].empty()) continue;
           Pass pass{radii[k], static_cast<std::uint32_t>(plan.ranges.size()), 0};
@@ -484,6 +506,9 @@ PocketPlan plan_pocket(std::vector<BaseSet> sets, const PocketOptions& o) {
           plan.passes.push_back(pass);
         }
         if (!level) return;  // nothing left at this level for this tool
+        const std::int32_t top = left ? std::min(step_top, rest_material_top(rest_state[g], *left, *level, radius, z, plan.levels, step_top))
+                                      : step_top;
+        step.entry_z = std::min(plan.clearance_z, top + kEntryGap);
         if (tool_in_spindle && *tool_in_spindle != t) dry.tool_change();
         tool_in_spindle = t;
         const double keep = (finish ? radius : radius + allowance) - kWallTolerance;

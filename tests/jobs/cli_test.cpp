@@ -297,3 +297,14 @@ TEST_F(Cli, GeneratedProgramsAssembleWithoutWarningsAndPointAtTheirDocs) {
   EXPECT_EQ(shell(vepro + " finish " + profile.string() + " -o " + (dir / "f2").string() +
                   " --tool-diameter 3 --length 10 --stepover 2 --tool ball"), 2);
 }
+
+// A multi-level sequence on the Rabbit: the 2 mm tool's rest runs that wrap across a loop's start are cut as the
+// whole loop, so no piece begins at the seam inside material, where the DCU would enter it straight down (the job's
+// own check found such plunges at each level).
+TEST_F(Cli, AMultiLevelSequenceEntersNoRestPieceByAPlunge) {
+  const std::string job = (dir / "job").string();
+  ASSERT_EQ(shell(vepro + " pocket " + (fs::path(VEPRO_SOURCE_DIR) / "examples/cases/rabbit/rabbit.svg").string() +
+                  " --size 100 -o " + job + " --sequence 6:3,2:3 --step-down 1"), 0) << log();
+  EXPECT_EQ(shell(vepro + " check " + job), 0) << log();
+  EXPECT_NE(log().find(" 0 plunges"), std::string::npos) << log();
+}
