@@ -1,6 +1,8 @@
 // Stream plotting: selection by pass or level, projection, the plot area's scale, pixel-tolerance decimation.
 #include "plot.h"
 
+#include "counted.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -109,13 +111,13 @@ Picture project(const std::vector<StreamPoint>& stream, View view, const PlotOpt
   const StreamParts parts = split_parts(stream);
   if (options.pass > parts.passes.size())
     throw std::invalid_argument("--pass " + std::to_string(options.pass) + ": the stream has " +
-                                std::to_string(parts.passes.size()) + " passes");
+                                counted(parts.passes.size(), "run", "runs") + " (feed moves between rapids)");
   if (options.level > parts.level_z.size())
     throw std::invalid_argument("--level " + std::to_string(options.level) + ": the stream has " +
-                                std::to_string(parts.level_z.size()) + " levels");
+                                counted(parts.level_z.size(), "level", "levels"));
   // Both together select the pass only when it lies on that level: anything else would be an empty picture.
   if (options.pass && options.level && parts.passes[options.pass - 1].level != options.level)
-    throw std::invalid_argument("--pass " + std::to_string(options.pass) + " lies on level " +
+    throw std::invalid_argument("--pass " + std::to_string(options.pass) + ": run " + std::to_string(options.pass) + " lies on level " +
                                 std::to_string(parts.passes[options.pass - 1].level) + ", not on --level " +
                                 std::to_string(options.level) + ": together they select nothing");
   const double mm = 1 / options.counts_per_mm;
@@ -149,6 +151,16 @@ Picture project(const std::vector<StreamPoint>& stream, View view, const PlotOpt
         if (!(k & bit)) stock_edges.push_back({corner(k), corner(k | bit)}), extend(corner(k)), extend(corner(k | bit));
   }
 
+  const auto project_outlines = [&](const std::vector<std::vector<std::array<double, 3>>>& curves) {
+    std::vector<std::vector<Vec2>> out;
+    for (const auto& curve : curves) {
+      auto& line = out.emplace_back();
+      for (const auto& p : curve) line.push_back(project_mm(view, p[0] * mm, p[1] * mm, p[2] * mm)), extend(line.back());
+    }
+    return out;
+  };
+  std::vector<std::vector<Vec2>> outline = project_outlines(options.outline), not_cut = project_outlines(options.not_cut);
+
   Picture picture;
   picture.view = view;
   picture.width = options.width, picture.height = options.height;
@@ -160,16 +172,22 @@ Picture project(const std::vector<StreamPoint>& stream, View view, const PlotOpt
   picture.v0 = (picture.top + picture.bottom) / 2 + (min_v + max_v) / 2 * picture.px_per_mm;
   for (Point2& p : points) p.at = picture.pixel(p.at);
   for (auto& e : stock_edges) picture.stock_edges.push_back({picture.pixel(e[0]), picture.pixel(e[1])});
+  for (auto* lines : {&outline, &not_cut})
+    for (auto& line : *lines)
+      for (Vec2& q : line) q = picture.pixel(q);
+  picture.outline = std::move(outline), picture.not_cut = std::move(not_cut);
 
   const StreamFigures f = measure(stream, options.counts_per_mm, selected);
   picture.title = (options.title.empty() ? std::string() : options.title + ": ") + view_name(view) + " view";
-  if (options.pass) picture.title += ", pass " + std::to_string(options.pass) + " of " + std::to_string(parts.passes.size());
+  if (options.pass) picture.title += ", run " + std::to_string(options.pass) + " of " + std::to_string(parts.passes.size());
   if (options.level)
     picture.title += ", level " + std::to_string(options.level) + " of " + std::to_string(parts.level_z.size()) + " (Z " +
                      thousands(parts.level_z[options.level - 1] * mm, 3) + " mm)";
   picture.subtitle = thousands(double(f.setpoints), 0) + " setpoints, cutting " + thousands(f.cutting_mm, 1) + " mm, rapid " +
-                     thousands(f.rapid_mm, 1) + " mm, " + std::to_string(parts.passes.size()) + " passes in " +
-                     std::to_string(parts.level_z.size()) + " levels";
+                     thousands(f.rapid_mm, 1) + " mm, " + counted(parts.passes.size(), "run", "runs") + " on " +
+                     counted(parts.level_z.size(), "level", "levels");
+  if (!picture.not_cut.empty())
+    picture.subtitle += ", " + counted(picture.not_cut.size(), "outline", "outlines") + " no tool could enter (not cut)";
 
   for (double tolerance = 0.5;; tolerance *= 2) {
     picture.strokes = decimate(points, tolerance);

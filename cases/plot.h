@@ -31,7 +31,10 @@ struct PlotOptions {
   double counts_per_mm = 1000;
   std::string title;                  // e.g. the case's name; the view and the figures follow it
   std::optional<Box> stock;           // drawn as a grey outline
-  std::uint32_t pass = 0, level = 0;  // 1-based (stream_parts.h); 0: every pass, every level
+  std::uint32_t pass = 0, level = 0;  // 1-based run and level (stream_parts.h); 0: every run, every level
+  // The part's outline (the drawing's base sets) and the outlines no tool cuts (pocket_plan.h's NotCut), counts:
+  // each drawn in its own colour with its legend row when given.
+  std::vector<std::vector<std::array<double, 3>>> outline, not_cut;
 };
 
 // A polyline in pixel coordinates (y down) of one move kind.
@@ -48,6 +51,7 @@ struct Picture {
   std::string title, subtitle;
   std::vector<Stroke> strokes;
   std::vector<std::array<Vec2, 2>> stock_edges;  // pixels
+  std::vector<std::vector<Vec2>> outline, not_cut;  // pixels
   Vec2 pixel(Vec2 mm) const { return {u0 + mm.x * px_per_mm, v0 - mm.y * px_per_mm}; }
   std::size_t segments() const;
 };
@@ -63,10 +67,11 @@ Picture project(const std::vector<StreamPoint>& stream, View view, const PlotOpt
 // or the extension is none of these.
 void render(const Picture& picture, const std::string& path);
 
-// The colours of the move kinds (0-255 RGB), also used by the 3D viewer.
+// The colours of the move kinds (0-255 RGB), also used by the 3D viewer, and of the outlines.
 struct Colour {
   int r, g, b;
 };
 Colour kind_colour(MoveKind kind);
+inline constexpr Colour kOutlineColour{70, 70, 70}, kNotCutColour{255, 140, 0};
 
 }  // namespace vepro::cases

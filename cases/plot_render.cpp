@@ -92,6 +92,17 @@ void draw_axes(cairo_t* cr, const Picture& p) {
   cairo_restore(cr);
 }
 
+void draw_lines(cairo_t* cr, const std::vector<std::vector<Vec2>>& lines, Colour c, double width) {
+  colour(cr, c);
+  cairo_set_line_width(cr, width);
+  for (const std::vector<Vec2>& line : lines) {
+    if (line.empty()) continue;
+    cairo_move_to(cr, line[0].x, line[0].y);
+    for (std::size_t i = 1; i < line.size(); ++i) cairo_line_to(cr, line[i].x, line[i].y);
+    cairo_stroke(cr);
+  }
+}
+
 void draw_path(cairo_t* cr, const Picture& p) {
   cairo_save(cr);
   cairo_rectangle(cr, p.left, p.top, p.right - p.left, p.bottom - p.top);
@@ -107,6 +118,7 @@ void draw_path(cairo_t* cr, const Picture& p) {
   }
   cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
   cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
+  draw_lines(cr, p.outline, kOutlineColour, 1.3);  // under the path: the tool runs along it a radius inside
   // Stream order, later moves over earlier ones, then the entries over everything: in the top view a ramp lies
   // on its loop and would vanish under the lap cut after it.
   for (bool entries : {false, true})
@@ -118,11 +130,18 @@ void draw_path(cairo_t* cr, const Picture& p) {
       for (std::size_t i = 1; i < s.points.size(); ++i) cairo_line_to(cr, s.points[i].x, s.points[i].y);
       cairo_stroke(cr);
     }
+  draw_lines(cr, p.not_cut, kNotCutColour, 2.2);  // over the path: no path lies inside them, but one may pass by
   cairo_restore(cr);
 }
 
+// What each colour means, in a machinist's words; the outline rows only when the picture has them.
 void draw_legend(cairo_t* cr, const Picture& p) {
-  const double w = 150, h = 70, x = p.right - w - 10, y = p.top + 10;
+  std::vector<std::pair<Colour, const char*>> rows{{kind_colour(MoveKind::kCut), "cut (at feed, in material)"},
+                                                    {kind_colour(MoveKind::kRapid), "rapid (G0, above the stock)"},
+                                                    {kind_colour(MoveKind::kPlunge), "entry (ramp, helix), on top"}};
+  if (!p.outline.empty()) rows.push_back({kOutlineColour, "part outline (the drawing)"});
+  if (!p.not_cut.empty()) rows.push_back({kNotCutColour, "not cut: no tool could enter"});
+  const double w = 230, h = 10 + 20.0 * rows.size(), x = p.right - w - 10, y = p.top + 10;
   cairo_set_source_rgba(cr, 1, 1, 1, 0.9);
   cairo_rectangle(cr, x, y, w, h);
   cairo_fill_preserve(cr);
@@ -131,13 +150,13 @@ void draw_legend(cairo_t* cr, const Picture& p) {
   cairo_stroke(cr);
   cairo_set_font_size(cr, 12);
   int row = 0;
-  for (MoveKind k : {MoveKind::kCut, MoveKind::kRapid, MoveKind::kPlunge}) {
+  for (const auto& [ink, meaning] : rows) {
     const double ly = y + 14 + 20 * row++;
-    colour(cr, kind_colour(k));
+    colour(cr, ink);
     cairo_set_line_width(cr, 3);
     cairo_move_to(cr, x + 10, ly), cairo_line_to(cr, x + 40, ly), cairo_stroke(cr);
     cairo_set_source_rgb(cr, 0, 0, 0);
-    text_at(cr, move_kind_name(k), x + 50, ly, 0, 0.5);
+    text_at(cr, meaning, x + 50, ly, 0, 0.5);
   }
 }
 
@@ -174,7 +193,7 @@ void draw(cairo_t* cr, const Picture& p) {
 // blended into each other; antialiased line art maps onto it with no visible loss, at one byte per pixel.
 std::vector<Colour> plot_palette() {
   const std::vector<Colour> inks{kind_colour(MoveKind::kCut), kind_colour(MoveKind::kRapid), kind_colour(MoveKind::kPlunge),
-                                 {0, 0, 0}, {115, 115, 115}};
+                                 {0, 0, 0}, {115, 115, 115}, kOutlineColour, kNotCutColour};
   std::vector<Colour> palette{{255, 255, 255}};
   const auto mix = [](Colour a, Colour b, double t) {
     return Colour{int(std::lround(a.r + t * (b.r - a.r))), int(std::lround(a.g + t * (b.g - a.g))), int(std::lround(a.b + t * (b.b - a.b)))};

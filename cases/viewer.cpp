@@ -136,6 +136,8 @@ void write_viewer(std::ostream& out, const std::vector<StreamPoint>& stream, con
   json << "{\"title\":" << json_string(options.title) << ",\"setpoints\":" << stream.size()
        << ",\"countsPerMm\":" << number(options.counts_per_mm) << ",\"toleranceCounts\":" << number(d.tolerance)
        << ",\"figures\":{\"cuttingMm\":" << number(figures.cutting_mm) << ",\"rapidMm\":" << number(figures.rapid_mm) << "}";
+  // The moves the page draws as entries, counted over the whole stream: the browser test compares its entries object.
+  json << ",\"entrySetpoints\":" << std::count(kinds.begin() + 1, kinds.end(), MoveKind::kPlunge);
   // The extent of all that is drawn, the path and the base curves: the camera frames it.
   double lo[3] = {stream[0].x, stream[0].y, stream[0].z}, hi[3] = {lo[0], lo[1], lo[2]};
   const auto extend = [&](double x, double y, double z) {
@@ -143,8 +145,9 @@ void write_viewer(std::ostream& out, const std::vector<StreamPoint>& stream, con
     for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], at[k]), hi[k] = std::max(hi[k], at[k]);
   };
   for (const StreamPoint& p : stream) extend(p.x, p.y, p.z);
-  for (const auto& curve : options.base)
-    for (const auto& p : curve) extend(std::round(p[0]), std::round(p[1]), std::round(p[2]));
+  for (const auto* curves : {&options.base, &options.not_cut})
+    for (const auto& curve : *curves)
+      for (const auto& p : curve) extend(std::round(p[0]), std::round(p[1]), std::round(p[2]));
   json << ",\"bbox\":[" << number(lo[0]) << ',' << number(lo[1]) << ',' << number(lo[2]) << ',' << number(hi[0]) << ','
        << number(hi[1]) << ',' << number(hi[2]) << "]";
   json << ",\"index\":\"" << delta_base64(index, 1) << "\",\"xyz\":\"" << delta_base64(xyz, 3) << "\",\"kind\":\""
@@ -165,14 +168,20 @@ void write_viewer(std::ostream& out, const std::vector<StreamPoint>& stream, con
   json << "],\"plcText\":{";
   bool first = true;
   for (const auto& [word, text] : words) json << (first ? "" : ",") << '"' << word << "\":" << json_string(text), first = false;
-  json << "},\"base\":[";
-  for (std::size_t c = 0; c < options.base.size(); ++c) {
-    std::vector<std::int64_t> points;
-    for (const auto& p : options.base[c])
-      for (double v : p) points.push_back(std::llround(v));
-    json << (c ? "," : "") << '"' << delta_base64(points, 3) << '"';
-  }
-  json << "]}";
+  json << "}";
+  const auto curves = [&](const char* name, const std::vector<std::vector<std::array<double, 3>>>& list) {
+    json << ",\"" << name << "\":[";
+    for (std::size_t c = 0; c < list.size(); ++c) {
+      std::vector<std::int64_t> points;
+      for (const auto& p : list[c])
+        for (double v : p) points.push_back(std::llround(v));
+      json << (c ? "," : "") << '"' << delta_base64(points, 3) << '"';
+    }
+    json << "]";
+  };
+  curves("base", options.base);
+  curves("notCut", options.not_cut);
+  json << "}";
 
   std::string page(kViewerPage, kViewerPageSize);
   replace(page, "@TITLE@", html_text(options.title.empty() ? "VEPRO tool path" : options.title + ": VEPRO tool path"));

@@ -15,7 +15,8 @@ struct ViewerOptions {
   std::string title;
   double counts_per_mm = 1000;
   std::size_t max_vertices = 250000;  // drawn points; the figures and the readout's index cover the whole stream
-  std::vector<std::vector<std::array<double, 3>>> base;  // base curves to draw, counts
+  std::vector<std::vector<std::array<double, 3>>> base;     // base curves to draw (the part outline), counts
+  std::vector<std::vector<std::array<double, 3>>> not_cut;  // outlines no tool could enter, counts
 };
 
 // The points kept for display: every change of move kind and of pass, the first and the last setpoint, and in

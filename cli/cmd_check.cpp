@@ -5,6 +5,7 @@
 #include "job_options.h"
 #include "number_option.h"
 
+#include "cases/counted.h"
 #include "cases/stream_csv.h"
 #include "jobs/check.h"
 
@@ -123,7 +124,7 @@ int run_check(CheckArgs& a) {
   for (const std::string& v : report.violations) std::cout << a.input << ": violation: " << v << '\n';
   if (report.violation_count > report.violations.size())
     std::cout << a.input << ": ... and " << report.violation_count - report.violations.size() << " more\n";
-  std::cout << a.input << ": " << (report.ok() ? "passed" : std::to_string(report.violation_count) + " violations") << '\n';
+  std::cout << a.input << ": " << (report.ok() ? "passed" : vepro::cases::counted(report.violation_count, "violation", "violations")) << '\n';
   return report.ok() ? kExitOk : kExitInputError;
 }
 

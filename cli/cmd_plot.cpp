@@ -1,5 +1,5 @@
 // `vepro plot`: top, front, side and isometric views of a setpoint stream with axes, legend and title (PNG, SVG,
-// PDF through cairo), optionally one pass or one level; `--table` prints the Table 5-10 style size summary.
+// PDF through cairo), optionally one run (feed moves between rapids) or one level; `--table` prints the Table 5-10 style size summary.
 #include "command.h"
 #include "file_options.h"
 #include "input_file.h"
@@ -113,9 +113,9 @@ vepro::cli::RegisterCommand reg{66, [](CLI::App& app, int& rc) {
                   [](const std::string&) { return output_files(args); });
   namespace cli = vepro::cli;
   cli::add_choice(*sub, "--view", args.view, "only this view: top, front, side (Y-Z from +X) or iso", {"top", "front", "side", "iso"});
-  cli::add_number(*sub, "--pass", args.options.pass, "only pass N (1-based; a pass is a run of feed moves between rapids, docs/formats.md)",
+  cli::add_number(*sub, "--pass", args.options.pass, "only run N of the stream (1-based): the Nth run of feed moves between two rapids, one or more of the planner's passes linked at depth (the option keeps its name; docs/cases.md)",
                   cli::whole(1, INT32_MAX));
-  cli::add_number(*sub, "--level", args.options.level, "only level N (1 = highest; the passes whose lowest Z is that level's)",
+  cli::add_number(*sub, "--level", args.options.level, "only level N (1 = highest; the runs whose lowest Z is that level's)",
                   cli::whole(1, INT32_MAX));
   sub->add_option("--title", args.options.title, "title before the view's name, e.g. the case");
   cli::add_number_list(*sub, "--stock", args.stock, "stock outline X0,Y0,Z0,X1,Y1,Z1 (two opposite corners)", cli::ranges::height_mm(), 6);

@@ -1,6 +1,7 @@
 // The safe-motion check of a setpoint stream: rapids above the clearance plane, safe start and end, no gouge.
 #include "check.h"
 
+#include "cases/counted.h"
 #include "cases/stream_csv.h"
 #include "peripherals/plc.h"
 
@@ -223,9 +224,10 @@ std::string describe(const CheckReport& r) {
   std::ostringstream t;
   t.setf(std::ios::fixed);
   t.precision(1);
-  t << r.setpoints << " setpoints: cutting " << r.cutting_mm << " mm, rapid " << r.rapid_mm << " mm, " << r.retracts
-    << " retracts, " << r.entries << " entries, " << r.plunges << (r.plunges == 1 ? " plunge" : " plunges")
-    << ", entries in air " << r.entry_air_mm << " mm";
+  using cases::counted;
+  t << counted(r.setpoints, "setpoint", "setpoints") << ": cutting " << r.cutting_mm << " mm, rapid " << r.rapid_mm << " mm, "
+    << counted(r.retracts, "retract", "retracts") << ", " << counted(r.entries, "entry", "entries") << ", "
+    << counted(r.plunges, "plunge", "plunges") << ", entries in air " << r.entry_air_mm << " mm";
   return t.str();
 }
 

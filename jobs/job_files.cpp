@@ -3,6 +3,7 @@
 #include "job_budget.h"
 
 #include "assembler/assembler.h"
+#include "cases/counted.h"
 #include "cases/gcode.h"
 #include "cases/plot.h"
 #include "cases/viewer.h"
@@ -342,6 +343,9 @@ JobResult run_job_folder(const JobFolder& folder, const JobSettings& settings, s
     options.counts_per_mm = folder.check.counts_per_mm;
     options.stock = stock_box(points, folder.check);
     for (cases::View view : {cases::View::kTop, cases::View::kIsometric, cases::View::kFront}) {
+      // The outlines only from above: seen from the side they lie on the path and hide it.
+      options.outline = view == cases::View::kTop ? folder.base_curves : decltype(options.outline){};
+      options.not_cut = view == cases::View::kTop ? folder.not_cut : decltype(options.not_cut){};
       const cases::Picture picture = cases::project(plot, view, options);
       const std::string stem = (dir / (std::string("job-") + cases::view_name(view))).string();
       cases::render(picture, stem + ".svg");
@@ -351,6 +355,7 @@ JobResult run_job_folder(const JobFolder& folder, const JobSettings& settings, s
     viewer.title = settings.name;
     viewer.counts_per_mm = folder.check.counts_per_mm;
     viewer.base = folder.base_curves;
+    viewer.not_cut = folder.not_cut;
     auto html = open_out(dir / "view.html");
     cases::write_viewer(html, plot, viewer);
     closed(html, dir / "view.html");
@@ -365,7 +370,7 @@ JobResult run_job_folder(const JobFolder& folder, const JobSettings& settings, s
           << "estimated machining time: " << result.minutes << " min (feed " << settings.feed << ", plunge "
           << settings.plunge_feed << ", rapid " << settings.rapid_feed << " mm/min, acceleration " << kAcceleration
           << " mm/s²)\n"
-          << "check: " << (result.check.ok() ? "passed" : std::to_string(result.check.violation_count) + " violations") << "\n";
+          << "check: " << (result.check.ok() ? "passed" : cases::counted(result.check.violation_count, "violation", "violations")) << "\n";
   for (const std::string& v : result.check.violations) summary << "  " << v << '\n';
   for (const std::string& n : folder.notes) summary << "note: " << n << '\n';
   summary << "sizes (thesis Table 5-10): base commands " << result.base_points << ", base bytes " << result.base_bytes
@@ -403,8 +408,8 @@ JobResult write_pocket_job(const PocketPlan& plan, const PocketOptions& options,
   std::size_t passes = 0;
   for (const Step& s : plan.steps) passes += s.end_pass - s.first_pass;
   std::ostringstream head;
-  head << "job " << settings.name << ": pocket, " << plan.regions.size() << " regions, " << plan.levels.size() << " levels, "
-       << passes << " passes, ";
+  head << "job " << settings.name << ": pocket, " << cases::counted(plan.regions.size(), "region", "regions") << ", "
+       << cases::counted(plan.levels.size(), "level", "levels") << ", " << cases::counted(passes, "offset pass", "offset passes") << ", ";
   if (plan.tools.size() == 1) {
     head << "tool " << options.tool_diameter << " mm, stepover " << options.stepover << " mm\n";
   } else {
@@ -412,7 +417,8 @@ JobResult write_pocket_job(const PocketPlan& plan, const PocketOptions& options,
     for (std::size_t t = 0; t < plan.tools.size(); ++t) head << (t ? ", " : " ") << plan.tools[t].diameter << " mm (T" << numbers[t] << ")";
     std::size_t changes = 0;
     for (std::size_t v = 0; v < plan.visits.size(); ++v) changes += v == 0 || plan.visits[v].tool != plan.visits[v - 1].tool;
-    head << ", " << changes << " tool changes (the first tool's included), " << plan.ranges.size() << " ranges of passes\n";
+    head << ", " << cases::counted(changes, "tool change", "tool changes") << " (the first tool's included), "
+         << cases::counted(plan.ranges.size(), "range", "ranges") << " of passes\n";
   }
   folder.summary = head.str();
   folder.notes = plan.notes;
@@ -423,6 +429,11 @@ JobResult write_pocket_job(const PocketPlan& plan, const PocketOptions& options,
     auto& curve = folder.base_curves.emplace_back();
     for (const CountPoint& p : set.points) curve.push_back({double(p.x), double(p.y), floor_z * options.counts_per_mm});
     if (set.closed && !set.points.empty()) curve.push_back(curve.front());
+  }
+  for (const NotCut& n : plan.not_cut) {
+    auto& curve = folder.not_cut.emplace_back();
+    for (const CountPoint& p : n.outline) curve.push_back({double(p.x), double(p.y), double(n.z)});
+    if (!curve.empty()) curve.push_back(curve.front());
   }
   folder.offsets = plan.offsets.get();
   folder.description.kind = "pocket";

@@ -50,7 +50,8 @@ struct JobFolder {
   std::vector<std::string> notes;
   std::size_t base_points = 0, compressed_bytes = 0;
   vm::OffsetMemo* offsets = nullptr;  // the planner's offsets, handed to the VM (none: it computes them)
-  std::vector<std::vector<std::array<double, 3>>> base_curves;  // counts, shown in view.html
+  std::vector<std::vector<std::array<double, 3>>> base_curves;  // counts: the part outline in the top view and view.html
+  std::vector<std::vector<std::array<double, 3>>> not_cut;      // counts, closed: what no tool cuts, drawn there too
   // job.json's kind, tools, entry and allowance; run_job_folder adds the heights, feeds, spindle and tolerance
   // from the check options and the settings.
   JobDescription description;

@@ -91,7 +91,7 @@ class NullSink : public periph::SetpointSink {
 // What a level's dry run settled: the link limit, the helix radius, and the loops no entry fits (left uncut).
 struct StepMotion {
   std::int32_t link_limit = 0, helix_radius = 0;
-  std::vector<CountPoint> uncut;  // the first point of every loop left uncut
+  std::vector<std::vector<CountPoint>> uncut;  // every loop left uncut
 };
 
 // Replays the program's motion on a DCU that emits nothing, to learn where each pass leaves the tool and which
@@ -125,7 +125,10 @@ class DryRun {
       dcu.observe_helices([&](const periph::HelixCircle& h) {
         if (!walls.inside(h.cx, h.cy) || walls.any_closer(h.cx, h.cy, clearance + h.radius)) bad_helix = true;
       });
-      dcu.observe_skips([&](auto loop) { step.uncut.push_back({loop.front()[0], loop.front()[1]}); });
+      dcu.observe_skips([&](auto loop) {
+        auto& outline = step.uncut.emplace_back();
+        for (const auto& p : loop) outline.push_back({p[0], p[1]});
+      });
       std::array<std::int32_t, 3> start = position_, p = position_;
       p[2] = z;
       periph::Motion m = motion_;
@@ -387,6 +390,7 @@ PocketPlan plan_pocket(std::vector<BaseSet> sets, const PocketOptions& o) {
       note << "region " << mm_box(p.region.box, cpm) << ": the " << smallest
            << " mm tool fits nowhere in it (a smaller tool is needed); not cut";
       plan.notes.push_back(note.str());
+      for (const BaseSet& set : p.region.sets) plan.not_cut.push_back({set.points, plan.levels.back()});
       continue;
     }
     planned.push_back(std::move(p));
@@ -427,6 +431,12 @@ PocketPlan plan_pocket(std::vector<BaseSet> sets, const PocketOptions& o) {
 
   DryRun dry(plan);
   std::optional<std::uint32_t> tool_in_spindle;
+  struct Skipped {
+    NotCut loop;
+    std::uint32_t region;
+    std::size_t later_visits;  // visits from this index on come after the one that skipped the loop
+  };
+  std::vector<Skipped> skipped;
   for (std::size_t e = 0; e < entries.size(); ++e) {
     const std::uint32_t t = entry_tool[e];
     const double radius = plan.tools[t].diameter / 2 * cpm;
@@ -494,9 +504,11 @@ PocketPlan plan_pocket(std::vector<BaseSet> sets, const PocketOptions& o) {
           std::ostringstream note;
           note << "region " << mm_box(ordered[g].region.box, cpm) << ", level " << z / cpm << " mm, " << plan.tools[t].diameter
                << " mm tool: " << motion.uncut.size() << (motion.uncut.size() == 1 ? " loop" : " loops") << " (the first at ("
-               << motion.uncut.front().x / cpm << ", " << motion.uncut.front().y / cpm
+               << motion.uncut.front().front().x / cpm << ", " << motion.uncut.front().front().y / cpm
                << ") mm) fit neither a ramp nor a helix clear of the walls; not cut";
           plan.notes.push_back(note.str());
+          for (const std::vector<CountPoint>& loop : motion.uncut)
+            skipped.push_back({{loop, z}, static_cast<std::uint32_t>(g), plan.visits.size() + 1});
         }
         step.end_pass = static_cast<std::uint32_t>(plan.passes.size());
         plan.steps.push_back(step);
@@ -525,6 +537,18 @@ PocketPlan plan_pocket(std::vector<BaseSet> sets, const PocketOptions& o) {
       note << "the " << plan.tools[t].diameter << " mm tool has nothing to cut (it fits nowhere, or the tools before it left nothing it reaches); no tool change for it";
       plan.notes.push_back(note.str());
     }
+  // A loop one tool skipped is not cut when no later visit cuts its region at its level (a smaller tool there
+  // takes what the larger one left).
+  for (Skipped& s : skipped) {
+    const bool taken = std::any_of(plan.visits.begin() + static_cast<std::ptrdiff_t>(std::min(s.later_visits, plan.visits.size())),
+                                   plan.visits.end(), [&](const Visit& v) {
+                                     if (v.region != s.region) return false;
+                                     for (std::uint32_t k = v.first_step; k < v.end_step; ++k)
+                                       if (plan.steps[k].z == s.loop.z && !plan.steps[k].finish) return true;
+                                     return false;
+                                   });
+    if (!taken) plan.not_cut.push_back(std::move(s.loop));
+  }
   for (Planned& p : ordered) plan.regions.push_back(std::move(p.region));
   return plan;
 }

@@ -79,6 +79,13 @@ struct Visit {
   std::uint32_t first_step = 0, end_step = 0;
 };
 
+// An outline no tool cuts, for the pictures: a contour or island of a region no tool fits in (at the lowest
+// level), or a loop no entry fits at its level when no later entry of the sequence cuts that level of its region.
+struct NotCut {
+  std::vector<CountPoint> outline;  // closed: the first point is not repeated
+  std::int32_t z = 0;               // counts
+};
+
 struct PocketPlan {
   std::vector<Region> regions;  // nearest next from the start
   std::vector<Tool> tools;      // distinct diameters of the sequence, in the order they first cut
@@ -89,6 +96,7 @@ struct PocketPlan {
   std::vector<std::int32_t> levels;  // cutting levels, counts, top down
   std::int32_t x0 = 0, y0 = 0, safe_z = 0, clearance_z = 0, ramp_per_mille = 0;
   std::vector<std::string> notes;  // what the planner dropped or changed, for stderr and summary.txt
+  std::vector<NotCut> not_cut;     // what those notes leave uncut, drawn in the top view and view.html
   // Every offset the planner computed, so the VM running the job (job_files) does not compute them again.
   std::shared_ptr<vm::OffsetMemo> offsets;
 };

@@ -4,7 +4,8 @@ import * as THREE from "three";
 
 const data = JSON.parse(document.getElementById("vepro-data").textContent);
 const $ = (id) => document.getElementById(id);
-const kindColour = [new THREE.Color(0xdc1414), new THREE.Color(0x1e5ae6), new THREE.Color(0x00a03c)];  // cut, rapid, plunge
+const kindColour = [new THREE.Color(0xdc1414), new THREE.Color(0x1e5ae6), new THREE.Color(0x00a03c)];  // cut, rapid, entry
+const kEntry = 2;  // cases::MoveKind::kPlunge: ramps, helices and plunges down into material
 
 function bytes(b64) {
   return Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
@@ -29,8 +30,8 @@ const mm = 1 / data.countsPerMm;
 const index = undelta(data.index, 1);  // setpoint index of each kept vertex
 const xyz = undelta(data.xyz, 3);      // counts
 const kind = bytes(data.kind);         // of the move ending at each kept vertex
-const passOf = undelta(data.pass, 1);  // 1-based pass of each kept vertex' move, 0 for rapids
-const passes = data.passes;                     // [first setpoint, last setpoint, level] per pass
+const passOf = undelta(data.pass, 1);  // 1-based run of each kept vertex' move, 0 for rapids
+const passes = data.passes;            // [first setpoint, last setpoint, level] per run (feed moves between rapids)
 const centre = [0, 1, 2].map((k) => (data.bbox[k] + data.bbox[k + 3]) / 2);
 const local = (k, axis) => (xyz[3 * k + axis] - centre[axis]) * mm;  // scene units: mm around the centre
 
@@ -49,15 +50,16 @@ scene.background = new THREE.Color(0xffffff);
 const camera = new THREE.PerspectiveCamera(35, 1, 0.01, 1e6);
 camera.up.set(0, 0, 1);
 
-// One LineSegments per level (and one for the rapids), so levels toggle; segments in stream order, so the draw
-// range can stop at the tool.
+// One LineSegments per level, one for the rapids and one for the entries, so each toggles; segments in stream
+// order, so the draw range can stop at the tool. A ramp lies on its loop and a helix inside the cut after it: the
+// entries are drawn last and through the cuts (no depth test), whole.
 const groups = new Map();
 function group(key) {
   if (!groups.has(key)) groups.set(key, { positions: [], colours: [], ends: [] });
   return groups.get(key);
 }
 for (let k = 1; k < index.length; ++k) {
-  const key = kind[k] === 1 ? "rapid" : "level" + (passOf[k] ? passes[passOf[k] - 1][2] : 0);
+  const key = kind[k] === 1 ? "rapid" : kind[k] === kEntry ? "entries" : "level" + (passOf[k] ? passes[passOf[k] - 1][2] : 0);
   const g = group(key), c = kindColour[kind[k]];
   g.positions.push(local(k - 1, 0), local(k - 1, 1), local(k - 1, 2), local(k, 0), local(k, 1), local(k, 2));
   g.colours.push(c.r, c.g, c.b, c.r, c.g, c.b);
@@ -68,26 +70,35 @@ for (const [key, g] of groups) {
   geometry.setAttribute("position", new THREE.Float32BufferAttribute(g.positions, 3));
   geometry.setAttribute("color", new THREE.Float32BufferAttribute(g.colours, 3));
   const material = new THREE.LineBasicMaterial({ vertexColors: true, transparent: key === "rapid", opacity: key === "rapid" ? 0.7 : 1 });
+  if (key === "entries") material.depthTest = false;
   g.object = new THREE.LineSegments(geometry, material);
+  g.object.name = key;
+  if (key === "entries") g.object.renderOrder = 1;
   g.ends = Uint32Array.from(g.ends);
   g.segments = g.ends.length;
   scene.add(g.object);
 }
-const baseObjects = (data.base || []).map((b64) => {
-  const p = undelta(b64, 3), positions = [];
-  for (let i = 0; i < p.length; i += 3) positions.push((p[i] - centre[0]) * mm, (p[i + 1] - centre[1]) * mm, (p[i + 2] - centre[2]) * mm);
-  const geometry = new THREE.BufferGeometry();
-  geometry.setAttribute("position", new THREE.Float32BufferAttribute(positions, 3));
-  const line = new THREE.Line(geometry, new THREE.LineBasicMaterial({ color: 0x505050 }));
-  scene.add(line);
-  return line;
-});
+// Polylines of the data block (base curves, outlines not cut), in one colour each (cases/plot.h's colours).
+function curveObjects(list, colour, name) {
+  return (list || []).map((b64) => {
+    const p = undelta(b64, 3), positions = [];
+    for (let i = 0; i < p.length; i += 3) positions.push((p[i] - centre[0]) * mm, (p[i + 1] - centre[1]) * mm, (p[i + 2] - centre[2]) * mm);
+    const geometry = new THREE.BufferGeometry();
+    geometry.setAttribute("position", new THREE.Float32BufferAttribute(positions, 3));
+    const line = new THREE.Line(geometry, new THREE.LineBasicMaterial({ color: colour }));
+    line.name = name;
+    scene.add(line);
+    return line;
+  });
+}
+const baseObjects = curveObjects(data.base, 0x464646, "base");
+const notCutObjects = curveObjects(data.notCut, 0xff8c00, "not cut");
 const size = [0, 1, 2].map((k) => (data.bbox[k + 3] - data.bbox[k]) * mm);
 const radius = Math.max(0.5 * Math.hypot(...size), 1e-3);
 const box = new THREE.Box3Helper(new THREE.Box3(new THREE.Vector3(...size.map((s) => -s / 2)), new THREE.Vector3(...size.map((s) => s / 2))), 0xcccccc);
 scene.add(box);
 const marker = new THREE.Mesh(new THREE.SphereGeometry(radius * 0.02, 16, 12), new THREE.MeshBasicMaterial({ color: 0xff00ff }));
-marker.renderOrder = 1;
+marker.renderOrder = 2;  // over the entries
 marker.material.depthTest = false;  // the tool stays visible behind the path
 scene.add(marker);
 
@@ -186,7 +197,7 @@ function setIndex(i) {
     `X ${(p[0] * mm).toFixed(3)}  Y ${(p[1] * mm).toFixed(3)}  Z ${(p[2] * mm).toFixed(3)} mm` +
     (data.toleranceCounts > 0 ? `  (±${(data.toleranceCounts * mm).toFixed(3)})` : "") + "\n" +
     `PLC 0x${(word >>> 0).toString(16).padStart(8, "0")}: ${data.plcText[word] || ""}\n` +
-    (pass ? `pass ${pass} of ${passes.length}, level ${passes[pass - 1][2]} of ${data.levels.length}` : "before the first pass");
+    (pass ? `run ${pass} of ${passes.length}, level ${passes[pass - 1][2]} of ${data.levels.length}` : "before the first run");
   if (String(slider.value) !== String(i)) slider.value = String(i);
   applyDrawRange();
   requestRender();
@@ -197,7 +208,7 @@ function applyDrawRange() {
 }
 slider.addEventListener("input", () => setIndex(Number(slider.value)));
 $("up-to-tool").addEventListener("change", () => { applyDrawRange(); requestRender(); });
-$("prev-pass").onclick = () => {  // to the start of this pass, or of the one before when already there
+$("prev-pass").onclick = () => {  // to the start of this run, or of the one before when already there
   const p = passAt(current.index), to = p && passes[p - 1][0] < current.index ? p : p - 1;
   if (to > 0) setIndex(passes[to - 1][0]);
 };
@@ -217,7 +228,7 @@ $("play").onclick = () => {
   playing = requestAnimationFrame(step);
 };
 
-// --- toggles per level, rapids, base curves ----------------------------------------------------------------------
+// --- toggles per level, entries, rapids, base curves ----------------------------------------------------------------------
 function toggle(label, objects, checked = true) {
   const row = document.createElement("label");
   const box = document.createElement("input");
@@ -227,14 +238,26 @@ function toggle(label, objects, checked = true) {
   $("toggles").append(row);
 }
 data.levels.forEach((z, n) => { const g = groups.get("level" + (n + 1)); if (g) toggle(`level ${n + 1} (Z ${(z * mm).toFixed(3)})`, [g.object]); });
-if (groups.has("level0")) toggle("moves outside passes", [groups.get("level0").object]);
+if (groups.has("level0")) toggle("moves outside runs", [groups.get("level0").object]);
+if (groups.has("entries")) toggle("entries (ramps, helices)", [groups.get("entries").object]);
 if (groups.has("rapid")) toggle("rapid moves", [groups.get("rapid").object]);
-if (baseObjects.length) toggle(`base curves (${baseObjects.length})`, baseObjects);
+if (baseObjects.length) toggle(`part outline (${counted(baseObjects.length, "base curve", "base curves")})`, baseObjects);
+if (notCutObjects.length) toggle(`not cut: no tool could enter (${counted(notCutObjects.length, "outline", "outlines")})`, notCutObjects);
+// Legend rows for the outlines the page has (the path's three are in the page).
+for (const [objects, colour, meaning] of [[baseObjects, "#464646", "part outline"], [notCutObjects, "#ff8c00", "not cut: no tool could enter"]]) {
+  if (!objects.length) continue;
+  const row = document.createElement("div"), swatch = document.createElement("span");
+  row.className = "legend", swatch.style.background = colour;
+  row.append(swatch, meaning);
+  $("toggles").before(row);
+}
 
+// "1 level", "2 levels" (cases/counted.h).
+function counted(n, one, many) { return `${n.toLocaleString("en")} ${n === 1 ? one : many}`; }
 $("title").textContent = data.title ? `${data.title}: tool path` : "tool path";
 const f = data.figures;
 $("figures").textContent = `${data.setpoints.toLocaleString("en")} setpoints, cutting ${f.cuttingMm.toLocaleString("en", { maximumFractionDigits: 1 })} mm, ` +
-  `rapid ${f.rapidMm.toLocaleString("en", { maximumFractionDigits: 1 })} mm, ${passes.length} passes in ${data.levels.length} levels` +
+  `rapid ${f.rapidMm.toLocaleString("en", { maximumFractionDigits: 1 })} mm, ${counted(passes.length, "run", "runs")} on ${counted(data.levels.length, "level", "levels")}` +
   (index.length < data.setpoints ? ` (drawn: ${index.length.toLocaleString("en")} points)` : "");
 
 // --- drawing on demand ---------------------------------------------------------------------------------------------
@@ -269,5 +292,14 @@ window.veproView = {
   },
   bbox: data.bbox,
   current,
+  // The entries' line object as the scene holds it: segments drawn, drawn after the cuts, through them.
+  entries() {
+    const o = scene.getObjectByName("entries");
+    return o ? { segments: groups.get("entries").segments, renderOrder: o.renderOrder, depthTest: o.material.depthTest } : null;
+  },
+  entrySetpoints: data.entrySetpoints,
+  notCut: () => scene.children.filter((o) => o.name === "not cut").length,
+  notCutInData: (data.notCut || []).length,
+  decimated: index.length < data.setpoints,
   frames: () => frames,
 };

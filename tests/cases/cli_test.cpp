@@ -80,7 +80,7 @@ TEST_F(CliTest, PlotWritesThreeViewsAsSvgAndPng) {
   EXPECT_EQ(read("side.pdf").substr(0, 5), "%PDF-");
   const Result pass = run("plot " + stream.string() + " -o " + (dir_ / "x.png").string() + " --pass 2");
   EXPECT_EQ(pass.exit_code, 1);
-  EXPECT_EQ(pass.err, "vepro plot: error: " + stream.string() + ": --pass 2: the stream has 1 passes\n");
+  EXPECT_EQ(pass.err, "vepro plot: error: " + stream.string() + ": --pass 2: the stream has 1 run (feed moves between rapids)\n");
   const Result ext = run("plot " + stream.string() + " -o " + (dir_ / "x.png").string() + " --stock 1,2,3");
   EXPECT_EQ(ext.exit_code, 2) << ext.err;
   const fs::path bad = write("bad.csv", "t,x,y,z,plc,rapid\n0,0,0,0,0,0\n1,zz,0,0,0,0\n");

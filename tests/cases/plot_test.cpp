@@ -1,14 +1,16 @@
 // Plots: stream CSV reading, passes and levels, projections, the decoded PNG's pixels (path inside its projected
-// box, axes, legend colours, pass selection), the decimation bound, SVG / PDF output and the PNG's size.
+// box, axes, legend colours, run selection, the part outline and what is not cut), the decimation bound, SVG / PDF output and the PNG's size.
 #include "cases/plot.h"
 
 #include <cairo.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <iterator>
 #include <sstream>
 
 namespace vepro::cases {
@@ -117,7 +119,7 @@ TEST(Plot, PassesAreRetractSeparatedPiecesAndLevelsTheirLowestZ) {
 
 TEST_F(PlotFiles, TopViewPngHasThePathInsideItsProjectedBoxAxesAndLegend) {
   const Picture picture = project(two_passes(), View::kTop);
-  EXPECT_EQ(picture.subtitle, "9 setpoints, cutting 600.0 mm, rapid 250.0 mm, 2 passes in 2 levels");
+  EXPECT_EQ(picture.subtitle, "9 setpoints, cutting 600.0 mm, rapid 250.0 mm, 2 runs on 2 levels");
   const fs::path png = dir_ / "top.png";
   render(picture, png.string());
   const Decoded image(png);
@@ -126,7 +128,7 @@ TEST_F(PlotFiles, TopViewPngHasThePathInsideItsProjectedBoxAxesAndLegend) {
   ASSERT_EQ(image.height(), 900);
   // The path spans x 0..200 mm, y 0..100 mm; the legend sits in the area's top right corner.
   const Vec2 lo = picture.pixel({0, 0}), hi = picture.pixel({200, 100});
-  const auto legend = [&](int x, int y) { return x > picture.right - 170 && y < picture.top + 90; };
+  const auto legend = [&](int x, int y) { return x > picture.right - 250 && y < picture.top + 90; };
   std::size_t inside = 0, outside = 0;
   for (int y = int(picture.top) + 2; y < int(picture.bottom) - 2; ++y)
     for (int x = int(picture.left) + 2; x < int(picture.right) - 2; ++x) {
@@ -152,7 +154,7 @@ TEST_F(PlotFiles, TopViewPngHasThePathInsideItsProjectedBoxAxesAndLegend) {
   // The legend shows the three kinds, the title is written above the area.
   std::size_t legend_red = 0, legend_blue = 0, legend_green = 0, title = 0;
   for (int y = int(picture.top); y < int(picture.top) + 90; ++y)
-    for (int x = int(picture.right) - 170; x < int(picture.right); ++x)
+    for (int x = int(picture.right) - 250; x < int(picture.right); ++x)
       legend_red += reddish(image.at(x, y)), legend_blue += bluish(image.at(x, y)), legend_green += greenish(image.at(x, y));
   for (int y = 5; y < int(picture.top) - 5; ++y)
     for (int x = 0; x < 600; ++x) title += dark(image.at(x, y));
@@ -186,13 +188,13 @@ TEST_F(PlotFiles, APassOrLevelAloneIsDrawnAndFramed) {
   PlotOptions only;
   only.pass = 2;
   const Picture picture = project(two_passes(), View::kTop, only);
-  EXPECT_NE(picture.title.find("pass 2 of 2"), std::string::npos);
+  EXPECT_NE(picture.title.find("run 2 of 2"), std::string::npos);
   EXPECT_NE(picture.subtitle.find("2 setpoints"), std::string::npos);
   render(picture, (dir_ / "pass.png").string());
   const Decoded image(dir_ / "pass.png");
   std::size_t red = 0, blue = 0;
   for (int y = int(picture.top) + 2; y < int(picture.bottom) - 2; ++y)
-    for (int x = int(picture.left) + 2; x < int(picture.right) - 180; ++x) red += reddish(image.at(x, y)), blue += bluish(image.at(x, y));
+    for (int x = int(picture.left) + 2; x < int(picture.right) - 260; ++x) red += reddish(image.at(x, y)), blue += bluish(image.at(x, y));
   EXPECT_GT(red, 300u);  // the line at x=200 fills the area's height
   EXPECT_EQ(blue, 0u);   // no rapid of the other pass
   PlotOptions level;
@@ -202,6 +204,37 @@ TEST_F(PlotFiles, APassOrLevelAloneIsDrawnAndFramed) {
   none.pass = 3;
   EXPECT_THROW(project(two_passes(), View::kTop, none), std::invalid_argument);
   EXPECT_THROW(project({{0, 0, 0, false}}, View::kTop), std::invalid_argument);
+}
+
+// The part outline and what no tool could enter, each in its own colour with its legend row, only when given.
+TEST_F(PlotFiles, OutlineAndNotCutAreDrawnWithTheirLegendRowsOnlyWhenGiven) {
+  PlotOptions with;
+  with.outline = {{{-10000, -10000, 0}, {110000, -10000, 0}, {110000, 110000, 0}, {-10000, 110000, 0}, {-10000, -10000, 0}}};
+  with.not_cut = {{{40000, 40000, 0}, {60000, 40000, 0}, {60000, 60000, 0}, {40000, 40000, 0}}};
+  const Picture drawn = project(two_passes(), View::kTop, with);
+  EXPECT_EQ(drawn.outline.size(), 1u);
+  EXPECT_NE(drawn.subtitle.find(", 1 outline no tool could enter (not cut)"), std::string::npos) << drawn.subtitle;
+  render(drawn, (dir_ / "with.svg").string());
+  render(project(two_passes(), View::kTop), (dir_ / "without.svg").string());
+  const auto read = [](const fs::path& file) {
+    std::ifstream in(file);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  const std::string svg_with = read(dir_ / "with.svg"), svg_without = read(dir_ / "without.svg");
+  // Strokes in a colour: cairo writes them as stroke:rgb(R%,G%,B%).
+  const auto strokes = [](const std::string& svg, Colour c) {
+    std::size_t n = 0;
+    for (std::size_t at = svg.find("stroke:rgb("); at != std::string::npos; at = svg.find("stroke:rgb(", at + 1)) {
+      double r = 0, g = 0, b = 0;
+      if (std::sscanf(svg.c_str() + at, "stroke:rgb(%lf%%,%lf%%,%lf%%)", &r, &g, &b) != 3) continue;
+      n += std::abs(r * 2.55 - c.r) < 1 && std::abs(g * 2.55 - c.g) < 1 && std::abs(b * 2.55 - c.b) < 1;
+    }
+    return n;
+  };
+  EXPECT_GE(strokes(svg_with, kNotCutColour), 2u);   // the outline and its legend row
+  EXPECT_GE(strokes(svg_with, kOutlineColour), 2u);
+  EXPECT_EQ(strokes(svg_without, kNotCutColour), 0u);
+  EXPECT_EQ(strokes(svg_without, kOutlineColour), 0u);
 }
 
 TEST(Plot, DecimationBoundsSegmentsAndKeepsTheShape) {
@@ -215,7 +248,7 @@ TEST(Plot, DecimationBoundsSegmentsAndKeepsTheShape) {
   const Picture picture = project(circle, View::kTop, o);
   EXPECT_LE(picture.segments(), 300u);
   EXPECT_GT(picture.segments(), 50u);
-  EXPECT_NE(picture.subtitle.find("200,001 setpoints, cutting 628.3 mm, rapid 0.0 mm, 1 passes in 1 levels"), std::string::npos)
+  EXPECT_NE(picture.subtitle.find("200,001 setpoints, cutting 628.3 mm, rapid 0.0 mm, 1 run on 1 level"), std::string::npos)
       << picture.subtitle;  // figures of the whole stream, not of the drawn segments
   const Vec2 centre = picture.pixel({0, 0});
   for (const Stroke& s : picture.strokes)

@@ -115,11 +115,24 @@ try {
           `at ${name} the marker is drawn where its setpoint projects (${m.n} px at ${m.cx.toFixed(0)},${m.cy.toFixed(0)} vs ${m.at[0].toFixed(0)},${m.at[1].toFixed(0)})`);
   check(Math.hypot(a.cx - b.cx, a.cy - b.cy) > 5, `moving the slider moves the marker (${Math.hypot(a.cx - b.cx, a.cy - b.cy).toFixed(0)} px)`);
   check(a.text !== b.text && /setpoint [\d,]+ of/.test(b.text) && /PLC 0x/.test(b.text), "the readout follows: " + b.text.split("\n")[0]);
-  // Pass by pass: from the start, "pass >" goes to pass 1's first setpoint, then to pass 2's.
+  // Run by run: from the start, "run >" goes to run 1's first setpoint.
   await markerAt(0);
   await page.click("#next-pass");
   const first = await page.$eval("#readout", (e) => e.textContent);
-  check(/pass 1 of \d+/.test(first), "pass > jumps to pass 1: " + first.split("\n").pop());
+  check(/run 1 of \d+/.test(first), "run > jumps to run 1: " + first.split("\n").pop());
+  // The entries (ramps, helices) are one line object of their own, drawn after the cuts and through them, with
+  // every entry move of the stream in it when the page is not decimated.
+  const entries = await page.evaluate(() => ({ scene: window.veproView.entries(), setpoints: window.veproView.entrySetpoints,
+                                               decimated: window.veproView.decimated }));
+  if (entries.setpoints > 0) {
+    check(entries.scene && entries.scene.renderOrder > 0 && entries.scene.depthTest === false,
+          "the entries are drawn on top: " + JSON.stringify(entries.scene));
+    check(entries.decimated ? entries.scene.segments > 0 : entries.scene.segments === entries.setpoints,
+          `the entries object holds the stream's ${entries.setpoints} entry moves (${entries.scene.segments} segments)`);
+  } else check(entries.scene === null, "a stream without entries has no entries object");
+  // Every outline no tool could enter is a line object of the scene.
+  const notCut = await page.evaluate(() => [window.veproView.notCut(), window.veproView.notCutInData]);
+  check(notCut[0] === notCut[1], `the scene holds the page's ${notCut[1]} outlines not cut (${notCut[0]})`);
   // Every toggle off (levels, rapids, base curves): no path colour is left but the tool marker.
   const toggles = await page.$$("#toggles input");
   for (const t of toggles) await t.click();
