@@ -77,8 +77,10 @@ std::string layout_text(const PocketPlan& plan, const std::vector<std::uint32_t>
     return here;
   };
   o << "; Memory layout of a pocketing job, written by `vepro pocket` (docs/jobs.md, \"The program\").\n"
-    << "; " << plan.regions.size() << " regions, " << plan.tools.size() << " tools, " << nv << " visits (a region with one tool), " << ns
-    << " steps (levels and finishing passes), " << np << " passes, " << plan.ranges.size() << " ranges.\n";
+    << "; " << cases::counted(plan.regions.size(), "region", "regions") << ", " << cases::counted(plan.tools.size(), "tool", "tools")
+    << ", " << cases::counted(nv, "visit", "visits") << " (a region with one tool), " << cases::counted(ns, "step", "steps")
+    << " (levels and finishing passes), " << cases::counted(np, "offset pass", "offset passes") << ", "
+    << cases::counted(plan.ranges.size(), "range", "ranges") << ".\n";
   name("X0", 0x0), name("Y0", 0x4), name("SafeZ", 0x8), name("ClearZ", 0xC), name("RampSlope", 0x10), name("NRegions", 0x14),
       name("Spindle", 0x18), name("FirstTool", 0x1C);
   const std::uint32_t a_first = table("RegionFirst", nv), a_last = table("RegionLast", nv);

@@ -86,6 +86,25 @@ TEST_F(Cli, ClearOutcomesForAToolTooBigAndBadOptions) {
   EXPECT_EQ(shell(vepro + " pocket " + (dir / "missing.svg").string() + " -o " + (dir / "j").string() + " --tool-diameter 1 --depth 1"), 1);
 }
 
+// A region no tool fits in is drawn in the top view and view.html, and named in the summary; a drawing without
+// one has none of it.
+TEST_F(Cli, TheTopViewAndViewHtmlShowTheRegionNoToolCouldEnter) {
+  const std::string square = "M2 2 H32 V28 H2 Z", narrow = " M45 10 H48 V13 H45 Z";  // 3 mm: a 6 mm tool fits nowhere
+  for (const bool with_narrow : {true, false}) {
+    const fs::path svg = dir / "part.svg", job = dir / (with_narrow ? "with" : "without");
+    write(svg, "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"60mm\" height=\"30mm\" viewBox=\"0 0 60 30\"><path d=\"" + square +
+                   (with_narrow ? narrow : "") + "\"/></svg>");
+    ASSERT_EQ(shell(vepro + " pocket " + svg.string() + " -o " + job.string() + " --tool-diameter 6 --depth 1"), 0) << log();
+    const std::string top = read(job / "job-top.svg"), view = read(job / "view.html"), summary = read(job / "summary.txt");
+    const bool orange = top.find("stroke:rgb(100%,54.9") != std::string::npos;  // cases::kNotCutColour
+    EXPECT_EQ(orange, with_narrow);
+    EXPECT_EQ(view.find("\"notCut\":[\"") != std::string::npos, with_narrow);
+    EXPECT_EQ(summary.find("fits nowhere in it") != std::string::npos, with_narrow) << summary;
+    EXPECT_NE(top.find("stroke:rgb(27.45098%,27.45098%,27.45098%)"), std::string::npos);  // the part outline, cases::kOutlineColour
+    EXPECT_NE(summary.find("1 region, 1 level, "), std::string::npos) << summary;  // counts with their noun in the right number
+  }
+}
+
 TEST_F(Cli, ASequenceJobChangesToolsAndTheCheckTakesEachRowsTool) {
   const std::string job = (dir / "job").string(), icon_file = icon("puzzle");
   ASSERT_EQ(shell(vepro + " pocket " + icon_file + " --size 50 -o " + job + " --sequence 3:1,1:1 --tool 4,7 --spindle 9000"), 0) << log();
