@@ -1,4 +1,4 @@
-// Stream plotting: selection by pass or level, projection, the plot area's scale, pixel-tolerance decimation.
+// Stream plotting: selection by run (--pass) or level, projection, the plot area's scale, pixel-tolerance decimation.
 #include "plot.h"
 
 #include "counted.h"
@@ -109,16 +109,16 @@ std::size_t Picture::segments() const {
 Picture project(const std::vector<StreamPoint>& stream, View view, const PlotOptions& options) {
   if (stream.size() < 2) throw std::invalid_argument("needs at least two setpoints to draw a move");
   const StreamParts parts = split_parts(stream);
-  if (options.pass > parts.passes.size())
+  if (options.pass > parts.runs.size())
     throw std::invalid_argument("--pass " + std::to_string(options.pass) + ": the stream has " +
-                                counted(parts.passes.size(), "run", "runs") + " (feed moves between rapids)");
+                                counted(parts.runs.size(), "run", "runs") + " (feed moves between rapids)");
   if (options.level > parts.level_z.size())
     throw std::invalid_argument("--level " + std::to_string(options.level) + ": the stream has " +
                                 counted(parts.level_z.size(), "level", "levels"));
-  // Both together select the pass only when it lies on that level: anything else would be an empty picture.
-  if (options.pass && options.level && parts.passes[options.pass - 1].level != options.level)
+  // Both together select the run only when it lies on that level: anything else would be an empty picture.
+  if (options.pass && options.level && parts.runs[options.pass - 1].level != options.level)
     throw std::invalid_argument("--pass " + std::to_string(options.pass) + ": run " + std::to_string(options.pass) + " lies on level " +
-                                std::to_string(parts.passes[options.pass - 1].level) + ", not on --level " +
+                                std::to_string(parts.runs[options.pass - 1].level) + ", not on --level " +
                                 std::to_string(options.level) + ": together they select nothing");
   const double mm = 1 / options.counts_per_mm;
   const std::vector<MoveKind> kinds = move_kinds(stream);
@@ -126,9 +126,9 @@ Picture project(const std::vector<StreamPoint>& stream, View view, const PlotOpt
   std::vector<bool> selected(stream.size(), true);
   for (std::size_t i = 0; i < stream.size(); ++i) {
     const StreamPoint& p = stream[i];
-    const std::uint32_t pass = parts.pass_of[i];
-    if (options.pass && pass != options.pass) selected[i] = false;
-    if (options.level && (pass == 0 || parts.passes[pass - 1].level != options.level)) selected[i] = false;
+    const std::uint32_t run = parts.run_of[i];
+    if (options.pass && run != options.pass) selected[i] = false;
+    if (options.level && (run == 0 || parts.runs[run - 1].level != options.level)) selected[i] = false;
     points[i] = {project_mm(view, p.x * mm, p.y * mm, p.z * mm), kinds[i], i > 0 && selected[i]};
   }
   if (options.pass || options.level) selected[0] = false;
@@ -179,12 +179,12 @@ Picture project(const std::vector<StreamPoint>& stream, View view, const PlotOpt
 
   const StreamFigures f = measure(stream, options.counts_per_mm, selected);
   picture.title = (options.title.empty() ? std::string() : options.title + ": ") + view_name(view) + " view";
-  if (options.pass) picture.title += ", run " + std::to_string(options.pass) + " of " + std::to_string(parts.passes.size());
+  if (options.pass) picture.title += ", run " + std::to_string(options.pass) + " of " + std::to_string(parts.runs.size());
   if (options.level)
     picture.title += ", level " + std::to_string(options.level) + " of " + std::to_string(parts.level_z.size()) + " (Z " +
                      thousands(parts.level_z[options.level - 1] * mm, 3) + " mm)";
   picture.subtitle = thousands(double(f.setpoints), 0) + " setpoints, cutting " + thousands(f.cutting_mm, 1) + " mm, rapid " +
-                     thousands(f.rapid_mm, 1) + " mm, " + counted(parts.passes.size(), "run", "runs") + " on " +
+                     thousands(f.rapid_mm, 1) + " mm, " + counted(parts.runs.size(), "run", "runs") + " on " +
                      counted(parts.level_z.size(), "level", "levels");
   if (!picture.not_cut.empty())
     picture.subtitle += ", " + counted(picture.not_cut.size(), "outline", "outlines") + " no tool could enter (not cut)";

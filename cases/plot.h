@@ -59,7 +59,7 @@ struct Picture {
 // Projects the selected part of the stream, fits it into the plot area with equal scale on both axes, and
 // decimates: a point closer than a tolerance (from 0.5 px, doubled until the picture has at most max_segments
 // segments) to the last kept point of its stroke is dropped; stroke ends and every change of move kind are kept.
-// Throws std::invalid_argument when the stream has fewer than two setpoints or the pass / level does not exist.
+// Throws std::invalid_argument when the stream has fewer than two setpoints or the run (--pass) / level does not exist.
 Picture project(const std::vector<StreamPoint>& stream, View view, const PlotOptions& options = {});
 
 // Draws the picture (white background, grid, axes with ticks and labels in mm, stock, path, legend, title) into

@@ -1,4 +1,4 @@
-// Move kinds (entries are a pass' first descent), passes (retract-separated pieces of cutting), levels (their
+// Move kinds (entries are a run's first descent), runs (retract-separated pieces of cutting), levels (their
 // lowest Zs) and lengths of a stream.
 #include "stream_parts.h"
 
@@ -51,20 +51,20 @@ const char* move_kind_name(MoveKind kind) {
 
 StreamParts split_parts(const std::vector<StreamPoint>& stream) {
   StreamParts parts;
-  parts.pass_of.assign(stream.size(), 0);
+  parts.run_of.assign(stream.size(), 0);
   for (std::size_t i = 1; i < stream.size(); ++i) {
     if (stream[i].rapid) continue;
-    if (parts.pass_of[i - 1] == 0)  // after a rapid, or the first move
-      parts.passes.push_back({i, i, 0, stream[i - 1].z});
-    StreamParts::Pass& pass = parts.passes.back();
-    pass.last = i;
-    pass.lowest_z = std::min({pass.lowest_z, stream[i].z});
-    parts.pass_of[i] = static_cast<std::uint32_t>(parts.passes.size());
+    if (parts.run_of[i - 1] == 0)  // after a rapid, or the first move
+      parts.runs.push_back({i, i, 0, stream[i - 1].z});
+    StreamParts::Run& run = parts.runs.back();
+    run.last = i;
+    run.lowest_z = std::min({run.lowest_z, stream[i].z});
+    parts.run_of[i] = static_cast<std::uint32_t>(parts.runs.size());
   }
-  for (const StreamParts::Pass& p : parts.passes) parts.level_z.push_back(p.lowest_z);
+  for (const StreamParts::Run& p : parts.runs) parts.level_z.push_back(p.lowest_z);
   std::sort(parts.level_z.begin(), parts.level_z.end(), std::greater<>());
   parts.level_z.erase(std::unique(parts.level_z.begin(), parts.level_z.end()), parts.level_z.end());
-  for (StreamParts::Pass& p : parts.passes)
+  for (StreamParts::Run& p : parts.runs)
     p.level = static_cast<std::uint32_t>(
         std::lower_bound(parts.level_z.begin(), parts.level_z.end(), p.lowest_z, std::greater<>()) - parts.level_z.begin() + 1);
   return parts;

@@ -1,5 +1,5 @@
-// What a setpoint stream is made of: the kind of each move (cut, rapid, plunge-entry), its passes and levels, and
-// its lengths; the plots and the 3D viewer select and label by these.
+// What a setpoint stream is made of: the kind of each move (cut, rapid, entry), its runs and levels, and its
+// lengths; the plots and the 3D viewer select and label by these.
 #pragma once
 
 #include "stream_csv.h"
@@ -11,24 +11,24 @@ namespace vepro::cases {
 
 // The kind of the move that ends at a setpoint: rapid by its flag; a run of feed moves going down in Z that begins
 // after a rapid or after at least three level moves (the floor of the level above) is an entry (plunge, ramp or
-// helix), with up to two level moves inside it when it goes on down; every other feed move cuts (a surface pass
-// going down hill after climbing cuts).
+// helix), with up to two level moves inside it when it goes on down; every other feed move cuts (a finishing
+// sweep going down hill after climbing cuts).
 enum class MoveKind : std::uint8_t { kCut = 0, kRapid = 1, kPlunge = 2 };
 std::vector<MoveKind> move_kinds(const std::vector<StreamPoint>& stream);  // [0] is kRapid: no move ends there
 const char* move_kind_name(MoveKind kind);                                 // "cut", "rapid", "entry"
 
-// The stream carries no pass index, so passes and levels are defined by what it holds: a pass is a maximal run of
-// feed moves between rapid moves (a retract-separated piece of cutting; passes linked at depth stay one piece), its
-// level the rank of its lowest Z among the passes' lowest Zs, from the top (level 1 is the highest). Numbers are
-// 1-based as `vepro plot --pass N / --level N` and the viewer show them.
+// The stream carries no pass index, so runs and levels are defined by what it holds: a run is a maximal stretch of
+// feed moves between rapid moves (a retract-separated piece of cutting; the planner's offset passes linked at depth
+// make one run: "pass" is kept for those), its level the rank of its lowest Z among the runs' lowest Zs, from the
+// top (level 1 is the highest). Numbers are 1-based as `vepro plot --pass N / --level N` and the viewer show them.
 struct StreamParts {
-  std::vector<std::uint32_t> pass_of;  // per setpoint: the pass of the move ending there, 0 for rapids and setpoint 0
-  struct Pass {
-    std::size_t first = 0, last = 0;  // setpoints whose moves make the pass (the move into `first` is its first)
+  std::vector<std::uint32_t> run_of;  // per setpoint: the run of the move ending there, 0 for rapids and setpoint 0
+  struct Run {
+    std::size_t first = 0, last = 0;  // setpoints whose moves make the run (the move into `first` is its first)
     std::uint32_t level = 0;
     float lowest_z = 0;  // counts
   };
-  std::vector<Pass> passes;    // passes[n - 1] is pass n
+  std::vector<Run> runs;       // runs[n - 1] is run n
   std::vector<float> level_z;  // level_z[n - 1]: the lowest Z of level n, counts, descending
 };
 StreamParts split_parts(const std::vector<StreamPoint>& stream);

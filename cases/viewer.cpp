@@ -96,7 +96,7 @@ Decimated decimate_for_display(const std::vector<StreamPoint>& stream, std::size
   std::vector<bool> must(stream.size(), false);
   must.front() = must.back() = true;
   for (std::size_t i = 1; i + 1 < stream.size(); ++i)
-    if (kinds[i] != kinds[i + 1] || parts.pass_of[i] != parts.pass_of[i + 1]) must[i] = true;
+    if (kinds[i] != kinds[i + 1] || parts.run_of[i] != parts.run_of[i + 1]) must[i] = true;
   float lo[3] = {stream[0].x, stream[0].y, stream[0].z}, hi[3] = {lo[0], lo[1], lo[2]};
   for (const StreamPoint& p : stream) {
     const float at[3] = {p.x, p.y, p.z};
@@ -123,14 +123,14 @@ void write_viewer(std::ostream& out, const std::vector<StreamPoint>& stream, con
   const Decimated d = decimate_for_display(stream, options.max_vertices);
   const std::vector<MoveKind> kinds = move_kinds(stream);
 
-  std::vector<std::int64_t> index, xyz, pass;
+  std::vector<std::int64_t> index, xyz, run;
   std::string kind_bytes;
   for (std::size_t i : d.kept) {
     index.push_back(static_cast<std::int64_t>(i));
     const StreamPoint& p = stream[i];
     xyz.push_back(std::llround(p.x)), xyz.push_back(std::llround(p.y)), xyz.push_back(std::llround(p.z));
     kind_bytes += static_cast<char>(kinds[i]);
-    pass.push_back(parts.pass_of[i]);
+    run.push_back(parts.run_of[i]);
   }
   std::ostringstream json;
   json << "{\"title\":" << json_string(options.title) << ",\"setpoints\":" << stream.size()
@@ -151,10 +151,10 @@ void write_viewer(std::ostream& out, const std::vector<StreamPoint>& stream, con
   json << ",\"bbox\":[" << number(lo[0]) << ',' << number(lo[1]) << ',' << number(lo[2]) << ',' << number(hi[0]) << ','
        << number(hi[1]) << ',' << number(hi[2]) << "]";
   json << ",\"index\":\"" << delta_base64(index, 1) << "\",\"xyz\":\"" << delta_base64(xyz, 3) << "\",\"kind\":\""
-       << base64(kind_bytes) << "\",\"pass\":\"" << delta_base64(pass, 1) << "\"";
+       << base64(kind_bytes) << "\",\"pass\":\"" << delta_base64(run, 1) << "\"";
   json << ",\"passes\":[";
-  for (std::size_t n = 0; n < parts.passes.size(); ++n)
-    json << (n ? "," : "") << '[' << parts.passes[n].first << ',' << parts.passes[n].last << ',' << parts.passes[n].level << ']';
+  for (std::size_t n = 0; n < parts.runs.size(); ++n)
+    json << (n ? "," : "") << '[' << parts.runs[n].first << ',' << parts.runs[n].last << ',' << parts.runs[n].level << ']';
   json << "],\"levels\":[";
   for (std::size_t n = 0; n < parts.level_z.size(); ++n) json << (n ? "," : "") << number(parts.level_z[n]);
   // PLC words where they change, and what each word means.

@@ -19,7 +19,7 @@ struct ViewerOptions {
   std::vector<std::vector<std::array<double, 3>>> not_cut;  // outlines no tool could enter, counts
 };
 
-// The points kept for display: every change of move kind and of pass, the first and the last setpoint, and in
+// The points kept for display: every change of move kind and of run, the first and the last setpoint, and in
 // between a point when it lies at least `tolerance` counts (3D) from the last kept one; the tolerance is 0 when
 // the stream fits max_vertices, else doubled from 1/20000 of the bounding box diagonal until it fits.
 struct Decimated {

@@ -1,4 +1,4 @@
-// Plots: stream CSV reading, passes and levels, projections, the decoded PNG's pixels (path inside its projected
+// Plots: stream CSV reading, runs and levels, projections, the decoded PNG's pixels (path inside its projected
 // box, axes, legend colours, run selection, the part outline and what is not cut), the decimation bound, SVG / PDF output and the PNG's size.
 #include "cases/plot.h"
 
@@ -18,8 +18,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// A 100 x 100 µm... counts square cut at z=0 (pass 1), a rapid up and across, a plunge and a line at z=-50 (pass 2).
-std::vector<StreamPoint> two_passes() {
+// A 100 x 100 µm... counts square cut at z=0 (run 1), a rapid up and across, a plunge and a line at z=-50 (run 2).
+std::vector<StreamPoint> two_runs() {
   return {{0, 0, 0, false},      {100000, 0, 0, false},      {100000, 100000, 0, false}, {0, 100000, 0, false},
           {0, 0, 0, false},      {0, 0, 50000, true},        {200000, 0, 50000, true},   {200000, 0, -50000, false},
           {200000, 100000, -50000, false}};
@@ -92,17 +92,17 @@ TEST(Plot, StreamErrorsNameTheLine) {
 }
 
 TEST(Plot, PassesAreRetractSeparatedPiecesAndLevelsTheirLowestZ) {
-  const StreamParts parts = split_parts(two_passes());
-  ASSERT_EQ(parts.passes.size(), 2u);
-  EXPECT_EQ(parts.passes[0].first, 1u);
-  EXPECT_EQ(parts.passes[0].last, 4u);
-  EXPECT_EQ(parts.passes[1].first, 7u);
-  EXPECT_EQ(parts.passes[1].last, 8u);
+  const StreamParts parts = split_parts(two_runs());
+  ASSERT_EQ(parts.runs.size(), 2u);
+  EXPECT_EQ(parts.runs[0].first, 1u);
+  EXPECT_EQ(parts.runs[0].last, 4u);
+  EXPECT_EQ(parts.runs[1].first, 7u);
+  EXPECT_EQ(parts.runs[1].last, 8u);
   EXPECT_EQ(parts.level_z, (std::vector<float>{0, -50000}));
-  EXPECT_EQ(parts.passes[0].level, 1u);
-  EXPECT_EQ(parts.passes[1].level, 2u);
-  EXPECT_EQ(parts.pass_of, (std::vector<std::uint32_t>{0, 1, 1, 1, 1, 0, 0, 2, 2}));
-  const auto s = two_passes();
+  EXPECT_EQ(parts.runs[0].level, 1u);
+  EXPECT_EQ(parts.runs[1].level, 2u);
+  EXPECT_EQ(parts.run_of, (std::vector<std::uint32_t>{0, 1, 1, 1, 1, 0, 0, 2, 2}));
+  const auto s = two_runs();
   using enum MoveKind;
   EXPECT_EQ(move_kinds(s), (std::vector<MoveKind>{kRapid, kCut, kCut, kCut, kCut, kRapid, kRapid, kPlunge, kCut}));
   // A descent after a rapid is an entry, level moves inside it too when it goes on down (a Z step rounded to
@@ -118,7 +118,7 @@ TEST(Plot, PassesAreRetractSeparatedPiecesAndLevelsTheirLowestZ) {
 }
 
 TEST_F(PlotFiles, TopViewPngHasThePathInsideItsProjectedBoxAxesAndLegend) {
-  const Picture picture = project(two_passes(), View::kTop);
+  const Picture picture = project(two_runs(), View::kTop);
   EXPECT_EQ(picture.subtitle, "9 setpoints, cutting 600.0 mm, rapid 250.0 mm, 2 runs on 2 levels");
   const fs::path png = dir_ / "top.png";
   render(picture, png.string());
@@ -165,7 +165,7 @@ TEST_F(PlotFiles, TopViewPngHasThePathInsideItsProjectedBoxAxesAndLegend) {
 }
 
 TEST_F(PlotFiles, FrontViewShowsTheRapidLiftAndThePlungeEntry) {
-  const Picture picture = project(two_passes(), View::kFront);
+  const Picture picture = project(two_runs(), View::kFront);
   render(picture, (dir_ / "front.png").string());
   const Decoded image(dir_ / "front.png");
   ASSERT_TRUE(image.ok());
@@ -187,7 +187,7 @@ TEST_F(PlotFiles, FrontViewShowsTheRapidLiftAndThePlungeEntry) {
 TEST_F(PlotFiles, APassOrLevelAloneIsDrawnAndFramed) {
   PlotOptions only;
   only.pass = 2;
-  const Picture picture = project(two_passes(), View::kTop, only);
+  const Picture picture = project(two_runs(), View::kTop, only);
   EXPECT_NE(picture.title.find("run 2 of 2"), std::string::npos);
   EXPECT_NE(picture.subtitle.find("2 setpoints"), std::string::npos);
   render(picture, (dir_ / "pass.png").string());
@@ -199,10 +199,10 @@ TEST_F(PlotFiles, APassOrLevelAloneIsDrawnAndFramed) {
   EXPECT_EQ(blue, 0u);   // no rapid of the other pass
   PlotOptions level;
   level.level = 1;
-  EXPECT_NE(project(two_passes(), View::kTop, level).title.find("level 1 of 2 (Z 0.000 mm)"), std::string::npos);
+  EXPECT_NE(project(two_runs(), View::kTop, level).title.find("level 1 of 2 (Z 0.000 mm)"), std::string::npos);
   PlotOptions none;
   none.pass = 3;
-  EXPECT_THROW(project(two_passes(), View::kTop, none), std::invalid_argument);
+  EXPECT_THROW(project(two_runs(), View::kTop, none), std::invalid_argument);
   EXPECT_THROW(project({{0, 0, 0, false}}, View::kTop), std::invalid_argument);
 }
 
@@ -211,11 +211,11 @@ TEST_F(PlotFiles, OutlineAndNotCutAreDrawnWithTheirLegendRowsOnlyWhenGiven) {
   PlotOptions with;
   with.outline = {{{-10000, -10000, 0}, {110000, -10000, 0}, {110000, 110000, 0}, {-10000, 110000, 0}, {-10000, -10000, 0}}};
   with.not_cut = {{{40000, 40000, 0}, {60000, 40000, 0}, {60000, 60000, 0}, {40000, 40000, 0}}};
-  const Picture drawn = project(two_passes(), View::kTop, with);
+  const Picture drawn = project(two_runs(), View::kTop, with);
   EXPECT_EQ(drawn.outline.size(), 1u);
   EXPECT_NE(drawn.subtitle.find(", 1 outline no tool could enter (not cut)"), std::string::npos) << drawn.subtitle;
   render(drawn, (dir_ / "with.svg").string());
-  render(project(two_passes(), View::kTop), (dir_ / "without.svg").string());
+  render(project(two_runs(), View::kTop), (dir_ / "without.svg").string());
   const auto read = [](const fs::path& file) {
     std::ifstream in(file);
     return std::string(std::istreambuf_iterator<char>(in), {});

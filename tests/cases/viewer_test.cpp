@@ -1,5 +1,5 @@
 // The viewer page: display decimation bounds and keeps what the viewer needs, the data block decodes back to the
-// stream's kept points, figures, passes and levels.
+// stream's kept points, figures, runs and levels.
 #include "cases/viewer.h"
 #include "cases/stream_parts.h"
 
@@ -97,7 +97,7 @@ TEST(Viewer, DataBlockDecodesToTheKeptPointsAndTheWholeStreamsFigures) {
   const StreamFigures f = measure(stream, 1000);
   EXPECT_NEAR(data["figures"]["cuttingMm"].get<double>(), f.cutting_mm, 1e-6 * f.cutting_mm);
   const StreamParts parts = split_parts(stream);
-  EXPECT_EQ(data["passes"].size(), parts.passes.size());
+  EXPECT_EQ(data["passes"].size(), parts.runs.size());
   EXPECT_EQ(data["levels"].size(), parts.level_z.size());
   EXPECT_EQ(data["plc"], nlohmann::json::parse("[[0,7],[25000,9]]"));
   EXPECT_EQ(undelta(data["base"][0], 3), (std::vector<std::int64_t>{0, 0, 0, 1000, 0, 0, 1000, 1000, 0}));
