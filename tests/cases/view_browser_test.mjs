@@ -1,13 +1,15 @@
 // Browser test of `vepro view`: opens view.html in headless Chromium (Debian chromium, driven by puppeteer-core),
 // takes screenshots and checks that the path is drawn where its bounding box projects, that the slider moves the
 // tool marker, and that the page logs no error.
-// Usage: node view_browser_test.mjs PAGE.html WEB_DIR   (WEB_DIR: scripts/fetch-web.sh's folder with node_modules)
+// Usage: node view_browser_test.mjs PAGE.html WEB_DIR [NOT_CUT]   (WEB_DIR: scripts/fetch-web.sh's folder with
+// node_modules; NOT_CUT: the outlines no tool could enter the page must draw, default 0)
 import { createRequire } from "node:module";
 import { existsSync } from "node:fs";
 import { execFileSync } from "node:child_process";
 import path from "node:path";
 
-const [page_file, web_dir] = process.argv.slice(2);
+const [page_file, web_dir, not_cut_arg] = process.argv.slice(2);
+const expected_not_cut = Number(not_cut_arg || 0);
 function fail(message) {
   console.error("browser test: FAILED: " + message);
   process.exit(1);
@@ -130,9 +132,10 @@ try {
     check(entries.decimated ? entries.scene.segments > 0 : entries.scene.segments === entries.setpoints,
           `the entries object holds the stream's ${entries.setpoints} entry moves (${entries.scene.segments} segments)`);
   } else check(entries.scene === null, "a stream without entries has no entries object");
-  // Every outline no tool could enter is a line object of the scene.
+  // Every outline no tool could enter is a line object of the scene (the caller says how many the page has).
   const notCut = await page.evaluate(() => [window.veproView.notCut(), window.veproView.notCutInData]);
-  check(notCut[0] === notCut[1], `the scene holds the page's ${notCut[1]} outlines not cut (${notCut[0]})`);
+  check(notCut[0] === notCut[1] && notCut[1] === expected_not_cut,
+        `the scene holds the page's outlines not cut: ${notCut[0]} line objects, ${notCut[1]} in the data, ${expected_not_cut} expected`);
   // Every toggle off (levels, rapids, base curves): no path colour is left but the tool marker.
   const toggles = await page.$$("#toggles input");
   for (const t of toggles) await t.click();

@@ -75,6 +75,7 @@ TEST(Viewer, DataBlockDecodesToTheKeptPointsAndTheWholeStreamsFigures) {
   options.title = "a</script>b";
   options.max_vertices = 5000;
   options.base = {{{0, 0, 0}, {1000, 0, 0}, {1000, 1000, 0}}};
+  options.not_cut = {{{5000, 5000, -100}, {6000, 5000, -100}, {5000, 5000, -100}}};
   std::ostringstream page;
   write_viewer(page, stream, options);
   const std::string html = page.str();
@@ -101,6 +102,10 @@ TEST(Viewer, DataBlockDecodesToTheKeptPointsAndTheWholeStreamsFigures) {
   EXPECT_EQ(data["levels"].size(), parts.level_z.size());
   EXPECT_EQ(data["plc"], nlohmann::json::parse("[[0,7],[25000,9]]"));
   EXPECT_EQ(undelta(data["base"][0], 3), (std::vector<std::int64_t>{0, 0, 0, 1000, 0, 0, 1000, 1000, 0}));
+  ASSERT_EQ(data["notCut"].size(), 1u);
+  EXPECT_EQ(undelta(data["notCut"][0], 3), (std::vector<std::int64_t>{5000, 5000, -100, 6000, 5000, -100, 5000, 5000, -100}));
+  const auto kinds = move_kinds(stream);
+  EXPECT_EQ(data["entrySetpoints"], std::count(kinds.begin(), kinds.end(), MoveKind::kPlunge));
   EXPECT_EQ(html.find("@THREE@"), std::string::npos);
   EXPECT_NE(html.find("data:text/javascript;base64,"), std::string::npos);
 }
