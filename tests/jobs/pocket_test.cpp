@@ -221,6 +221,13 @@ TEST(Pocket, ALoopNeitherARampNorAHelixFitsIsReportedAndNotCut) {
   EXPECT_NE(job.plan.notes.front().find("fit neither a ramp nor a helix"), std::string::npos) << job.plan.notes.front();
   for (const Setpoint& p : job.stream)
     if (p.z < 0) ASSERT_GT(p.x, 70000) << "cut in the small pocket at (" << p.x << ", " << p.y << ")";
+  // The pictures get the loop not cut: 0.1 mm around the small pocket's centre, at its level.
+  ASSERT_EQ(job.plan.not_cut.size(), 1u);
+  EXPECT_EQ(job.plan.not_cut.front().z, job.plan.levels.front());
+  EXPECT_GT(job.plan.not_cut.front().outline.size(), 3u);
+  for (const CountPoint& p : job.plan.not_cut.front().outline) EXPECT_LT(std::hypot(p.x - 50000.0, p.y - 50000.0), 150) << p.x << ", " << p.y;
+  // The big pocket alone leaves nothing uncut.
+  EXPECT_TRUE(run_job({big}, tool(6, 1), "nohelix-big").plan.not_cut.empty());
 }
 
 // can_enter: a long loop by its ramp; a short one by a helix only where the circle clears the walls.
