@@ -192,8 +192,8 @@ std::uint32_t plc_word(std::uint32_t rpm, std::uint32_t tool) {
 std::vector<std::uint32_t> tool_numbers(const PocketPlan& plan, const JobSettings& settings) {
   if (!settings.tool_numbers.empty()) {
     if (settings.tool_numbers.size() != plan.tools.size())
-      throw std::invalid_argument("--tool: " + std::to_string(settings.tool_numbers.size()) + " tool numbers for " +
-                                  std::to_string(plan.tools.size()) + " tools");
+      throw std::invalid_argument("--tool: " + cases::counted(settings.tool_numbers.size(), "tool number", "tool numbers") + " for " +
+                                  cases::counted(plan.tools.size(), "tool", "tools"));
     return settings.tool_numbers;
   }
   if (plan.tools.size() == 1) return {settings.tool};

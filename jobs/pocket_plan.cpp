@@ -1,6 +1,7 @@
 // Pocket planning: regions from the drawing, levels, offset passes per region, and the links the DCU may make at depth.
 #include "pocket_plan.h"
 
+#include "cases/counted.h"
 #include "peripherals/dcu.h"
 #include "raster.h"
 #include "vm/vector_unit.h"
@@ -503,7 +504,7 @@ PocketPlan plan_pocket(std::vector<BaseSet> sets, const PocketOptions& o) {
         if (!motion.uncut.empty()) {
           std::ostringstream note;
           note << "region " << mm_box(ordered[g].region.box, cpm) << ", level " << z / cpm << " mm, " << plan.tools[t].diameter
-               << " mm tool: " << motion.uncut.size() << (motion.uncut.size() == 1 ? " loop" : " loops") << " (the first at ("
+               << " mm tool: " << cases::counted(motion.uncut.size(), "loop", "loops") << " (the first at ("
                << motion.uncut.front().front().x / cpm << ", " << motion.uncut.front().front().y / cpm
                << ") mm) fit neither a ramp nor a helix clear of the walls; not cut";
           plan.notes.push_back(note.str());
