@@ -37,18 +37,6 @@ std::vector<MoveKind> move_kinds(const std::vector<StreamPoint>& stream) {
   return kinds;
 }
 
-const char* move_kind_name(MoveKind kind) {
-  switch (kind) {
-    case MoveKind::kRapid:
-      return "rapid";
-    case MoveKind::kPlunge:
-      return "entry";
-    case MoveKind::kCut:
-      break;
-  }
-  return "cut";
-}
-
 StreamParts split_parts(const std::vector<StreamPoint>& stream) {
   StreamParts parts;
   parts.run_of.assign(stream.size(), 0);

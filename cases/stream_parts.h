@@ -15,7 +15,6 @@ namespace vepro::cases {
 // sweep going down hill after climbing cuts).
 enum class MoveKind : std::uint8_t { kCut = 0, kRapid = 1, kPlunge = 2 };
 std::vector<MoveKind> move_kinds(const std::vector<StreamPoint>& stream);  // [0] is kRapid: no move ends there
-const char* move_kind_name(MoveKind kind);                                 // "cut", "rapid", "entry"
 
 // The stream carries no pass index, so runs and levels are defined by what it holds: a run is a maximal stretch of
 // feed moves between rapid moves (a retract-separated piece of cutting; the planner's offset passes linked at depth
