@@ -243,13 +243,12 @@ if (groups.has("entries")) toggle("entries (ramps, helices)", [groups.get("entri
 if (groups.has("rapid")) toggle("rapid moves", [groups.get("rapid").object]);
 if (baseObjects.length) toggle(`part outline (${counted(baseObjects.length, "base curve", "base curves")})`, baseObjects);
 if (notCutObjects.length) toggle(`not cut: no tool could enter (${counted(notCutObjects.length, "outline", "outlines")})`, notCutObjects);
-// Legend rows for the outlines the page has (the path's three are in the page).
+// Legend entries for the outlines the page has, after the path's three (in the page).
 for (const [objects, colour, meaning] of [[baseObjects, "#464646", "part outline"], [notCutObjects, "#ff8c00", "not cut: no tool could enter"]]) {
   if (!objects.length) continue;
-  const row = document.createElement("div"), swatch = document.createElement("span");
-  row.className = "legend", swatch.style.background = colour;
-  row.append(swatch, meaning);
-  $("toggles").before(row);
+  const swatch = document.createElement("span");
+  swatch.style.background = colour;
+  document.querySelector(".legend").append(swatch, meaning);
 }
 
 // "1 level", "2 levels" (cases/counted.h).
