@@ -96,7 +96,7 @@ Decimated decimate_for_display(const std::vector<StreamPoint>& stream, std::size
   std::vector<bool> must(stream.size(), false);
   must.front() = must.back() = true;
   for (std::size_t i = 1; i + 1 < stream.size(); ++i)
-    if (kinds[i] != kinds[i + 1] || parts.pass_of[i] != parts.pass_of[i + 1]) must[i] = true;
+    if (kinds[i] != kinds[i + 1] || parts.run_of[i] != parts.run_of[i + 1]) must[i] = true;
   float lo[3] = {stream[0].x, stream[0].y, stream[0].z}, hi[3] = {lo[0], lo[1], lo[2]};
   for (const StreamPoint& p : stream) {
     const float at[3] = {p.x, p.y, p.z};
@@ -123,19 +123,21 @@ void write_viewer(std::ostream& out, const std::vector<StreamPoint>& stream, con
   const Decimated d = decimate_for_display(stream, options.max_vertices);
   const std::vector<MoveKind> kinds = move_kinds(stream);
 
-  std::vector<std::int64_t> index, xyz, pass;
+  std::vector<std::int64_t> index, xyz, run;
   std::string kind_bytes;
   for (std::size_t i : d.kept) {
     index.push_back(static_cast<std::int64_t>(i));
     const StreamPoint& p = stream[i];
     xyz.push_back(std::llround(p.x)), xyz.push_back(std::llround(p.y)), xyz.push_back(std::llround(p.z));
     kind_bytes += static_cast<char>(kinds[i]);
-    pass.push_back(parts.pass_of[i]);
+    run.push_back(parts.run_of[i]);
   }
   std::ostringstream json;
   json << "{\"title\":" << json_string(options.title) << ",\"setpoints\":" << stream.size()
        << ",\"countsPerMm\":" << number(options.counts_per_mm) << ",\"toleranceCounts\":" << number(d.tolerance)
        << ",\"figures\":{\"cuttingMm\":" << number(figures.cutting_mm) << ",\"rapidMm\":" << number(figures.rapid_mm) << "}";
+  // The moves the page draws as entries, counted over the whole stream: the browser test compares its entries object.
+  json << ",\"entrySetpoints\":" << std::count(kinds.begin() + 1, kinds.end(), MoveKind::kPlunge);
   // The extent of all that is drawn, the path and the base curves: the camera frames it.
   double lo[3] = {stream[0].x, stream[0].y, stream[0].z}, hi[3] = {lo[0], lo[1], lo[2]};
   const auto extend = [&](double x, double y, double z) {
@@ -143,15 +145,16 @@ void write_viewer(std::ostream& out, const std::vector<StreamPoint>& stream, con
     for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], at[k]), hi[k] = std::max(hi[k], at[k]);
   };
   for (const StreamPoint& p : stream) extend(p.x, p.y, p.z);
-  for (const auto& curve : options.base)
-    for (const auto& p : curve) extend(std::round(p[0]), std::round(p[1]), std::round(p[2]));
+  for (const auto* curves : {&options.base, &options.not_cut})
+    for (const auto& curve : *curves)
+      for (const auto& p : curve) extend(std::round(p[0]), std::round(p[1]), std::round(p[2]));
   json << ",\"bbox\":[" << number(lo[0]) << ',' << number(lo[1]) << ',' << number(lo[2]) << ',' << number(hi[0]) << ','
        << number(hi[1]) << ',' << number(hi[2]) << "]";
   json << ",\"index\":\"" << delta_base64(index, 1) << "\",\"xyz\":\"" << delta_base64(xyz, 3) << "\",\"kind\":\""
-       << base64(kind_bytes) << "\",\"pass\":\"" << delta_base64(pass, 1) << "\"";
+       << base64(kind_bytes) << "\",\"pass\":\"" << delta_base64(run, 1) << "\"";
   json << ",\"passes\":[";
-  for (std::size_t n = 0; n < parts.passes.size(); ++n)
-    json << (n ? "," : "") << '[' << parts.passes[n].first << ',' << parts.passes[n].last << ',' << parts.passes[n].level << ']';
+  for (std::size_t n = 0; n < parts.runs.size(); ++n)
+    json << (n ? "," : "") << '[' << parts.runs[n].first << ',' << parts.runs[n].last << ',' << parts.runs[n].level << ']';
   json << "],\"levels\":[";
   for (std::size_t n = 0; n < parts.level_z.size(); ++n) json << (n ? "," : "") << number(parts.level_z[n]);
   // PLC words where they change, and what each word means.
@@ -165,14 +168,20 @@ void write_viewer(std::ostream& out, const std::vector<StreamPoint>& stream, con
   json << "],\"plcText\":{";
   bool first = true;
   for (const auto& [word, text] : words) json << (first ? "" : ",") << '"' << word << "\":" << json_string(text), first = false;
-  json << "},\"base\":[";
-  for (std::size_t c = 0; c < options.base.size(); ++c) {
-    std::vector<std::int64_t> points;
-    for (const auto& p : options.base[c])
-      for (double v : p) points.push_back(std::llround(v));
-    json << (c ? "," : "") << '"' << delta_base64(points, 3) << '"';
-  }
-  json << "]}";
+  json << "}";
+  const auto curves = [&](const char* name, const std::vector<std::vector<std::array<double, 3>>>& list) {
+    json << ",\"" << name << "\":[";
+    for (std::size_t c = 0; c < list.size(); ++c) {
+      std::vector<std::int64_t> points;
+      for (const auto& p : list[c])
+        for (double v : p) points.push_back(std::llround(v));
+      json << (c ? "," : "") << '"' << delta_base64(points, 3) << '"';
+    }
+    json << "]";
+  };
+  curves("base", options.base);
+  curves("notCut", options.not_cut);
+  json << "}";
 
   std::string page(kViewerPage, kViewerPageSize);
   replace(page, "@TITLE@", html_text(options.title.empty() ? "VEPRO tool path" : options.title + ": VEPRO tool path"));

@@ -15,10 +15,11 @@ struct ViewerOptions {
   std::string title;
   double counts_per_mm = 1000;
   std::size_t max_vertices = 250000;  // drawn points; the figures and the readout's index cover the whole stream
-  std::vector<std::vector<std::array<double, 3>>> base;  // base curves to draw, counts
+  std::vector<std::vector<std::array<double, 3>>> base;     // base curves to draw (the part outline), counts
+  std::vector<std::vector<std::array<double, 3>>> not_cut;  // outlines no tool could enter, counts
 };
 
-// The points kept for display: every change of move kind and of pass, the first and the last setpoint, and in
+// The points kept for display: every change of move kind and of run, the first and the last setpoint, and in
 // between a point when it lies at least `tolerance` counts (3D) from the last kept one; the tolerance is 0 when
 // the stream fits max_vertices, else doubled from 1/20000 of the bounding box diagonal until it fits.
 struct Decimated {

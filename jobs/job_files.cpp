@@ -3,6 +3,7 @@
 #include "job_budget.h"
 
 #include "assembler/assembler.h"
+#include "cases/counted.h"
 #include "cases/gcode.h"
 #include "cases/plot.h"
 #include "cases/viewer.h"
@@ -76,8 +77,10 @@ std::string layout_text(const PocketPlan& plan, const std::vector<std::uint32_t>
     return here;
   };
   o << "; Memory layout of a pocketing job, written by `vepro pocket` (docs/jobs.md, \"The program\").\n"
-    << "; " << plan.regions.size() << " regions, " << plan.tools.size() << " tools, " << nv << " visits (a region with one tool), " << ns
-    << " steps (levels and finishing passes), " << np << " passes, " << plan.ranges.size() << " ranges.\n";
+    << "; " << cases::counted(plan.regions.size(), "region", "regions") << ", " << cases::counted(plan.tools.size(), "tool", "tools")
+    << ", " << cases::counted(nv, "visit", "visits") << " (a region with one tool), " << cases::counted(ns, "step", "steps")
+    << " (levels and finishing passes), " << cases::counted(np, "offset pass", "offset passes") << ", "
+    << cases::counted(plan.ranges.size(), "range", "ranges") << ".\n";
   name("X0", 0x0), name("Y0", 0x4), name("SafeZ", 0x8), name("ClearZ", 0xC), name("RampSlope", 0x10), name("NRegions", 0x14),
       name("Spindle", 0x18), name("FirstTool", 0x1C);
   const std::uint32_t a_first = table("RegionFirst", nv), a_last = table("RegionLast", nv);
@@ -189,8 +192,8 @@ std::uint32_t plc_word(std::uint32_t rpm, std::uint32_t tool) {
 std::vector<std::uint32_t> tool_numbers(const PocketPlan& plan, const JobSettings& settings) {
   if (!settings.tool_numbers.empty()) {
     if (settings.tool_numbers.size() != plan.tools.size())
-      throw std::invalid_argument("--tool: " + std::to_string(settings.tool_numbers.size()) + " tool numbers for " +
-                                  std::to_string(plan.tools.size()) + " tools");
+      throw std::invalid_argument("--tool: " + cases::counted(settings.tool_numbers.size(), "tool number", "tool numbers") + " for " +
+                                  cases::counted(plan.tools.size(), "tool", "tools"));
     return settings.tool_numbers;
   }
   if (plan.tools.size() == 1) return {settings.tool};
@@ -342,6 +345,9 @@ JobResult run_job_folder(const JobFolder& folder, const JobSettings& settings, s
     options.counts_per_mm = folder.check.counts_per_mm;
     options.stock = stock_box(points, folder.check);
     for (cases::View view : {cases::View::kTop, cases::View::kIsometric, cases::View::kFront}) {
+      // The outlines only from above: seen from the side they lie on the path and hide it.
+      options.outline = view == cases::View::kTop ? folder.base_curves : decltype(options.outline){};
+      options.not_cut = view == cases::View::kTop ? folder.not_cut : decltype(options.not_cut){};
       const cases::Picture picture = cases::project(plot, view, options);
       const std::string stem = (dir / (std::string("job-") + cases::view_name(view))).string();
       cases::render(picture, stem + ".svg");
@@ -351,6 +357,7 @@ JobResult run_job_folder(const JobFolder& folder, const JobSettings& settings, s
     viewer.title = settings.name;
     viewer.counts_per_mm = folder.check.counts_per_mm;
     viewer.base = folder.base_curves;
+    viewer.not_cut = folder.not_cut;
     auto html = open_out(dir / "view.html");
     cases::write_viewer(html, plot, viewer);
     closed(html, dir / "view.html");
@@ -365,7 +372,7 @@ JobResult run_job_folder(const JobFolder& folder, const JobSettings& settings, s
           << "estimated machining time: " << result.minutes << " min (feed " << settings.feed << ", plunge "
           << settings.plunge_feed << ", rapid " << settings.rapid_feed << " mm/min, acceleration " << kAcceleration
           << " mm/s²)\n"
-          << "check: " << (result.check.ok() ? "passed" : std::to_string(result.check.violation_count) + " violations") << "\n";
+          << "check: " << (result.check.ok() ? "passed" : cases::counted(result.check.violation_count, "violation", "violations")) << "\n";
   for (const std::string& v : result.check.violations) summary << "  " << v << '\n';
   for (const std::string& n : folder.notes) summary << "note: " << n << '\n';
   summary << "sizes (thesis Table 5-10): base commands " << result.base_points << ", base bytes " << result.base_bytes
@@ -403,8 +410,8 @@ JobResult write_pocket_job(const PocketPlan& plan, const PocketOptions& options,
   std::size_t passes = 0;
   for (const Step& s : plan.steps) passes += s.end_pass - s.first_pass;
   std::ostringstream head;
-  head << "job " << settings.name << ": pocket, " << plan.regions.size() << " regions, " << plan.levels.size() << " levels, "
-       << passes << " passes, ";
+  head << "job " << settings.name << ": pocket, " << cases::counted(plan.regions.size(), "region", "regions") << ", "
+       << cases::counted(plan.levels.size(), "level", "levels") << ", " << cases::counted(passes, "offset pass", "offset passes") << ", ";
   if (plan.tools.size() == 1) {
     head << "tool " << options.tool_diameter << " mm, stepover " << options.stepover << " mm\n";
   } else {
@@ -412,7 +419,8 @@ JobResult write_pocket_job(const PocketPlan& plan, const PocketOptions& options,
     for (std::size_t t = 0; t < plan.tools.size(); ++t) head << (t ? ", " : " ") << plan.tools[t].diameter << " mm (T" << numbers[t] << ")";
     std::size_t changes = 0;
     for (std::size_t v = 0; v < plan.visits.size(); ++v) changes += v == 0 || plan.visits[v].tool != plan.visits[v - 1].tool;
-    head << ", " << changes << " tool changes (the first tool's included), " << plan.ranges.size() << " ranges of passes\n";
+    head << ", " << cases::counted(changes, "tool change", "tool changes") << " (the first tool's included), "
+         << cases::counted(plan.ranges.size(), "range", "ranges") << " of passes\n";
   }
   folder.summary = head.str();
   folder.notes = plan.notes;
@@ -423,6 +431,11 @@ JobResult write_pocket_job(const PocketPlan& plan, const PocketOptions& options,
     auto& curve = folder.base_curves.emplace_back();
     for (const CountPoint& p : set.points) curve.push_back({double(p.x), double(p.y), floor_z * options.counts_per_mm});
     if (set.closed && !set.points.empty()) curve.push_back(curve.front());
+  }
+  for (const NotCut& n : plan.not_cut) {
+    auto& curve = folder.not_cut.emplace_back();
+    for (const CountPoint& p : n.outline) curve.push_back({double(p.x), double(p.y), double(n.z)});
+    if (!curve.empty()) curve.push_back(curve.front());
   }
   folder.offsets = plan.offsets.get();
   folder.description.kind = "pocket";
