@@ -479,7 +479,7 @@ TEST_F(CliProperty, PlotPassAndLevelThatSelectNothingAreRefused) {
   const std::string picture = (dir / "p.svg").string();
   const Outcome two = run_vepro({"plot", stream, "-o", picture, "--level", "2", "--pass", "1"}, dir / "stderr", std::chrono::seconds(30));
   EXPECT_EQ(two.exit_code, 1) << two.err;
-  EXPECT_NE(two.err.find("--pass 1 lies on level 1, not on --level 2: together they select nothing"), std::string::npos) << two.err;
+  EXPECT_NE(two.err.find("--pass 1: run 1 lies on level 1, not on --level 2: together they select nothing"), std::string::npos) << two.err;
   EXPECT_FALSE(fs::exists(picture));
   const Outcome one = run_vepro({"plot", stream, "-o", picture, "--level", "1", "--pass", "1"}, dir / "stderr", std::chrono::seconds(30));
   EXPECT_EQ(one.exit_code, 0) << one.err;
