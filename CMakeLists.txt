@@ -49,7 +49,7 @@ find_package(Threads REQUIRED)
 
 # Libraries, in dependency order: the ISA table, the two engines, the assembler, peripherals, the VM.
 # Each folder is one component with its own CMakeLists.txt.
-set(VEPRO_COMPONENTS isa object dy10 amobs assembler peripherals vm debugger cases jobs net cli)
+set(VEPRO_COMPONENTS isa object dy10 amobs assembler peripherals vm debugger drawing export cases jobs net cli)
 foreach(component ${VEPRO_COMPONENTS})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${component}/CMakeLists.txt)
     add_subdirectory(${component})

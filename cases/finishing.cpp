@@ -1,7 +1,7 @@
 // Finishing-case generators: semicircle-based Sphere and Bottle, and a Handset from an analytic surface.
 #include "finishing.h"
 
-#include "polyline.h"
+#include "drawing/polyline.h"
 
 #include <algorithm>
 #include <cmath>

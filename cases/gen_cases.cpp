@@ -1,8 +1,8 @@
 // vepro_gen_cases: writes the data of all five thesis cases (Rabbit, Flower, Sphere, Bottle, Handset) into a folder.
 #include "cases/finishing.h"
 #include "cases/pocketing.h"
-#include "cases/progress.h"
-#include "cases/svg_import.h"
+#include "export/progress.h"
+#include "drawing/svg_import.h"
 
 #include <CLI/CLI.hpp>
 

@@ -2,7 +2,7 @@
 #pragma once
 
 #include "case_files.h"
-#include "svg_import.h"
+#include "drawing/svg_import.h"
 
 #include <string>
 #include <vector>

@@ -5,7 +5,7 @@
 #include "job_options.h"
 #include "number_option.h"
 
-#include "cases/stream_csv.h"
+#include "export/stream_csv.h"
 #include "jobs/check.h"
 
 #include <algorithm>

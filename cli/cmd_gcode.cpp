@@ -7,8 +7,8 @@
 #include "number_option.h"
 #include "output_file.h"
 
-#include "cases/gcode.h"
-#include "cases/stream_csv.h"
+#include "export/gcode.h"
+#include "export/stream_csv.h"
 
 #include <cmath>
 #include <fstream>

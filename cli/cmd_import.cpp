@@ -7,7 +7,7 @@
 #include "number_option.h"
 #include "output_file.h"
 
-#include "cases/svg_import.h"
+#include "drawing/svg_import.h"
 
 #include <fstream>
 #include <iostream>

@@ -5,9 +5,9 @@
 #include "input_file.h"
 #include "number_option.h"
 
-#include "cases/plot.h"
-#include "cases/progress.h"
-#include "cases/summary_table.h"
+#include "export/plot.h"
+#include "export/progress.h"
+#include "export/summary_table.h"
 
 #include <filesystem>
 #include <fstream>

@@ -6,7 +6,7 @@
 #include "output_file.h"
 #include "number_option.h"
 
-#include "cases/viewer.h"
+#include "export/viewer.h"
 
 #include <cmath>
 #include <fstream>

@@ -2,7 +2,7 @@
 // for reading: <why>` (No such file or directory, Is a directory, Permission denied).
 #pragma once
 
-#include "cases/stream_csv.h"
+#include "export/stream_csv.h"
 #include "file_error.h"
 
 #include <fstream>

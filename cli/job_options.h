@@ -1,7 +1,7 @@
 // What the job commands (`vepro pocket`, `vepro finish`) share: the job folder, machine and SVG options, the end check.
 #pragma once
 
-#include "cases/svg_import.h"
+#include "drawing/svg_import.h"
 #include "jobs/job_files.h"
 
 #include <CLI/CLI.hpp>

@@ -1,5 +1,6 @@
 # vepro_jobs: a user's drawing to a safe, machine-ready job (pocket planning, the job folder, the stream check).
-# Sits above cases/ (import, G-code, plots) and vm/ (the job runs on the VM).
+# Sits above drawing/ (import), export/ (G-code, plots, viewer), cases/ (the pocketing tables) and vm/ (the job runs
+# on the VM).
 set(pocketing ${PROJECT_SOURCE_DIR}/examples/pocketing/pocketing.vasm)
 set(finishing ${PROJECT_SOURCE_DIR}/examples/finishing/finishing.vasm)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${pocketing} ${finishing})  # edits reconfigure
@@ -8,4 +9,4 @@ file(READ ${finishing} VEPRO_FINISHING_PROGRAM)
 configure_file(programs.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/programs.cpp @ONLY)
 add_library(vepro_jobs STATIC geometry.cpp raster.cpp coverage.cpp pocket_plan.cpp check.cpp job_files.cpp job_json.cpp job_budget.cpp finish_job.cpp ${CMAKE_CURRENT_BINARY_DIR}/programs.cpp)
 target_include_directories(vepro_jobs PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(vepro_jobs PUBLIC vepro_cases vepro_vm vepro_amobs vepro_asm vepro_dy10 vepro_object vepro_peripherals PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(vepro_jobs PUBLIC vepro_cases vepro_export vepro_drawing vepro_vm vepro_amobs vepro_asm vepro_dy10 vepro_object vepro_peripherals PRIVATE nlohmann_json::nlohmann_json)

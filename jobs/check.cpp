@@ -1,7 +1,7 @@
 // The safe-motion check of a setpoint stream: rapids above the clearance plane, safe start and end, no gouge.
 #include "check.h"
 
-#include "cases/stream_csv.h"
+#include "export/stream_csv.h"
 #include "peripherals/plc.h"
 
 #include <charconv>

@@ -2,7 +2,7 @@
 #pragma once
 
 #include "cases/pocketing.h"
-#include "cases/svg_import.h"
+#include "drawing/svg_import.h"
 
 #include <cstdint>
 #include <span>

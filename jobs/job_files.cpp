@@ -3,9 +3,9 @@
 #include "job_budget.h"
 
 #include "assembler/assembler.h"
-#include "cases/gcode.h"
-#include "cases/plot.h"
-#include "cases/viewer.h"
+#include "export/gcode.h"
+#include "export/plot.h"
+#include "export/viewer.h"
 #include "dy10/container.h"
 #include "dy10/dy10.h"
 #include "object/vbin.h"

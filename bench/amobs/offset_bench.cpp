@@ -3,7 +3,7 @@
 #include "amobs/amobs.h"
 #include "amobs/keep_memory.h"
 #include "amobs/shapes.h"
-#include "cases/svg_import.h"
+#include "drawing/svg_import.h"
 
 #include <benchmark/benchmark.h>
 #include <polyclipping/clipper.hpp>

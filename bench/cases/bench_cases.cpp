@@ -1,6 +1,6 @@
 // Import of the Rabbit drawing at Table 5-10 scale, and plotting (project + cairo PNG) a 4-million-setpoint stream.
-#include "cases/plot.h"
-#include "cases/svg_import.h"
+#include "export/plot.h"
+#include "drawing/svg_import.h"
 
 #include <benchmark/benchmark.h>
 

@@ -1,6 +1,6 @@
 // G-code export of a stream at several tolerances: lines, bytes and CPU time of fitting lines and arcs.
 // Usage: bench_gcode [stream.csv [clearance_z_mm [feed plunge_feed]]]; default: the main job's out/rabbit/stream.csv.
-#include "cases/gcode.h"
+#include "export/gcode.h"
 
 #include <algorithm>
 #include <cstdio>

@@ -1,6 +1,6 @@
 // Import of a 1 MB SVG: a sheet of corpus icons (Tabler outline and filled, Bootstrap) side by side as nested
 // <svg> elements, 1:1 at 1000 counts/mm; the document reading alone and the whole import at three steps.
-#include "cases/svg_import.h"
+#include "drawing/svg_import.h"
 
 #include <benchmark/benchmark.h>
 

@@ -3,7 +3,7 @@
 
 #include "cases/finishing.h"
 #include "cases/pocketing.h"
-#include "cases/svg_import.h"
+#include "drawing/svg_import.h"
 #include "trajectories.h"
 
 #include <filesystem>

@@ -10,10 +10,10 @@ endforeach()
 target_sources(amobs_test PRIVATE offset_test.cpp clipper_cross_test.cpp metrics_test.cpp fuzz_regression_test.cpp
   bitmap_cross_test.cpp segment_tree_test.cpp)
 target_sources(amobs_thesis_test PRIVATE thesis_cases_test.cpp bitmap_many_test.cpp)
-target_link_libraries(amobs_thesis_test PRIVATE vepro_cases)
+target_link_libraries(amobs_thesis_test PRIVATE vepro_drawing)
 target_compile_definitions(amobs_thesis_test PRIVATE
   VEPRO_RABBIT_SVG="${PROJECT_SOURCE_DIR}/examples/cases/rabbit/rabbit.svg")
-target_link_libraries(amobs_test PRIVATE vepro_cases)
+target_link_libraries(amobs_test PRIVATE vepro_drawing)
 target_compile_definitions(amobs_test PRIVATE VEPRO_CORPUS_DIR="${VEPRO_CORPUS_DIR}")
 target_sources(amobs_test PRIVATE drawing_cross_test.cpp)
 gtest_discover_tests(amobs_test)

@@ -3,9 +3,9 @@
 #pragma once
 
 #include "amobs/amobs.h"
-#include "cases/svg_document.h"
-#include "cases/svg_import.h"
-#include "cases/svg_path.h"
+#include "drawing/svg_document.h"
+#include "drawing/svg_import.h"
+#include "drawing/svg_path.h"
 
 #include <algorithm>
 #include <cmath>

@@ -2,7 +2,7 @@
 // Rabbit pocket (outline and islands, rounded to whole counts) at large radii.
 #include "amobs/amobs.h"
 #include "amobs/shapes.h"
-#include "cases/svg_import.h"
+#include "drawing/svg_import.h"
 #include "reference.h"
 
 #include <gtest/gtest.h>

@@ -1,21 +1,10 @@
-# Tests of vepro_cases: SVG path parsing and import, the case generators, plots, PNG, G-code, size table, progress
-# bar; in separate executables that need the whole `vepro` binary, the import and plot subcommands, and the batch
-# driver with LinuxCNC's rs274 and HAL reading its outputs (skipped when linuxcnc-uspace is not installed).
-add_executable(vepro_cases_tests
-  svg_path_test.cpp svg_import_test.cpp cases_test.cpp plot_test.cpp viewer_test.cpp gcode_test.cpp gcode_fit_test.cpp table_progress_test.cpp)
-target_link_libraries(vepro_cases_tests PRIVATE vepro_cases PkgConfig::CAIRO nlohmann_json::nlohmann_json GTest::gtest_main)  # cairo decodes the plots' PNGs
+# Tests of vepro_cases: the case generators; in separate executables that need the whole `vepro` binary, the import
+# and plot subcommands, and the batch driver with LinuxCNC's rs274 and HAL reading its outputs (skipped when
+# linuxcnc-uspace is not installed).
+add_executable(vepro_cases_tests cases_test.cpp)
+target_link_libraries(vepro_cases_tests PRIVATE vepro_cases GTest::gtest_main)
 target_compile_definitions(vepro_cases_tests PRIVATE VEPRO_CASES_DRAWINGS="${PROJECT_SOURCE_DIR}/examples/cases")
 gtest_discover_tests(vepro_cases_tests DISCOVERY_TIMEOUT 60)
-
-# The importer against rsvg-convert (Debian librsvg2-bin) on hand-written drawings and the npm icon corpus
-# (scripts/fetch-corpus.sh), compared as alpha masks read with libpng.
-find_program(RSVG_CONVERT rsvg-convert REQUIRED)
-find_package(PNG REQUIRED)
-add_executable(vepro_svg_corpus_tests svg_corpus_test.cpp svg_raster.cpp)
-target_link_libraries(vepro_svg_corpus_tests PRIVATE vepro_cases PNG::PNG GTest::gtest_main)
-target_compile_definitions(vepro_svg_corpus_tests PRIVATE VEPRO_RSVG_CONVERT="${RSVG_CONVERT}"
-                           VEPRO_CORPUS_DIR="${VEPRO_CORPUS_DIR}" VEPRO_SVG_TEST_DRAWINGS="${CMAKE_CURRENT_SOURCE_DIR}/svg")
-gtest_discover_tests(vepro_svg_corpus_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(vepro_cases_cli_tests cli_test.cpp)
 target_link_libraries(vepro_cases_cli_tests PRIVATE GTest::gtest_main)
@@ -56,12 +45,3 @@ add_test(NAME cases.readme_figures
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/readme_figures.sh $<TARGET_FILE:vepro> ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/readme_figures)
 set_tests_properties(cases.readme_figures PROPERTIES LABELS slow TIMEOUT 900)
-
-# `vepro view` in headless Chromium (Debian chromium, driven by puppeteer-core from scripts/fetch-web.sh): the path
-# where its bounding box projects, the slider moving the tool marker, no error logged; fails naming the setup or
-# fetch script when chromium or the npm packages are missing. Two browser sessions and a 2 M-setpoint page: about
-# 40 s on the loaded machine, slow (the ASan run covers `vepro view` through the CLI tests).
-add_test(NAME cases.view_browser
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/view_browser.sh $<TARGET_FILE:vepro> ${VEPRO_WEB_DIR} ${PROJECT_SOURCE_DIR}
-                 ${CMAKE_CURRENT_BINARY_DIR}/view_browser)
-set_tests_properties(cases.view_browser PROPERTIES LABELS slow TIMEOUT 300 RESOURCE_LOCK chromium)

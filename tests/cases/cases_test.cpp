@@ -1,7 +1,7 @@
 // The case data: the Rabbit and Flower drawings, the pocketing plans, Sphere, Bottle and Handset generators.
 #include "cases/finishing.h"
 #include "cases/pocketing.h"
-#include "cases/svg_import.h"
+#include "drawing/svg_import.h"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // A drawing for planner tests: one even-odd SVG path on a 100 x 100 canvas, imported at `size_mm` (1 count = 1 µm).
 #pragma once
 
-#include "cases/svg_import.h"
+#include "drawing/svg_import.h"
 
 #include <string>
 #include <vector>

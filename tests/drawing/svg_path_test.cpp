@@ -1,5 +1,5 @@
 // Path data parsing: every command absolute and relative, implicit repeats, reflections, arcs, errors.
-#include "cases/svg_path.h"
+#include "drawing/svg_path.h"
 
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
 // Plots: stream CSV reading, passes and levels, projections, the decoded PNG's pixels (path inside its projected
 // box, axes, legend colours, pass selection), the decimation bound, SVG / PDF output and the PNG's size.
-#include "cases/plot.h"
+#include "export/plot.h"
 
 #include <cairo.h>
 #include <gtest/gtest.h>

@@ -1,5 +1,5 @@
 // Fuzzes import_svg: any bytes must give base sets or a clean SvgError, never a crash, hang or runaway memory.
-#include "cases/svg_import.h"
+#include "drawing/svg_import.h"
 
 #include <cstddef>
 #include <cstdint>

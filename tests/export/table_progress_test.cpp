@@ -1,6 +1,6 @@
 // The Table 5-10 style size summary and the progress bar.
-#include "cases/progress.h"
-#include "cases/summary_table.h"
+#include "export/progress.h"
+#include "export/summary_table.h"
 
 #include <gtest/gtest.h>
 

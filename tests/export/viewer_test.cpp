@@ -1,7 +1,7 @@
 // The viewer page: display decimation bounds and keeps what the viewer needs, the data block decodes back to the
 // stream's kept points, figures, passes and levels.
-#include "cases/viewer.h"
-#include "cases/stream_parts.h"
+#include "export/viewer.h"
+#include "export/stream_parts.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>

@@ -1,6 +1,6 @@
 // SVG import: the 1:1 frame and --size, the material region (fill rules, unions, islands, invisible paint),
 // strokes, transforms and <use>, warnings and errors by line:col, sampling and the CSV.
-#include "cases/svg_import.h"
+#include "drawing/svg_import.h"
 
 #include <gtest/gtest.h>
 

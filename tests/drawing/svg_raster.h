@@ -2,7 +2,7 @@
 // imported base sets in the same pixel frame, and intersection-over-union of two masks.
 #pragma once
 
-#include "cases/svg_import.h"
+#include "drawing/svg_import.h"
 
 #include <string>
 #include <vector>

@@ -4,7 +4,7 @@
 
 #include "stream_csv.h"
 #include "stream_parts.h"
-#include "svg_path.h"
+#include "drawing/svg_path.h"
 
 #include <array>
 #include <optional>

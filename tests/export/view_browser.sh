@@ -18,7 +18,7 @@ grep -q '"base":\["' "$work/finish/view.html" || { echo "view_browser: FAILED: v
 "$vepro" pocket "$src/examples/cases/flower/flower.svg" --size 60 --step 200 -o "$work/job" --tool-diameter 4 --depth 2 \
   --step-down 1 --stock-top 10 >"$work/pocket.log" 2>&1 || { cat "$work/pocket.log"; exit 1; }
 [ -s "$work/job/view.html" ] || { echo "view_browser: FAILED: vepro pocket wrote no view.html"; exit 1; }
-node "$src/tests/cases/view_browser_test.mjs" "$work/job/view.html" "$web"
+node "$src/tests/export/view_browser_test.mjs" "$work/job/view.html" "$web"
 
 # 2 M setpoints: a spiral descending in 20 levels with a rapid between them; the page draws a decimated path and
 # stays small, the figures cover every setpoint.
@@ -30,5 +30,5 @@ awk 'BEGIN { print "t,x,y,z,plc,rapid,event"; n = 0
 size=$(stat -c %s "$work/big.html")
 [ "$size" -lt 8000000 ] || { echo "view_browser: FAILED: the 2M-setpoint page is $size bytes"; exit 1; }
 grep -q '"setpoints":2000000' "$work/big.html" || { echo "view_browser: FAILED: the page does not count 2,000,000 setpoints"; exit 1; }
-node "$src/tests/cases/view_browser_test.mjs" "$work/big.html" "$web"
+node "$src/tests/export/view_browser_test.mjs" "$work/big.html" "$web"
 echo "view_browser: ok (2M-setpoint page: $size bytes)"

@@ -1,7 +1,7 @@
 // G-code export: G0/G1 by the rapid flag, modal coordinates, decimals that keep every count, comments, errors;
 // feed runs fitted with lines and arcs, tool changes.
-#include "cases/gcode.h"
-#include "cases/stream_csv.h"
+#include "export/gcode.h"
+#include "export/stream_csv.h"
 #include "peripherals/setpoint_io.h"
 
 #include <gtest/gtest.h>

@@ -1,6 +1,6 @@
 // The G-code fitter on synthetic runs: lines, arcs, helices, full circles, tiny arcs, noise, reversals; every point
 // within the tolerance of the moves as LinuxCNC interprets them (gcode_path.h).
-#include "cases/gcode_fit.h"
+#include "export/gcode_fit.h"
 
 #include "tests/support/gcode_path.h"
 
