@@ -28,11 +28,11 @@ int gcode_decimals(double counts_per_mm);
 // clearance plane), then the moves: a straight run of rapid setpoints as one G0 (when the move lies at or above
 // the clearance plane, if one is given; else as feed moves); a run of feed setpoints at one F (the plunge feed
 // for descents and Z-only moves, else the feed) as the fewest G1 lines and G2/G3 arcs (XY, helical with Z) that
-// keep every setpoint within the tolerance of the path (cases/gcode_fit.h), F on every line; unchanged
+// keep every setpoint within the tolerance of the path (export/gcode_fit.h), F on every line; unchanged
 // coordinates of G0/G1 are left out (modal). A change of the PLC word ends a run and becomes a comment and the
 // machine words it means: a new tool M5 (if the spindle runs), T n M6, G43 H n, then S rpm M3/M4 again; S rpm
 // M3/M4 for a new spindle speed, M5 when it stops, M8/M9 for coolant; the program ends with M5 M9 where needed
-// and M2. Every event ends a run and becomes a comment. Throws StreamCsvError (cases/stream_csv.h) naming the
+// and M2. Every event ends a run and becomes a comment. Throws StreamCsvError (export/stream_csv.h) naming the
 // line for a malformed row, an axis column other than x y z, an empty stream, or a tool change below the
 // clearance plane; std::invalid_argument for bad options.
 void write_gcode(std::istream& stream_csv, std::ostream& out, const GcodeOptions& options);

@@ -325,7 +325,7 @@ JobResult run_job_folder(const JobFolder& folder, const JobSettings& settings, s
     g.plunge_feed_mm_per_min = settings.plunge_feed;
     g.clearance_z = std::llround((folder.check.stock_top + folder.check.clearance) * folder.check.counts_per_mm);
     g.tolerance_mm = settings.gcode_tolerance;
-    cases::write_gcode(stream, out, g);  // as `vepro gcode stream.csv` writes it (tests/cases/gcode_test.cpp)
+    cases::write_gcode(stream, out, g);  // as `vepro gcode stream.csv` writes it (tests/export/gcode_test.cpp)
     closed(out, dir / "job.ngc");
   }
   write_job_json(dir / "job.json", describe_job(folder, settings));

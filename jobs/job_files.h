@@ -23,7 +23,7 @@ struct JobSettings {
   double rapid_feed = 5000;        // mm/min, only for the time estimate (the machine's G0 rate)
   std::uint32_t spindle_rpm = 0;   // 0: no spindle words
   std::uint32_t tool = 0;          // 0: no tool change
-  double gcode_tolerance = 0.005;  // mm: how far job.ngc's path may lie from a setpoint (cases/gcode.h)
+  double gcode_tolerance = 0.005;  // mm: how far job.ngc's path may lie from a setpoint (export/gcode.h)
   // The number of each tool of a sequence (PocketPlan::tools); empty: `tool` for one tool, 1, 2, ... for several.
   std::vector<std::uint32_t> tool_numbers;
   bool plots = true;

@@ -11,7 +11,7 @@ packages=(
   libpng-dev                        # the plots' palette PNGs; libpng reads rsvg-convert's PNGs in the import check
   zlib1g-dev                        # CRC-32 of the object files and network frames
   libcairo2-dev fonts-dejavu-core   # `vepro plot`: PNG, SVG and PDF through cairo, its labels in DejaVu Sans
-  chromium                          # test-only: the headless browser that opens view.html (tests/cases/view_browser.sh); docs screenshots
+  chromium                          # test-only: the headless browser that opens view.html (tests/export/view_browser.sh); docs screenshots
   libzstd-dev liblzma-dev zstd xz-utils   # benchmark-only comparison codecs
   libpolyclipping-dev               # Clipper: the import's region union and stroke outlines; cross-check of AMOBS
   linuxcnc-uspace                   # test-only: LinuxCNC's rs274 reads the `vepro gcode` export

@@ -13,3 +13,6 @@ foreach(target vm_stress_tests peripherals_tmu_threads_tests debugger_dap_tests 
     add_dependencies(threaded_tests ${target})
   endif()
 endforeach()
+
+# docs/design/architecture.md names only folders and files that exist, and every built top-level folder.
+add_test(NAME docs.architecture COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/architecture_doc.cmake)
