@@ -5,8 +5,8 @@
 #include "job_options.h"
 #include "number_option.h"
 
-#include "cases/counted.h"
-#include "cases/stream_csv.h"
+#include "export/counted.h"
+#include "export/stream_csv.h"
 #include "jobs/check.h"
 
 #include <algorithm>

@@ -1,7 +1,7 @@
 // Pocket planning: regions from the drawing, levels, offset passes per region, and the links the DCU may make at depth.
 #include "pocket_plan.h"
 
-#include "cases/counted.h"
+#include "export/counted.h"
 #include "peripherals/dcu.h"
 #include "raster.h"
 #include "vm/vector_unit.h"

@@ -1,5 +1,5 @@
 // The 3D tool-path viewer of `vepro view`: reads the page's data block, draws the path with three.js, orbits,
-// scrubs a tool marker along the setpoint index. Bundled into view.html with three at build time (cases/viewer.cpp).
+// scrubs a tool marker along the setpoint index. Bundled into view.html with three at build time (export/viewer.cpp).
 import * as THREE from "three";
 
 const data = JSON.parse(document.getElementById("vepro-data").textContent);
@@ -10,7 +10,7 @@ const kEntry = 2;  // cases::MoveKind::kPlunge: ramps, helices and plunges down 
 function bytes(b64) {
   return Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
 }
-// The data block's numbers: zigzag LEB128 varints of deltas, `stride` interleaved values (cases/viewer.cpp).
+// The data block's numbers: zigzag LEB128 varints of deltas, `stride` interleaved values (export/viewer.cpp).
 function undelta(b64, stride) {
   const b = bytes(b64), out = [];
   for (let i = 0; i < b.length; ) {
@@ -78,7 +78,7 @@ for (const [key, g] of groups) {
   g.segments = g.ends.length;
   scene.add(g.object);
 }
-// Polylines of the data block (base curves, outlines not cut), in one colour each (cases/plot.h's colours).
+// Polylines of the data block (base curves, outlines not cut), in one colour each (export/plot.h's colours).
 function curveObjects(list, colour, name) {
   return (list || []).map((b64) => {
     const p = undelta(b64, 3), positions = [];
@@ -251,7 +251,7 @@ for (const [objects, colour, meaning] of [[baseObjects, "#464646", "part outline
   document.querySelector(".legend").append(swatch, meaning);
 }
 
-// "1 level", "2 levels" (cases/counted.h).
+// "1 level", "2 levels" (export/counted.h).
 function counted(n, one, many) { return `${n.toLocaleString("en")} ${n === 1 ? one : many}`; }
 $("title").textContent = data.title ? `${data.title}: tool path` : "tool path";
 const f = data.figures;

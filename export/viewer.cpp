@@ -1,5 +1,5 @@
 // The viewer page: display decimation, the compact data block (base64 of varint deltas) and the embedded three.js
-// and viewer script (generated sources, cases/CMakeLists.txt).
+// and viewer script (generated sources, export/CMakeLists.txt).
 #include "viewer.h"
 
 #include "peripherals/plc.h"
@@ -14,7 +14,7 @@
 #include <stdexcept>
 #include <string_view>
 
-// Generated at build time from the fetched three (scripts/fetch-web.sh) and cases/viewer/.
+// Generated at build time from the fetched three (scripts/fetch-web.sh) and export/viewer/.
 extern const char kThreeModule[];
 extern const std::size_t kThreeModuleSize;
 extern const char kViewerScript[];
