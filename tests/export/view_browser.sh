@@ -24,7 +24,7 @@ node "$src/tests/export/view_browser_test.mjs" "$work/job/view.html" "$web"
 # A part with a 3 mm square beside the pocket: the 6 mm tool fits nowhere in it, the page draws its outline.
 printf '<svg xmlns="http://www.w3.org/2000/svg" width="60mm" height="30mm" viewBox="0 0 60 30"><path d="M2 2 H32 V28 H2 Z M35 10 H38 V13 H35 Z"/></svg>\n' >"$work/narrow.svg"
 "$vepro" pocket "$work/narrow.svg" -o "$work/narrow" --tool-diameter 6 --depth 1 --stepover 1mm >"$work/narrow.log" 2>&1 || { cat "$work/narrow.log"; exit 1; }
-node "$src/tests/cases/view_browser_test.mjs" "$work/narrow/view.html" "$web" 1
+node "$src/tests/export/view_browser_test.mjs" "$work/narrow/view.html" "$web" 1
 
 # 2 M setpoints: a spiral descending in 20 levels with a rapid between them; the page draws a decimated path and
 # stays small, the figures cover every setpoint.
