@@ -62,9 +62,9 @@ HandsetSection handset_section(double y) {
 }
 
 // Superellipse section (exponent 3: flat top, steep sides), tilted slightly so no two sections are alike.
-Polyline handset_curve(const HandsetSection& s, double y) {
+drawing::Polyline handset_curve(const HandsetSection& s, double y) {
   constexpr std::size_t kDense = 20000;
-  Polyline dense;
+  drawing::Polyline dense;
   for (std::size_t i = 0; i <= kDense; ++i) {
     const double t = kPi * static_cast<double>(i) / kDense;
     const double c = std::cos(t), sn = std::sin(t);
@@ -72,7 +72,7 @@ Polyline handset_curve(const HandsetSection& s, double y) {
     const double tilt = 1 + 0.06 * u * std::sin(2 * kPi * y / 240);
     dense.push_back({s.centre + s.half_width * u, s.height * std::pow(sn, 2.0 / 3) * tilt});
   }
-  return resample(dense, kFinishingCurvePoints, false);
+  return drawing::resample(dense, kFinishingCurvePoints, false);
 }
 
 }  // namespace
@@ -88,12 +88,12 @@ CaseData make_handset() {
   constexpr std::size_t kCurves = 50;
   constexpr double kLength = 240, kWidth = 86, kHeight = 36;
   const double spacing = kLength / kCurves;
-  std::vector<Polyline> curves;
+  std::vector<drawing::Polyline> curves;
   double min_x = 1e9, max_x = -1e9, max_z = 0;
   for (std::size_t i = 0; i < kCurves; ++i) {
     const double y = spacing * (0.5 + static_cast<double>(i));
     curves.push_back(handset_curve(handset_section(y), y));
-    for (Vec2 p : curves.back()) min_x = std::min(min_x, p.x), max_x = std::max(max_x, p.x), max_z = std::max(max_z, p.y);
+    for (drawing::Vec2 p : curves.back()) min_x = std::min(min_x, p.x), max_x = std::max(max_x, p.x), max_z = std::max(max_z, p.y);
   }
   // Normalised so the surface spans exactly 86 x 36 mm, with x starting at 0.
   const double sx = kWidth / (max_x - min_x), sz = kHeight / max_z;
@@ -102,7 +102,7 @@ CaseData make_handset() {
   CaseTable offsets{"offsets", {"pass", "r"}, {}};
   for (std::size_t i = 0; i < kCurves; ++i) {
     std::int64_t sum = 0;
-    for (Vec2 p : curves[i]) {
+    for (drawing::Vec2 p : curves[i]) {
       const Row row{static_cast<std::int64_t>(i), to_counts((p.x - min_x) * sx), to_counts(p.y * sz)};
       sum += row[1];
       base.rows.push_back(row);

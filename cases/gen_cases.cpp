@@ -14,6 +14,8 @@
 namespace {
 
 using namespace vepro::cases;
+namespace drawing = vepro::drawing;
+namespace output = vepro::output;
 
 // Drawing sizes are the feature sizes of Table 5-7; the steps give base curves of Table 5-10's scale.
 struct Drawing {
@@ -29,9 +31,9 @@ CaseData pocketing_case(const Drawing& drawing, const std::filesystem::path& fol
   std::ostringstream text;
   text << in.rdbuf();
   try {
-    return make_pocketing_case(drawing.name, import_svg(text.str(), {drawing.size_mm, kCountsPerMm, drawing.step_um}),
+    return make_pocketing_case(drawing.name, drawing::import_svg(text.str(), {drawing.size_mm, kCountsPerMm, drawing.step_um}),
                                drawing.sequences);
-  } catch (const SvgError& e) {
+  } catch (const drawing::SvgError& e) {
     throw std::runtime_error(file.string() + ":" + std::to_string(e.where.line) + ":" + std::to_string(e.where.column) +
                              ": " + e.what());
   }
@@ -49,7 +51,7 @@ int main(int argc, char** argv) {
   const std::vector<Drawing> pocketing{{"rabbit", 244.1, 7.47, rabbit_sequences()},
                                        {"flower", 189.4, 6.01, flower_sequences()}};
   try {
-    ProgressBar progress("cases", 5);
+    output::ProgressBar progress("cases", 5);
     for (const Drawing& d : pocketing) {
       write_case(pocketing_case(d, drawings), output);
       progress.advance();

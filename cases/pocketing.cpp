@@ -15,9 +15,9 @@ constexpr double kSafeAboveTopMm = 5;                                     // Zup
 constexpr std::int64_t kSeparator = INT32_MIN;  // the VM's base-set separator word (periph::kPieceSeparator)
 
 // Even-odd rule over every set: inside the outer boundary and outside all islands.
-bool in_pocket(const std::vector<BaseSet>& sets, double x, double y) {
+bool in_pocket(const std::vector<drawing::BaseSet>& sets, double x, double y) {
   bool inside = false;
-  for (const BaseSet& set : sets) {
+  for (const drawing::BaseSet& set : sets) {
     const auto& p = set.points;
     for (std::size_t i = 0, j = p.size() - 1; i < p.size(); j = i++) {
       if ((p[i].y > y) != (p[j].y > y) &&
@@ -30,7 +30,7 @@ bool in_pocket(const std::vector<BaseSet>& sets, double x, double y) {
 
 }  // namespace
 
-double twice_signed_area(const BaseSet& set) {
+double twice_signed_area(const drawing::BaseSet& set) {
   double area = 0;
   const auto& p = set.points;
   for (std::size_t i = 0, j = p.size() - 1; i < p.size(); j = i++)
@@ -38,11 +38,11 @@ double twice_signed_area(const BaseSet& set) {
   return area;
 }
 
-void orient_for_pocketing(std::vector<BaseSet>& sets) {
+void orient_for_pocketing(std::vector<drawing::BaseSet>& sets) {
   if (sets.empty()) return;
-  for (const BaseSet& set : sets)
+  for (const drawing::BaseSet& set : sets)
     if (!set.closed || set.points.size() < 3) throw std::invalid_argument("pocketing needs closed base sets");
-  const auto outer = std::max_element(sets.begin(), sets.end(), [](const BaseSet& a, const BaseSet& b) {
+  const auto outer = std::max_element(sets.begin(), sets.end(), [](const drawing::BaseSet& a, const drawing::BaseSet& b) {
     return std::fabs(twice_signed_area(a)) < std::fabs(twice_signed_area(b));
   });
   std::rotate(sets.begin(), outer, outer + 1);
@@ -52,17 +52,17 @@ void orient_for_pocketing(std::vector<BaseSet>& sets) {
   }
 }
 
-double clearing_radius(const std::vector<BaseSet>& sets, int grid) {
+double clearing_radius(const std::vector<drawing::BaseSet>& sets, int grid) {
   if (sets.empty()) return 0;
   std::int32_t min_x = std::numeric_limits<std::int32_t>::max(), min_y = min_x, max_x = 0, max_y = 0;
-  for (const CountPoint& p : sets[0].points)
+  for (const drawing::CountPoint& p : sets[0].points)
     min_x = std::min(min_x, p.x), max_x = std::max(max_x, p.x), min_y = std::min(min_y, p.y), max_y = std::max(max_y, p.y);
   // Distances to a thinned copy of the curves, consecutive points about half a grid spacing apart.
   const double spacing = std::max(max_x - min_x, max_y - min_y) / static_cast<double>(grid);
-  std::vector<BaseSet> thin;
-  for (const BaseSet& set : sets) {
-    BaseSet& t = thin.emplace_back(BaseSet{{set.points.front()}, true});
-    for (const CountPoint& p : set.points)
+  std::vector<drawing::BaseSet> thin;
+  for (const drawing::BaseSet& set : sets) {
+    drawing::BaseSet& t = thin.emplace_back(drawing::BaseSet{{set.points.front()}, true});
+    for (const drawing::CountPoint& p : set.points)
       if (std::hypot(p.x - t.points.back().x, p.y - t.points.back().y) >= spacing / 2) t.points.push_back(p);
   }
   double best = 0;
@@ -71,8 +71,8 @@ double clearing_radius(const std::vector<BaseSet>& sets, int grid) {
       const double x = min_x + spacing * i, y = min_y + spacing * j;
       if (x > max_x || y > max_y || !in_pocket(thin, x, y)) continue;
       double nearest = std::numeric_limits<double>::infinity();
-      for (const BaseSet& t : thin)
-        for (const CountPoint& p : t.points) nearest = std::min(nearest, std::hypot(p.x - x, p.y - y));
+      for (const drawing::BaseSet& t : thin)
+        for (const drawing::CountPoint& p : t.points) nearest = std::min(nearest, std::hypot(p.x - x, p.y - y));
       best = std::max(best, nearest);
     }
   }
@@ -100,12 +100,12 @@ PocketPlan plan_pocketing(const std::vector<PocketSequence>& sequences, double c
   return plan;
 }
 
-CaseData make_pocketing_case(const std::string& name, std::vector<BaseSet> sets,
+CaseData make_pocketing_case(const std::string& name, std::vector<drawing::BaseSet> sets,
                              const std::vector<PocketSequence>& sequences) {
   orient_for_pocketing(sets);
   std::int32_t max_x = 0, max_y = 0;
-  for (const BaseSet& set : sets)
-    for (const CountPoint& p : set.points) max_x = std::max(max_x, p.x), max_y = std::max(max_y, p.y);
+  for (const drawing::BaseSet& set : sets)
+    for (const drawing::CountPoint& p : set.points) max_x = std::max(max_x, p.x), max_y = std::max(max_y, p.y);
   const std::int32_t shift_x = (to_counts(kWorkpieceX) - max_x) / 2, shift_y = (to_counts(kWorkpieceY) - max_y) / 2;
   if (shift_x < 0 || shift_y < 0) throw std::invalid_argument(name + ": the drawing is larger than the workpiece");
 
@@ -115,12 +115,12 @@ CaseData make_pocketing_case(const std::string& name, std::vector<BaseSet> sets,
   CaseTable bcur{"bcur", {"x", "y"}, {}};
   for (std::size_t i = 0; i < sets.size(); ++i) {
     if (i > 0) bcur.rows.push_back({kSeparator, kSeparator});
-    for (CountPoint& p : sets[i].points) p = {p.x + shift_x, p.y + shift_y};
-    auto add_row = [&](const CountPoint& p) {
+    for (drawing::CountPoint& p : sets[i].points) p = {p.x + shift_x, p.y + shift_y};
+    auto add_row = [&](const drawing::CountPoint& p) {
       base.rows.push_back({static_cast<std::int64_t>(i), p.x, p.y});
       bcur.rows.push_back({p.x, p.y});
     };
-    for (const CountPoint& p : sets[i].points) add_row(p);
+    for (const drawing::CountPoint& p : sets[i].points) add_row(p);
     add_row(sets[i].points.front());
   }
   const PocketPlan plan = plan_pocketing(sequences, clearing_radius(sets), kWorkpieceZ);

@@ -16,16 +16,16 @@ struct PocketSequence {
 };
 
 // Twice the signed area of a closed set (shoelace, counts²): positive when counter-clockwise (y up).
-double twice_signed_area(const BaseSet& set);
+double twice_signed_area(const drawing::BaseSet& set);
 
 // Puts the set of largest area first (the outer boundary, set 0 as in thesis Fig. 5-1), counter-clockwise, and
 // every island clockwise, so the pocket is on the left of travel everywhere. AMOBS itself takes the even-odd
 // interior whatever the order (negative radius = inside); the fixed order makes the case files canonical.
-void orient_for_pocketing(std::vector<BaseSet>& sets);
+void orient_for_pocketing(std::vector<drawing::BaseSet>& sets);
 
 // Largest distance from a pocket point (inside set 0, outside every island) to the nearest curve, in counts,
 // estimated on a grid of `grid` x `grid` points (error below one grid spacing).
-double clearing_radius(const std::vector<BaseSet>& sets, int grid = 200);
+double clearing_radius(const std::vector<drawing::BaseSet>& sets, int grid = 200);
 
 struct PocketLevel {
   std::int32_t z;          // tool tip height, counts
@@ -45,7 +45,7 @@ PocketPlan plan_pocketing(const std::vector<PocketSequence>& sequences, double c
 
 // The case folder: base (set,x,y), bcur (x,y: the sets as the VM loads them, see docs/cases.md),
 // offsets (index,r), levels (level,z,end,tool_diameter_um), initial (x0,y0,z0,zup). The drawing is centred on a 300 x 200 x 20 mm workpiece whose corner is the origin.
-CaseData make_pocketing_case(const std::string& name, std::vector<BaseSet> sets,
+CaseData make_pocketing_case(const std::string& name, std::vector<drawing::BaseSet> sets,
                              const std::vector<PocketSequence>& sequences);
 
 // Table 5-8: the Rabbit's four and the Flower's six sequences.

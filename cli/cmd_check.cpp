@@ -49,10 +49,10 @@ void take_job_values(CheckArgs& a, const cli::JobInput& input) {
 }
 
 // base.csv (set,x,y; a set is closed when its last point repeats its first) back into sets.
-std::vector<cases::BaseSet> read_base(std::istream& in, const std::string& name) {
+std::vector<drawing::BaseSet> read_base(std::istream& in, const std::string& name) {
   std::string line;
   if (!std::getline(in, line) || line.rfind("set,x,y", 0) != 0) throw std::runtime_error(name + ":1: expected the header set,x,y");
-  std::vector<cases::BaseSet> sets;
+  std::vector<drawing::BaseSet> sets;
   long previous = -1;
   for (std::size_t number = 2; std::getline(in, line); ++number) {
     if (line.empty()) continue;
@@ -65,7 +65,7 @@ std::vector<cases::BaseSet> read_base(std::istream& in, const std::string& name)
     if (set != previous) sets.emplace_back(), previous = set;
     sets.back().points.push_back({static_cast<std::int32_t>(x), static_cast<std::int32_t>(y)});
   }
-  for (cases::BaseSet& s : sets)
+  for (drawing::BaseSet& s : sets)
     if (s.points.size() > 2 && s.points.front() == s.points.back()) s.points.pop_back(), s.closed = true;
   return sets;
 }
@@ -95,7 +95,7 @@ int run_check(CheckArgs& a) {
   std::ifstream in;
   if (!open_input(in, "check", a.input)) return kExitInputError;
   std::vector<jobs::Setpoint> stream;
-  std::vector<cases::BaseSet> base;
+  std::vector<drawing::BaseSet> base;
   std::optional<jobs::Walls> walls;
   try {
     stream = jobs::read_setpoints(in);
@@ -109,7 +109,7 @@ int run_check(CheckArgs& a) {
       walls.emplace(base, a.options.tool_diameter / 2 * a.options.counts_per_mm);
       a.options.walls = &*walls;
     }
-  } catch (const cases::StreamCsvError& e) {
+  } catch (const output::StreamCsvError& e) {
     std::cerr << a.input << ':' << e.line << ": error: " << e.what() << '\n';
     return kExitInputError;
   } catch (const std::invalid_argument& e) {
@@ -124,7 +124,7 @@ int run_check(CheckArgs& a) {
   for (const std::string& v : report.violations) std::cout << a.input << ": violation: " << v << '\n';
   if (report.violation_count > report.violations.size())
     std::cout << a.input << ": ... and " << report.violation_count - report.violations.size() << " more\n";
-  std::cout << a.input << ": " << (report.ok() ? "passed" : vepro::cases::counted(report.violation_count, "violation", "violations")) << '\n';
+  std::cout << a.input << ": " << (report.ok() ? "passed" : vepro::output::counted(report.violation_count, "violation", "violations")) << '\n';
   return report.ok() ? kExitOk : kExitInputError;
 }
 

@@ -30,10 +30,10 @@ struct FinishArgs {
 };
 
 // A CSV profile: header x,z (mm), one point per row.
-std::vector<cases::CountPoint> read_profile_csv(std::istream& in, const std::string& name, double cpm) {
+std::vector<drawing::CountPoint> read_profile_csv(std::istream& in, const std::string& name, double cpm) {
   std::string line;
   if (!std::getline(in, line) || (line != "x,z" && line != "x,z\r")) throw std::runtime_error(name + ":1: expected the header x,z (millimetres)");
-  std::vector<cases::CountPoint> points;
+  std::vector<drawing::CountPoint> points;
   for (std::size_t number = 2; std::getline(in, line); ++number) {
     if (line.empty() || line == "\r") continue;
     std::istringstream row(line);
@@ -54,15 +54,15 @@ int run_finish(FinishArgs& a) {
   if (const int refused = staged.stage("finish", a.output)) return refused;
   catch_interrupts();
   a.job.cancel = &stop_requested;
-  std::vector<cases::CountPoint> profile;
+  std::vector<drawing::CountPoint> profile;
   try {
     a.plan.shape = a.shape == "ball" ? jobs::ToolShape::kBall : jobs::ToolShape::kFlat;
     const bool svg = a.input.size() > 4 && a.input.compare(a.input.size() - 4, 4, ".svg") == 0;
     if (svg) {
       std::ostringstream text;
       text << in.rdbuf();
-      const auto sets = cases::import_svg(text.str(), import_options(a.svg, a.input, a.plan.counts_per_mm));  // the drawing's y becomes the profile's z
-      const auto open = std::find_if(sets.begin(), sets.end(), [](const cases::BaseSet& s) { return !s.closed; });
+      const auto sets = drawing::import_svg(text.str(), import_options(a.svg, a.input, a.plan.counts_per_mm));  // the drawing's y becomes the profile's z
+      const auto open = std::find_if(sets.begin(), sets.end(), [](const drawing::BaseSet& s) { return !s.closed; });
       if (open == sets.end())
         throw std::runtime_error(a.input + ": no open path to take as the profile (a stroked path, with --strokes centerline)");
       if (sets.size() > 1) std::cerr << "vepro finish: warning: " << a.input << ": the first open path is the profile, " << sets.size() - 1 << " other sets are ignored\n";
@@ -70,7 +70,7 @@ int run_finish(FinishArgs& a) {
     } else {
       profile = read_profile_csv(in, a.input, a.plan.counts_per_mm);
     }
-  } catch (const cases::SvgError& e) {
+  } catch (const drawing::SvgError& e) {
     print_svg_error(a.input, e);
     return kExitInputError;
   } catch (const std::invalid_argument& e) {

@@ -19,7 +19,7 @@ namespace {
 
 struct GcodeArgs {
   std::string stream, output;
-  vepro::cases::GcodeOptions options;
+  vepro::output::GcodeOptions options;
   double clearance_z = std::numeric_limits<double>::quiet_NaN();  // mm
   // The options a job.json gives when they are not on the command line.
   CLI::Option *cpm = nullptr, *feed = nullptr, *plunge_feed = nullptr, *clearance = nullptr, *tolerance = nullptr;
@@ -50,10 +50,10 @@ int export_gcode(GcodeArgs& args) {
     return kExitInputError;
   }
   try {
-    vepro::cases::GcodeOptions options = args.options;
+    vepro::output::GcodeOptions options = args.options;
     if (!std::isnan(args.clearance_z)) options.clearance_z = std::llround(args.clearance_z * options.counts_per_mm);
-    vepro::cases::write_gcode(in, out.stream(), options);
-  } catch (const vepro::cases::StreamCsvError& e) {
+    vepro::output::write_gcode(in, out.stream(), options);
+  } catch (const vepro::output::StreamCsvError& e) {
     std::cerr << "vepro gcode: error: " << args.stream << ":" << e.line << ": " << e.what() << '\n';
     return kExitInputError;
   } catch (const std::invalid_argument& e) {  // an option out of range, from job.json (the command line checks its own)

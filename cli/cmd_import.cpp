@@ -17,7 +17,7 @@ namespace {
 
 struct ImportArgs {
   std::string input, output, strokes = "outline";
-  vepro::cases::ImportOptions options;
+  vepro::drawing::ImportOptions options;
 };
 
 int run_import(ImportArgs& args) {
@@ -26,18 +26,18 @@ int run_import(ImportArgs& args) {
   if (!open_input(in, "import", args.input)) return kExitInputError;
   std::ostringstream text;
   text << in.rdbuf();
-  args.options.warn = [&](const vepro::cases::SvgWarning& w) {
+  args.options.warn = [&](const vepro::drawing::SvgWarning& w) {
     std::cerr << args.input << ':' << w.where.line << ':' << w.where.column << ": warning: " << w.message << '\n';
   };
   try {
-    const auto sets = vepro::cases::import_svg(text.str(), args.options);
+    const auto sets = vepro::drawing::import_svg(text.str(), args.options);
     OutputFile out(args.output);
-    if (out.is_open()) vepro::cases::write_base_csv(out.stream(), sets);
+    if (out.is_open()) vepro::drawing::write_base_csv(out.stream(), sets);
     if (!out.is_open() || !out.finish()) {
       std::cerr << "vepro import: error: " << out.name() << ": cannot write: " << (out.is_open() ? errno_text() : out.why()) << '\n';
       return kExitInputError;
     }
-  } catch (const vepro::cases::SvgError& e) {
+  } catch (const vepro::drawing::SvgError& e) {
     std::cerr << args.input << ':' << e.where.line << ':' << e.where.column << ": error: " << e.what() << '\n';
     return kExitInputError;
   } catch (const std::invalid_argument& e) {

@@ -15,20 +15,20 @@
 
 namespace {
 
-using namespace vepro::cases;
+namespace output = vepro::output;
 
 struct PlotArgs {
   std::string stream, output, table, view;
   std::vector<double> stock;  // X0,Y0,Z0,X1,Y1,Z1 mm, or empty
   bool png = false, pdf = false;
-  PlotOptions options;
+  output::PlotOptions options;
 };
 
 int print_table(const PlotArgs& args) {
   std::ifstream in;
   if (!vepro::cli::open_input(in, "plot", args.table)) return vepro::cli::kExitInputError;
   try {
-    std::cout << format_size_table(read_size_rows(in));
+    std::cout << output::format_size_table(output::read_size_rows(in));
   } catch (const std::exception& e) {
     std::cerr << "vepro plot: error: " << args.table << ": " << e.what() << '\n';
     return vepro::cli::kExitInputError;
@@ -42,8 +42,8 @@ bool is_image_file(const std::string& name) {
   return false;
 }
 
-Box stock_box(const std::vector<double>& corners) {
-  Box box;
+output::Box stock_box(const std::vector<double>& corners) {
+  output::Box box;
   for (int k = 0; k < 3; ++k) box.min[k] = corners[k], box.max[k] = corners[k + 3];
   return box;
 }
@@ -52,10 +52,10 @@ Box stock_box(const std::vector<double>& corners) {
 // <prefix>-<view>.svg (.png, .pdf) per view.
 std::vector<std::string> output_files(const PlotArgs& args) {
   if (is_image_file(args.output)) return {args.output};
-  std::vector<View> views{View::kTop, View::kIsometric, View::kFront};
-  if (!args.view.empty()) views = {*parse_view(args.view)};
+  std::vector<output::View> views{output::View::kTop, output::View::kIsometric, output::View::kFront};
+  if (!args.view.empty()) views = {*output::parse_view(args.view)};
   std::vector<std::string> files;
-  for (View view : views) {
+  for (output::View view : views) {
     files.push_back(args.output + "-" + view_name(view) + ".svg");
     if (args.png) files.push_back(args.output + "-" + view_name(view) + ".png");
     if (args.pdf) files.push_back(args.output + "-" + view_name(view) + ".pdf");
@@ -76,10 +76,10 @@ std::string output_problem(const std::string& output) {
 
 int plot_stream(PlotArgs& args) {
   using namespace vepro::cli;
-  std::vector<StreamPoint> stream;
+  std::vector<output::StreamPoint> stream;
   if (!read_stream_file(stream, "plot", args.stream)) return kExitInputError;
-  std::vector<View> views{View::kTop, View::kIsometric, View::kFront};
-  if (!args.view.empty()) views = {*parse_view(args.view)};
+  std::vector<output::View> views{output::View::kTop, output::View::kIsometric, output::View::kFront};
+  if (!args.view.empty()) views = {*output::parse_view(args.view)};
   if (!args.stock.empty()) args.options.stock = stock_box(args.stock);
   std::vector<std::string> extensions{".svg"};
   if (args.png) extensions.push_back(".png");
@@ -87,11 +87,11 @@ int plot_stream(PlotArgs& args) {
   const bool one_file = is_image_file(args.output);
   if (one_file) views.resize(1), extensions = {""};
   try {
-    ProgressBar progress("plot", views.size());
-    for (View view : views) {
-      const Picture picture = project(stream, view, args.options);
+    output::ProgressBar progress("plot", views.size());
+    for (output::View view : views) {
+      const output::Picture picture = project(stream, view, args.options);
       for (const std::string& ext : extensions)
-        render(picture, one_file ? args.output : args.output + "-" + view_name(view) + ext);
+        output::render(picture, one_file ? args.output : args.output + "-" + view_name(view) + ext);
       progress.advance();
     }
   } catch (const std::invalid_argument& e) {

@@ -101,19 +101,19 @@ int run_pocket(PocketArgs& a) {
   a.job.cancel = &stop_requested;
   std::ostringstream text;
   text << in.rdbuf();
-  std::vector<cases::BaseSet> sets;
+  std::vector<drawing::BaseSet> sets;
   try {
     a.plan.stepover = a.stepover.suffixed ? a.stepover.value : a.stepover.value * a.plan.tool_diameter;
     // A fraction of the diameter applies to each tool of a sequence.
     if (!a.plan.sequence.empty() && !a.stepover.suffixed) a.plan.stepover_fraction = a.stepover.value;
     a.plan.direction = a.direction == "climb" ? jobs::Direction::kClimb : jobs::Direction::kConventional;
     a.plan.entry = a.entry == "ramp" ? jobs::Entry::kRamp : jobs::Entry::kPlunge;
-    sets = cases::import_svg(text.str(), import_options(a.svg, a.input, a.plan.counts_per_mm));
+    sets = drawing::import_svg(text.str(), import_options(a.svg, a.input, a.plan.counts_per_mm));
     std::ostringstream sweep;  // refused before the planner takes the memory
     const double levels = a.plan.step_down > 0 ? std::ceil(a.plan.depth / a.plan.step_down - 1e-9) : 1.0;
     sweep << "--stepover " << cli::default_text_of(a.stepover.value) << (a.stepover.suffixed ? "mm" : "") << " over " << levels << (levels == 1 ? " level" : " levels") << " of the drawing's area";
     jobs::check_budget(jobs::pocket_setpoints(sets, a.plan), a.job.max_memory, sweep.str());
-  } catch (const cases::SvgError& e) {
+  } catch (const drawing::SvgError& e) {
     print_svg_error(a.input, e);
     return kExitInputError;
   } catch (const std::invalid_argument& e) {

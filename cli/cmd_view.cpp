@@ -15,17 +15,17 @@
 
 namespace {
 
-using namespace vepro::cases;
+namespace output = vepro::output;
 
 struct ViewArgs {
   std::string stream, output, base;
   double base_z = std::numeric_limits<double>::quiet_NaN();  // mm
-  ViewerOptions options;
+  output::ViewerOptions options;
 };
 
 int write_page(ViewArgs& args) {
   using namespace vepro::cli;
-  std::vector<StreamPoint> stream;
+  std::vector<output::StreamPoint> stream;
   if (!read_stream_file(stream, "view", args.stream)) return kExitInputError;
   if (!args.base.empty()) {
     std::ifstream base;
@@ -39,7 +39,7 @@ int write_page(ViewArgs& args) {
       if (!std::isfinite(z)) z = 0;
     }
     try {
-      args.options.base = read_base_curves(base, z);
+      args.options.base = output::read_base_curves(base, z);
     } catch (const std::invalid_argument& e) {
       std::cerr << "vepro view: error: " << args.base << ": " << e.what() << '\n';
       return kExitInputError;
@@ -51,7 +51,7 @@ int write_page(ViewArgs& args) {
     return kExitInputError;
   }
   try {
-    write_viewer(out.stream(), stream, args.options);
+    output::write_viewer(out.stream(), stream, args.options);
   } catch (const std::invalid_argument& e) {
     std::cerr << "vepro view: error: " << args.stream << ": " << e.what() << '\n';
     return kExitInputError;

@@ -24,12 +24,12 @@ inline bool open_input(std::ifstream& in, const char* command, const std::string
 }
 
 // A setpoint stream CSV read whole into `stream`; false (the error printed, with the bad line) when it cannot be.
-inline bool read_stream_file(std::vector<cases::StreamPoint>& stream, const char* command, const std::string& path) {
+inline bool read_stream_file(std::vector<output::StreamPoint>& stream, const char* command, const std::string& path) {
   std::ifstream in;
   if (!open_input(in, command, path)) return false;
   try {
-    stream = cases::read_stream_csv(in);
-  } catch (const cases::StreamCsvError& e) {
+    stream = output::read_stream_csv(in);
+  } catch (const output::StreamCsvError& e) {
     std::cerr << "vepro " << command << ": error: " << path << ":" << e.line << ": " << e.what() << '\n';
     return false;
   }

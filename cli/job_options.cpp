@@ -16,8 +16,8 @@
 
 namespace vepro::cli {
 
-cases::Strokes strokes_of(const std::string& name) {
-  return name == "ignore" ? cases::Strokes::ignore : name == "centerline" ? cases::Strokes::centerline : cases::Strokes::outline;
+drawing::Strokes strokes_of(const std::string& name) {
+  return name == "ignore" ? drawing::Strokes::ignore : name == "centerline" ? drawing::Strokes::centerline : drawing::Strokes::outline;
 }
 
 void add_job_folder_option(CLI::App& sub, std::string& output) {
@@ -48,12 +48,12 @@ void add_svg_options(CLI::App& sub, SvgInput& svg, const char* size_help, const 
   add_number(sub, "--step", svg.step_um, step_help, ranges::step_um());
 }
 
-cases::ImportOptions import_options(const SvgInput& svg, const std::string& input, double counts_per_mm) {
-  cases::ImportOptions import;
+drawing::ImportOptions import_options(const SvgInput& svg, const std::string& input, double counts_per_mm) {
+  drawing::ImportOptions import;
   import.size_mm = svg.size;
   import.scale = svg.scale;
   import.strokes = strokes_of(svg.strokes);
-  import.warn = [input](const cases::SvgWarning& w) {
+  import.warn = [input](const drawing::SvgWarning& w) {
     std::cerr << input << ':' << w.where.line << ':' << w.where.column << ": warning: " << w.message << '\n';
   };
   import.counts_per_mm = counts_per_mm;
@@ -61,7 +61,7 @@ cases::ImportOptions import_options(const SvgInput& svg, const std::string& inpu
   return import;
 }
 
-void print_svg_error(const std::string& input, const cases::SvgError& e) {
+void print_svg_error(const std::string& input, const drawing::SvgError& e) {
   std::cerr << input << ':' << e.where.line << ':' << e.where.column << ": error: " << e.what() << '\n';
 }
 

@@ -15,12 +15,12 @@ namespace vepro::cli {
 // How a drawing given to a job command is imported (as `vepro import` does).
 // --size and --scale are 0 when not given (1:1); --strokes is outline, centerline or ignore.
 struct SvgInput {
-  double size = 0, scale = 0, step_um = cases::ImportOptions{}.step_um;
+  double size = 0, scale = 0, step_um = drawing::ImportOptions{}.step_um;
   std::string strokes = "outline";  // its value when the options are added is the default shown
 };
 
 // The import mode --strokes names.
-cases::Strokes strokes_of(const std::string& name);
+drawing::Strokes strokes_of(const std::string& name);
 
 // -o,--output: the job folder, which may not be standard output.
 void add_job_folder_option(CLI::App& sub, std::string& output);
@@ -34,10 +34,10 @@ void add_machine_options(CLI::App& sub, jobs::JobSettings& job, const char* feed
 void add_svg_options(CLI::App& sub, SvgInput& svg, const char* size_help, const char* step_help);
 
 // The import options of `svg`, warnings printed as <input>:line:column: warning: ...
-cases::ImportOptions import_options(const SvgInput& svg, const std::string& input, double counts_per_mm);
+drawing::ImportOptions import_options(const SvgInput& svg, const std::string& input, double counts_per_mm);
 
 // Prints <input>:line:column: error: ... for a drawing that cannot be imported.
-void print_svg_error(const std::string& input, const cases::SvgError& e);
+void print_svg_error(const std::string& input, const drawing::SvgError& e);
 
 // The job's folder is `output`, its name the input's stem.
 void place_job(jobs::JobSettings& job, const std::string& output, const std::string& input);

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
-namespace vepro::cases {
+namespace vepro::drawing {
 namespace {
 
 double norm(Vec2 v) { return std::hypot(v.x, v.y); }
@@ -72,4 +72,4 @@ Polyline resample(const Polyline& line, std::size_t count, bool closed) {
   return out;
 }
 
-}  // namespace vepro::cases
+}  // namespace vepro::drawing

@@ -6,7 +6,7 @@
 #include <cstddef>
 #include <vector>
 
-namespace vepro::cases {
+namespace vepro::drawing {
 
 using Polyline = std::vector<Vec2>;
 
@@ -23,4 +23,4 @@ Polyline resample(const Polyline& line, std::size_t count, bool closed);
 // length / intervals, so the last interval is as long as the others).
 std::size_t point_count_for_step(double length, double step, bool closed);
 
-}  // namespace vepro::cases
+}  // namespace vepro::drawing

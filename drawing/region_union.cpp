@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <numeric>
 
-namespace vepro::cases {
+namespace vepro::drawing {
 namespace {
 
 namespace cl = ClipperLib;
@@ -67,4 +67,4 @@ cl::Paths union_nonzero(const cl::Paths& paths, bool preserve_collinear, cl::cIn
   return out;
 }
 
-}  // namespace vepro::cases
+}  // namespace vepro::drawing

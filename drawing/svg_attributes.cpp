@@ -6,7 +6,7 @@
 #include <cmath>
 #include <numbers>
 
-namespace vepro::cases::svg {
+namespace vepro::drawing::svg {
 namespace {
 
 constexpr double kMaxMagnitude = 1e12;  // as in path data: keeps all later geometry finite
@@ -226,4 +226,4 @@ std::vector<std::pair<std::string_view, std::string_view>> parse_style(std::stri
   return out;
 }
 
-}  // namespace vepro::cases::svg
+}  // namespace vepro::drawing::svg

@@ -11,7 +11,7 @@
 #include <utility>
 #include <vector>
 
-namespace vepro::cases::svg {
+namespace vepro::drawing::svg {
 
 // A malformed value: `offset` is the byte offset inside the value where reading stopped.
 struct ValueError : std::runtime_error {
@@ -42,4 +42,4 @@ bool paints(std::string_view value);
 // The declarations of a style= attribute, names and values trimmed; `!important` is dropped.
 std::vector<std::pair<std::string_view, std::string_view>> parse_style(std::string_view value);
 
-}  // namespace vepro::cases::svg
+}  // namespace vepro::drawing::svg

@@ -13,7 +13,7 @@
 #include <numbers>
 #include <unordered_map>
 
-namespace vepro::cases {
+namespace vepro::drawing {
 namespace {
 
 using svg::ValueError;
@@ -511,4 +511,4 @@ SourcePosition position_of(std::string_view text, std::size_t offset) {
   return p;
 }
 
-}  // namespace vepro::cases
+}  // namespace vepro::drawing

@@ -11,7 +11,7 @@
 #include <string_view>
 #include <vector>
 
-namespace vepro::cases {
+namespace vepro::drawing {
 
 struct SourcePosition {
   std::size_t line = 1, column = 1;  // 1-based; columns count bytes
@@ -82,4 +82,4 @@ SvgDrawing read_drawing(std::string_view svg, const WarningSink& warn);
 // Line and column of a byte offset in `text`.
 SourcePosition position_of(std::string_view text, std::size_t offset);
 
-}  // namespace vepro::cases
+}  // namespace vepro::drawing

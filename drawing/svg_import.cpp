@@ -16,7 +16,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace vepro::cases {
+namespace vepro::drawing {
 namespace {
 
 namespace cl = ClipperLib;
@@ -218,4 +218,4 @@ void write_base_csv(std::ostream& out, const std::vector<BaseSet>& sets) {
   }
 }
 
-}  // namespace vepro::cases
+}  // namespace vepro::drawing

@@ -10,7 +10,7 @@
 #include <string_view>
 #include <vector>
 
-namespace vepro::cases {
+namespace vepro::drawing {
 
 struct ImportOptions {
   double size_mm = 0;          // the region's larger extent after scaling; 0: 1:1 (times `scale`)
@@ -49,4 +49,4 @@ std::vector<BaseSet> import_svg(std::string_view svg, const ImportOptions& optio
 // `vepro offset` read it).
 void write_base_csv(std::ostream& out, const std::vector<BaseSet>& sets);
 
-}  // namespace vepro::cases
+}  // namespace vepro::drawing

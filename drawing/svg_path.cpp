@@ -8,7 +8,7 @@
 #include <numbers>
 #include <optional>
 
-namespace vepro::cases {
+namespace vepro::drawing {
 namespace {
 
 constexpr double kMaxMagnitude = 1e12;
@@ -292,4 +292,4 @@ Vec2 point_at(const Segment& segment, double t) {
   return std::visit(Visitor{t}, segment);
 }
 
-}  // namespace vepro::cases
+}  // namespace vepro::drawing

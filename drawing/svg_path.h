@@ -8,7 +8,7 @@
 #include <variant>
 #include <vector>
 
-namespace vepro::cases {
+namespace vepro::drawing {
 
 struct Vec2 {
   double x = 0, y = 0;
@@ -52,4 +52,4 @@ std::vector<Subpath> parse_path_data(std::string_view d);
 // Point at parameter t in [0,1] of a segment.
 Vec2 point_at(const Segment& segment, double t);
 
-}  // namespace vepro::cases
+}  // namespace vepro::drawing

@@ -10,7 +10,7 @@
 #include <cmath>
 #include <string>
 
-namespace vepro::cases {
+namespace vepro::drawing {
 namespace {
 
 namespace cl = ClipperLib;
@@ -199,4 +199,4 @@ Region material_region(const SvgDrawing& drawing, const RegionOptions& options) 
   }
 }
 
-}  // namespace vepro::cases
+}  // namespace vepro::drawing

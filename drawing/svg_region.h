@@ -8,7 +8,7 @@
 #include <cstddef>
 #include <vector>
 
-namespace vepro::cases {
+namespace vepro::drawing {
 
 // What becomes of a stroke: nothing, its outline (at stroke-width, joins, caps) as material, or its centreline
 // as an open (or closed) set for engraving.
@@ -39,4 +39,4 @@ struct RegionOptions {
 // Throws SvgError for a drawing too detailed for max_points or too large for the grid.
 Region material_region(const SvgDrawing& drawing, const RegionOptions& options);
 
-}  // namespace vepro::cases
+}  // namespace vepro::drawing

@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <tuple>
 
-namespace vepro::cases::svg {
+namespace vepro::drawing::svg {
 namespace {
 
 bool space(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\f'; }
@@ -171,4 +171,4 @@ std::vector<const Declaration*> StyleSheet::matching(std::string_view type, std:
   return out;
 }
 
-}  // namespace vepro::cases::svg
+}  // namespace vepro::drawing::svg

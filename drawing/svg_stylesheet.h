@@ -10,7 +10,7 @@
 #include <unordered_map>
 #include <vector>
 
-namespace vepro::cases::svg {
+namespace vepro::drawing::svg {
 
 // One `name: value` of a rule; `offset` is where the value starts in the document, for error positions.
 struct Declaration {
@@ -50,4 +50,4 @@ class StyleSheet {
   std::vector<std::size_t> universal_;
 };
 
-}  // namespace vepro::cases::svg
+}  // namespace vepro::drawing::svg

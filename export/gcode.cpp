@@ -17,7 +17,7 @@
 #include <string_view>
 #include <vector>
 
-namespace vepro::cases {
+namespace vepro::output {
 namespace {
 
 // Where each known column is in the header; every column must be known, so no axis is dropped unseen.
@@ -362,4 +362,4 @@ void write_gcode(const periph::SetpointBlock& stream, std::ostream& out, const G
   program.end();
 }
 
-}  // namespace vepro::cases
+}  // namespace vepro::output

@@ -8,7 +8,7 @@
 
 #include "peripherals/setpoint.h"
 
-namespace vepro::cases {
+namespace vepro::output {
 
 struct GcodeOptions {
   double counts_per_mm = 1000;    // encoder counts per millimetre (all thesis cases: 1000)
@@ -42,4 +42,4 @@ void write_gcode(std::istream& stream_csv, std::ostream& out, const GcodeOptions
 // std::runtime_error for a tool change below the clearance plane.
 void write_gcode(const periph::SetpointBlock& stream, std::ostream& out, const GcodeOptions& options);
 
-}  // namespace vepro::cases
+}  // namespace vepro::output

@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace vepro::cases {
+namespace vepro::output {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -228,4 +228,4 @@ std::vector<FittedMove> fit_moves(std::span<const CountPoint3> points, double to
   return Fitter(points, tolerance, has_z).run();
 }
 
-}  // namespace vepro::cases
+}  // namespace vepro::output

@@ -7,7 +7,7 @@
 #include <span>
 #include <vector>
 
-namespace vepro::cases {
+namespace vepro::output {
 
 using CountPoint3 = std::array<std::int64_t, 3>;  // x, y, z in counts
 
@@ -30,4 +30,4 @@ struct FittedMove {
 // point. Throws std::invalid_argument for a negative or non-finite tolerance.
 std::vector<FittedMove> fit_moves(std::span<const CountPoint3> points, double tolerance, bool has_z);
 
-}  // namespace vepro::cases
+}  // namespace vepro::output

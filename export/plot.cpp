@@ -9,14 +9,14 @@
 #include <limits>
 #include <stdexcept>
 
-namespace vepro::cases {
+namespace vepro::output {
 namespace {
 
 // Margins around the plot area: the title above, tick labels left and below.
 constexpr double kLeft = 78, kRight = 24, kTop = 64, kBottom = 56;
 
 struct Point2 {
-  Vec2 at;
+  drawing::Vec2 at;
   MoveKind kind;  // of the move ending here
   bool drawn;     // the move ending here is selected
 };
@@ -33,7 +33,7 @@ std::vector<Stroke> decimate(const std::vector<Point2>& points, double tolerance
     open = true;
     Stroke& stroke = strokes.back();
     const bool stroke_ends = i + 1 == points.size() || !points[i + 1].drawn || points[i + 1].kind != points[i].kind;
-    const Vec2 d = points[i].at - stroke.points.back();
+    const drawing::Vec2 d = points[i].at - stroke.points.back();
     if (stroke_ends || std::hypot(d.x, d.y) >= tolerance) stroke.points.push_back(points[i].at);
   }
   return strokes;
@@ -74,7 +74,7 @@ std::optional<View> parse_view(const std::string& name) {
   return std::nullopt;
 }
 
-Vec2 project_mm(View view, double x, double y, double z) {
+drawing::Vec2 project_mm(View view, double x, double y, double z) {
   switch (view) {
     case View::kTop:
       return {x, y};
@@ -135,12 +135,12 @@ Picture project(const std::vector<StreamPoint>& stream, View view, const PlotOpt
 
   // Extent of what is drawn (each drawn move's two ends) and of the stock.
   double min_u = std::numeric_limits<double>::infinity(), min_v = min_u, max_u = -min_u, max_v = -min_u;
-  const auto extend = [&](Vec2 q) {
+  const auto extend = [&](drawing::Vec2 q) {
     min_u = std::min(min_u, q.x), max_u = std::max(max_u, q.x), min_v = std::min(min_v, q.y), max_v = std::max(max_v, q.y);
   };
   for (std::size_t i = 1; i < points.size(); ++i)
     if (points[i].drawn) extend(points[i - 1].at), extend(points[i].at);
-  std::vector<std::array<Vec2, 2>> stock_edges;
+  std::vector<std::array<drawing::Vec2, 2>> stock_edges;
   if (options.stock) {
     const Box& b = *options.stock;
     const auto corner = [&](int k) {
@@ -152,14 +152,14 @@ Picture project(const std::vector<StreamPoint>& stream, View view, const PlotOpt
   }
 
   const auto project_outlines = [&](const std::vector<std::vector<std::array<double, 3>>>& curves) {
-    std::vector<std::vector<Vec2>> out;
+    std::vector<std::vector<drawing::Vec2>> out;
     for (const auto& curve : curves) {
       auto& line = out.emplace_back();
       for (const auto& p : curve) line.push_back(project_mm(view, p[0] * mm, p[1] * mm, p[2] * mm)), extend(line.back());
     }
     return out;
   };
-  std::vector<std::vector<Vec2>> outline = project_outlines(options.outline), not_cut = project_outlines(options.not_cut);
+  std::vector<std::vector<drawing::Vec2>> outline = project_outlines(options.outline), not_cut = project_outlines(options.not_cut);
 
   Picture picture;
   picture.view = view;
@@ -174,7 +174,7 @@ Picture project(const std::vector<StreamPoint>& stream, View view, const PlotOpt
   for (auto& e : stock_edges) picture.stock_edges.push_back({picture.pixel(e[0]), picture.pixel(e[1])});
   for (auto* lines : {&outline, &not_cut})
     for (auto& line : *lines)
-      for (Vec2& q : line) q = picture.pixel(q);
+      for (drawing::Vec2& q : line) q = picture.pixel(q);
   picture.outline = std::move(outline), picture.not_cut = std::move(not_cut);
 
   const StreamFigures f = measure(stream, options.counts_per_mm, selected);
@@ -196,4 +196,4 @@ Picture project(const std::vector<StreamPoint>& stream, View view, const PlotOpt
   return picture;
 }
 
-}  // namespace vepro::cases
+}  // namespace vepro::output

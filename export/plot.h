@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-namespace vepro::cases {
+namespace vepro::output {
 
 enum class View { kTop, kFront, kSide, kIsometric };
 const char* view_name(View view);                        // "top", "front", "side", "iso"
@@ -19,7 +19,7 @@ std::optional<View> parse_view(const std::string& name);  // the same names
 
 // Top: X right, Y up. Front: X right, Z up, seen from -Y. Side: Y right, Z up, seen from +X. Isometric: seen
 // from (1,-1,1), Z up. All in mm on the view plane.
-Vec2 project_mm(View view, double x, double y, double z);
+drawing::Vec2 project_mm(View view, double x, double y, double z);
 
 struct Box {
   std::array<double, 3> min{}, max{};  // mm
@@ -39,7 +39,7 @@ struct PlotOptions {
 
 // A polyline in pixel coordinates (y down) of one move kind.
 struct Stroke {
-  std::vector<Vec2> points;
+  std::vector<drawing::Vec2> points;
   MoveKind kind = MoveKind::kCut;
 };
 
@@ -50,9 +50,9 @@ struct Picture {
   double px_per_mm = 1, u0 = 0, v0 = 0;            // pixel = (u0 + u·px_per_mm, v0 − v·px_per_mm) for view mm (u, v)
   std::string title, subtitle;
   std::vector<Stroke> strokes;
-  std::vector<std::array<Vec2, 2>> stock_edges;  // pixels
-  std::vector<std::vector<Vec2>> outline, not_cut;  // pixels
-  Vec2 pixel(Vec2 mm) const { return {u0 + mm.x * px_per_mm, v0 - mm.y * px_per_mm}; }
+  std::vector<std::array<drawing::Vec2, 2>> stock_edges;  // pixels
+  std::vector<std::vector<drawing::Vec2>> outline, not_cut;  // pixels
+  drawing::Vec2 pixel(drawing::Vec2 mm) const { return {u0 + mm.x * px_per_mm, v0 - mm.y * px_per_mm}; }
   std::size_t segments() const;
 };
 
@@ -74,4 +74,4 @@ struct Colour {
 Colour kind_colour(MoveKind kind);
 inline constexpr Colour kOutlineColour{70, 70, 70}, kNotCutColour{255, 140, 0};
 
-}  // namespace vepro::cases
+}  // namespace vepro::output

@@ -17,7 +17,7 @@
 #include <stdexcept>
 #include <unordered_map>
 
-namespace vepro::cases {
+namespace vepro::output {
 namespace {
 
 void colour(cairo_t* cr, Colour c, double alpha = 1) { cairo_set_source_rgba(cr, c.r / 255.0, c.g / 255.0, c.b / 255.0, alpha); }
@@ -92,10 +92,10 @@ void draw_axes(cairo_t* cr, const Picture& p) {
   cairo_restore(cr);
 }
 
-void draw_lines(cairo_t* cr, const std::vector<std::vector<Vec2>>& lines, Colour c, double width) {
+void draw_lines(cairo_t* cr, const std::vector<std::vector<drawing::Vec2>>& lines, Colour c, double width) {
   colour(cr, c);
   cairo_set_line_width(cr, width);
-  for (const std::vector<Vec2>& line : lines) {
+  for (const std::vector<drawing::Vec2>& line : lines) {
     if (line.empty()) continue;
     cairo_move_to(cr, line[0].x, line[0].y);
     for (std::size_t i = 1; i < line.size(); ++i) cairo_line_to(cr, line[i].x, line[i].y);
@@ -291,4 +291,4 @@ void render(const Picture& picture, const std::string& path) {
   if (status != CAIRO_STATUS_SUCCESS) throw std::runtime_error(path + ": cannot write: " + cairo_status_to_string(status));
 }
 
-}  // namespace vepro::cases
+}  // namespace vepro::output

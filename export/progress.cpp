@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <unistd.h>
 
-namespace vepro::cases {
+namespace vepro::output {
 
 ProgressBar::ProgressBar(std::string label, std::uint64_t total, std::FILE* out, Display display)
     : label_(std::move(label)),
@@ -41,4 +41,4 @@ void ProgressBar::draw() {
   std::fflush(out_);
 }
 
-}  // namespace vepro::cases
+}  // namespace vepro::output

@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <string>
 
-namespace vepro::cases {
+namespace vepro::output {
 
 // Not thread-safe: advance it from one thread. Redraws only when the shown per-mille changes, so calling
 // advance() per item is cheap. The destructor finishes the line.
@@ -31,4 +31,4 @@ class ProgressBar {
   int shown_permille_ = -1;
 };
 
-}  // namespace vepro::cases
+}  // namespace vepro::output

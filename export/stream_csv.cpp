@@ -5,7 +5,7 @@
 #include <cmath>
 #include <string_view>
 
-namespace vepro::cases {
+namespace vepro::output {
 std::vector<std::string_view> split_csv_row(std::string_view line) {
   if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
   std::vector<std::string_view> fields;
@@ -60,4 +60,4 @@ std::vector<StreamPoint> read_stream_csv(std::istream& in) {
   return points;
 }
 
-}  // namespace vepro::cases
+}  // namespace vepro::output

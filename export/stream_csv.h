@@ -9,7 +9,7 @@
 #include <string_view>
 #include <vector>
 
-namespace vepro::cases {
+namespace vepro::output {
 
 struct StreamPoint {
   float x = 0, y = 0, z = 0;  // counts; float is exact up to 2^24 counts (16.7 m at 1 µm)
@@ -30,4 +30,4 @@ std::vector<StreamPoint> read_stream_csv(std::istream& in);
 // The fields of one CSV row (no quoting in these files), a trailing CR removed.
 std::vector<std::string_view> split_csv_row(std::string_view line);
 
-}  // namespace vepro::cases
+}  // namespace vepro::output

@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace vepro::cases {
+namespace vepro::output {
 
 // An entry is a run of feed moves going down that begins after a rapid or after at least kSettled level moves
 // (the floor of the level above, where the tool goes on down without a retract). Up to kStall level moves
@@ -71,4 +71,4 @@ StreamFigures measure(const std::vector<StreamPoint>& stream, double counts_per_
   return f;
 }
 
-}  // namespace vepro::cases
+}  // namespace vepro::output

@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <vector>
 
-namespace vepro::cases {
+namespace vepro::output {
 
 // The kind of the move that ends at a setpoint: rapid by its flag; a run of feed moves going down in Z that begins
 // after a rapid or after at least three level moves (the floor of the level above) is an entry (plunge, ramp or
@@ -39,4 +39,4 @@ struct StreamFigures {
 };
 StreamFigures measure(const std::vector<StreamPoint>& stream, double counts_per_mm, const std::vector<bool>& keep = {});
 
-}  // namespace vepro::cases
+}  // namespace vepro::output

@@ -8,7 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
-namespace vepro::cases {
+namespace vepro::output {
 namespace {
 
 std::string thousands(std::uint64_t value) {
@@ -120,4 +120,4 @@ std::vector<SizeRow> read_size_rows(std::istream& in) {
   return rows;
 }
 
-}  // namespace vepro::cases
+}  // namespace vepro::output

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-namespace vepro::cases {
+namespace vepro::output {
 
 struct SizeRow {
   std::string name;
@@ -30,4 +30,4 @@ std::string format_size_table(const std::vector<SizeRow>& rows);
 // of the optional columns image_bytes, zstd_bytes; throws std::runtime_error("line N: ...") on a malformed row.
 std::vector<SizeRow> read_size_rows(std::istream& in);
 
-}  // namespace vepro::cases
+}  // namespace vepro::output

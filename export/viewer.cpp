@@ -22,7 +22,7 @@ extern const std::size_t kViewerScriptSize;
 extern const char kViewerPage[];
 extern const std::size_t kViewerPageSize;
 
-namespace vepro::cases {
+namespace vepro::output {
 namespace {
 
 std::string base64(std::string_view bytes) {
@@ -218,4 +218,4 @@ std::vector<std::vector<std::array<double, 3>>> read_base_curves(std::istream& i
   return curves;
 }
 
-}  // namespace vepro::cases
+}  // namespace vepro::output

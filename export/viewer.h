@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-namespace vepro::cases {
+namespace vepro::output {
 
 struct ViewerOptions {
   std::string title;
@@ -34,4 +34,4 @@ void write_viewer(std::ostream& out, const std::vector<StreamPoint>& stream, con
 // Base curves from a base.csv (set,x,<second axis>): XY curves at z, or XZ curves (second axis z) at y = 0.
 std::vector<std::vector<std::array<double, 3>>> read_base_curves(std::istream& in, double z);
 
-}  // namespace vepro::cases
+}  // namespace vepro::output

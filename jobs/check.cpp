@@ -91,8 +91,8 @@ class CutFloor {
 }  // namespace
 
 std::vector<Setpoint> read_setpoints(std::istream& in) {
-  using cases::StreamCsvError;
-  using cases::split_csv_row;
+  using output::StreamCsvError;
+  using output::split_csv_row;
   std::string line;
   if (!std::getline(in, line)) throw StreamCsvError(1, "empty file: expected a header t,x,y,z,...,rapid");
   const auto names = split_csv_row(line);
@@ -238,7 +238,7 @@ std::string describe(const CheckReport& r) {
   std::ostringstream t;
   t.setf(std::ios::fixed);
   t.precision(1);
-  using cases::counted;
+  using output::counted;
   t << counted(r.setpoints, "setpoint", "setpoints") << ": cutting " << r.cutting_mm << " mm, rapid " << r.rapid_mm << " mm, "
     << counted(r.retracts, "retract", "retracts") << ", " << counted(r.entries, "entry", "entries") << ", "
     << counted(r.plunges, "plunge", "plunges") << ", entries in air " << r.entry_air_mm << " mm";

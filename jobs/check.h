@@ -20,7 +20,7 @@ struct Setpoint {
 
 // Reads a stream CSV as `vepro run` writes it (header with x, y, z and rapid; the tool from a plc column when
 // there is one; other columns ignored).
-// Throws cases::StreamCsvError naming the line for a malformed row or missing column.
+// Throws output::StreamCsvError naming the line for a malformed row or missing column.
 std::vector<Setpoint> read_setpoints(std::istream& csv);
 
 struct CheckOptions {

@@ -10,8 +10,8 @@
 
 namespace vepro::jobs {
 
-using cases::BaseSet;
-using cases::CountPoint;
+using drawing::BaseSet;
+using drawing::CountPoint;
 
 struct Box {
   double min_x = 0, min_y = 0, max_x = 0, max_y = 0;

@@ -77,10 +77,10 @@ std::string layout_text(const PocketPlan& plan, const std::vector<std::uint32_t>
     return here;
   };
   o << "; Memory layout of a pocketing job, written by `vepro pocket` (docs/jobs.md, \"The program\").\n"
-    << "; " << cases::counted(plan.regions.size(), "region", "regions") << ", " << cases::counted(plan.tools.size(), "tool", "tools")
-    << ", " << cases::counted(nv, "visit", "visits") << " (a region with one tool), " << cases::counted(ns, "step", "steps")
-    << " (levels and finishing passes), " << cases::counted(np, "offset pass", "offset passes") << ", "
-    << cases::counted(plan.ranges.size(), "range", "ranges") << ".\n";
+    << "; " << output::counted(plan.regions.size(), "region", "regions") << ", " << output::counted(plan.tools.size(), "tool", "tools")
+    << ", " << output::counted(nv, "visit", "visits") << " (a region with one tool), " << output::counted(ns, "step", "steps")
+    << " (levels and finishing passes), " << output::counted(np, "offset pass", "offset passes") << ", "
+    << output::counted(plan.ranges.size(), "range", "ranges") << ".\n";
   name("X0", 0x0), name("Y0", 0x4), name("SafeZ", 0x8), name("ClearZ", 0xC), name("RampSlope", 0x10), name("NRegions", 0x14),
       name("Spindle", 0x18), name("FirstTool", 0x1C);
   const std::uint32_t a_first = table("RegionFirst", nv), a_last = table("RegionLast", nv);
@@ -116,8 +116,8 @@ std::string layout_text(const PocketPlan& plan, const std::vector<std::uint32_t>
 }
 
 // What the plots know of the stock: its top over the XY extent of the cuts, down to the deepest cut.
-cases::Box stock_box(const std::vector<Setpoint>& points, const CheckOptions& check) {
-  cases::Box box{{INFINITY, INFINITY, INFINITY}, {-INFINITY, -INFINITY, check.stock_top}};
+output::Box stock_box(const std::vector<Setpoint>& points, const CheckOptions& check) {
+  output::Box box{{INFINITY, INFINITY, INFINITY}, {-INFINITY, -INFINITY, check.stock_top}};
   for (std::size_t i = 1; i < points.size(); ++i) {
     if (points[i].rapid) continue;
     const double at[3] = {double(points[i].x), double(points[i].y), double(points[i].z)};
@@ -192,8 +192,8 @@ std::uint32_t plc_word(std::uint32_t rpm, std::uint32_t tool) {
 std::vector<std::uint32_t> tool_numbers(const PocketPlan& plan, const JobSettings& settings) {
   if (!settings.tool_numbers.empty()) {
     if (settings.tool_numbers.size() != plan.tools.size())
-      throw std::invalid_argument("--tool: " + cases::counted(settings.tool_numbers.size(), "tool number", "tool numbers") + " for " +
-                                  cases::counted(plan.tools.size(), "tool", "tools"));
+      throw std::invalid_argument("--tool: " + output::counted(settings.tool_numbers.size(), "tool number", "tool numbers") + " for " +
+                                  output::counted(plan.tools.size(), "tool", "tools"));
     return settings.tool_numbers;
   }
   if (plan.tools.size() == 1) return {settings.tool};
@@ -209,10 +209,10 @@ Files write_base(const std::string& second_axis, const std::vector<BaseSet>& set
   {
     auto out = open_out(dir / "base.csv");
     if (second_axis == "y") {
-      cases::write_base_csv(out, sets);
+      drawing::write_base_csv(out, sets);
     } else {  // the same rows with the second column named for its axis
       std::ostringstream text;
-      cases::write_base_csv(text, sets);
+      drawing::write_base_csv(text, sets);
       const std::string rows = text.str();
       out << "set,x," << second_axis << rows.substr(rows.find('\n'));
     }
@@ -322,13 +322,13 @@ JobResult run_job_folder(const JobFolder& folder, const JobSettings& settings, s
 
   {
     auto out = open_out(dir / "job.ngc");
-    cases::GcodeOptions g;
+    output::GcodeOptions g;
     g.counts_per_mm = folder.check.counts_per_mm;
     g.feed_mm_per_min = settings.feed;
     g.plunge_feed_mm_per_min = settings.plunge_feed;
     g.clearance_z = std::llround((folder.check.stock_top + folder.check.clearance) * folder.check.counts_per_mm);
     g.tolerance_mm = settings.gcode_tolerance;
-    cases::write_gcode(stream, out, g);  // as `vepro gcode stream.csv` writes it (tests/export/gcode_test.cpp)
+    output::write_gcode(stream, out, g);  // as `vepro gcode stream.csv` writes it (tests/export/gcode_test.cpp)
     closed(out, dir / "job.ngc");
   }
   write_job_json(dir / "job.json", describe_job(folder, settings));
@@ -337,29 +337,29 @@ JobResult run_job_folder(const JobFolder& folder, const JobSettings& settings, s
   result.minutes = machining_minutes(points, settings, folder.check.counts_per_mm);
 
   if (settings.plots) {
-    std::vector<cases::StreamPoint> plot(points.size());
+    std::vector<output::StreamPoint> plot(points.size());
     for (std::size_t i = 0; i < points.size(); ++i)
       plot[i] = {float(points[i].x), float(points[i].y), float(points[i].z), points[i].rapid, stream.plc[i]};
-    cases::PlotOptions options;
+    output::PlotOptions options;
     options.title = settings.name;
     options.counts_per_mm = folder.check.counts_per_mm;
     options.stock = stock_box(points, folder.check);
-    for (cases::View view : {cases::View::kTop, cases::View::kIsometric, cases::View::kFront}) {
+    for (output::View view : {output::View::kTop, output::View::kIsometric, output::View::kFront}) {
       // The outlines only from above: seen from the side they lie on the path and hide it.
-      options.outline = view == cases::View::kTop ? folder.base_curves : decltype(options.outline){};
-      options.not_cut = view == cases::View::kTop ? folder.not_cut : decltype(options.not_cut){};
-      const cases::Picture picture = cases::project(plot, view, options);
-      const std::string stem = (dir / (std::string("job-") + cases::view_name(view))).string();
-      cases::render(picture, stem + ".svg");
-      cases::render(picture, stem + ".png");
+      options.outline = view == output::View::kTop ? folder.base_curves : decltype(options.outline){};
+      options.not_cut = view == output::View::kTop ? folder.not_cut : decltype(options.not_cut){};
+      const output::Picture picture = output::project(plot, view, options);
+      const std::string stem = (dir / (std::string("job-") + output::view_name(view))).string();
+      output::render(picture, stem + ".svg");
+      output::render(picture, stem + ".png");
     }
-    cases::ViewerOptions viewer;
+    output::ViewerOptions viewer;
     viewer.title = settings.name;
     viewer.counts_per_mm = folder.check.counts_per_mm;
     viewer.base = folder.base_curves;
     viewer.not_cut = folder.not_cut;
     auto html = open_out(dir / "view.html");
-    cases::write_viewer(html, plot, viewer);
+    output::write_viewer(html, plot, viewer);
     closed(html, dir / "view.html");
   }
 
@@ -372,7 +372,7 @@ JobResult run_job_folder(const JobFolder& folder, const JobSettings& settings, s
           << "estimated machining time: " << result.minutes << " min (feed " << settings.feed << ", plunge "
           << settings.plunge_feed << ", rapid " << settings.rapid_feed << " mm/min, acceleration " << kAcceleration
           << " mm/s²)\n"
-          << "check: " << (result.check.ok() ? "passed" : cases::counted(result.check.violation_count, "violation", "violations")) << "\n";
+          << "check: " << (result.check.ok() ? "passed" : output::counted(result.check.violation_count, "violation", "violations")) << "\n";
   for (const std::string& v : result.check.violations) summary << "  " << v << '\n';
   for (const std::string& n : folder.notes) summary << "note: " << n << '\n';
   summary << "sizes (thesis Table 5-10): base commands " << result.base_points << ", base bytes " << result.base_bytes
@@ -410,8 +410,8 @@ JobResult write_pocket_job(const PocketPlan& plan, const PocketOptions& options,
   std::size_t passes = 0;
   for (const Step& s : plan.steps) passes += s.end_pass - s.first_pass;
   std::ostringstream head;
-  head << "job " << settings.name << ": pocket, " << cases::counted(plan.regions.size(), "region", "regions") << ", "
-       << cases::counted(plan.levels.size(), "level", "levels") << ", " << cases::counted(passes, "offset pass", "offset passes") << ", ";
+  head << "job " << settings.name << ": pocket, " << output::counted(plan.regions.size(), "region", "regions") << ", "
+       << output::counted(plan.levels.size(), "level", "levels") << ", " << output::counted(passes, "offset pass", "offset passes") << ", ";
   if (plan.tools.size() == 1) {
     head << "tool " << options.tool_diameter << " mm, stepover " << options.stepover << " mm\n";
   } else {
@@ -419,8 +419,8 @@ JobResult write_pocket_job(const PocketPlan& plan, const PocketOptions& options,
     for (std::size_t t = 0; t < plan.tools.size(); ++t) head << (t ? ", " : " ") << plan.tools[t].diameter << " mm (T" << numbers[t] << ")";
     std::size_t changes = 0;
     for (std::size_t v = 0; v < plan.visits.size(); ++v) changes += v == 0 || plan.visits[v].tool != plan.visits[v - 1].tool;
-    head << ", " << cases::counted(changes, "tool change", "tool changes") << " (the first tool's included), "
-         << cases::counted(plan.ranges.size(), "range", "ranges") << " of passes\n";
+    head << ", " << output::counted(changes, "tool change", "tool changes") << " (the first tool's included), "
+         << output::counted(plan.ranges.size(), "range", "ranges") << " of passes\n";
   }
   folder.summary = head.str();
   folder.notes = plan.notes;

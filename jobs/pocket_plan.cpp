@@ -529,7 +529,7 @@ PocketPlan plan_pocket(std::vector<BaseSet> sets, const PocketOptions& o) {
         if (!motion.uncut.empty()) {
           std::ostringstream note;
           note << "region " << mm_box(ordered[g].region.box, cpm) << ", level " << z / cpm << " mm, " << plan.tools[t].diameter
-               << " mm tool: " << cases::counted(motion.uncut.size(), "loop", "loops") << " (the first at ("
+               << " mm tool: " << output::counted(motion.uncut.size(), "loop", "loops") << " (the first at ("
                << motion.uncut.front().front().x / cpm << ", " << motion.uncut.front().front().y / cpm
                << ") mm) fit neither a ramp nor a helix clear of the walls; not cut";
           plan.notes.push_back(note.str());

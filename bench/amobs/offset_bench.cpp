@@ -66,7 +66,7 @@ const std::vector<Polyline>& rabbit() {
     std::stringstream text;
     text << in.rdbuf();
     std::vector<Polyline> out;
-    for (const auto& set : vepro::cases::import_svg(text.str(), {244.1, 1000, 7.47})) {
+    for (const auto& set : vepro::drawing::import_svg(text.str(), {244.1, 1000, 7.47})) {
       Polyline p{{}, set.closed};
       for (const auto& q : set.points) p.points.push_back({double(q.x), double(q.y)});
       out.push_back(std::move(p));

@@ -11,7 +11,8 @@
 
 namespace {
 
-using namespace vepro::cases;
+namespace drawing = vepro::drawing;
+namespace output = vepro::output;
 
 std::string rabbit_svg() {
   std::ifstream in(std::string(VEPRO_CASES_DRAWINGS) + "/rabbit/rabbit.svg");
@@ -25,7 +26,7 @@ void BM_ImportRabbit(benchmark::State& state) {
   std::size_t points = 0;
   for (auto _ : state) {
     points = 0;
-    for (const auto& set : import_svg(svg, {244.1, 1000, 7.47})) points += set.points.size();
+    for (const auto& set : drawing::import_svg(svg, {244.1, 1000, 7.47})) points += set.points.size();
     benchmark::DoNotOptimize(points);
   }
   state.counters["points"] = static_cast<double>(points);
@@ -34,8 +35,8 @@ void BM_ImportRabbit(benchmark::State& state) {
 BENCHMARK(BM_ImportRabbit)->Unit(benchmark::kMillisecond);
 
 // Concentric pocketing-like rings with a rapid between them: 4,000,000 setpoints, like the Table 5-10 streams.
-std::vector<StreamPoint> rings() {
-  std::vector<StreamPoint> stream;
+std::vector<output::StreamPoint> rings() {
+  std::vector<output::StreamPoint> stream;
   constexpr int kRings = 40, kPerRing = 100000;
   for (int r = 0; r < kRings; ++r) {
     const double radius = 100000 - 2000.0 * r;
@@ -50,15 +51,15 @@ std::vector<StreamPoint> rings() {
 
 void BM_PlotFourMillionSetpoints(benchmark::State& state) {
   const auto stream = rings();
-  const View view = static_cast<View>(state.range(0));
+  const output::View view = static_cast<output::View>(state.range(0));
   const std::string png = (std::filesystem::temp_directory_path() / "vepro_bench_plot.png").string();
   std::size_t segments = 0;
   for (auto _ : state) {
-    const Picture picture = project(stream, view);
+    const output::Picture picture = project(stream, view);
     segments = picture.segments();
-    render(picture, png);
+    output::render(picture, png);
   }
-  state.SetLabel(view_name(view));
+  state.SetLabel(output::view_name(view));
   state.counters["drawn_segments"] = static_cast<double>(segments);
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(stream.size()));
 }

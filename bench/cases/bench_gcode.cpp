@@ -19,7 +19,7 @@ int main(int argc, char** argv) {
   std::ostringstream text;
   text << in.rdbuf();
   const std::string csv = text.str();
-  vepro::cases::GcodeOptions options;
+  vepro::output::GcodeOptions options;
   options.clearance_z = static_cast<std::int64_t>((argc > 2 ? std::stod(argv[2]) : 22.0) * 1000);  // the main job: stock top 20 + 2
   options.feed_mm_per_min = argc > 3 ? std::stod(argv[3]) : 1200;
   options.plunge_feed_mm_per_min = argc > 4 ? std::stod(argv[4]) : 400;
@@ -32,7 +32,7 @@ int main(int argc, char** argv) {
       std::istringstream source(csv);
       std::ostringstream out;
       const std::clock_t start = std::clock();
-      vepro::cases::write_gcode(source, out, options);
+      vepro::output::write_gcode(source, out, options);
       best = std::min(best, double(std::clock() - start) / CLOCKS_PER_SEC);
       program = out.str();
     }

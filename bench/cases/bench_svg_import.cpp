@@ -13,7 +13,7 @@
 namespace {
 
 namespace fs = std::filesystem;
-using namespace vepro::cases;
+namespace drawing = vepro::drawing;
 
 // Every k-th icon of each folder in sorted order, until the sheet holds 1,000,000 bytes of icons.
 const std::string& sheet() {
@@ -50,17 +50,17 @@ const std::string& sheet() {
 
 void BM_ReadDocument(benchmark::State& state) {
   std::size_t shapes = 0;
-  for (auto _ : state) shapes = read_drawing(sheet(), {}).shapes.size();
+  for (auto _ : state) shapes = drawing::read_drawing(sheet(), {}).shapes.size();
   state.counters["bytes"] = static_cast<double>(sheet().size());
   state.counters["shapes"] = static_cast<double>(shapes);
 }
 BENCHMARK(BM_ReadDocument)->Unit(benchmark::kMillisecond);
 
 void BM_ImportSheet(benchmark::State& state) {
-  const ImportOptions options{0, 1000, static_cast<double>(state.range(0))};
+  const drawing::ImportOptions options{0, 1000, static_cast<double>(state.range(0))};
   std::size_t points = 0, sets = 0;
   for (auto _ : state) {
-    const auto result = import_svg(sheet(), options);
+    const auto result = drawing::import_svg(sheet(), options);
     sets = result.size(), points = 0;
     for (const auto& set : result) points += set.points.size();
   }

@@ -49,7 +49,7 @@ inline std::vector<Trajectory> project_cases(const std::filesystem::path& drawin
     if (!in) throw std::runtime_error(file.string() + ": cannot open for reading");
     std::ostringstream text;
     text << in.rdbuf();
-    const auto sets = cases::import_svg(text.str(), {d.size_mm, cases::kCountsPerMm, d.step_um});
+    const auto sets = drawing::import_svg(text.str(), {d.size_mm, cases::kCountsPerMm, d.step_um});
     all.push_back(case_columns(cases::make_pocketing_case(d.name, sets, d.sequences), "bcur", d.label, {"x", "y"}));
   }
   all.push_back(case_columns(cases::make_sphere(), "base", "Sphere base", {"x", "z"}));

@@ -58,7 +58,7 @@ void run_sequence(const SequenceJob& job, const fs::path& drawing, const fs::pat
   }
   const auto start = std::chrono::steady_clock::now();
   const std::clock_t cpu_start = std::clock();
-  cases::ImportOptions import;
+  drawing::ImportOptions import;
   import.size_mm = job.size_mm;
   import.counts_per_mm = 1000;
   import.step_um = 100;
@@ -75,7 +75,7 @@ void run_sequence(const SequenceJob& job, const fs::path& drawing, const fs::pat
   s.spindle_rpm = 2000;
   s.dir = out / (job.name + "-sequence");
   std::ostringstream log;
-  const jobs::PocketPlan plan = jobs::plan_pocket(cases::import_svg(read(drawing), import), o);
+  const jobs::PocketPlan plan = jobs::plan_pocket(drawing::import_svg(read(drawing), import), o);
   const double plan_seconds = double(std::clock() - cpu_start) / CLOCKS_PER_SEC;
   const jobs::JobResult result = jobs::write_pocket_job(plan, o, s, log);
   const double cpu = double(std::clock() - cpu_start) / CLOCKS_PER_SEC;
@@ -160,14 +160,14 @@ int main(int argc, char** argv) {
     std::ostringstream log;
     const auto start = std::chrono::steady_clock::now();
     const std::clock_t cpu_start = std::clock();
-    cases::ImportOptions import;
+    drawing::ImportOptions import;
     import.size_mm = d.size_mm;
     import.counts_per_mm = 1000;
     import.step_um = 100;
     jobs::PocketPlan plan;
     double import_seconds = 0, plan_seconds = 0;
     try {
-      const auto sets = cases::import_svg(read(d.file), import);
+      const auto sets = drawing::import_svg(read(d.file), import);
       const std::clock_t imported = std::clock();
       import_seconds = double(imported - cpu_start) / CLOCKS_PER_SEC;
       plan = jobs::plan_pocket(sets, o);

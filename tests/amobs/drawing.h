@@ -33,13 +33,13 @@ inline std::string read_text(const std::string& path) {
 // (filled icons), Béziers and arcs as `chords` chords each, scaled so the larger extent is `size` counts with y up. Throws (SvgError, PathSyntaxError) where the reader refuses.
 inline Drawing prepare_drawing(const std::string& svg, double size, int chords, double step) {
   std::vector<std::vector<Point>> paths;
-  for (const cases::Shape& shape : cases::read_drawing(svg, {}).shapes)  // millimetres, y up
-    for (const cases::Subpath& sub : shape.subpaths) {
+  for (const drawing::Shape& shape : drawing::read_drawing(svg, {}).shapes)  // millimetres, y up
+    for (const drawing::Subpath& sub : shape.subpaths) {
       std::vector<Point> pts;
-      for (const cases::Segment& seg : sub.segments) {
-        const int n = std::holds_alternative<cases::LineSegment>(seg) ? 1 : chords;
+      for (const drawing::Segment& seg : sub.segments) {
+        const int n = std::holds_alternative<drawing::LineSegment>(seg) ? 1 : chords;
         for (int k = pts.empty() ? 0 : 1; k <= n; ++k) {
-          const cases::Vec2 p = shape.to_mm(cases::point_at(seg, static_cast<double>(k) / n));
+          const drawing::Vec2 p = shape.to_mm(drawing::point_at(seg, static_cast<double>(k) / n));
           pts.push_back({p.x, p.y});
         }
       }
@@ -76,7 +76,7 @@ inline Drawing prepare_drawing(const std::string& svg, double size, int chords, 
 // extent `size_mm`, rounded to whole counts; closed sets without their repeated first point.
 inline std::vector<Polyline> imported(const std::string& file, double size_mm, double step_um) {
   std::vector<Polyline> out;
-  for (const auto& set : cases::import_svg(read_text(file), {size_mm, 1000, step_um})) {
+  for (const auto& set : drawing::import_svg(read_text(file), {size_mm, 1000, step_um})) {
     Polyline p{{}, true};
     for (const auto& q : set.points) p.points.push_back({double(q.x), double(q.y)});
     if (set.closed && p.points.size() > 1 && p.points.back().x == p.points.front().x &&

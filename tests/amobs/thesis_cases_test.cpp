@@ -34,7 +34,7 @@ TEST(ThesisCases, RabbitPocketMatchesClipperAtLargeRadii) {
   std::stringstream text;
   text << in.rdbuf();
   std::vector<Polyline> rabbit;
-  for (const auto& set : cases::import_svg(text.str(), {244.1, 1000, 50})) {
+  for (const auto& set : drawing::import_svg(text.str(), {244.1, 1000, 50})) {
     Polyline p{{}, true};
     for (const auto& q : set.points) p.points.push_back({double(q.x), double(q.y)});
     rabbit.push_back(std::move(p));

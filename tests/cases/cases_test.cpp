@@ -14,17 +14,17 @@
 namespace vepro::cases {
 namespace {
 
-std::vector<BaseSet> import_drawing(const std::string& name, double size_mm, double step_um) {
+std::vector<drawing::BaseSet> import_drawing(const std::string& name, double size_mm, double step_um) {
   std::ifstream in(std::string(VEPRO_CASES_DRAWINGS) + "/" + name + "/" + name + ".svg");
   std::ostringstream text;
   text << in.rdbuf();
-  return import_svg(text.str(), {size_mm, kCountsPerMm, step_um});
+  return drawing::import_svg(text.str(), {size_mm, kCountsPerMm, step_um});
 }
 
 struct Extent {
   double width, height;  // mm
 };
-Extent extent(const std::vector<BaseSet>& sets) {
+Extent extent(const std::vector<drawing::BaseSet>& sets) {
   std::int32_t min_x = INT32_MAX, min_y = INT32_MAX, max_x = INT32_MIN, max_y = INT32_MIN;
   for (const auto& s : sets)
     for (const auto& p : s.points)
@@ -32,7 +32,7 @@ Extent extent(const std::vector<BaseSet>& sets) {
   return {(max_x - min_x) / kCountsPerMm, (max_y - min_y) / kCountsPerMm};
 }
 
-bool inside(const BaseSet& polygon, CountPoint q) {
+bool inside(const drawing::BaseSet& polygon, drawing::CountPoint q) {
   bool in = false;
   const auto& p = polygon.points;
   for (std::size_t i = 0, j = p.size() - 1; i < p.size(); j = i++)
@@ -43,7 +43,7 @@ bool inside(const BaseSet& polygon, CountPoint q) {
 }
 
 // Smallest distance between two sets (mm), on every 25th point (under 0.2 mm apart: far below the clearances).
-double clearance(const BaseSet& a, const BaseSet& b) {
+double clearance(const drawing::BaseSet& a, const drawing::BaseSet& b) {
   double best = 1e18;
   for (std::size_t i = 0; i < a.points.size(); i += 25)
     for (std::size_t j = 0; j < b.points.size(); j += 25)
@@ -51,8 +51,8 @@ double clearance(const BaseSet& a, const BaseSet& b) {
   return best / kCountsPerMm;
 }
 
-void expect_pocket_drawing(const std::vector<BaseSet>& imported, std::size_t sets, double min_clearance_mm) {
-  std::vector<BaseSet> s = imported;
+void expect_pocket_drawing(const std::vector<drawing::BaseSet>& imported, std::size_t sets, double min_clearance_mm) {
+  std::vector<drawing::BaseSet> s = imported;
   orient_for_pocketing(s);
   ASSERT_EQ(s.size(), sets);
   EXPECT_GT(twice_signed_area(s[0]), 0);
@@ -69,7 +69,7 @@ void expect_pocket_drawing(const std::vector<BaseSet>& imported, std::size_t set
   }
 }
 
-std::size_t total_points(const std::vector<BaseSet>& sets) {
+std::size_t total_points(const std::vector<drawing::BaseSet>& sets) {
   std::size_t n = 0;
   for (const auto& s : sets) n += s.points.size();
   return n;
@@ -92,19 +92,19 @@ TEST(Cases, FlowerDrawingHasOuterBoundaryAndIslands) {
 }
 
 TEST(Cases, OrientationPutsLargestSetFirstCounterClockwise) {
-  BaseSet island{{{10, 10}, {10, 20}, {20, 20}, {20, 10}}, true};  // clockwise already
-  BaseSet outer{{{0, 0}, {0, 100}, {100, 100}, {100, 0}}, true};   // clockwise: must be reversed
-  std::vector<BaseSet> sets{island, outer};
+  drawing::BaseSet island{{{10, 10}, {10, 20}, {20, 20}, {20, 10}}, true};  // clockwise already
+  drawing::BaseSet outer{{{0, 0}, {0, 100}, {100, 100}, {100, 0}}, true};   // clockwise: must be reversed
+  std::vector<drawing::BaseSet> sets{island, outer};
   orient_for_pocketing(sets);
   EXPECT_EQ(sets[0].points.size(), 4u);
   EXPECT_DOUBLE_EQ(twice_signed_area(sets[0]), 2 * 100 * 100);
   EXPECT_DOUBLE_EQ(twice_signed_area(sets[1]), -2 * 10 * 10);
-  std::vector<BaseSet> open{{{{0, 0}, {1, 1}, {2, 0}}, false}};
+  std::vector<drawing::BaseSet> open{{{{0, 0}, {1, 1}, {2, 0}}, false}};
   EXPECT_THROW(orient_for_pocketing(open), std::invalid_argument);
 }
 
 TEST(Cases, ClearingRadiusOfASquareIsHalfItsSide) {
-  BaseSet square;
+  drawing::BaseSet square;
   square.closed = true;
   for (int i = 0; i < 400; ++i) square.points.push_back({i * 100, 0});
   for (int i = 0; i < 400; ++i) square.points.push_back({40000, i * 100});

@@ -15,7 +15,7 @@
 #include <iostream>
 #include <sstream>
 
-namespace vepro::cases {
+namespace vepro::drawing {
 namespace {
 
 namespace fs = std::filesystem;
@@ -43,10 +43,10 @@ Outcome compare(const fs::path& file, const fs::path& scratch) {
   const std::string text = read(file);
   Outcome outcome;
   try {
-    const SvgDrawing drawing = read_drawing(text, {});
-    ImportOptions options{0, kCountsPerMm, std::max(5.0, 1000 * std::max(drawing.width_mm, drawing.height_mm) / 2000)};
-    options.warn = [&](const SvgWarning&) { ++outcome.warnings; };
-    const std::vector<BaseSet> sets = import_svg(text, options);
+    const drawing::SvgDrawing drawing = drawing::read_drawing(text, {});
+    drawing::ImportOptions options{0, kCountsPerMm, std::max(5.0, 1000 * std::max(drawing.width_mm, drawing.height_mm) / 2000)};
+    options.warn = [&](const drawing::SvgWarning&) { ++outcome.warnings; };
+    const std::vector<drawing::BaseSet> sets = drawing::import_svg(text, options);
     // An accepted drawing without a viewport size could not be compared: a failure, not a refusal.
     if (!(drawing.width_mm > 0) || !(drawing.height_mm > 0)) {
       ADD_FAILURE() << file << ": imported, but has no viewport size to render at";
@@ -118,15 +118,15 @@ TEST(SvgRenderer, HandWrittenDrawingsMatchRsvg) {
 TEST(SvgRenderer, ComparisonCatchesAShrunkImportAndMissingIslands) {
   const fs::path file = fs::path(VEPRO_SVG_TEST_DRAWINGS) / "paint.svg";
   const std::string text = read(file);
-  const SvgDrawing drawing = read_drawing(text, {});
-  std::vector<BaseSet> sets = import_svg(text, {0, kCountsPerMm, 20});
+  const drawing::SvgDrawing drawing = drawing::read_drawing(text, {});
+  std::vector<drawing::BaseSet> sets = drawing::import_svg(text, {0, kCountsPerMm, 20});
   const int w = 512, h = static_cast<int>(std::lround(512 * drawing.height_mm / drawing.width_mm));
   const fs::path scratch = fs::temp_directory_path() / ("vepro_svg_check_" + std::to_string(::getpid()) + ".png");
   const test::Mask reference = test::render_with_rsvg(file.string(), w, h, scratch.string());
   fs::remove(scratch);
   EXPECT_GE(test::intersection_over_union(test::rasterize(sets, kCountsPerMm, drawing.width_mm, drawing.height_mm, w, h), reference), kMinIoU);
   EXPECT_LT(test::intersection_over_union(test::rasterize(sets, kCountsPerMm, drawing.width_mm * 1.01, drawing.height_mm * 1.01, w, h), reference), kMinIoU);
-  std::erase_if(sets, [](const BaseSet& s) {  // the islands: clockwise
+  std::erase_if(sets, [](const drawing::BaseSet& s) {  // the islands: clockwise
     double twice = 0;
     for (std::size_t i = 0, j = s.points.size() - 1; i < s.points.size(); j = i++)
       twice += double(s.points[j].x) * s.points[i].y - double(s.points[i].x) * s.points[j].y;
@@ -186,4 +186,4 @@ TEST(SvgCorpusNamed, TransformsOpacityAndSprites) {
 }
 
 }  // namespace
-}  // namespace vepro::cases
+}  // namespace vepro::drawing

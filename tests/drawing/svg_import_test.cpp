@@ -9,7 +9,7 @@
 #include <numbers>
 #include <sstream>
 
-namespace vepro::cases {
+namespace vepro::drawing {
 namespace {
 
 // A 100 x 100 mm drawing (user unit = 1 mm) around `body`.
@@ -18,9 +18,9 @@ std::string svg(const std::string& body) {
          "\n</svg>\n";
 }
 
-ImportOptions at_1to1(double step_um = 100) { return {0, 1000, step_um}; }
+drawing::ImportOptions at_1to1(double step_um = 100) { return {0, 1000, step_um}; }
 
-double area(const BaseSet& s) {  // counts², positive counter-clockwise
+double area(const drawing::BaseSet& s) {  // counts², positive counter-clockwise
   double twice = 0;
   for (std::size_t i = 0, j = s.points.size() - 1; i < s.points.size(); j = i++)
     twice += double(s.points[j].x) * s.points[i].y - double(s.points[i].x) * s.points[j].y;
@@ -30,7 +30,7 @@ double area(const BaseSet& s) {  // counts², positive counter-clockwise
 struct Bounds {
   std::int32_t min_x, min_y, max_x, max_y;
 };
-Bounds bounds(const std::vector<BaseSet>& sets) {
+Bounds bounds(const std::vector<drawing::BaseSet>& sets) {
   Bounds b{INT32_MAX, INT32_MAX, INT32_MIN, INT32_MIN};
   for (const auto& s : sets)
     for (const auto& p : s.points)
@@ -38,26 +38,26 @@ Bounds bounds(const std::vector<BaseSet>& sets) {
   return b;
 }
 
-double total_area(const std::vector<BaseSet>& sets) {
+double total_area(const std::vector<drawing::BaseSet>& sets) {
   double a = 0;
   for (const auto& s : sets) a += area(s);
   return a;
 }
 
 struct Captured {
-  std::vector<SvgWarning> warnings;
-  std::vector<BaseSet> sets;
+  std::vector<drawing::SvgWarning> warnings;
+  std::vector<drawing::BaseSet> sets;
 };
-Captured import_with_warnings(const std::string& text, ImportOptions options = at_1to1()) {
+Captured import_with_warnings(const std::string& text, drawing::ImportOptions options = at_1to1()) {
   Captured c;
-  options.warn = [&](const SvgWarning& w) { c.warnings.push_back(w); };
-  c.sets = import_svg(text, options);
+  options.warn = [&](const drawing::SvgWarning& w) { c.warnings.push_back(w); };
+  c.sets = drawing::import_svg(text, options);
   return c;
 }
 
-std::string error_at(const std::string& text, const ImportOptions& options = at_1to1()) {
+std::string error_at(const std::string& text, const drawing::ImportOptions& options = at_1to1()) {
   try {
-    import_svg(text, options);
+    drawing::import_svg(text, options);
   } catch (const SvgError& e) {
     return std::to_string(e.where.line) + ":" + std::to_string(e.where.column) + " " + e.what();
   }
@@ -67,7 +67,7 @@ std::string error_at(const std::string& text, const ImportOptions& options = at_
 
 TEST(SvgImport, OneToOneKeepsMillimetresWithTheViewportBottomLeftAsOrigin) {
   // A 20 x 10 mm rectangle whose top edge is 5 mm below the top of a 100 mm high drawing.
-  const auto sets = import_svg(svg("<path d=\"M10 5 h20 v10 h-20 z\"/>"), at_1to1(1000));
+  const auto sets = drawing::import_svg(svg("<path d=\"M10 5 h20 v10 h-20 z\"/>"), at_1to1(1000));
   ASSERT_EQ(sets.size(), 1u);
   EXPECT_TRUE(sets[0].closed);
   EXPECT_EQ(sets[0].points.size(), 60u);  // perimeter 60 mm at 1 mm
@@ -84,12 +84,12 @@ TEST(SvgImport, UnitsViewBoxAndPreserveAspectRatio) {
   const std::string drawing =
       "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"192\" height=\"96px\" viewBox=\"0 0 10 10\">"
       "<rect width=\"10\" height=\"10\"/></svg>";
-  const Bounds b = bounds(import_svg(drawing, at_1to1()));
+  const Bounds b = bounds(drawing::import_svg(drawing, at_1to1()));
   EXPECT_NEAR(b.min_x, 12700, 1);  // (192 - 96) / 2 px = 12.7 mm
   EXPECT_NEAR(b.max_x, 38100, 1);
   EXPECT_NEAR(b.min_y, 0, 1);
   EXPECT_NEAR(b.max_y, 25400, 1);
-  ImportOptions doubled = at_1to1();
+  drawing::ImportOptions doubled = at_1to1();
   doubled.scale = 2;
   EXPECT_NEAR(bounds(import_svg(drawing, doubled)).max_x, 76200, 1);
   for (const char* unit : {"in", "cm", "pt", "pc"}) {
@@ -101,7 +101,7 @@ TEST(SvgImport, UnitsViewBoxAndPreserveAspectRatio) {
 }
 
 TEST(SvgImport, SizeScalesTheRegionsLargerSideAndPutsItsCornerAtTheOrigin) {
-  const auto sets = import_svg(svg("<path d=\"M10 10 h40 v20 h-40 z\"/>"), {100, 1000, 1000});
+  const auto sets = drawing::import_svg(svg("<path d=\"M10 10 h40 v20 h-40 z\"/>"), {100, 1000, 1000});
   const Bounds b = bounds(sets);
   EXPECT_EQ(b.min_x, 0);
   EXPECT_EQ(b.min_y, 0);
@@ -111,7 +111,7 @@ TEST(SvgImport, SizeScalesTheRegionsLargerSideAndPutsItsCornerAtTheOrigin) {
 }
 
 TEST(SvgImport, EvenOddHoleIsAClockwiseIslandAfterItsOuterContour) {
-  const auto sets = import_svg(svg("<path fill-rule=\"evenodd\" d=\"M10 10h40v40H10z M20 20h20v20H20z\"/>"), at_1to1());
+  const auto sets = drawing::import_svg(svg("<path fill-rule=\"evenodd\" d=\"M10 10h40v40H10z M20 20h20v20H20z\"/>"), at_1to1());
   ASSERT_EQ(sets.size(), 2u);
   EXPECT_NEAR(area(sets[0]), 40000.0 * 40000, 1e3);
   EXPECT_NEAR(area(sets[1]), -20000.0 * 20000, 1e3);
@@ -123,7 +123,7 @@ TEST(SvgImport, EvenOddHoleIsAClockwiseIslandAfterItsOuterContour) {
 }
 
 TEST(SvgImport, OverlappingShapesMergeAndASelfCrossingPathBecomesSimpleContours) {
-  const auto merged = import_svg(svg("<rect x=\"10\" y=\"10\" width=\"30\" height=\"30\"/><circle cx=\"40\" cy=\"40\" r=\"15\"/>"), at_1to1());
+  const auto merged = drawing::import_svg(svg("<rect x=\"10\" y=\"10\" width=\"30\" height=\"30\"/><circle cx=\"40\" cy=\"40\" r=\"15\"/>"), at_1to1());
   ASSERT_EQ(merged.size(), 1u);
   const double expected = 900 + std::numbers::pi * 225 - std::numbers::pi * 225 / 4;  // mm², a quarter overlaps
   EXPECT_NEAR(total_area(merged) / 1e6, expected, 0.2);
@@ -142,7 +142,7 @@ TEST(SvgImport, InvisiblePaintIsNotMaterial) {
       "<path fill-opacity=\"0\" d=\"M0 0h100v100H0z\"/><path visibility=\"hidden\" d=\"M0 0h100v100H0z\"/>"
       "<g style=\"display:none\"><path d=\"M0 0h100v100H0z\"/></g><path fill=\"rgba(0,0,0,0)\" d=\"M0 0h100v100H0z\"/>"
       "<path fill=\"transparent\" d=\"M0 0h100v100H0z\"/>";
-  const auto sets = import_svg(svg(hidden + "<g fill=\"currentColor\"><path d=\"M40 40h10v10h-10z\"/></g>"), at_1to1());
+  const auto sets = drawing::import_svg(svg(hidden + "<g fill=\"currentColor\"><path d=\"M40 40h10v10h-10z\"/></g>"), at_1to1());
   ASSERT_EQ(sets.size(), 1u);
   EXPECT_NEAR(area(sets[0]), 1e8, 1e3);
   // Inheritance: the group's fill:none reaches the path, the path's own visibility wins over the group's.
@@ -157,7 +157,7 @@ TEST(SvgImport, InvisiblePaintIsNotMaterial) {
 
 TEST(SvgImport, FilledSubpathsCloseImplicitly) {
   // The subpath misses its start by 5 µm and has no Z: a fill closes it, so it is one closed contour.
-  const auto sets = import_svg(svg("<path d=\"M10 10 H30 V30 H10 V10.005\"/>"), at_1to1());
+  const auto sets = drawing::import_svg(svg("<path d=\"M10 10 H30 V30 H10 V10.005\"/>"), at_1to1());
   ASSERT_EQ(sets.size(), 1u);
   EXPECT_TRUE(sets[0].closed);
   EXPECT_NEAR(area(sets[0]), 4e8, 1e5);
@@ -175,17 +175,17 @@ TEST(SvgImport, StrokesBecomeOutlinesCentrelinesOrNothing) {
   EXPECT_NEAR(b.min_x, 18000, 2);
   EXPECT_NEAR(b.max_y, 52000, 2);
 
-  ImportOptions centre = at_1to1(1000);
-  centre.strokes = Strokes::centerline;
-  const auto open = import_svg(line, centre);
+  drawing::ImportOptions centre = at_1to1(1000);
+  centre.strokes = drawing::Strokes::centerline;
+  const auto open = drawing::import_svg(line, centre);
   ASSERT_EQ(open.size(), 1u);
   EXPECT_FALSE(open[0].closed);
   ASSERT_EQ(open[0].points.size(), 61u);
-  EXPECT_EQ(open[0].points.front(), (CountPoint{20000, 50000}));
-  EXPECT_EQ(open[0].points.back(), (CountPoint{80000, 50000}));
+  EXPECT_EQ(open[0].points.front(), (drawing::CountPoint{20000, 50000}));
+  EXPECT_EQ(open[0].points.back(), (drawing::CountPoint{80000, 50000}));
 
-  ImportOptions ignore = at_1to1();
-  ignore.strokes = Strokes::ignore;
+  drawing::ImportOptions ignore = at_1to1();
+  ignore.strokes = drawing::Strokes::ignore;
   EXPECT_NE(error_at(line, ignore).find("fills nothing"), std::string::npos);
 
   // Butt caps and miter joins: a 40 x 40 square outline 2 wide is a 42-square minus a 38-square.
@@ -197,7 +197,7 @@ TEST(SvgImport, StrokesBecomeOutlinesCentrelinesOrNothing) {
 
 TEST(SvgImport, TransformsComposeThroughGroups) {
   // translate(50 50) rotate(90) scale(2 1): the 10 x 5 rect at the origin becomes 10 wide, 20 high on screen.
-  const auto sets = import_svg(
+  const auto sets = drawing::import_svg(
       svg("<g transform=\"translate(50 50)\"><rect width=\"10\" height=\"5\" transform=\"rotate(90) scale(2,1)\"/></g>"),
       at_1to1());
   const Bounds b = bounds(sets);
@@ -216,7 +216,7 @@ TEST(SvgImport, TransformsComposeThroughGroups) {
 }
 
 TEST(SvgImport, UseAndSymbolInstanceTheirTargets) {
-  const auto sets = import_svg(
+  const auto sets = drawing::import_svg(
       svg("<defs><symbol id=\"s\" viewBox=\"0 0 1 1\"><rect width=\"1\" height=\"1\"/></symbol>"
           "<rect id=\"r\" width=\"5\" height=\"5\"/></defs>"
           "<use href=\"#s\" x=\"10\" y=\"10\" width=\"20\" height=\"20\"/>"
@@ -240,7 +240,7 @@ TEST(SvgImport, IgnoredContentIsWarnedAboutWithItsLine) {
 }
 
 // The area of what a drawing fills, in mm².
-double filled_mm2(const std::string& body) { return total_area(import_svg(svg(body), at_1to1())) / 1e6; }
+double filled_mm2(const std::string& body) { return total_area(drawing::import_svg(svg(body), at_1to1())) / 1e6; }
 
 TEST(SvgImport, StyleRulesCascadeAsCss) {
   const double pi = std::numbers::pi;
@@ -297,7 +297,7 @@ TEST(SvgImport, StyleSheetsOfArbitraryTextImportOrFailWithAPosition) {
     for (int k = 0, n = static_cast<int>(next() % 24); k < n; ++k) css += pieces[next() % std::size(pieces)];
     const std::string text = svg("<style><![CDATA[" + css + "]]></style><rect class=\"a\" id=\"b\" width=\"10\" height=\"10\"/>");
     try {
-      import_svg(text, at_1to1(1000));
+      drawing::import_svg(text, at_1to1(1000));
     } catch (const SvgError& e) {
       EXPECT_GE(e.where.line, 1u) << css;
     }
@@ -316,8 +316,8 @@ TEST(SvgImport, MaterialIsClippedToTheViewport) {
   ASSERT_EQ(c.warnings.size(), 1u);
   EXPECT_NE(c.warnings[0].message.find("beyond the viewport (100 x 100 mm) is clipped"), std::string::npos);
   // Centrelines are cut at the edge too; a drawing inside its viewport is not warned about.
-  ImportOptions centre = at_1to1();
-  centre.strokes = Strokes::centerline;
+  drawing::ImportOptions centre = at_1to1();
+  centre.strokes = drawing::Strokes::centerline;
   const Captured lines = import_with_warnings(
       svg("<rect width=\"10\" height=\"10\"/><path d=\"M50 50 H150\" fill=\"none\" stroke=\"black\"/>"), centre);
   ASSERT_EQ(lines.sets.size(), 2u);
@@ -360,25 +360,25 @@ TEST(SvgImport, RefusesUseBombsAndDeepNesting) {
 
 TEST(SvgImport, RefusesBadOptionsAndTooManyPoints) {
   const std::string drawing = svg("<rect width=\"10\" height=\"10\"/>");
-  EXPECT_THROW(import_svg(drawing, {0, 0, 10}), std::invalid_argument);
-  EXPECT_THROW(import_svg(drawing, {10, 1000, 0.5}), std::invalid_argument);  // below one count
-  EXPECT_THROW(import_svg(drawing, {1e6, 1e4, 10}), std::invalid_argument);   // beyond 32-bit counts
-  ImportOptions both{10, 1000, 10};
+  EXPECT_THROW(drawing::import_svg(drawing, {0, 0, 10}), std::invalid_argument);
+  EXPECT_THROW(drawing::import_svg(drawing, {10, 1000, 0.5}), std::invalid_argument);  // below one count
+  EXPECT_THROW(drawing::import_svg(drawing, {1e6, 1e4, 10}), std::invalid_argument);   // beyond 32-bit counts
+  drawing::ImportOptions both{10, 1000, 10};
   both.scale = 2;
-  EXPECT_THROW(import_svg(drawing, both), std::invalid_argument);
+  EXPECT_THROW(drawing::import_svg(drawing, both), std::invalid_argument);
   EXPECT_NE(error_at(drawing, {0, 1000, 1, 1000}).find("1000 points"), std::string::npos);
   EXPECT_NE(error_at(svg("<rect width=\"1e9\" height=\"1\"/>")).find("32-bit"), std::string::npos);
 }
 
 TEST(SvgImport, ContoursAreSampledAtConstantArcLength) {
   // A circle of radius 40 mm at 0.1 mm: every sample on the circle, spacing equal up to rounding to counts.
-  const auto sets = import_svg(svg("<circle cx=\"50\" cy=\"50\" r=\"40\"/>"), at_1to1(100));
+  const auto sets = drawing::import_svg(svg("<circle cx=\"50\" cy=\"50\" r=\"40\"/>"), at_1to1(100));
   ASSERT_EQ(sets.size(), 1u);
   const auto& p = sets[0].points;
   const double circumference = 2 * std::numbers::pi * 40;
   EXPECT_EQ(p.size(), static_cast<std::size_t>(std::round(circumference / 0.1)));
   for (std::size_t i = 0; i < p.size(); ++i) {
-    const CountPoint q = p[(i + 1) % p.size()];
+    const drawing::CountPoint q = p[(i + 1) % p.size()];
     EXPECT_NEAR(std::hypot(p[i].x - 50000.0, p[i].y - 50000.0), 40000, 0.5 + 0.71) << i;  // flattening, rounding
     EXPECT_NEAR(std::hypot(double(q.x) - p[i].x, double(q.y) - p[i].y), circumference / p.size() * 1000, 1.5) << i;
   }
@@ -392,9 +392,9 @@ TEST(SvgImport, ContoursAreSampledAtConstantArcLength) {
 
 TEST(SvgImport, CsvHasOneRowPerPointWithSetIndexAndRepeatsTheStartOfClosedSets) {
   std::ostringstream out;
-  write_base_csv(out, {{{{1, 2}, {3, 4}, {5, 2}}, true}, {{{5, 6}, {7, 8}}, false}});
+  drawing::write_base_csv(out, {{{{1, 2}, {3, 4}, {5, 2}}, true}, {{{5, 6}, {7, 8}}, false}});
   EXPECT_EQ(out.str(), "set,x,y\n0,1,2\n0,3,4\n0,5,2\n0,1,2\n1,5,6\n1,7,8\n");
 }
 
 }  // namespace
-}  // namespace vepro::cases
+}  // namespace vepro::drawing

@@ -6,15 +6,15 @@
 #include <cmath>
 #include <numbers>
 
-namespace vepro::cases {
+namespace vepro::drawing {
 namespace {
 
-void expect_near(Vec2 actual, Vec2 expected, double tolerance = 1e-9) {
+void expect_near(drawing::Vec2 actual, drawing::Vec2 expected, double tolerance = 1e-9) {
   EXPECT_NEAR(actual.x, expected.x, tolerance);
   EXPECT_NEAR(actual.y, expected.y, tolerance);
 }
 
-Vec2 end_of(const Segment& s) { return point_at(s, 1); }
+drawing::Vec2 end_of(const drawing::Segment& s) { return drawing::point_at(s, 1); }
 
 std::size_t error_offset(std::string_view d) {
   try {
@@ -30,7 +30,7 @@ TEST(SvgPath, MoveLineAbsoluteAndRelative) {
   const auto paths = parse_path_data("M10,20 L30,40 l5-5");
   ASSERT_EQ(paths.size(), 1u);
   ASSERT_EQ(paths[0].segments.size(), 2u);
-  expect_near(point_at(paths[0].segments[0], 0), {10, 20});
+  expect_near(drawing::point_at(paths[0].segments[0], 0), {10, 20});
   expect_near(end_of(paths[0].segments[0]), {30, 40});
   expect_near(end_of(paths[0].segments[1]), {35, 35});
   EXPECT_FALSE(paths[0].closed);
@@ -61,16 +61,16 @@ TEST(SvgPath, HorizontalAndVertical) {
 TEST(SvgPath, CubicAbsoluteRelativeAndSmoothReflection) {
   const auto p = parse_path_data("M0 0 C0 10 10 10 10 0 S20 -10 20 0 c0 10 10 10 10 0 s10 -10 10 0");
   ASSERT_EQ(p[0].segments.size(), 4u);
-  const auto& c = std::get<CubicSegment>(p[0].segments[0]);
-  expect_near(point_at(p[0].segments[0], 0.5), {5, 7.5});  // (0 + 3*0 + 3*10 + 10)/8, (0 + 30 + 30 + 0)/8
+  const auto& c = std::get<drawing::CubicSegment>(p[0].segments[0]);
+  expect_near(drawing::point_at(p[0].segments[0], 0.5), {5, 7.5});  // (0 + 3*0 + 3*10 + 10)/8, (0 + 30 + 30 + 0)/8
   expect_near(c.p3, {10, 0});
-  const auto& s = std::get<CubicSegment>(p[0].segments[1]);
+  const auto& s = std::get<drawing::CubicSegment>(p[0].segments[1]);
   expect_near(s.p1, {10, -10});  // reflection of (10,10) about (10,0)
   expect_near(s.p3, {20, 0});
-  const auto& rc = std::get<CubicSegment>(p[0].segments[2]);
+  const auto& rc = std::get<drawing::CubicSegment>(p[0].segments[2]);
   expect_near(rc.p1, {20, 10});
   expect_near(rc.p3, {30, 0});
-  const auto& rs = std::get<CubicSegment>(p[0].segments[3]);
+  const auto& rs = std::get<drawing::CubicSegment>(p[0].segments[3]);
   expect_near(rs.p1, {30, -10});
   expect_near(rs.p2, {40, -10});
   expect_near(rs.p3, {40, 0});
@@ -78,7 +78,7 @@ TEST(SvgPath, CubicAbsoluteRelativeAndSmoothReflection) {
 
 TEST(SvgPath, SmoothCubicWithoutPreviousCubicUsesCurrentPoint) {
   const auto p = parse_path_data("M0 0 L10 0 S20 10 30 0");
-  const auto& s = std::get<CubicSegment>(p[0].segments[1]);
+  const auto& s = std::get<drawing::CubicSegment>(p[0].segments[1]);
   expect_near(s.p1, {10, 0});
 }
 
@@ -86,29 +86,29 @@ TEST(SvgPath, QuadraticAndSmoothQuadratic) {
   const auto p = parse_path_data("M0 0 Q10 10 20 0 T40 0 q10 10 20 0 t20 0");
   ASSERT_EQ(p[0].segments.size(), 4u);
   // Quadratic midpoint: (P0 + 2 P1 + P2) / 4.
-  expect_near(point_at(p[0].segments[0], 0.5), {10, 5});
-  expect_near(point_at(p[0].segments[1], 0.5), {30, -5});  // reflected control (30,-10)
-  expect_near(point_at(p[0].segments[2], 0.5), {50, 5});
-  expect_near(point_at(p[0].segments[3], 0.5), {70, -5});
+  expect_near(drawing::point_at(p[0].segments[0], 0.5), {10, 5});
+  expect_near(drawing::point_at(p[0].segments[1], 0.5), {30, -5});  // reflected control (30,-10)
+  expect_near(drawing::point_at(p[0].segments[2], 0.5), {50, 5});
+  expect_near(drawing::point_at(p[0].segments[3], 0.5), {70, -5});
   expect_near(end_of(p[0].segments[3]), {80, 0});
 }
 
 TEST(SvgPath, SmoothQuadraticAfterCubicDoesNotReflect) {
   const auto p = parse_path_data("M0 0 C0 10 10 10 10 0 T30 0");
-  expect_near(point_at(p[0].segments[1], 0.5), {15, 0});  // control = current point (10,0): (10 + 2*10 + 30)/4
+  expect_near(drawing::point_at(p[0].segments[1], 0.5), {15, 0});  // control = current point (10,0): (10 + 2*10 + 30)/4
 }
 
 TEST(SvgPath, CircularArcMatchesAnalyticPoints) {
   // Half circle of radius 10 centred at (10,0), from (0,0) to (20,0); sweep=1 goes through positive y (SVG).
   const auto p = parse_path_data("M0 0 A10 10 0 0 1 20 0");
-  const auto& a = std::get<ArcSegment>(p[0].segments[0]);
+  const auto& a = std::get<drawing::ArcSegment>(p[0].segments[0]);
   expect_near(a.centre, {10, 0});
   EXPECT_NEAR(std::fabs(a.delta_theta), std::numbers::pi, 1e-12);
   for (double t : {0.0, 0.25, 0.5, 0.75, 1.0}) {
-    const Vec2 q = point_at(p[0].segments[0], t);
+    const drawing::Vec2 q = drawing::point_at(p[0].segments[0], t);
     EXPECT_NEAR(std::hypot(q.x - 10, q.y), 10, 1e-9);
   }
-  expect_near(point_at(p[0].segments[0], 0.5), {10, -10});  // positive angles from angle pi pass 3pi/2
+  expect_near(drawing::point_at(p[0].segments[0], 0.5), {10, -10});  // positive angles from angle pi pass 3pi/2
 }
 
 TEST(SvgPath, ArcFlagsPickTheFourArcs) {
@@ -125,7 +125,7 @@ TEST(SvgPath, ArcFlagsPickTheFourArcs) {
   };
   for (const Case& c : cases) {
     const auto paths = parse_path_data(c.d);
-    const auto& a = std::get<ArcSegment>(paths[0].segments[0]);
+    const auto& a = std::get<drawing::ArcSegment>(paths[0].segments[0]);
     EXPECT_NEAR(a.centre.x, 5, 1e-9) << c.d;
     EXPECT_NEAR(a.centre.y, c.centre_y, 1e-9) << c.d;
     EXPECT_NEAR(a.delta_theta, c.sweep, 1e-9) << c.d;
@@ -136,12 +136,12 @@ TEST(SvgPath, ArcFlagsPickTheFourArcs) {
 TEST(SvgPath, RotatedEllipticalArcRelativeWithCompactFlags) {
   // Ellipse rx 20, ry 10 rotated 90 degrees: from its left vertex to its right vertex along the rotated axes.
   const auto p = parse_path_data("m0,0 a20,10 90 1020,0");  // flags "1" "0" written without separators
-  const auto& a = std::get<ArcSegment>(p[0].segments[0]);
+  const auto& a = std::get<drawing::ArcSegment>(p[0].segments[0]);
   EXPECT_NEAR(a.rx, 20, 1e-9);  // the chord is exactly the minor axis: no radius correction
   expect_near(end_of(p[0].segments[0]), {20, 0}, 1e-9);
   // Every point satisfies the rotated ellipse equation about the centre.
   for (double t : {0.1, 0.3, 0.6, 0.9}) {
-    const Vec2 q = point_at(p[0].segments[0], t) - a.centre;
+    const drawing::Vec2 q = drawing::point_at(p[0].segments[0], t) - a.centre;
     const double u = std::cos(a.phi) * q.x + std::sin(a.phi) * q.y, v = -std::sin(a.phi) * q.x + std::cos(a.phi) * q.y;
     EXPECT_NEAR(u * u / (a.rx * a.rx) + v * v / (a.ry * a.ry), 1, 1e-9);
   }
@@ -149,10 +149,10 @@ TEST(SvgPath, RotatedEllipticalArcRelativeWithCompactFlags) {
 
 TEST(SvgPath, ArcRadiiTooSmallAreScaledAndZeroRadiusIsALine) {
   const auto paths = parse_path_data("M0 0 A1 1 0 0 1 10 0");
-  const auto& a = std::get<ArcSegment>(paths[0].segments[0]);
+  const auto& a = std::get<drawing::ArcSegment>(paths[0].segments[0]);
   EXPECT_NEAR(a.rx, 5, 1e-9);
   expect_near(a.centre, {5, 0});
-  EXPECT_TRUE(std::holds_alternative<LineSegment>(parse_path_data("M0 0 A0 5 0 0 1 10 0")[0].segments[0]));
+  EXPECT_TRUE(std::holds_alternative<drawing::LineSegment>(parse_path_data("M0 0 A0 5 0 0 1 10 0")[0].segments[0]));
   EXPECT_TRUE(parse_path_data("M3 3 A5 5 0 0 1 3 3").empty());  // arc to the same point: omitted, nothing drawn
 }
 
@@ -163,11 +163,11 @@ TEST(SvgPath, ClosePathAndSubpaths) {
   ASSERT_EQ(p[0].segments.size(), 3u);  // closing line added
   expect_near(end_of(p[0].segments[2]), {0, 0});
   // After z the current point is the subpath start: m20 0 is relative to (0,0).
-  expect_near(point_at(p[1].segments[0], 0), {20, 0});
+  expect_near(drawing::point_at(p[1].segments[0], 0), {20, 0});
   EXPECT_TRUE(p[1].closed);
   // A command after Z other than M starts a new open subpath at the last start point (20,0).
   EXPECT_FALSE(p[2].closed);
-  expect_near(point_at(p[2].segments[0], 0), {20, 0});
+  expect_near(drawing::point_at(p[2].segments[0], 0), {20, 0});
   expect_near(end_of(p[2].segments[0]), {1, 1});
 }
 
@@ -179,7 +179,7 @@ TEST(SvgPath, ClosePathAtStartPointAddsNoSegment) {
 
 TEST(SvgPath, NumberGrammar) {
   const auto p = parse_path_data("M.5.5L-1e1-2E+0l+1,.5");
-  expect_near(point_at(p[0].segments[0], 0), {0.5, 0.5});
+  expect_near(drawing::point_at(p[0].segments[0], 0), {0.5, 0.5});
   expect_near(end_of(p[0].segments[0]), {-10, -2});
   expect_near(end_of(p[0].segments[1]), {-9, -1.5});
   EXPECT_TRUE(parse_path_data("  ").empty());
@@ -199,4 +199,4 @@ TEST(SvgPath, ErrorsNameTheByteOffset) {
 }
 
 }  // namespace
-}  // namespace vepro::cases
+}  // namespace vepro::drawing

@@ -8,7 +8,7 @@
 #include <cstdlib>
 #include <stdexcept>
 
-namespace vepro::cases::test {
+namespace vepro::drawing::test {
 
 bool Mask::inside(std::size_t i) const { return coverage[i] >= kCoverage; }
 
@@ -28,7 +28,7 @@ Mask render_with_rsvg(const std::string& svg_file, int width, int height, const 
   return mask;
 }
 
-Mask rasterize(const std::vector<BaseSet>& sets, double cpm, double width_mm, double height_mm, int width, int height) {
+Mask rasterize(const std::vector<drawing::BaseSet>& sets, double cpm, double width_mm, double height_mm, int width, int height) {
   // Sub-rows per pixel (coverage error at most 1/128 on horizontal edges); along a row the coverage of each span is exact, so only horizontal edges are quantised.
   constexpr int kRows = 64;
   struct Edge {
@@ -36,10 +36,10 @@ Mask rasterize(const std::vector<BaseSet>& sets, double cpm, double width_mm, do
   };
   std::vector<Edge> edges;
   const double sx = width / (width_mm * cpm), sy = height / (height_mm * cpm);
-  for (const BaseSet& set : sets) {
+  for (const drawing::BaseSet& set : sets) {
     if (!set.closed) continue;
     for (std::size_t i = 0; i < set.points.size(); ++i) {
-      const CountPoint a = set.points[i], b = set.points[(i + 1) % set.points.size()];
+      const drawing::CountPoint a = set.points[i], b = set.points[(i + 1) % set.points.size()];
       Edge e{a.x * sx, height - a.y * sy, b.x * sx, height - b.y * sy};
       if (e.y0 == e.y1) continue;
       if (e.y0 > e.y1) std::swap(e.x0, e.x1), std::swap(e.y0, e.y1);
@@ -97,4 +97,4 @@ double intersection_over_union(const Mask& a, const Mask& b) {
   return either == 0 ? 1.0 : static_cast<double>(both) / static_cast<double>(either);
 }
 
-}  // namespace vepro::cases::test
+}  // namespace vepro::drawing::test

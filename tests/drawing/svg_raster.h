@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-namespace vepro::cases::test {
+namespace vepro::drawing::test {
 
 struct Mask {
   int width = 0, height = 0;
@@ -29,10 +29,10 @@ Mask render_with_rsvg(const std::string& svg_file, int width, int height, const 
 
 // The closed base sets filled (even-odd: they do not overlap) in the frame of import_svg's 1:1 output for a
 // viewport of width_mm x height_mm, 8 x 8 samples per pixel.
-Mask rasterize(const std::vector<BaseSet>& sets, double counts_per_mm, double width_mm, double height_mm, int width,
+Mask rasterize(const std::vector<drawing::BaseSet>& sets, double counts_per_mm, double width_mm, double height_mm, int width,
                int height);
 
 // |A and B| / |A or B| over the pixels drawn in A or B, leaving out disagreements within kCoverageAgreement.
 double intersection_over_union(const Mask& a, const Mask& b);
 
-}  // namespace vepro::cases::test
+}  // namespace vepro::drawing::test

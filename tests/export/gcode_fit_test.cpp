@@ -9,13 +9,13 @@
 #include <cmath>
 #include <random>
 
-namespace vepro::cases {
+namespace vepro::output {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kTolerance = 5;  // counts: 5 um at 1000 counts/mm
 
-using Points = std::vector<CountPoint3>;
+using Points = std::vector<output::CountPoint3>;
 
 // Points along a circle about (cx, cy) of radius r from angle a0 through `sweep` (signed), Z from z0 to z1, one
 // every `step` counts of arc, each rounded to counts.
@@ -29,10 +29,10 @@ Points arc(double cx, double cy, double r, double a0, double sweep, double z0, d
   return p;
 }
 
-Points line(CountPoint3 a, CountPoint3 b, int n) {
+Points line(output::CountPoint3 a, output::CountPoint3 b, int n) {
   Points p;
   for (int i = 0; i <= n; ++i) {
-    CountPoint3 q;
+    output::CountPoint3 q;
     for (int k = 0; k < 3; ++k) q[k] = a[k] + std::llround(double(b[k] - a[k]) * i / n);
     p.push_back(q);
   }
@@ -42,11 +42,11 @@ Points line(CountPoint3 a, CountPoint3 b, int n) {
 void append(Points& to, const Points& more) { to.insert(to.end(), more.begin() + (to.empty() ? 0 : 1), more.end()); }
 
 // The moves as a path from the run's first point, each ending on a point of the run.
-std::vector<test::PathMove> path(const Points& p, const std::vector<FittedMove>& moves) {
+std::vector<test::PathMove> path(const Points& p, const std::vector<output::FittedMove>& moves) {
   std::vector<test::PathMove> out;
   std::array<double, 3> at{double(p[0][0]), double(p[0][1]), double(p[0][2])};
   std::size_t previous = 0;
-  for (const FittedMove& m : moves) {
+  for (const output::FittedMove& m : moves) {
     EXPECT_GT(m.end, previous);
     previous = m.end;
     test::PathMove pm;
@@ -63,10 +63,10 @@ std::vector<test::PathMove> path(const Points& p, const std::vector<FittedMove>&
 }
 
 // Fits the run and checks every point against the moves; returns the moves.
-std::vector<FittedMove> fit_checked(const Points& p, double tolerance = kTolerance) {
-  const std::vector<FittedMove> moves = fit_moves(p, tolerance, true);
+std::vector<output::FittedMove> fit_checked(const Points& p, double tolerance = kTolerance) {
+  const std::vector<output::FittedMove> moves = output::fit_moves(p, tolerance, true);
   std::vector<std::array<double, 3>> q;
-  for (const CountPoint3& c : p) q.push_back({double(c[0]), double(c[1]), double(c[2])});
+  for (const output::CountPoint3& c : p) q.push_back({double(c[0]), double(c[1]), double(c[2])});
   EXPECT_LE(test::largest_deviation(q, path(p, moves)), tolerance + 1e-9);
   return moves;
 }
@@ -164,7 +164,7 @@ TEST(GcodeFit, AReversalIsNeverMergedAway) {
   EXPECT_EQ(arcs[0].end, turn);
   // A back step within a line's run but beyond the tolerance.
   Points jog = line({0, 0, 0}, {1000, 0, 0}, 10);
-  jog.insert(jog.begin() + 6, CountPoint3{480, 0, 0});
+  jog.insert(jog.begin() + 6, output::CountPoint3{480, 0, 0});
   EXPECT_GE(fit_checked(jog).size(), 3u);
 }
 
@@ -172,18 +172,18 @@ TEST(GcodeFit, APointPastAnArcsEndIsMeasuredToThatEnd) {
   // The last but one point lies 3.4 counts outside the circle and 4.4 counts past the end's angle: within
   // tolerance of the circle, 5.4 counts from the arc's end.
   Points p = arc(0, 0, 10000, 0, 1.0, 0, 0);
-  ASSERT_EQ(p.back(), (CountPoint3{5403, 8415, 0}));
-  p.insert(p.end() - 1, CountPoint3{5401, 8420, 0});
+  ASSERT_EQ(p.back(), (output::CountPoint3{5403, 8415, 0}));
+  p.insert(p.end() - 1, output::CountPoint3{5401, 8420, 0});
   fit_checked(p);
 }
 
 TEST(GcodeFit, ToleranceZeroIsOneLinePerPoint) {
   const Points p = line({0, 0, 0}, {1000, 0, 0}, 10);
-  const auto moves = fit_moves(p, 0, true);
+  const auto moves = output::fit_moves(p, 0, true);
   ASSERT_EQ(moves.size(), 10u);
   for (std::size_t i = 0; i < moves.size(); ++i) EXPECT_EQ(moves[i].end, i + 1);
-  EXPECT_THROW(fit_moves(p, -1, true), std::invalid_argument);
-  EXPECT_THROW(fit_moves(p, NAN, true), std::invalid_argument);
+  EXPECT_THROW(output::fit_moves(p, -1, true), std::invalid_argument);
+  EXPECT_THROW(output::fit_moves(p, NAN, true), std::invalid_argument);
 }
 
 TEST(GcodeFit, RandomWigglesStayWithinTolerance) {
@@ -196,7 +196,7 @@ TEST(GcodeFit, RandomWigglesStayWithinTolerance) {
       heading += trial % 2 ? turn(random) : turn(random) * 0.05;
       const double d = length(random);
       x += d * std::cos(heading), y += d * std::sin(heading), z -= trial % 3 == 0 ? 3 : 0;
-      const CountPoint3 q{std::llround(x), std::llround(y), std::llround(z)};
+      const output::CountPoint3 q{std::llround(x), std::llround(y), std::llround(z)};
       if (q != p.back()) p.push_back(q);
     }
     fit_checked(p);
@@ -205,4 +205,4 @@ TEST(GcodeFit, RandomWigglesStayWithinTolerance) {
 }
 
 }  // namespace
-}  // namespace vepro::cases
+}  // namespace vepro::output

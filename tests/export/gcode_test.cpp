@@ -11,18 +11,18 @@
 #include <sstream>
 #include <vector>
 
-namespace vepro::cases {
+namespace vepro::output {
 namespace {
 
-std::string gcode(const std::string& csv, const GcodeOptions& options = {}) {
+std::string gcode(const std::string& csv, const output::GcodeOptions& options = {}) {
   std::istringstream in(csv);
   std::ostringstream out;
-  write_gcode(in, out, options);
+  output::write_gcode(in, out, options);
   return out.str();
 }
 
-GcodeOptions options(double counts_per_mm, double feed) {
-  GcodeOptions o;
+output::GcodeOptions options(double counts_per_mm, double feed) {
+  output::GcodeOptions o;
   o.counts_per_mm = counts_per_mm;
   o.feed_mm_per_min = feed;
   return o;
@@ -77,11 +77,11 @@ TEST(Gcode, PlcChangesAndEventsBecomeComments) {
 }
 
 TEST(Gcode, DecimalsKeepEveryCount) {
-  EXPECT_EQ(gcode_decimals(1000), 3);
-  EXPECT_EQ(gcode_decimals(1), 0);
-  EXPECT_EQ(gcode_decimals(10000), 4);
-  EXPECT_EQ(gcode_decimals(2000), 5);  // 0.00001 mm = 0.02 count
-  EXPECT_THROW(gcode_decimals(0.5), std::invalid_argument);
+  EXPECT_EQ(output::gcode_decimals(1000), 3);
+  EXPECT_EQ(output::gcode_decimals(1), 0);
+  EXPECT_EQ(output::gcode_decimals(10000), 4);
+  EXPECT_EQ(output::gcode_decimals(2000), 5);  // 0.00001 mm = 0.02 count
+  EXPECT_THROW(output::gcode_decimals(0.5), std::invalid_argument);
   const std::string out = gcode("x,y,rapid\n1,2,0\n3,2,0\n", options(2000, 500));
   EXPECT_NE(out.find("G0 X0.0005 Y0.001\nG1 X0.0015 F500\n"), std::string::npos) << out;
   EXPECT_NE(out.find("\nF500\n"), std::string::npos) << out;
@@ -108,13 +108,13 @@ TEST(Gcode, BadStreamsAreRefusedAtTheirLine) {
   EXPECT_EQ(error_line("x,y,rapid\n1,2147483648,0\n"), 2);  // beyond int32 counts
   std::istringstream in("x,y,rapid\n1,2,0\n");
   std::ostringstream out;
-  EXPECT_THROW(write_gcode(in, out, options(1000, 0)), std::invalid_argument);
+  EXPECT_THROW(output::write_gcode(in, out, options(1000, 0)), std::invalid_argument);
 }
 
 // With a clearance plane: G0 only for rapid moves wholly at or above it, a straight run of rapid rows is one
 // G0 line, descents take the plunge feed, and the PLC word's tool and spindle become T M6 and S M3 (M5 at the end).
 TEST(Gcode, SafeMotionWordsWithAClearancePlane) {
-  GcodeOptions o;
+  output::GcodeOptions o;
   o.feed_mm_per_min = 900;
   o.plunge_feed_mm_per_min = 250;
   o.clearance_z = 2000;
@@ -135,7 +135,7 @@ TEST(Gcode, SafeMotionWordsWithAClearancePlane) {
 
 // A stream that starts below the clearance plane starts with a feed move to its first setpoint.
 TEST(Gcode, AStreamStartingBelowTheClearancePlaneStartsWithAFeedMove) {
-  GcodeOptions o;
+  output::GcodeOptions o;
   o.clearance_z = 2000;
   const std::string out = gcode(stream_csv({{0, 0, -1000, 0, 0}, {1000, 0, -1000, 0, 0}, {2000, 0, -1000, 0, 0}, {2000, 0, 5000, 0, 0}}), o);
   EXPECT_NE(out.find("F1000\nG1 X0 Y0 Z-1 F1000\nG1 X2 F1000\nG1 Z5 F1000\nM2\n"), std::string::npos) << out;
@@ -164,11 +164,11 @@ TEST(Gcode, TheStreamInMemoryGivesTheProgramOfItsCsv) {
   periph::StreamWriter writer(csv, periph::StreamFormat::kCsv, 3);
   writer.write(stream);
   writer.finish();
-  GcodeOptions o;
+  output::GcodeOptions o;
   o.plunge_feed_mm_per_min = 250;
   o.clearance_z = 2000;
   std::ostringstream from_memory;
-  write_gcode(stream, from_memory, o);
+  output::write_gcode(stream, from_memory, o);
   EXPECT_EQ(from_memory.str(), gcode(csv.str(), o));
   EXPECT_NE(from_memory.str().find("(EVENT 0)"), std::string::npos) << from_memory.str();
   periph::SetpointBlock empty;
@@ -179,7 +179,7 @@ TEST(Gcode, TheStreamInMemoryGivesTheProgramOfItsCsv) {
 // A feed run at one F is fitted: a straight edge is one G1, an arc one G2/G3 with I J from its start; rapids stay
 // G0 and are never merged with feed moves; a descent (plunge feed) and a PLC change split runs.
 TEST(Gcode, FeedRunsBecomeFewLinesAndArcs) {
-  GcodeOptions o;
+  output::GcodeOptions o;
   o.plunge_feed_mm_per_min = 300;
   o.clearance_z = 2000;
   std::vector<std::array<std::int64_t, 5>> rows{{0, 0, 5000, 0, 1}, {0, 0, 2000, 0, 1}};
@@ -205,7 +205,7 @@ TEST(Gcode, FeedRunsBecomeFewLinesAndArcs) {
 // Every tool change, however many, stops the spindle, changes the tool, takes its length offset and restarts
 // the spindle, at the height the stream changes it (above the clearance plane).
 TEST(Gcode, ToolChangesStopTheSpindleAndTakeTheToolsLengthOffset) {
-  GcodeOptions o;
+  output::GcodeOptions o;
   o.clearance_z = 2000;
   const auto word = [](std::uint32_t tool, std::uint32_t rpm) { return std::int64_t((tool << 26) | (rpm ? 1u << 24 : 0) | rpm); };
   std::vector<std::array<std::int64_t, 5>> rows{{0, 0, 5000, word(1, 18000), 1}};
@@ -241,4 +241,4 @@ TEST(Gcode, ToolChangesStopTheSpindleAndTakeTheToolsLengthOffset) {
 }
 
 }  // namespace
-}  // namespace vepro::cases
+}  // namespace vepro::output

@@ -13,13 +13,13 @@
 #include <iterator>
 #include <sstream>
 
-namespace vepro::cases {
+namespace vepro::output {
 namespace {
 
 namespace fs = std::filesystem;
 
 // A 100 x 100 µm... counts square cut at z=0 (run 1), a rapid up and across, a plunge and a line at z=-50 (run 2).
-std::vector<StreamPoint> two_runs() {
+std::vector<output::StreamPoint> two_runs() {
   return {{0, 0, 0, false},      {100000, 0, 0, false},      {100000, 100000, 0, false}, {0, 100000, 0, false},
           {0, 0, 0, false},      {0, 0, 50000, true},        {200000, 0, 50000, true},   {200000, 0, -50000, false},
           {200000, 100000, -50000, false}};
@@ -60,14 +60,14 @@ class PlotFiles : public ::testing::Test {
 
 TEST(Plot, ReadsStreamColumnsByName) {
   std::istringstream csv("t,x,y,z,plc,rapid\n0,1,2,3,7,0\n1,4,5,6,0,1\n");
-  const auto points = read_stream_csv(csv);
+  const auto points = output::read_stream_csv(csv);
   ASSERT_EQ(points.size(), 2u);
   EXPECT_EQ(points[1].x, 4);
   EXPECT_EQ(points[1].z, 6);
   EXPECT_TRUE(points[1].rapid);
   EXPECT_EQ(points[0].plc, 7u);
   std::istringstream two_axes("t,y,x,rapid\n0,7,8,0\n");
-  const auto p2 = read_stream_csv(two_axes);
+  const auto p2 = output::read_stream_csv(two_axes);
   EXPECT_EQ(p2[0].x, 8);
   EXPECT_EQ(p2[0].z, 0);
   EXPECT_EQ(p2[0].plc, 0u);
@@ -77,7 +77,7 @@ TEST(Plot, StreamErrorsNameTheLine) {
   const auto line_of = [](const std::string& text) -> std::size_t {
     std::istringstream in(text);
     try {
-      read_stream_csv(in);
+      output::read_stream_csv(in);
     } catch (const StreamCsvError& e) {
       return e.line;
     }
@@ -92,7 +92,7 @@ TEST(Plot, StreamErrorsNameTheLine) {
 }
 
 TEST(Plot, PassesAreRetractSeparatedPiecesAndLevelsTheirLowestZ) {
-  const StreamParts parts = split_parts(two_runs());
+  const output::StreamParts parts = split_parts(two_runs());
   ASSERT_EQ(parts.runs.size(), 2u);
   EXPECT_EQ(parts.runs[0].first, 1u);
   EXPECT_EQ(parts.runs[0].last, 4u);
@@ -103,31 +103,31 @@ TEST(Plot, PassesAreRetractSeparatedPiecesAndLevelsTheirLowestZ) {
   EXPECT_EQ(parts.runs[1].level, 2u);
   EXPECT_EQ(parts.run_of, (std::vector<std::uint32_t>{0, 1, 1, 1, 1, 0, 0, 2, 2}));
   const auto s = two_runs();
-  using enum MoveKind;
-  EXPECT_EQ(move_kinds(s), (std::vector<MoveKind>{kRapid, kCut, kCut, kCut, kCut, kRapid, kRapid, kPlunge, kCut}));
+  using enum output::MoveKind;
+  EXPECT_EQ(output::move_kinds(s), (std::vector<output::MoveKind>{kRapid, kCut, kCut, kCut, kCut, kRapid, kRapid, kPlunge, kCut}));
   // A descent after a rapid is an entry, level moves inside it too when it goes on down (a Z step rounded to
   // zero); a descent after a rise cuts; one from at least three level moves is an entry (the tool kept down).
-  const std::vector<StreamPoint> hill{{0, 0, 10, true}, {0, 0, 5, false}, {1, 0, 5, false}, {2, 0, 2, false}, {5, 0, 2, false},
+  const std::vector<output::StreamPoint> hill{{0, 0, 10, true}, {0, 0, 5, false}, {1, 0, 5, false}, {2, 0, 2, false}, {5, 0, 2, false},
                                       {6, 0, 2, false}, {7, 0, 2, false}, {9, 0, 1, false}, {9, 0, 3, false}, {9, 0, 2, false}};
-  EXPECT_EQ(move_kinds(hill),
-            (std::vector<MoveKind>{kRapid, kPlunge, kPlunge, kPlunge, kCut, kCut, kCut, kPlunge, kCut, kCut}));
-  const StreamFigures f = measure(s, 1000);
+  EXPECT_EQ(output::move_kinds(hill),
+            (std::vector<output::MoveKind>{kRapid, kPlunge, kPlunge, kPlunge, kCut, kCut, kCut, kPlunge, kCut, kCut}));
+  const output::StreamFigures f = measure(s, 1000);
   EXPECT_EQ(f.setpoints, 9u);
   EXPECT_DOUBLE_EQ(f.cutting_mm, 400 + 100 + 100);
   EXPECT_DOUBLE_EQ(f.rapid_mm, 50 + 200);
 }
 
 TEST_F(PlotFiles, TopViewPngHasThePathInsideItsProjectedBoxAxesAndLegend) {
-  const Picture picture = project(two_runs(), View::kTop);
+  const output::Picture picture = project(two_runs(), output::View::kTop);
   EXPECT_EQ(picture.subtitle, "9 setpoints, cutting 600.0 mm, rapid 250.0 mm, 2 runs on 2 levels");
   const fs::path png = dir_ / "top.png";
-  render(picture, png.string());
+  output::render(picture, png.string());
   const Decoded image(png);
   ASSERT_TRUE(image.ok());
   ASSERT_EQ(image.width(), 1200);
   ASSERT_EQ(image.height(), 900);
   // The path spans x 0..200 mm, y 0..100 mm; the legend sits in the area's top right corner.
-  const Vec2 lo = picture.pixel({0, 0}), hi = picture.pixel({200, 100});
+  const drawing::Vec2 lo = picture.pixel({0, 0}), hi = picture.pixel({200, 100});
   const auto legend = [&](int x, int y) { return x > picture.right - 250 && y < picture.top + 90; };
   std::size_t inside = 0, outside = 0;
   for (int y = int(picture.top) + 2; y < int(picture.bottom) - 2; ++y)
@@ -165,13 +165,13 @@ TEST_F(PlotFiles, TopViewPngHasThePathInsideItsProjectedBoxAxesAndLegend) {
 }
 
 TEST_F(PlotFiles, FrontViewShowsTheRapidLiftAndThePlungeEntry) {
-  const Picture picture = project(two_runs(), View::kFront);
-  render(picture, (dir_ / "front.png").string());
+  const output::Picture picture = project(two_runs(), output::View::kFront);
+  output::render(picture, (dir_ / "front.png").string());
   const Decoded image(dir_ / "front.png");
   ASSERT_TRUE(image.ok());
   // An antialiased one-pixel line may fall between two pixel centres: the most saturated pixel of the 3 x 3 around.
   const auto near = [&](double u, double v, bool (*is)(std::uint32_t)) {
-    const Vec2 p = picture.pixel({u, v});
+    const drawing::Vec2 p = picture.pixel({u, v});
     for (int dy = -1; dy <= 1; ++dy)
       for (int dx = -1; dx <= 1; ++dx)
         if (is(image.at(int(std::lround(p.x)) + dx, int(std::lround(p.y)) + dy))) return true;
@@ -185,44 +185,44 @@ TEST_F(PlotFiles, FrontViewShowsTheRapidLiftAndThePlungeEntry) {
 }
 
 TEST_F(PlotFiles, APassOrLevelAloneIsDrawnAndFramed) {
-  PlotOptions only;
+  output::PlotOptions only;
   only.pass = 2;
-  const Picture picture = project(two_runs(), View::kTop, only);
+  const output::Picture picture = project(two_runs(), output::View::kTop, only);
   EXPECT_NE(picture.title.find("run 2 of 2"), std::string::npos);
   EXPECT_NE(picture.subtitle.find("2 setpoints"), std::string::npos);
-  render(picture, (dir_ / "pass.png").string());
+  output::render(picture, (dir_ / "pass.png").string());
   const Decoded image(dir_ / "pass.png");
   std::size_t red = 0, blue = 0;
   for (int y = int(picture.top) + 2; y < int(picture.bottom) - 2; ++y)
     for (int x = int(picture.left) + 2; x < int(picture.right) - 260; ++x) red += reddish(image.at(x, y)), blue += bluish(image.at(x, y));
   EXPECT_GT(red, 300u);  // the line at x=200 fills the area's height
   EXPECT_EQ(blue, 0u);   // no rapid of the other pass
-  PlotOptions level;
+  output::PlotOptions level;
   level.level = 1;
-  EXPECT_NE(project(two_runs(), View::kTop, level).title.find("level 1 of 2 (Z 0.000 mm)"), std::string::npos);
-  PlotOptions none;
+  EXPECT_NE(output::project(two_runs(), output::View::kTop, level).title.find("level 1 of 2 (Z 0.000 mm)"), std::string::npos);
+  output::PlotOptions none;
   none.pass = 3;
-  EXPECT_THROW(project(two_runs(), View::kTop, none), std::invalid_argument);
-  EXPECT_THROW(project({{0, 0, 0, false}}, View::kTop), std::invalid_argument);
+  EXPECT_THROW(output::project(two_runs(), output::View::kTop, none), std::invalid_argument);
+  EXPECT_THROW(output::project({{0, 0, 0, false}}, output::View::kTop), std::invalid_argument);
 }
 
 // The part outline and what no tool could enter, each in its own colour with its legend row, only when given.
 TEST_F(PlotFiles, OutlineAndNotCutAreDrawnWithTheirLegendRowsOnlyWhenGiven) {
-  PlotOptions with;
+  output::PlotOptions with;
   with.outline = {{{-10000, -10000, 0}, {110000, -10000, 0}, {110000, 110000, 0}, {-10000, 110000, 0}, {-10000, -10000, 0}}};
   with.not_cut = {{{40000, 40000, 0}, {60000, 40000, 0}, {60000, 60000, 0}, {40000, 40000, 0}}};
-  const Picture drawn = project(two_runs(), View::kTop, with);
+  const output::Picture drawn = project(two_runs(), output::View::kTop, with);
   EXPECT_EQ(drawn.outline.size(), 1u);
   EXPECT_NE(drawn.subtitle.find(", 1 outline no tool could enter (not cut)"), std::string::npos) << drawn.subtitle;
-  render(drawn, (dir_ / "with.svg").string());
-  render(project(two_runs(), View::kTop), (dir_ / "without.svg").string());
+  output::render(drawn, (dir_ / "with.svg").string());
+  render(output::project(two_runs(), output::View::kTop), (dir_ / "without.svg").string());
   const auto read = [](const fs::path& file) {
     std::ifstream in(file);
     return std::string(std::istreambuf_iterator<char>(in), {});
   };
   const std::string svg_with = read(dir_ / "with.svg"), svg_without = read(dir_ / "without.svg");
   // Strokes in a colour: cairo writes them as stroke:rgb(R%,G%,B%).
-  const auto strokes = [](const std::string& svg, Colour c) {
+  const auto strokes = [](const std::string& svg, output::Colour c) {
     std::size_t n = 0;
     for (std::size_t at = svg.find("stroke:rgb("); at != std::string::npos; at = svg.find("stroke:rgb(", at + 1)) {
       double r = 0, g = 0, b = 0;
@@ -231,45 +231,45 @@ TEST_F(PlotFiles, OutlineAndNotCutAreDrawnWithTheirLegendRowsOnlyWhenGiven) {
     }
     return n;
   };
-  EXPECT_GE(strokes(svg_with, kNotCutColour), 2u);   // the outline and its legend row
-  EXPECT_GE(strokes(svg_with, kOutlineColour), 2u);
-  EXPECT_EQ(strokes(svg_without, kNotCutColour), 0u);
-  EXPECT_EQ(strokes(svg_without, kOutlineColour), 0u);
+  EXPECT_GE(strokes(svg_with, output::kNotCutColour), 2u);   // the outline and its legend row
+  EXPECT_GE(strokes(svg_with, output::kOutlineColour), 2u);
+  EXPECT_EQ(strokes(svg_without, output::kNotCutColour), 0u);
+  EXPECT_EQ(strokes(svg_without, output::kOutlineColour), 0u);
 }
 
 TEST(Plot, DecimationBoundsSegmentsAndKeepsTheShape) {
-  std::vector<StreamPoint> circle;
+  std::vector<output::StreamPoint> circle;
   for (int i = 0; i <= 200000; ++i) {
     const double a = 2 * 3.14159265358979 * i / 200000;
     circle.push_back({static_cast<float>(1e5 * std::cos(a)), static_cast<float>(1e5 * std::sin(a)), 0, false});
   }
-  PlotOptions o;
+  output::PlotOptions o;
   o.max_segments = 300;
-  const Picture picture = project(circle, View::kTop, o);
+  const output::Picture picture = project(circle, output::View::kTop, o);
   EXPECT_LE(picture.segments(), 300u);
   EXPECT_GT(picture.segments(), 50u);
   EXPECT_NE(picture.subtitle.find("200,001 setpoints, cutting 628.3 mm, rapid 0.0 mm, 1 run on 1 level"), std::string::npos)
       << picture.subtitle;  // figures of the whole stream, not of the drawn segments
-  const Vec2 centre = picture.pixel({0, 0});
-  for (const Stroke& s : picture.strokes)
-    for (const Vec2& p : s.points) EXPECT_NEAR(std::hypot(p.x - centre.x, p.y - centre.y), 100 * picture.px_per_mm, 0.01);
-  PlotOptions fine = o;
+  const drawing::Vec2 centre = picture.pixel({0, 0});
+  for (const output::Stroke& s : picture.strokes)
+    for (const drawing::Vec2& p : s.points) EXPECT_NEAR(std::hypot(p.x - centre.x, p.y - centre.y), 100 * picture.px_per_mm, 0.01);
+  output::PlotOptions fine = o;
   fine.max_segments = 1000000;
-  EXPECT_LT(project(circle, View::kTop, fine).segments(), 2 * 3.1416 * 100 * picture.px_per_mm / 0.5 + 10);  // 0.5 px
+  EXPECT_LT(output::project(circle, output::View::kTop, fine).segments(), 2 * 3.1416 * 100 * picture.px_per_mm / 0.5 + 10);  // 0.5 px
 }
 
 TEST_F(PlotFiles, SvgPdfAndACompactPngFromTheSameDrawing) {
   // A dense spiral of 400,000 setpoints: the 1200 x 900 PNG stays well under 300 kB.
-  std::vector<StreamPoint> spiral;
+  std::vector<output::StreamPoint> spiral;
   for (int i = 0; i < 400000; ++i) {
     const double a = i * 2e-4, r = 1000 + 0.2 * i;
     spiral.push_back({static_cast<float>(r * std::cos(a)), static_cast<float>(r * std::sin(a)), 0, i % 50000 == 0});
   }
-  PlotOptions o;
+  output::PlotOptions o;
   o.title = "spiral";
-  o.stock = Box{{-90, -90, -5}, {90, 90, 0}};
-  const Picture picture = project(spiral, View::kIsometric, o);
-  for (const char* ext : {".png", ".svg", ".pdf"}) render(picture, (dir_ / (std::string("p") + ext)).string());
+  o.stock = output::Box{{-90, -90, -5}, {90, 90, 0}};
+  const output::Picture picture = project(spiral, output::View::kIsometric, o);
+  for (const char* ext : {".png", ".svg", ".pdf"}) output::render(picture, (dir_ / (std::string("p") + ext)).string());
   EXPECT_LT(fs::file_size(dir_ / "p.png"), 150000u);
   EXPECT_GT(fs::file_size(dir_ / "p.png"), 5000u);
   std::ifstream svg(dir_ / "p.svg"), pdf(dir_ / "p.pdf");
@@ -278,9 +278,9 @@ TEST_F(PlotFiles, SvgPdfAndACompactPngFromTheSameDrawing) {
   EXPECT_NE(svg_head.find("<svg"), std::string::npos);
   EXPECT_EQ(pdf_head, "%PDF-");
   EXPECT_TRUE(Decoded(dir_ / "p.png").ok());
-  EXPECT_THROW(render(picture, (dir_ / "p.bmp").string()), std::runtime_error);
-  EXPECT_THROW(render(picture, (dir_ / "missing" / "p.png").string()), std::runtime_error);
+  EXPECT_THROW(output::render(picture, (dir_ / "p.bmp").string()), std::runtime_error);
+  EXPECT_THROW(output::render(picture, (dir_ / "missing" / "p.png").string()), std::runtime_error);
 }
 
 }  // namespace
-}  // namespace vepro::cases
+}  // namespace vepro::output

@@ -7,19 +7,19 @@
 #include <cstdio>
 #include <sstream>
 
-namespace vepro::cases {
+namespace vepro::output {
 namespace {
 
 TEST(SizeTable, RatioIsImageOverRawStream) {
-  SizeRow rabbit{"Rabbit", 220011, 1320066, 133433, 3907907, 31263256, std::nullopt, std::nullopt};
-  EXPECT_NEAR(image_to_stream_ratio(rabbit), 133433.0 / 31263256, 1e-15);  // thesis eq. 5-1: 0.4 %
+  output::SizeRow rabbit{"Rabbit", 220011, 1320066, 133433, 3907907, 31263256, std::nullopt, std::nullopt};
+  EXPECT_NEAR(output::image_to_stream_ratio(rabbit), 133433.0 / 31263256, 1e-15);  // thesis eq. 5-1: 0.4 %
   rabbit.image_bytes = 150000;
-  EXPECT_NEAR(image_to_stream_ratio(rabbit), 150000.0 / 31263256, 1e-15);
-  EXPECT_EQ(image_to_stream_ratio(SizeRow{"empty", 0, 0, 0, 0, 0, std::nullopt, std::nullopt}), 0);
+  EXPECT_NEAR(output::image_to_stream_ratio(rabbit), 150000.0 / 31263256, 1e-15);
+  EXPECT_EQ(output::image_to_stream_ratio(output::SizeRow{"empty", 0, 0, 0, 0, 0, std::nullopt, std::nullopt}), 0);
 }
 
 TEST(SizeTable, FormatsThesisRowsWithThousandsSeparators) {
-  const std::string table = format_size_table({{"Rabbit", 220011, 1320066, 133433, 3907907, 31263256, std::nullopt, std::nullopt},
+  const std::string table = output::format_size_table({{"Rabbit", 220011, 1320066, 133433, 3907907, 31263256, std::nullopt, std::nullopt},
                                                {"Flower", 220022, 1320132, 128762, 4789165, 38313320, std::nullopt, std::nullopt}});
   EXPECT_NE(table.find("Rabbit"), std::string::npos);
   EXPECT_NE(table.find("31,263,256"), std::string::npos);
@@ -43,15 +43,15 @@ TEST(SizeTable, FormatsThesisRowsWithThousandsSeparators) {
 TEST(SizeTable, ReadsRowsAndRejectsBadOnes) {
   std::istringstream good("case,base_commands,base_bytes,compressed_bytes,stream_commands,stream_bytes,image_bytes\n"
                           "Rabbit,1,6,3,10,80,5\n");
-  const auto rows = read_size_rows(good);
+  const auto rows = output::read_size_rows(good);
   ASSERT_EQ(rows.size(), 1u);
   EXPECT_EQ(rows[0].stream_bytes, 80u);
   EXPECT_EQ(rows[0].image_bytes, 5u);
   std::istringstream bad_header("case,x\n");
-  EXPECT_THROW(read_size_rows(bad_header), std::runtime_error);
+  EXPECT_THROW(output::read_size_rows(bad_header), std::runtime_error);
   std::istringstream bad_value("case,base_commands,base_bytes,compressed_bytes,stream_commands,stream_bytes\nR,1,2,-3,4,5\n");
   try {
-    read_size_rows(bad_value);
+    output::read_size_rows(bad_value);
     ADD_FAILURE();
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("line 2"), std::string::npos);
@@ -61,11 +61,11 @@ TEST(SizeTable, ReadsRowsAndRejectsBadOnes) {
 TEST(SizeTable, OptionalImageAndZstdColumnsInAnyOrder) {
   std::istringstream both("case,base_commands,base_bytes,compressed_bytes,stream_commands,stream_bytes,zstd_bytes,image_bytes\n"
                           "Rabbit,1,6,3,10,80,40,5\n");
-  const auto rows = read_size_rows(both);
+  const auto rows = output::read_size_rows(both);
   ASSERT_EQ(rows.size(), 1u);
   EXPECT_EQ(rows[0].zstd_bytes, 40u);
   EXPECT_EQ(rows[0].image_bytes, 5u);
-  const std::string table = format_size_table(rows);
+  const std::string table = output::format_size_table(rows);
   const auto cell = [&](const std::string& label) {  // the last word of the row with this label
     const std::size_t row = table.find(label), end = table.find('\n', row);
     return row == std::string::npos ? "" : table.substr(table.rfind(' ', end) + 1, end - table.rfind(' ', end) - 1);
@@ -74,13 +74,13 @@ TEST(SizeTable, OptionalImageAndZstdColumnsInAnyOrder) {
   EXPECT_EQ(cell("Size of VEPRO image (bytes)"), "5") << table;
   std::istringstream zstd_only("case,base_commands,base_bytes,compressed_bytes,stream_commands,stream_bytes,zstd_bytes\n"
                                "R,1,6,3,10,80,40\n");
-  const auto zstd_rows = read_size_rows(zstd_only);
+  const auto zstd_rows = output::read_size_rows(zstd_only);
   EXPECT_EQ(zstd_rows[0].zstd_bytes, 40u);
   EXPECT_FALSE(zstd_rows[0].image_bytes.has_value());
   std::istringstream twice("case,base_commands,base_bytes,compressed_bytes,stream_commands,stream_bytes,zstd_bytes,zstd_bytes\n");
-  EXPECT_THROW(read_size_rows(twice), std::runtime_error);
+  EXPECT_THROW(output::read_size_rows(twice), std::runtime_error);
   std::istringstream unknown("case,base_commands,base_bytes,compressed_bytes,stream_commands,stream_bytes,xz_bytes\n");
-  EXPECT_THROW(read_size_rows(unknown), std::runtime_error);
+  EXPECT_THROW(output::read_size_rows(unknown), std::runtime_error);
 }
 
 std::string captured(std::FILE* f) {
@@ -94,7 +94,7 @@ std::string captured(std::FILE* f) {
 TEST(Progress, SilentWhenNotATerminal) {
   std::FILE* f = std::tmpfile();
   {
-    ProgressBar bar("work", 10, f);
+    output::ProgressBar bar("work", 10, f);
     bar.advance(5);
   }
   EXPECT_EQ(captured(f), "");
@@ -104,7 +104,7 @@ TEST(Progress, SilentWhenNotATerminal) {
 TEST(Progress, DrawsOnlyWhenTheShownValueChangesAndEndsTheLine) {
   std::FILE* f = std::tmpfile();
   {
-    ProgressBar bar("work", 4000, f, ProgressBar::Display::kAlways);
+    output::ProgressBar bar("work", 4000, f, output::ProgressBar::Display::kAlways);
     for (int i = 0; i < 4000; ++i) bar.advance();
   }
   const std::string text = captured(f);
@@ -117,4 +117,4 @@ TEST(Progress, DrawsOnlyWhenTheShownValueChangesAndEndsTheLine) {
 }
 
 }  // namespace
-}  // namespace vepro::cases
+}  // namespace vepro::output

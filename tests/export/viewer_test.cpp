@@ -9,12 +9,12 @@
 #include <cmath>
 #include <sstream>
 
-namespace vepro::cases {
+namespace vepro::output {
 namespace {
 
 // A helix going down, with a rapid up and back every 10,000 setpoints.
-std::vector<StreamPoint> helix(int n) {
-  std::vector<StreamPoint> s;
+std::vector<output::StreamPoint> helix(int n) {
+  std::vector<output::StreamPoint> s;
   for (int i = 0; i < n; ++i) {
     const double a = i * 1e-3;
     const bool rapid = i % 10000 == 0;
@@ -50,16 +50,16 @@ std::vector<std::int64_t> undelta(const std::string& b64, std::size_t stride) {
 
 TEST(Viewer, DecimationKeepsEveryChangeAndFitsTheBound) {
   const auto stream = helix(100000);
-  const Decimated all = decimate_for_display(stream, 200000);
+  const output::Decimated all = decimate_for_display(stream, 200000);
   EXPECT_EQ(all.tolerance, 0);
   EXPECT_EQ(all.kept.size(), stream.size());
-  const Decimated few = decimate_for_display(stream, 3000);
+  const output::Decimated few = decimate_for_display(stream, 3000);
   EXPECT_LE(few.kept.size(), 3000u);
   EXPECT_GT(few.kept.size(), 300u);
   EXPECT_GT(few.tolerance, 0);
   EXPECT_EQ(few.kept.front(), 0u);
   EXPECT_EQ(few.kept.back(), stream.size() - 1);
-  const auto kinds = move_kinds(stream);
+  const auto kinds = output::move_kinds(stream);
   for (std::size_t i = 1; i + 1 < stream.size(); ++i)
     if (kinds[i] != kinds[i + 1]) EXPECT_TRUE(std::binary_search(few.kept.begin(), few.kept.end(), i)) << i;
   // Between kept points no setpoint lies much farther than the tolerance from the kept chord's start.
@@ -71,13 +71,13 @@ TEST(Viewer, DecimationKeepsEveryChangeAndFitsTheBound) {
 
 TEST(Viewer, DataBlockDecodesToTheKeptPointsAndTheWholeStreamsFigures) {
   const auto stream = helix(50000);
-  ViewerOptions options;
+  output::ViewerOptions options;
   options.title = "a</script>b";
   options.max_vertices = 5000;
   options.base = {{{0, 0, 0}, {1000, 0, 0}, {1000, 1000, 0}}};
   options.not_cut = {{{5000, 5000, -100}, {6000, 5000, -100}, {5000, 5000, -100}}};
   std::ostringstream page;
-  write_viewer(page, stream, options);
+  output::write_viewer(page, stream, options);
   const std::string html = page.str();
   EXPECT_EQ(html.find("a</script>b"), std::string::npos);  // the title can end neither the data block nor <title>
   EXPECT_NE(html.find("<title>a&lt;/script&gt;b: VEPRO tool path</title>"), std::string::npos);
@@ -86,7 +86,7 @@ TEST(Viewer, DataBlockDecodesToTheKeptPointsAndTheWholeStreamsFigures) {
   const auto data = nlohmann::json::parse(html.substr(at, html.find("</script>", at) - at));
   EXPECT_EQ(data["title"], "a</script>b");
   EXPECT_EQ(data["setpoints"], 50000);
-  const Decimated d = decimate_for_display(stream, 5000);
+  const output::Decimated d = decimate_for_display(stream, 5000);
   const auto index = undelta(data["index"], 1), xyz = undelta(data["xyz"], 3);
   ASSERT_EQ(index.size(), d.kept.size());
   ASSERT_EQ(xyz.size(), 3 * d.kept.size());
@@ -95,17 +95,17 @@ TEST(Viewer, DataBlockDecodesToTheKeptPointsAndTheWholeStreamsFigures) {
     ASSERT_EQ(xyz[3 * k], std::llround(stream[d.kept[k]].x));
     ASSERT_EQ(xyz[3 * k + 2], std::llround(stream[d.kept[k]].z));
   }
-  const StreamFigures f = measure(stream, 1000);
+  const output::StreamFigures f = measure(stream, 1000);
   EXPECT_NEAR(data["figures"]["cuttingMm"].get<double>(), f.cutting_mm, 1e-6 * f.cutting_mm);
-  const StreamParts parts = split_parts(stream);
+  const output::StreamParts parts = split_parts(stream);
   EXPECT_EQ(data["passes"].size(), parts.runs.size());
   EXPECT_EQ(data["levels"].size(), parts.level_z.size());
   EXPECT_EQ(data["plc"], nlohmann::json::parse("[[0,7],[25000,9]]"));
   EXPECT_EQ(undelta(data["base"][0], 3), (std::vector<std::int64_t>{0, 0, 0, 1000, 0, 0, 1000, 1000, 0}));
   ASSERT_EQ(data["notCut"].size(), 1u);
   EXPECT_EQ(undelta(data["notCut"][0], 3), (std::vector<std::int64_t>{5000, 5000, -100, 6000, 5000, -100, 5000, 5000, -100}));
-  const auto kinds = move_kinds(stream);
-  EXPECT_EQ(data["entrySetpoints"], std::count(kinds.begin(), kinds.end(), MoveKind::kPlunge));
+  const auto kinds = output::move_kinds(stream);
+  EXPECT_EQ(data["entrySetpoints"], std::count(kinds.begin(), kinds.end(), output::MoveKind::kPlunge));
   EXPECT_EQ(html.find("@THREE@"), std::string::npos);
   EXPECT_NE(html.find("data:text/javascript;base64,"), std::string::npos);
 }
@@ -122,4 +122,4 @@ TEST(Viewer, BaseCurvesAreReadInTheirPlane) {
 }
 
 }  // namespace
-}  // namespace vepro::cases
+}  // namespace vepro::output

@@ -96,11 +96,11 @@ TEST_F(Cli, TheTopViewAndViewHtmlShowTheRegionNoToolCouldEnter) {
                    (with_narrow ? narrow : "") + "\"/></svg>");
     ASSERT_EQ(shell(vepro + " pocket " + svg.string() + " -o " + job.string() + " --tool-diameter 6 --depth 1"), 0) << log();
     const std::string top = read(job / "job-top.svg"), view = read(job / "view.html"), summary = read(job / "summary.txt");
-    const bool orange = top.find("stroke:rgb(100%,54.9") != std::string::npos;  // cases::kNotCutColour
+    const bool orange = top.find("stroke:rgb(100%,54.9") != std::string::npos;  // output::kNotCutColour
     EXPECT_EQ(orange, with_narrow);
     EXPECT_EQ(view.find("\"notCut\":[\"") != std::string::npos, with_narrow);
     EXPECT_EQ(summary.find("fits nowhere in it") != std::string::npos, with_narrow) << summary;
-    EXPECT_NE(top.find("stroke:rgb(27.45098%,27.45098%,27.45098%)"), std::string::npos);  // the part outline, cases::kOutlineColour
+    EXPECT_NE(top.find("stroke:rgb(27.45098%,27.45098%,27.45098%)"), std::string::npos);  // the part outline, output::kOutlineColour
     EXPECT_NE(summary.find("1 region, 1 level, "), std::string::npos) << summary;  // counts with their noun in the right number
   }
 }

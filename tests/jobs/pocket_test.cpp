@@ -18,7 +18,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-using test::drawing;
+using test::svg_drawing;
 
 PocketOptions tool(double diameter, double depth = 1, double step_down = 0) {
   PocketOptions o;
@@ -59,7 +59,7 @@ double loop_area(const periph::Curve& c, size_t piece) {
 }  // namespace
 
 TEST(Pocket, AnIslandIsOneRegionAndClimbRunsTheWallCounterClockwiseAndTheIslandClockwise) {
-  const auto sets = drawing("M0 0H100V100H0Z M30 30H70V70H30Z", 100);
+  const auto sets = svg_drawing("M0 0H100V100H0Z M30 30H70V70H30Z", 100);
   for (Direction d : {Direction::kClimb, Direction::kConventional}) {
     PocketOptions o = tool(6);
     o.direction = d;
@@ -92,7 +92,7 @@ TEST(Pocket, AnIslandIsOneRegionAndClimbRunsTheWallCounterClockwiseAndTheIslandC
 TEST(Pocket, SeparatePocketsAreFinishedOneAfterTheOtherAndPassesLinkAtDepth) {
   // Two 20 mm squares, two levels: the tool retracts only between pockets (the second level is entered from the
   // floor of the first without a retract).
-  const auto sets = drawing("M0 0H20V20H0Z M60 0H80V20H60Z", 80);
+  const auto sets = svg_drawing("M0 0H20V20H0Z M60 0H80V20H60Z", 80);
   const Job job = run_job(sets, tool(6, 2, 1), "two");
   ASSERT_EQ(job.plan.regions.size(), 2u);
   EXPECT_TRUE(job.result.check.ok()) << job.result.check.violations.front();
@@ -116,7 +116,7 @@ TEST(Pocket, SeparatePocketsAreFinishedOneAfterTheOtherAndPassesLinkAtDepth) {
 TEST(Pocket, EveryToolCentrePositionIsCoveredAtTheLastLevel) {
   // A pocket with an island and a notch: no rib between passes and no cusp in the passes' corners up to a
   // stepover of 0.65 D (from 0.7 D the corners of square passes leave cusps: docs/jobs.md).
-  const auto sets = drawing("M0 0H100V60H60V100H0Z M20 20H40V40H20Z", 50);
+  const auto sets = svg_drawing("M0 0H100V60H60V100H0Z M20 20H40V40H20Z", 50);
   for (double fraction : {0.5, 0.65}) {
     PocketOptions o = tool(4);
     o.stepover = 4 * fraction;
@@ -143,7 +143,7 @@ TEST(Pocket, EveryToolCentrePositionIsCoveredAtTheLastLevel) {
 }
 
 TEST(Pocket, ARegionTheToolFitsNowhereIsNamedAndANarrowOnlyDrawingCutsNothing) {
-  const auto slot_only = drawing("M0 0H100V2H0Z", 100);  // a 2 mm slot
+  const auto slot_only = svg_drawing("M0 0H100V2H0Z", 100);  // a 2 mm slot
   try {
     plan_pocket(slot_only, tool(6));
     FAIL() << "a 6 mm tool in a 2 mm slot planned a job";
@@ -151,7 +151,7 @@ TEST(Pocket, ARegionTheToolFitsNowhereIsNamedAndANarrowOnlyDrawingCutsNothing) {
     EXPECT_NE(std::string(e.what()).find("nothing to cut"), std::string::npos);
   }
   // A square and the slot: the square is cut, the slot named by its box; a 1 mm tool reaches both.
-  const auto both = drawing("M0 0H40V40H0Z M50 0H100V2H50Z", 100);
+  const auto both = svg_drawing("M0 0H40V40H0Z M50 0H100V2H50Z", 100);
   const PocketPlan big = plan_pocket(both, tool(6));
   EXPECT_EQ(big.regions.size(), 1u);
   ASSERT_EQ(big.notes.size(), 1u);
@@ -162,7 +162,7 @@ TEST(Pocket, ARegionTheToolFitsNowhereIsNamedAndANarrowOnlyDrawingCutsNothing) {
 }
 
 TEST(Pocket, BadOptionsAreRefused) {
-  const auto sets = drawing("M0 0H40V40H0Z", 40);
+  const auto sets = svg_drawing("M0 0H40V40H0Z", 40);
   auto refused = [&](PocketOptions o) { EXPECT_THROW(plan_pocket(sets, o), std::invalid_argument); };
   PocketOptions o = tool(6);
   o.stepover = 7, refused(o);
@@ -258,11 +258,11 @@ TEST(Pocket, PublicIconsBecomeSafeJobs) {
     ASSERT_TRUE(in) << icon;
     std::ostringstream text;
     text << in.rdbuf();
-    cases::ImportOptions import;
+    drawing::ImportOptions import;
     import.size_mm = 60;
     import.counts_per_mm = 1000;
     import.step_um = 100;
-    const Job job = run_job(cases::import_svg(text.str(), import), tool(2, 2, 1), icon);
+    const Job job = run_job(drawing::import_svg(text.str(), import), tool(2, 2, 1), icon);
     EXPECT_TRUE(job.result.check.ok()) << icon << ": " << job.result.check.violations.front();
     EXPECT_GT(job.result.check.cutting_mm, 100) << icon;
     EXPECT_GE(job.stream.front().z, 5000) << icon;

@@ -19,7 +19,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-using test::drawing;
+using test::svg_drawing;
 
 PocketOptions sequence(std::vector<SequenceEntry> entries) {
   PocketOptions o;
@@ -76,7 +76,7 @@ const char* const kSlotted = "M0 0H60V45H100V55H60V100H0Z";
 }  // namespace
 
 TEST(Sequence, TheSmallerToolCutsOnlyWhatTheLargerLeftAndReachesAllOfIt) {
-  const auto sets = drawing(kSlotted, 40);
+  const auto sets = svg_drawing(kSlotted, 40);
   const Job rest = run_job(sets, sequence({{6, 1}, {2, 1}}), "rest");
   ASSERT_TRUE(rest.result.check.ok()) << rest.result.check.violations.front();
   ASSERT_EQ(rest.plan.tools.size(), 2u);
@@ -100,7 +100,7 @@ TEST(Sequence, TheSmallerToolCutsOnlyWhatTheLargerLeftAndReachesAllOfIt) {
 }
 
 TEST(Sequence, ToolChangesStopTheSpindleAtTheSafeHeightChangeAndRestart) {
-  const Job job = run_job(drawing(kSlotted, 40), sequence({{6, 1}, {4, 1}, {2, 1}}), "changes");
+  const Job job = run_job(svg_drawing(kSlotted, 40), sequence({{6, 1}, {4, 1}, {2, 1}}), "changes");
   ASSERT_TRUE(job.result.check.ok()) << job.result.check.violations.front();
   std::vector<periph::PlcState> words;
   for (std::size_t i = 0; i < job.plc.size(); ++i) {
@@ -125,7 +125,7 @@ TEST(Sequence, ToolChangesStopTheSpindleAtTheSafeHeightChangeAndRestart) {
 
 TEST(Sequence, EachEntryCutsToItsDepthWhatTheEarlierEntriesLeft) {
   // Table 5-8's form: 6 mm and 2 mm to 1 mm, then 2 mm to 2 mm: the last entry cuts its whole level.
-  const auto sets = drawing(kSlotted, 40);
+  const auto sets = svg_drawing(kSlotted, 40);
   const Job job = run_job(sets, sequence({{6, 1}, {2, 1}, {2, 2}}), "depths");
   ASSERT_TRUE(job.result.check.ok()) << job.result.check.violations.front();
   ASSERT_EQ(job.plan.levels, (std::vector<std::int32_t>{-1000, -2000}));
@@ -141,7 +141,7 @@ TEST(Sequence, EachEntryCutsToItsDepthWhatTheEarlierEntriesLeft) {
 }
 
 TEST(Sequence, TheCheckMeasuresEachRowAgainstTheToolInTheSpindle) {
-  const Job job = run_job(drawing(kSlotted, 40), sequence({{6, 1}, {2, 1}}), "check");
+  const Job job = run_job(svg_drawing(kSlotted, 40), sequence({{6, 1}, {2, 1}}), "check");
   ASSERT_TRUE(job.result.check.ok());
   const Walls walls(std::span(job.plan.regions.front().sets));
   CheckOptions o;
@@ -153,7 +153,7 @@ TEST(Sequence, TheCheckMeasuresEachRowAgainstTheToolInTheSpindle) {
 }
 
 TEST(Sequence, TheFirstEntryIsPlannedAsTheOneToolJob) {
-  const auto sets = drawing(kSlotted, 40);
+  const auto sets = svg_drawing(kSlotted, 40);
   PocketOptions one = sequence({{6, 1}});
   one.sequence.clear(), one.stepover = 3, one.stepover_fraction = 0;
   const PocketPlan alone = plan_pocket(sets, one), both = plan_pocket(sets, sequence({{6, 1}, {2, 1}}));

@@ -8,13 +8,13 @@
 
 namespace vepro::test {
 
-inline std::vector<cases::BaseSet> drawing(const std::string& d, double size_mm) {
+inline std::vector<drawing::BaseSet> svg_drawing(const std::string& d, double size_mm) {
   const std::string svg = "<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"0 0 100 100\"><path fill-rule=\"evenodd\" d=\"" + d + "\"/></svg>";
-  cases::ImportOptions o;
+  drawing::ImportOptions o;
   o.size_mm = size_mm;
   o.counts_per_mm = 1000;
   o.step_um = 100;
-  return cases::import_svg(svg, o);
+  return drawing::import_svg(svg, o);
 }
 
 }  // namespace vepro::test
