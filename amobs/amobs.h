@@ -23,7 +23,7 @@ struct Options {
   int grid = 256;          // at most this many cells per side of the grid hash over the base segments (~√n used)
 };
 
-// Offset curves at signed distance `radius` from all base sets together (docs/amobs.md, "Side convention"):
+// Offset curves at signed distance `radius` from all base sets together (docs/design/amobs.md, "Side convention"):
 // radius > 0 is the outside of the material region, radius < 0 its inside; the region is the even-odd
 // interior of all closed sets, so an island inside an outer boundary is a hole whatever the point order;
 // exact duplicate sets count once (the same drill point twice is one hole).
@@ -50,7 +50,7 @@ Concatenation concatenate(std::span<const Polyline> curves);
 // The thesis' accuracy metric (3-25): e(j) = (distance of offset point j to the base curves) - |r|,
 // over every point of every curve. Negative means overcut. The reference is the base polylines themselves
 // (exact distance to their segments; where closed sets touch or overlap, to the boundary of their region: an edge
-// two sets share lies inside it), see docs/amobs.md.
+// two sets share lies inside it), see docs/design/amobs.md.
 struct Accuracy {
   std::size_t points = 0;
   double min = 0, max = 0, mean = 0, stddev = 0;

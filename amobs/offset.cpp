@@ -1,4 +1,4 @@
-// AMOBS offsets (thesis ch. 3): the pipeline of the stages in amobs/offset/, in the order of docs/amobs.md's
+// AMOBS offsets (thesis ch. 3): the pipeline of the stages in amobs/offset/, in the order of docs/design/amobs.md's
 // Method: clean and simplify, raw offset loops, their crossings, the CCO linking the valid pieces, the last check.
 #include "amobs.h"
 #include "offset/stages.h"

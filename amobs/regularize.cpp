@@ -1,4 +1,4 @@
-// Touching and overlapping closed sets rebuilt as the boundary of their even-odd region (docs/amobs.md, Method 1).
+// Touching and overlapping closed sets rebuilt as the boundary of their even-odd region (docs/design/amobs.md, Method 1).
 #include "regularize.h"
 
 #include "segment_grid.h"

@@ -19,7 +19,7 @@ constexpr std::size_t kPasses = 100;
 using Row = std::vector<std::int64_t>;
 
 // The base semicircle runs from +X over the top to -X (counter-clockwise in XZ), so its centre is on the left
-// of the direction of travel and a negative offset radius shrinks it (docs/cases.md, offset sign).
+// of the direction of travel and a negative offset radius shrinks it (docs/design/cases.md, offset sign).
 CaseTable semicircle_base(double radius_mm) {
   CaseTable base{"base", {"set", "x", "z"}, {}};
   for (std::size_t i = 0; i < kFinishingCurvePoints; ++i) {

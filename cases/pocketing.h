@@ -43,7 +43,7 @@ struct PocketPlan {
 PocketPlan plan_pocketing(const std::vector<PocketSequence>& sequences, double clearing_radius_counts,
                           double top_z_mm);
 
-// The case folder: base (set,x,y), bcur (x,y: the sets as the VM loads them, see docs/cases.md),
+// The case folder: base (set,x,y), bcur (x,y: the sets as the VM loads them, see docs/design/cases.md),
 // offsets (index,r), levels (level,z,end,tool_diameter_um), initial (x0,y0,z0,zup). The drawing is centred on a 300 x 200 x 20 mm workpiece whose corner is the origin.
 CaseData make_pocketing_case(const std::string& name, std::vector<BaseSet> sets,
                              const std::vector<PocketSequence>& sequences);

@@ -1,4 +1,4 @@
-// `vepro finish`: a user's XZ profile (CSV or SVG) swept along Y into a safe zig-zag finishing job folder (docs/cases.md).
+// `vepro finish`: a user's XZ profile (CSV or SVG) swept along Y into a safe zig-zag finishing job folder (docs/reference/jobs.md).
 #include "command.h"
 #include "file_options.h"
 #include "input_file.h"

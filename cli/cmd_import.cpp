@@ -1,4 +1,4 @@
-// `vepro import`: an SVG drawing's filled region to AMOBS base sets in counts (CSV set,x,y), see docs/cases.md.
+// `vepro import`: an SVG drawing's filled region to AMOBS base sets in counts (CSV set,x,y), see docs/reference/import.md.
 #include "command.h"
 #include "file_error.h"
 #include "file_options.h"

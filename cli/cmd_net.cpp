@@ -292,7 +292,7 @@ int feed(const FeedOptions& o) {
   return with_client("feed", o.server.address, [&] {
     net::Client client(o.server.address, o.server.token, net::ClientKind::kController);
     const net::FeedSet set = client.feed(static_cast<int32_t>(std::lround(permille)));
-    // Where it took effect makes a mid-run change reproducible (docs/protocol.md).
+    // Where it took effect makes a mid-run change reproducible (docs/reference/protocol.md).
     std::cout << "feed " << feed_text(set.permille);
     if (set.run != 0) std::cout << " from setpoint " << set.from << " of run " << set.run;
     std::cout << '\n';

@@ -113,7 +113,7 @@ vepro::cli::RegisterCommand reg{66, [](CLI::App& app, int& rc) {
                   [](const std::string&) { return output_files(args); });
   namespace cli = vepro::cli;
   cli::add_choice(*sub, "--view", args.view, "only this view: top, front, side (Y-Z from +X) or iso", {"top", "front", "side", "iso"});
-  cli::add_number(*sub, "--pass", args.options.pass, "only run N of the stream (1-based): the Nth run of feed moves between two rapids, one or more of the planner's passes linked at depth (the option keeps its name; docs/cases.md)",
+  cli::add_number(*sub, "--pass", args.options.pass, "only run N of the stream (1-based): the Nth run of feed moves between two rapids, one or more of the planner's passes linked at depth (the option keeps its name; docs/reference/outputs.md)",
                   cli::whole(1, INT32_MAX));
   cli::add_number(*sub, "--level", args.options.level, "only level N (1 = highest; the runs whose lowest Z is that level's)",
                   cli::whole(1, INT32_MAX));

@@ -1,4 +1,4 @@
-// `vepro pocket`: a user's SVG drawing to a safe, machine-ready pocketing job folder in one command (docs/cases.md).
+// `vepro pocket`: a user's SVG drawing to a safe, machine-ready pocketing job folder in one command (docs/reference/jobs.md).
 #include "command.h"
 #include "file_options.h"
 #include "input_file.h"

@@ -237,7 +237,7 @@ RegisterCommand reg{40, [](CLI::App& app, int& rc) {
   auto* sub = app.add_subcommand("run", "Run a VEPRO object file (.vbin) on the VM and write its setpoint stream");
   add_input(*sub, "program", options.input, "object file")->required();
   add_output(*sub, "-o,--output", options.output, "setpoint stream file (- for standard output)")->required();
-  add_choice(*sub, "--format", options.format, "csv, hal (LinuxCNC halstreamer) or bin (docs/vm.md)", {"csv", "hal", "bin"});
+  add_choice(*sub, "--format", options.format, "csv, hal (LinuxCNC halstreamer) or bin (docs/reference/formats.md)", {"csv", "hal", "bin"});
   add_number(*sub, "--kernels", options.kernels, "kernels of the machine, the master included", whole(1, 16));
   add_number(*sub, "--max-steps", options.max_steps, "instruction limit per kernel (0: none)", ranges::max_steps());
   add_number(*sub, "--max-setpoints", options.max_setpoints, "setpoints the run may write (0: none); more ends it with exit 4",

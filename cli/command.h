@@ -11,7 +11,7 @@
 
 namespace vepro::cli {
 
-// Process exit codes shared by every subcommand (documented in docs/cli.md).
+// Process exit codes shared by every subcommand (documented in docs/reference/cli.md).
 enum ExitCode : int {
   kExitOk = 0,
   kExitInputError = 1,   // unreadable or invalid input: source diagnostics, corrupt image, bad CSV

@@ -139,7 +139,7 @@ void list_numeric_options(const CLI::App& app, std::ostream& out);
 
 namespace vepro::cli::ranges {
 
-// Ranges several commands share (docs/cli.md lists every option's). Lengths stay within ±2000 mm and counts per mm
+// Ranges several commands share (docs/reference/cli.md lists every option's). Lengths stay within ±2000 mm and counts per mm
 // within 100,000, so every coordinate they make is at most 2e8 counts, well inside 32 bits.
 inline NumberRange z_mm() { return real(-1000, 1000, "mm"); }          // a Z on the part: the stock top
 inline NumberRange height_mm() { return real(-1000, 2000, "mm"); }     // an absolute Z above it: safe and clearance planes

@@ -86,7 +86,7 @@ const std::vector<Debugger::Command>& Debugger::table() {
        &Debugger::mem},
       {"disasm", "l", "[N]", "N instructions (default 8) from the selected kernel's next one, 3 before, with source",
        &Debugger::disasm},
-      {"print", "p", "EXPR [--json]", "evaluate an expression in the selected kernel (see docs/debugger.md)",
+      {"print", "p", "EXPR [--json]", "evaluate an expression in the selected kernel (see docs/reference/debugger.md)",
        &Debugger::print},
       {"out", "o", "[N] [--json]", "the last N setpoints (default 5) sent to the DCU", &Debugger::output},
       {"trace", "", "on FILE | off", "write one line per executed instruction with what it changed", &Debugger::trace},

@@ -1,6 +1,6 @@
 // The VEPRO instruction set: the table rows, operand modes, and the encoding of one instruction in 32-bit words.
 //
-// An instruction is one header word followed by one word per present operand (docs/isa.md):
+// An instruction is one header word followed by one word per present operand (docs/reference/isa.md):
 //
 //   header   31      24 23  21 20    18 17    15 14    12 11     9 8      6 5      3 2   0
 //           +----------+------+--------+--------+--------+--------+--------+--------+-----+
@@ -77,7 +77,7 @@ inline constexpr Alias kAliases[] = {{"CLR", "CLC"}};
 enum class Flag : uint8_t { EF, LT, ZF, GT, OF, UF, LI, OE };
 inline constexpr std::string_view kFlagNames[] = {"EF", "LT", "ZF", "GT", "OF", "UF", "LI", "OE"};
 
-// Declarations and directives: not instructions, they shape the program image (docs/assembler.md).
+// Declarations and directives: not instructions, they shape the program image (docs/reference/assembler.md).
 struct Directive {
   std::string_view name;
   std::string_view syntax;

@@ -47,7 +47,7 @@ struct CheckReport {
   bool ok() const { return violation_count == 0; }
 };
 
-// The rules (docs/cases.md, "Safe motion"): the stream starts and ends at or above the safe height; a rapid
+// The rules (docs/reference/isa.md, "Safe motion"): the stream starts and ends at or above the safe height; a rapid
 // move lies wholly at or above the clearance plane (so every descent below it is a feed move); a feed move
 // that lies wholly above the plane is a non-cutting move flagged as cutting; with walls, no feed setpoint below
 // the stock top lies outside the pocket or nearer than tool radius − 10 µm to a wall; unless plunges are allowed,

@@ -117,7 +117,7 @@ JobResult write_finish_job(std::vector<CountPoint> profile, const FinishOptions&
   const std::uint32_t bcurz = bcurx + static_cast<std::uint32_t>(files.image_bytes[0]);
   const std::uint32_t code = bcurz + static_cast<std::uint32_t>(files.image_bytes[1]);
   const auto c = [&](double mm) { return std::lround(mm * cpm); };
-  layout << "; Memory layout of a finishing job, written by `vepro finish` (docs/jobs.md, \"vepro finish\").\n"
+  layout << "; Memory layout of a finishing job, written by `vepro finish` (docs/reference/jobs.md, \"vepro finish\").\n"
          << "CurvePoints     EQU " << n << "\nBaseCurvePoints EQU " << n << "\nX0              EQU 0x0\nY0              EQU 0x4\n"
          << "Z0              EQU 0x8\nDeltaY          EQU 0xC\nZLink           EQU 0x10\nNPass           EQU 0x14\n"
          << "ZClear          EQU 0x18\nLinkMax         EQU 0x1C\nSpindle         EQU 0x20\nRtab            EQU " << rtab

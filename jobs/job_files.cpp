@@ -76,7 +76,7 @@ std::string layout_text(const PocketPlan& plan, const std::vector<std::uint32_t>
     at += static_cast<std::uint32_t>(4 * words);
     return here;
   };
-  o << "; Memory layout of a pocketing job, written by `vepro pocket` (docs/jobs.md, \"The program\").\n"
+  o << "; Memory layout of a pocketing job, written by `vepro pocket` (docs/design/jobs.md, \"The program\").\n"
     << "; " << cases::counted(plan.regions.size(), "region", "regions") << ", " << cases::counted(plan.tools.size(), "tool", "tools")
     << ", " << cases::counted(nv, "visit", "visits") << " (a region with one tool), " << cases::counted(ns, "step", "steps")
     << " (levels and finishing passes), " << cases::counted(np, "offset pass", "offset passes") << ", "

@@ -76,7 +76,7 @@ constexpr double kLargestMm = 1e6;
 }  // namespace
 
 void write_job_json(const std::filesystem::path& file, const JobDescription& job) {
-  using ordered = nlohmann::ordered_json;  // keys in the order docs/formats.md lists them
+  using ordered = nlohmann::ordered_json;  // keys in the order docs/reference/formats.md lists them
   ordered tools = ordered::array();
   for (const JobTool& t : job.tools) {
     ordered tool = {{"number", t.number}, {"diameter", t.diameter}, {"shape", t.shape}};

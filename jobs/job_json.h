@@ -18,7 +18,7 @@ struct JobTool {
   std::optional<double> depth;  // mm below the stock top the tool cuts to (pocket jobs)
 };
 
-// Everything in millimetres, mm/min and rpm (docs/formats.md, "job.json").
+// Everything in millimetres, mm/min and rpm (docs/reference/formats.md, "job.json").
 struct JobDescription {
   std::string kind;  // pocket or finish
   double counts_per_mm = 1000;

@@ -22,7 +22,7 @@ struct SequenceEntry {
   double diameter = 0, depth = 0;  // mm
 };
 
-// Everything in millimetres (and mm/min, rpm) as a CAM user gives it; docs/jobs.md, "vepro pocket".
+// Everything in millimetres (and mm/min, rpm) as a CAM user gives it; docs/reference/jobs.md, "vepro pocket".
 struct PocketOptions {
   double tool_diameter = 0;   // required (the first tool of a sequence)
   double depth = 0;           // required: below the stock top (the deepest entry of a sequence)

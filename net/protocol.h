@@ -1,4 +1,4 @@
-// The frames of the VEPRO network protocol: header, payload, CRC-32 trailer, and a byte-stream decoder (docs/protocol.md).
+// The frames of the VEPRO network protocol: header, payload, CRC-32 trailer, and a byte-stream decoder (docs/reference/protocol.md).
 #pragma once
 
 #include <cstddef>

@@ -1,5 +1,5 @@
 // `vepro serve`'s server: one Boost.Asio thread that takes uploads, runs them through an injected Runner and
-// streams the setpoints to every subscriber at the servo rate, with feed override and status (docs/protocol.md).
+// streams the setpoints to every subscriber at the servo rate, with feed override and status (docs/reference/protocol.md).
 #pragma once
 
 #include <boost/asio/io_context.hpp>

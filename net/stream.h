@@ -73,7 +73,7 @@ class FeedInterpolator {
   bool started_ = false;
 };
 
-// The setpoint CSV of `vepro run` (docs/vm.md): header t,x,y,z,...,plc,rapid,event; t is the row's number in the
+// The setpoint CSV of `vepro run` (docs/reference/formats.md): header t,x,y,z,...,plc,rapid,event; t is the row's number in the
 // stream (here its sequence number, so that a resumed file goes on where it stopped), event empty when none.
 void write_csv_header(std::ostream& out, int axes);
 void write_csv_rows(std::ostream& out, uint64_t first_sequence, std::span<const int64_t> values, size_t width);

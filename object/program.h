@@ -16,7 +16,7 @@ struct Config {
   uint32_t sil = 1;     // largest linear-interpolation step in counts, >= 1
   uint32_t wor = 4;     // word length in bytes; 4 only
   uint32_t sfz = 0;     // R(sfz) holds the absolute Z rapid moves rise to, 1..1022; 0: none (straight rapids)
-  uint32_t scz = 0;     // R(scz) holds the clearance plane (safe motion, docs/semantics.md); 0: none
+  uint32_t scz = 0;     // R(scz) holds the clearance plane (safe motion, docs/reference/isa.md); 0: none
   uint32_t slk = 0;     // R(slk) holds the longest link made at depth (counts); 0: none (always retract)
   uint32_t sra = 0;     // R(sra) holds the entry ramp, descent per 1000 counts of travel; 0: none (plunge)
   uint32_t smt = 0;     // R(smt) holds the Z of the material top at the next entry; 0: none (entries start at the plane)

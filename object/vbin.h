@@ -1,4 +1,4 @@
-// The .vbin object file: write a Program to bytes and read it back with every field checked (docs/formats.md).
+// The .vbin object file: write a Program to bytes and read it back with every field checked (docs/reference/formats.md).
 #pragma once
 
 #include "object/program.h"

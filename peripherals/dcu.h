@@ -21,7 +21,7 @@ struct DcuConfig {
 };
 
 // How one OUT moves: the LI and OE flags, the safe Z of rapid moves and, with a clearance plane, safe motion
-// (docs/semantics.md, "Safe motion"): rapids only at or above the plane, feed links, entries and retracts below it.
+// (docs/reference/isa.md, "Safe motion"): rapids only at or above the plane, feed links, entries and retracts below it.
 struct Motion {
   bool interpolate = false;        // LI
   bool output = true;              // OE: when clear nothing is emitted but the position still moves

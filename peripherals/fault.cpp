@@ -1,4 +1,4 @@
-// Names of the fault classes as they appear in fault messages and docs/semantics.md.
+// Names of the fault classes as they appear in fault messages and docs/reference/isa.md.
 #include "fault.h"
 
 namespace vepro::periph {

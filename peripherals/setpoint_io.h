@@ -1,4 +1,4 @@
-// Setpoint stream files: CSV, LinuxCNC halstreamer text and the packed binary format (docs/vm.md).
+// Setpoint stream files: CSV, LinuxCNC halstreamer text and the packed binary format (docs/reference/formats.md).
 #pragma once
 
 #include <cstdint>

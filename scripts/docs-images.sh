@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Makes the README's and docs/cases.md's pictures of the Rabbit from the main job's outputs (./scripts/main.sh
+# Makes the README's and docs/reference/outputs.md's pictures of the Rabbit from the main job's outputs (./scripts/main.sh
 # writes them into out/rabbit/): the top-view plot, copied, and a screenshot of view.html in headless chromium.
 # Usage: scripts/docs-images.sh [OUT_DIR] [IMG_DIR]   (defaults out/rabbit and docs/img)
 set -euo pipefail

@@ -2,7 +2,7 @@
 # Fetches the public drawings the tests and benchmarks use (pinned npm icon packages) into build/corpus/<package>/.
 # Usage: scripts/fetch-corpus.sh [DIR]   (default build/corpus; idempotent: a package already unpacked is kept)
 # The packages are test data only: nothing from them is compiled in or committed. Their licences travel with them
-# (each unpacked folder keeps its LICENSE file); docs/cases.md lists them.
+# (each unpacked folder keeps its LICENSE file); docs/design/cases.md lists them.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 dest=${1:-build/corpus}

@@ -1,4 +1,4 @@
-// Instruction semantics (docs/semantics.md): one exec_<ID> per row of isa/instructions.def.
+// Instruction semantics (docs/reference/isa.md): one exec_<ID> per row of isa/instructions.def.
 #include "kernel.h"
 
 #include <algorithm>

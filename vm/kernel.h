@@ -27,7 +27,7 @@ struct KernelContext {
   uint32_t fpl = 0;        // fixed-point fraction bits of MUL
   uint32_t dim = 3;
   std::optional<unsigned> safe_z_register;  // register holding the absolute Z of rapid moves
-  unsigned clearance_register = 0;          // SCZ, SLK, SRA, SMT, SHX (docs/semantics.md, "Safe motion"); 0: none
+  unsigned clearance_register = 0;          // SCZ, SLK, SRA, SMT, SHX (docs/reference/isa.md, "Safe motion"); 0: none
   unsigned link_register = 0;
   unsigned ramp_register = 0;
   unsigned material_register = 0;           // SMT

@@ -23,7 +23,7 @@ std::vector<Segment> segments_of(const std::vector<BaseSet>& sets) {
 // closer than `reach` splits its curve there, and the runs of valid points stay as open curves. The pieces are
 // judged by three probes each, which some inputs defeat: a set that runs back over itself along a line gives
 // a raw loop lying on itself, judged as one piece, and a sliver's nearly parallel raw offsets can leave a
-// piece whose probes are valid and whose other points are not (docs/amobs.md, "Open limits"). With this no
+// piece whose probes are valid and whose other points are not (docs/design/amobs.md, "Open limits"). With this no
 // output point lies closer than `reach` to a base set, whatever the votes said: a tool path never cuts into
 // the base. It queries the segment tree, whose cost does not grow with the reach.
 std::vector<Polyline> without_interference(std::vector<Polyline> curves, const SegmentTree& tree, double reach) {
@@ -61,7 +61,7 @@ std::vector<Polyline> without_interference(std::vector<Polyline> curves, const S
 
 // Where closed sets touch, the offsets are built from the regularized chords and measured from the regularized
 // samples, and the two regions can differ (an edge that cancels in one survives in the other): a thin ring of
-// the chords then gave a loop 25 counts beyond r from the samples' region (fuzz input in docs/amobs.md, "Open
+// the chords then gave a loop 25 counts beyond r from the samples' region (fuzz input in docs/design/amobs.md, "Open
 // limits"). A curve with a point farther than `beyond` from every base segment offsets no part of that region
 // and is dropped (an offset's points lie within 3ε/4 of r, Output).
 std::vector<Polyline> without_strays(std::vector<Polyline> curves, const SegmentTree& tree, double beyond) {

@@ -12,7 +12,7 @@
 
 namespace vepro::amobs::detail {
 
-// Exact duplicates count once (docs/amobs.md, "Side convention"): a closed set repeated with the same points,
+// Exact duplicates count once (docs/design/amobs.md, "Side convention"): a closed set repeated with the same points,
 // in either direction and from any start, and an open set repeated with the same points (after the clockwise
 // ones are reversed). Strict even-odd would let two copies of a closed set cancel, and a CNC user who gives
 // the same drill point twice means one hole. The first copy stays.

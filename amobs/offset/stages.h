@@ -1,5 +1,5 @@
 // The AMOBS engine's stages (amobs/offset/*.cpp) and the types they hand on: cleaned base sets, raw offset
-// loops, their crossings. offset() in amobs/offset.cpp runs them in order (docs/amobs.md, "Method").
+// loops, their crossings. offset() in amobs/offset.cpp runs them in order (docs/design/amobs.md, "Method").
 #pragma once
 
 #include "amobs/amobs.h"

@@ -8,7 +8,7 @@ target_include_directories(amobs_bench PRIVATE ${PROJECT_SOURCE_DIR} ${POLYCLIPP
 add_executable(amobs_fig35 fig35.cpp)
 target_link_libraries(amobs_fig35 PRIVATE vepro_amobs)
 target_include_directories(amobs_fig35 PRIVATE ${PROJECT_SOURCE_DIR})
-# Radius sweeps on public drawings with integer noise, AMOBS and Clipper in the same run (docs/amobs.md, "Speed").
+# Radius sweeps on public drawings with integer noise, AMOBS and Clipper in the same run (docs/design/amobs.md, "Speed").
 add_executable(amobs_sweep sweep_bench.cpp)
 target_link_libraries(amobs_sweep PRIVATE vepro_amobs vepro_drawing ${POLYCLIPPING_LIBRARY})
 target_compile_definitions(amobs_sweep PRIVATE VEPRO_CORPUS_DIR="${VEPRO_CORPUS_DIR}"

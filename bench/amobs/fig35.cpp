@@ -1,5 +1,5 @@
 // The thesis' Fig. 3-5 / 3-13 / 3-14 experiment on the project's Club and Doodle curves: writes the SVG plots
-// for docs/amobs.md and prints loops, e(j) statistics and run time per radius. Run: amobs_fig35 <output dir>
+// for docs/design/amobs.md and prints loops, e(j) statistics and run time per radius. Run: amobs_fig35 <output dir>
 #include "amobs/amobs.h"
 #include "amobs/shapes.h"
 #include "amobs/svg.h"

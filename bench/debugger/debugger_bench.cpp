@@ -1,4 +1,4 @@
-// Backstep timings of a debugging session on a .vbin (docs/debugger.md): one backstep at several points of
+// Backstep timings of a debugging session on a .vbin (docs/design/debugger.md): one backstep at several points of
 // the program, replayed from the nearest checkpoint and, for comparison, from the start; checkpoint memory.
 #include <chrono>
 #include <cstdio>
@@ -43,7 +43,7 @@ void measure(const object::Program& program, debugger::CheckpointOptions checkpo
 
 int main(int argc, char** argv) {
   if (argc != 2) {
-    std::fprintf(stderr, "usage: debugger_bench JOB.vbin   (e.g. the Rabbit pocket job, docs/debugger.md)\n");
+    std::fprintf(stderr, "usage: debugger_bench JOB.vbin   (e.g. the Rabbit pocket job, docs/design/debugger.md)\n");
     return 2;
   }
   std::ifstream in(argv[1], std::ios::binary);

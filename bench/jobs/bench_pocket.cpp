@@ -194,7 +194,7 @@ int main(int argc, char** argv) {
     if (plan.offsets)
       stages += ", offsets " + std::to_string(plan.offsets->misses()) + " computed, " + std::to_string(plan.offsets->hits()) + " reused";
     std::printf("%s\n", stages.c_str());
-    // Entries (docs/jobs.md): straight plunges into material, and the entries' travel above the material left.
+    // Entries (docs/design/jobs.md): straight plunges into material, and the entries' travel above the material left.
     std::printf("    entries: %zu, %zu plunges, %.1f mm in air (%.2f %% of the cut), estimated %.1f min\n", planned.check.entries,
                 planned.check.plunges, planned.check.entry_air_mm, 100 * planned.check.entry_air_mm / planned.check.cutting_mm,
                 planned.minutes);

@@ -34,13 +34,13 @@ fi
 command -v zstd >/dev/null || { echo "run-all.sh: error: zstd not found (scripts/setup.sh installs it)" >&2; exit 2; }
 
 mkdir -p "$out"
-"$gen" -o "$out/data" >/dev/null   # the finishing cases' base curves, offset tables and start positions (docs/cases.md)
+"$gen" -o "$out/data" >/dev/null   # the finishing cases' base curves, offset tables and start positions (docs/design/cases.md)
 sizes="$out/sizes.csv"
 echo "case,base_commands,base_bytes,compressed_bytes,stream_commands,stream_bytes,image_bytes,zstd_bytes" >"$sizes"
 machining="$out/machining.csv"   # the pocketing jobs as a machine runs them (scripts/readme-table.sh)
 echo "case,tool_changes,g0,nc_lines,minutes" >"$machining"
 
-# Pocketing: `vepro pocket` on the drawing, as a user would on their own (docs/jobs.md): the thesis's tool
+# Pocketing: `vepro pocket` on the drawing, as a user would on their own (docs/reference/jobs.md): the thesis's tool
 # sequences (Table 5-8; each entry DIAMETER:DEPTH cuts to its depth what the earlier ones left, T1 6 mm, T2 4 mm,
 # T3 2 mm) at Table 5-7's feed (350 mm/min, which the thesis gives for all moves, so the descents too) and spindle
 # (2000 rpm), stock top at Z 20 (Table 5-7's workpiece), climb, ramped entries. Its job folder holds the layout,

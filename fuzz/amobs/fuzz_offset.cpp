@@ -33,7 +33,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       if (!std::isfinite(p.x) || !std::isfinite(p.y)) std::abort();
     if (!c.points.empty() && resample(c, 7, 1.5).size() != 7) std::abort();
   }
-  // Every offset point keeps its distance within the tolerance bands (docs/amobs.md, "Output"): at most ε of
+  // Every offset point keeps its distance within the tolerance bands (docs/design/amobs.md, "Output"): at most ε of
   // interference margin and 3ε/4 of base simplification below, the simplification above.
   if (radius != 0 && a.points > 0 && (a.min < -1.76 || a.max > 0.76)) {
     std::fprintf(stderr, "e(j) out of band: min %g max %g at r = %g\n", a.min, a.max, radius);

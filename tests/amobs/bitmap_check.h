@@ -26,7 +26,7 @@ inline std::string describe(const std::vector<Polyline>& sets) {
 
 // One bitmap: its outline traced with random options, offset at radii scaled to the pixel size (none a multiple
 // of half a pixel, where offsets of parallel edges would touch exactly: one loop or two is then a matter of
-// convention, see docs/amobs.md). Returns the number of failing radii and reports the first few.
+// convention, see docs/design/amobs.md). Returns the number of failing radii and reports the first few.
 inline int check_bitmap(std::mt19937& rng, int index, int size, int& reported) {
   const int kind = index % 5;
   const Bitmap bitmap = random_bitmap(rng, kind, size);

@@ -74,7 +74,7 @@ TEST(DrawingCross, PhoneHandset) {
 }
 
 // Drawings imported at a 100 µm step and rounded (issue 18's heart and cog): long chords whose directions wobble
-// with the rounding, which the engine simplifies within 3ε/4 (docs/amobs.md, Method 1). Ours and Clipper's on the
+// with the rounding, which the engine simplifies within 3ε/4 (docs/design/amobs.md, Method 1). Ours and Clipper's on the
 // same samples, out to the radii where the wobble folded the raw offsets (and cost up to 0.6 s).
 TEST(DrawingCross, ImportedAtCoarseStep) {
   const std::string mdi = corpus() + "/mdi_svg/svg/";

@@ -30,7 +30,7 @@ FuzzCase decode(const std::string& hex) {
   return c;
 }
 
-// The fuzz target's band at ε = 1 (docs/amobs.md, "Output").
+// The fuzz target's band at ε = 1 (docs/design/amobs.md, "Output").
 void expect_fuzz_band(const std::string& hex) {
   const FuzzCase c = decode(hex);
   const Accuracy a = accuracy(c.sets, offset(c.sets, c.radius), c.radius);

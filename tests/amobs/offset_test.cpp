@@ -246,7 +246,7 @@ TEST(Offset, DuplicateSetsCountOnce) {
 
 TEST(Offset, CoincidentRawLoopsOfDifferentSets) {
   // An open point on a drilled hole has the hole's circle as its raw offset: the hole gives its circle, the open
-  // point (which gives nothing alone) adds nothing, also twice (docs/amobs.md, "Side convention").
+  // point (which gives nothing alone) adds nothing, also twice (docs/design/amobs.md, "Side convention").
   const Polyline hole{{{100, 100}}, true}, point{{{100, 100}}, false};
   const auto circle = offset(std::vector{hole}, 37);
   ASSERT_EQ(circle.size(), 1u);

@@ -32,7 +32,7 @@ std::string all_blocks() {
   return s;
 }
 
-// A random instruction the assembler accepts in the master's code (docs/assembler.md, what it refuses that the
+// A random instruction the assembler accepts in the master's code (docs/reference/assembler.md, what it refuses that the
 // VM would fault on): a first curve operand of its own (it may be written), TIC without its kernel, constant
 // memory ranges over whole words.
 isa::Instruction adjusted(isa::Instruction in) {

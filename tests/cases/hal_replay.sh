@@ -42,7 +42,7 @@ others=$( (ps -C rtapi_app -o pid=,stat= || true) | awk '$2 !~ /^Z/ { printf "%s
 "$vepro" run "$work/replay.vbin" -o "$work/input.txt" --format hal 2>"$work/run.log" || fail "vepro run failed: $(cat "$work/run.log")"
 rows=$(wc -l <"$work/input.txt")
 (( rows > 1000 )) || fail "the program wrote only $rows setpoints"
-# One `f` per axis, then the PLC word (u), rapid (b) and the event (s): periph::hal_config, docs/vm.md.
+# One `f` per axis, then the PLC word (u), rapid (b) and the event (s): periph::hal_config, docs/reference/formats.md.
 axes=$(( $(head -n 1 "$work/input.txt" | wc -w) - 3 ))
 cfg="$(printf 'f%.0s' $(seq "$axes"))ubs"
 columns=$(( axes + 3 ))

@@ -118,7 +118,7 @@ test('the extension manifest: the language, its grammar, and the launch attribut
   const tm = JSON.parse(fs.readFileSync(path.join(root, 'editors/vscode', grammar.path), 'utf8'));
   assert.strictEqual(tm.scopeName, grammar.scopeName);
   const config = JSON.parse(fs.readFileSync(path.join(root, 'editors/vscode', language.configuration), 'utf8'));
-  assert.strictEqual(config.comments.lineComment, ';');  // docs/assembler.md: "[; comment]"
+  assert.strictEqual(config.comments.lineComment, ';');  // docs/reference/assembler.md: "[; comment]"
   const debuggerType = manifest.contributes.debuggers.find(d => d.type === 'vepro');
   const declared = Object.keys(debuggerType.configurationAttributes.launch.properties).sort();
   const adapter = fs.readFileSync(path.join(root, 'debugger/dap/adapter.cpp'), 'utf8');

@@ -1,4 +1,4 @@
-// Tests of the instruction table and the single-instruction encoding: round trips, rejection, docs/isa.md.
+// Tests of the instruction table and the single-instruction encoding: round trips, rejection, docs/reference/isa.md.
 #include "isa/isa.h"
 #include "tests/isa/random_instruction.h"
 
@@ -113,10 +113,10 @@ TEST(IsaFormat, ListingFormUsesSymbolsWhenGiven) {
   EXPECT_EQ(format({Op::END, 0, {}}), "END");
 }
 
-// docs/isa.md must list every table row as `| ID | MNEMONIC | SHAPE | ...` and nothing else.
+// docs/reference/isa.md must list every table row as `| ID | MNEMONIC | SHAPE | ...` and nothing else.
 TEST(IsaDocs, InstructionTableInDocsMatchesTheXMacro) {
-  std::ifstream doc(VEPRO_SOURCE_DIR "/docs/isa.md");
-  ASSERT_TRUE(doc) << "docs/isa.md is missing";
+  std::ifstream doc(VEPRO_SOURCE_DIR "/docs/reference/isa.md");
+  ASSERT_TRUE(doc) << "docs/reference/isa.md is missing";
   std::vector<std::array<std::string, 3>> documented;
   std::string line;
   bool in_table = false;

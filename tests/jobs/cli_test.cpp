@@ -298,7 +298,7 @@ TEST_F(Cli, GeneratedProgramsAssembleWithoutWarningsAndPointAtTheirDocs) {
     EXPECT_EQ(log().find("warning"), std::string::npos) << job << ": " << log();
     std::ifstream layout(dir / job / "layout.vasm");
     std::string first;
-    std::getline(layout, first);  // ... (docs/jobs.md, "Section").
+    std::getline(layout, first);  // ... (docs/reference/jobs.md, "Section").
     const auto open = first.find("(docs/"), comma = first.find(", \"", open), close = first.find("\")", comma);
     ASSERT_TRUE(open != std::string::npos && comma != std::string::npos && close != std::string::npos) << first;
     std::ifstream doc(fs::path(VEPRO_SOURCE_DIR) / first.substr(open + 1, comma - open - 1));

@@ -115,7 +115,7 @@ TEST(Pocket, SeparatePocketsAreFinishedOneAfterTheOtherAndPassesLinkAtDepth) {
 
 TEST(Pocket, EveryToolCentrePositionIsCoveredAtTheLastLevel) {
   // A pocket with an island and a notch: no rib between passes and no cusp in the passes' corners up to a
-  // stepover of 0.65 D (from 0.7 D the corners of square passes leave cusps: docs/jobs.md).
+  // stepover of 0.65 D (from 0.7 D the corners of square passes leave cusps: docs/reference/jobs.md).
   const auto sets = drawing("M0 0H100V60H60V100H0Z M20 20H40V40H20Z", 50);
   for (double fraction : {0.5, 0.65}) {
     PocketOptions o = tool(4);

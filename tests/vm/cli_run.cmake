@@ -148,7 +148,7 @@ vepro(2 run ${OUT}/circle.vbin -o ${OUT}/x.csv --feed 2)
 if(NOT last_err MATCHES "--feed 2: must be in -1..1 of f_max, or -1000..1000‰ written with ‰")
   message(FATAL_ERROR "--feed 2: ${last_err}")
 endif()
-# A fault keeps the stream up to it: vepro run writes those setpoints, then exits 3 (docs/semantics.md).
+# A fault keeps the stream up to it: vepro run writes those setpoints, then exits 3 (docs/reference/isa.md).
 vepro(0 asm ${SRC}/tests/vm/cases/stream_rules.vasm -o ${OUT}/stream_rules.vbin)
 vepro(3 run ${OUT}/stream_rules.vbin -o ${OUT}/stream_rules.csv)
 file(STRINGS ${OUT}/stream_rules.csv rows)

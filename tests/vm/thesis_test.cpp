@@ -176,7 +176,7 @@ TEST(Examples, SmallVmProgramsRunTheSameThreadedAndNot) {
   }
 }
 
-// docs/vm.md, "Feedrate": at -1000 the axes and events are the stream reversed, while the PLC word and the rapid
+// docs/reference/isa.md, "Feedrate": at -1000 the axes and events are the stream reversed, while the PLC word and the rapid
 // flag of each row after the first are those of the move it retraces, i.e. of the next setpoint forward.
 TEST(Examples, FullFeedBackwardsReversesTheStreamWithTheRetracedMovesFlags) {
   for (const char* name : {"vm/circle.vasm", "thesis/table5-5.vasm"}) {
