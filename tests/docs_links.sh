@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Every relative markdown link in README.md and docs/**/*.md reaches an existing file, and a link with an anchor
-# into a markdown page (or into its own page) names one of that page's headings (GitHub's heading ids).
+# into a markdown page (or into its own page) names one of that page's headings (GitHub's heading ids); every
+# docs/….md path the tree names (code comments, help texts, scripts, tests) exists.
 # Usage: tests/docs_links.sh SOURCE_DIR
 set -euo pipefail
 src=${1:?usage: docs_links.sh SOURCE_DIR}
@@ -29,6 +30,14 @@ for page in README.md $(find docs -name '*.md' | sort); do
   done < <(awk '/^```/ { fence = !fence; next } !fence' "$page" | grep -o '\](\([^)[:space:]]*\))' | sed 's/^](//; s/)$//' |
            grep -v '^[a-z][a-z0-9+.-]*:' || true)
 done
+# Every docs/….md path named in the sources, scripts, tests and examples (comments, help texts) exists.
+paths=0
+while IFS=: read -r file path; do
+  paths=$((paths + 1))
+  [ -e "$path" ] || { echo "$file: names $path, which does not exist"; problems=$((problems + 1)); }
+done < <(grep -rIo --exclude-dir=build --exclude-dir=node_modules --exclude-dir=.git --exclude-dir=out \
+           'docs/[a-z0-9_/-]*\.md' . | sed 's|^\./||' | sort -u)
+[ "$paths" -gt 0 ] || { echo "docs_links: no docs/ paths named in the sources under $src (wrong folder?)"; exit 1; }
 [ "$links" -gt 0 ] || { echo "docs_links: no links found under $src (wrong folder?)"; exit 1; }
-[ "$problems" -eq 0 ] || { echo "docs_links: $problems of $links links do not resolve"; exit 1; }
-echo "docs_links: all $links relative links resolve"
+[ "$problems" -eq 0 ] || { echo "docs_links: $problems problems in $links links and $paths named docs/ paths"; exit 1; }
+echo "docs_links: all $links relative links resolve, all $paths docs/ paths named in the tree exist"
