@@ -17,5 +17,6 @@ endforeach()
 # docs/design/architecture.md names only folders and files that exist, and every built top-level folder.
 add_test(NAME docs.architecture COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/architecture_doc.cmake)
 
-# Every relative markdown link in README.md and docs/ reaches a file (and a heading, when it names one).
+# Every relative markdown link in README.md, docs/ and examples/ reaches a file (and a heading, when it names one),
+# and every docs/ path the tree names exists.
 add_test(NAME docs.links COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docs_links.sh ${PROJECT_SOURCE_DIR})

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# Every relative markdown link in README.md and docs/**/*.md reaches an existing file, and a link with an anchor
-# into a markdown page (or into its own page) names one of that page's headings (GitHub's heading ids); every
-# docs/….md path the tree names (code comments, help texts, scripts, tests) exists.
+# Every relative markdown link in README.md, docs/**/*.md and examples/**/*.md reaches an existing file, and a
+# link with an anchor into a markdown page (or into its own page) names one of that page's headings (GitHub's
+# heading ids); every docs/….md path the tree names (code comments, help texts, scripts, tests) exists.
 # Usage: tests/docs_links.sh SOURCE_DIR
 set -euo pipefail
 src=${1:?usage: docs_links.sh SOURCE_DIR}
@@ -11,7 +11,7 @@ cd "$src"
 slugs() { sed -n 's/^#\{1,6\} \(.*\)$/\1/p' "$1" | LC_ALL=C awk '{ s = tolower($0); gsub(/[^a-z0-9 _-]/, "", s); gsub(/ /, "-", s); print s }'; }
 ascii() { LC_ALL=C sed 's/[^a-z0-9_-]//g' <<<"$1"; }
 problems=0 links=0
-for page in README.md $(find docs -name '*.md' | sort); do
+for page in README.md $(find docs examples -name '*.md' | sort); do
   dir=$(dirname "$page")
   # Links outside fenced code blocks: ](target), no scheme, no mail.
   while IFS= read -r target; do
