@@ -76,7 +76,7 @@ std::string layout_text(const PocketPlan& plan, const std::vector<std::uint32_t>
     at += static_cast<std::uint32_t>(4 * words);
     return here;
   };
-  o << "; Memory layout of a pocketing job, written by `vepro pocket` (docs/jobs.md, \"The program\").\n"
+  o << "; Memory layout of a pocketing job, written by `vepro pocket` (docs/design/jobs.md, \"The program\").\n"
     << "; " << output::counted(plan.regions.size(), "region", "regions") << ", " << output::counted(plan.tools.size(), "tool", "tools")
     << ", " << output::counted(nv, "visit", "visits") << " (a region with one tool), " << output::counted(ns, "step", "steps")
     << " (levels and finishing passes), " << output::counted(np, "offset pass", "offset passes") << ", "
