@@ -5,7 +5,7 @@ import * as THREE from "three";
 const data = JSON.parse(document.getElementById("vepro-data").textContent);
 const $ = (id) => document.getElementById(id);
 const kindColour = [new THREE.Color(0xdc1414), new THREE.Color(0x1e5ae6), new THREE.Color(0x00a03c)];  // cut, rapid, entry
-const kEntry = 2;  // cases::MoveKind::kPlunge: ramps, helices and plunges down into material
+const kEntry = 2;  // output::MoveKind::kPlunge: ramps, helices and plunges down into material
 
 function bytes(b64) {
   return Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
