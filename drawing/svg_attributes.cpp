@@ -211,8 +211,8 @@ bool paints(std::string_view value) {
   return alpha_of(value) > 0;
 }
 
-std::vector<std::pair<std::string_view, std::string_view>> parse_style(std::string_view value) {
-  std::vector<std::pair<std::string_view, std::string_view>> out;
+std::vector<StyleDeclaration> parse_style(std::string_view value) {
+  std::vector<StyleDeclaration> out;
   while (!value.empty()) {
     const auto end = value.find(';');
     const std::string_view declaration = value.substr(0, end);
@@ -220,8 +220,12 @@ std::vector<std::pair<std::string_view, std::string_view>> parse_style(std::stri
     const auto colon = declaration.find(':');
     if (colon == std::string_view::npos) continue;
     std::string_view v = trim(declaration.substr(colon + 1));
-    if (const auto bang = v.find("!important"); bang != std::string_view::npos) v = trim(v.substr(0, bang));
-    out.emplace_back(trim(declaration.substr(0, colon)), v);
+    bool important = false;
+    if (const auto bang = v.rfind('!'); bang != std::string_view::npos && trim(v.substr(bang + 1)) == "important") {
+      v = trim(v.substr(0, bang));
+      important = true;
+    }
+    out.push_back({trim(declaration.substr(0, colon)), v, important});
   }
   return out;
 }

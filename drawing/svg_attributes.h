@@ -39,7 +39,14 @@ Affine parse_transform(std::string_view value);
 // False when a fill or stroke paints nothing: none, transparent, or a colour with alpha 0.
 bool paints(std::string_view value);
 
-// The declarations of a style= attribute, names and values trimmed; `!important` is dropped.
-std::vector<std::pair<std::string_view, std::string_view>> parse_style(std::string_view value);
+// One `name: value` of a declaration block, trimmed; a trailing `!important` is taken off the value and kept as a flag,
+// because CSS applies important declarations after all normal ones.
+struct StyleDeclaration {
+  std::string_view name, value;
+  bool important = false;
+};
+
+// The declarations of a style= attribute or a rule's block, in their order.
+std::vector<StyleDeclaration> parse_style(std::string_view value);
 
 }  // namespace vepro::drawing::svg

@@ -258,8 +258,8 @@ class Reader {
   }
 
   // Applies presentation attributes, then the style sheets' rules that match (by specificity), then style=
-  // declarations: CSS's cascade, lowest first. False when the element and its content are not rendered
-  // (display:none, opacity 0).
+  // declarations, then the important ones of the sheets and of style= in the same order: CSS's cascade, lowest
+  // first. False when the element and its content are not rendered (display:none, opacity 0).
   bool apply_style(const pugi::xml_node& node, Style& style) {
     bool rendered = true;
     for (const pugi::xml_attribute& a : node.attributes()) {
@@ -269,23 +269,28 @@ class Reader {
         fail(a, ValueError(e.offset, e.what()));
       }
     }
-    if (!sheet_.empty()) {
-      for (const svg::Declaration* d :
-           sheet_.matching(local_name(node.name()), node.attribute("id").value(), node.attribute("class").value())) {
+    std::vector<const svg::Declaration*> rules;
+    if (!sheet_.empty())
+      rules = sheet_.matching(local_name(node.name()), node.attribute("id").value(), node.attribute("class").value());
+    const pugi::xml_attribute inline_style = node.attribute("style");
+    const std::vector<svg::StyleDeclaration> inline_declarations =
+        inline_style ? svg::parse_style(inline_style.value()) : std::vector<svg::StyleDeclaration>{};
+    for (const bool important : {false, true}) {
+      for (const svg::Declaration* d : rules) {
+        if (d->important != important) continue;
         try {
           rendered &= property(node, d->name, d->value, style);
         } catch (const ValueError& e) {
           throw SvgError(position(d->offset + e.offset), "<style> rule " + std::string(d->name) + ": " + e.what());
         }
       }
-    }
-    if (const pugi::xml_attribute a = node.attribute("style")) {
-      for (const auto& [name, value] : svg::parse_style(a.value())) {
+      for (const svg::StyleDeclaration& d : inline_declarations) {
+        if (d.important != important) continue;
         try {
-          rendered &= property(node, name, value, style);
+          rendered &= property(node, d.name, d.value, style);
         } catch (const ValueError& e) {
-          throw SvgError(where(a, static_cast<std::size_t>(value.data() - a.value()) + e.offset),
-                         "style " + std::string(name) + ": " + e.what());
+          throw SvgError(where(inline_style, static_cast<std::size_t>(d.value.data() - inline_style.value()) + e.offset),
+                         "style " + std::string(d.name) + ": " + e.what());
         }
       }
     }

@@ -83,8 +83,8 @@ void StyleSheet::add(std::string_view css_text, std::size_t offset, const NotApp
     const std::size_t end = block_end(css, brace);
     const std::size_t body_end = end > brace + 1 && css[end - 1] == '}' ? end - 1 : end;
     std::vector<Declaration> declarations;
-    for (const auto& [name, value] : parse_style(css.substr(brace + 1, body_end - brace - 1)))
-      declarations.push_back({name, value, offset + static_cast<std::size_t>(value.data() - css.data())});
+    for (const StyleDeclaration& d : parse_style(css.substr(brace + 1, body_end - brace - 1)))
+      declarations.push_back({d.name, d.value, offset + static_cast<std::size_t>(d.value.data() - css.data()), d.important});
     const std::size_t list = declarations_.size();
     declarations_.push_back(std::move(declarations));
 

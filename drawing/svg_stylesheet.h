@@ -16,6 +16,7 @@ namespace vepro::drawing::svg {
 struct Declaration {
   std::string_view name, value;
   std::size_t offset = 0;
+  bool important = false;
 };
 
 class StyleSheet {

@@ -268,6 +268,14 @@ TEST(SvgImport, StyleRulesCascadeAsCss) {
   EXPECT_NEAR(filled_mm2("<style>/* off */ g.off, #none { fill: none }</style><g class=\"off\"><rect " + square +
                          "/></g><rect id=\"none\" x=\"50\" y=\"50\" width=\"5\" height=\"5\"/><rect width=\"1\" height=\"1\"/>"),
               1, 1e-6);
+  // An important declaration beats every normal one, an important style= beats an important rule, and among
+  // important rules specificity decides again.
+  const std::string dot = "<path d=\"M50 50h1v1h-1z\"/>";  // 1 mm² that no rect rule reaches
+  EXPECT_NEAR(filled_mm2("<style>rect { fill: none !important }</style><rect style=\"fill:black\" " + square + "/>" + dot), 1, 1e-6);
+  EXPECT_NEAR(filled_mm2("<style>rect { fill: none ! important }</style><rect id=\"k\" style=\"fill:black\" " + square + "/>" + dot), 1, 1e-6);
+  EXPECT_NEAR(filled_mm2("<style>rect { fill: none !important }</style><rect style=\"fill:black !important\" " + square + "/>"), 100, 1e-6);
+  EXPECT_NEAR(filled_mm2("<style>#k { fill: black !important } rect { fill: none !important }</style><rect id=\"k\" " + square + "/>"), 100, 1e-6);
+  EXPECT_NEAR(filled_mm2("<style>.a { fill: none !important } #k { fill: black }</style><rect id=\"k\" class=\"a\" " + square + "/>" + dot), 1, 1e-6);
 }
 
 TEST(SvgImport, StyleRulesNotAppliedAreWarnedAtTheirPosition) {
