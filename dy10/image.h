@@ -6,6 +6,8 @@
 #include <array>
 #include <cstdint>
 #include <span>
+#include <string>
+#include <string_view>
 #include <vector>
 
 namespace vepro::dy10::detail {
@@ -41,8 +43,16 @@ struct State {
 Layout parse_header(std::span<const uint32_t> words);
 
 // Produces the next `count` samples (at most the samples left) into `out`; throws Error at the first
-// inconsistency.
+// inconsistency. This is the fast decoder (decode_fast.cpp) that decode(), the cursor and DDY run.
 void decode_samples(const Layout& layout, State& state, int64_t* out, uint32_t count);
+
+// The same contract, read by the scalar reference decoder (decode_reference.cpp). The fast decoder hands it
+// every part it does not take, so the two accept the same images with the same samples, states and errors;
+// the tests and fuzz/dy10/fuzz_fast_vs_reference.cpp compare them.
+void reference_decode_samples(const Layout& layout, State& state, int64_t* out, uint32_t count);
+
+// Throws Error "word W bit B (FIELD): reason"; `bit` counts from the field's first word `field_word`.
+[[noreturn]] [[gnu::cold]] void fail_at(uint64_t field_word, uint64_t bit, std::string_view field, std::string reason);
 
 // All samples from `state` on, grown chunk by chunk.
 std::vector<int64_t> decode_all(const Layout& layout, State& state);

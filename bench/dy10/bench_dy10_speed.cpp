@@ -52,13 +52,14 @@ void decode_bench(benchmark::State& state, const Case* c) {
   state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(c->samples.size()));
 }
 
-// The decoder core into a reused buffer: what DDY and the cursor run.
+// A decoder core into a reused buffer: the fast one is what decode(), DDY and the cursor run.
+template <void (*Core)(const detail::Layout&, detail::State&, int64_t*, uint32_t)>
 void decode_into_bench(benchmark::State& state, const Case* c) {
   std::vector<int64_t> out(c->samples.size());
   for (auto _ : state) {
     const detail::Layout layout = detail::parse_header(c->image);
     detail::State s;
-    detail::decode_samples(layout, s, out.data(), layout.samples);
+    Core(layout, s, out.data(), layout.samples);
     benchmark::DoNotOptimize(detail::finish(layout, s));
     benchmark::ClobberMemory();
   }
@@ -101,7 +102,9 @@ int main(int argc, char** argv) {
     const std::string tag = c.name + " n=" + std::to_string(c.order);
     benchmark::RegisterBenchmark(("encode/" + tag).c_str(), encode_bench, &c);
     benchmark::RegisterBenchmark(("decode/" + tag).c_str(), decode_bench, &c);
-    benchmark::RegisterBenchmark(("decode_into/" + tag).c_str(), decode_into_bench, &c);
+    benchmark::RegisterBenchmark(("decode_into/" + tag).c_str(), decode_into_bench<detail::decode_samples>, &c);
+    benchmark::RegisterBenchmark(("decode_into_reference/" + tag).c_str(),
+                                 decode_into_bench<detail::reference_decode_samples>, &c);
     benchmark::RegisterBenchmark(("zstd19_decode+integrate/" + tag).c_str(),
                                  c.wide ? zstd_bench<int64_t> : zstd_bench<int32_t>, &c);
   }
