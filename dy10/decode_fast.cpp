@@ -6,95 +6,112 @@
 #include <array>
 #include <bit>
 #include <cstring>
+#include <memory>
 #include <utility>
-#ifdef DY10_DEBUG
-#include <cstdio>
-#endif
 
 namespace vepro::dy10::detail {
 namespace {
 
 // A window is the items that end within the next kWindow LF/AF bits. Where they end follows from LF alone
 // (an item ends where LF changes), so the next window's start is a count of trailing zeros away and does not
-// wait for the table load; the table then says what the items are. Four bits hold at most one zero run
-// (a run takes >= 2 bits and never follows a zero), so a window is values, a run, values.
-constexpr int kWindow = 4;
-constexpr int kWindowsPerRefill = 8;  // 8 windows of 4 bits and the end bit after the last fit the 33 of a refill
-constexpr uint32_t kMaxPerWindow = 15;  // a 4-bit run; a 2-bit run and 2 values give 5, 4 values 4
+// wait for the table load; the table then says what the items are. Eight bits hold at most three zero runs
+// (a run takes >= 2 bits and never follows a zero), so a window is up to four groups of values between runs.
+constexpr int kWindow = 8;
+constexpr int kWindowsPerRefill = 4;    // 4 windows of 8 bits and the end bit after the last fit the 33 of a refill
+constexpr uint32_t kMaxPerWindow = 23;  // a 4-bit run (15 zeros), a value, a 3-bit run (7)
 constexpr uint32_t kBlock = 1024;       // D values decoded before they are integrated
-constexpr uint32_t kSlack = 32;         // a window stores up to 20 bytes past its first value
+constexpr uint32_t kSlack = 64;         // a window stores up to 40 bytes past its first value
 constexpr uint32_t kFallback = 32;      // samples the reference reads after a window the table does not take
+constexpr int kMaxRuns = 1;
+constexpr uint64_t kMaxValue = 15;      // |D| of a 4-bit item
 static_assert(kWindowsPerRefill * kWindow + 1 <= 33);
 
+// 16 bytes, so the 2^16 entries take 1 MiB; real data touches few of them.
 struct Entry {
-  uint32_t magnitudes = 0;  // byte i (memory order): the i-th value's |D| (0 for a lone zero); the run has no byte
-  uint8_t ok = 0;           // every item ends here, has at most 4 bits, is canonical, no zero follows a zero
-  uint8_t bits = 0;         // LF/AF bits of the window's items
-  uint8_t values = 0;       // values and lone zeros
-  uint8_t before_run = 0;   // values before the run (all of them without a run)
-  uint8_t run_bits = 0;     // the run's LF/AF bits (= its ZF bits), 0 without a run
-  uint8_t signs = 0;        // non-zero values: SF bits used
-  uint8_t nonzero = 0;      // bit i: the i-th value is non-zero
-  uint8_t items = 0;        // values, lone zeros and the run
-  uint8_t first_zero = 0;   // the first item is a zero (a zero after a zero is refused)
-  uint8_t last_zero = 0;
+  uint64_t magnitudes = 0;  // byte i (memory order): the i-th value's |D| (0 for a lone zero); runs have no byte
+  std::array<uint8_t, kMaxRuns> runs{};  // run k: its ZF bits (low nibble, 0: none), the values before it (high)
+  uint8_t zf_leads = 0;  // the top 8 ZF bits that must be 1: each run length's leading bit
+  uint8_t zf_bits = 0;   // ZF bits of all runs
+  uint8_t nonzero = 0;   // bit i: the i-th value is non-zero
+  uint8_t counts = 0;    // values (low nibble: values and lone zeros) and signs (high nibble: non-zero values)
+  uint8_t flags = 0;     // kOk, kFirstZero, kLastZero; items in the high nibble
+  uint8_t bits = 0;      // LF/AF bits of the window's items
 };
+constexpr uint8_t kOk = 1, kFirstZero = 2, kLastZero = 4;
 
-constexpr int byte_shift(int slot) { return 8 * (std::endian::native == std::endian::little ? slot : 3 - slot); }
+constexpr int byte_shift(int slot) { return 8 * (std::endian::native == std::endian::little ? slot : 7 - slot); }
 
-// Index: the item-end flags of the window's 4 bits (high nibble, the window's first bit as its MSB) and its 4 AF
+// Index: the item-end flags of the window's 8 bits (high byte, the window's first bit as its MSB) and its 8 AF
 // bits. Anything the entry cannot say (an item that does not end in the window, more than 4 bits, an amplitude
-// with a leading 0, a zero after a zero) leaves ok = 0 and goes to the reference, which names the errors.
-constexpr std::array<Entry, 256> make_entries() {
-  std::array<Entry, 256> table{};
-  for (int index = 0; index < 256; ++index) {
-    Entry& e = table[index];
-    int last_end = -1;
-    for (int i = 0; i < kWindow; ++i)
-      if (index >> (7 - i) & 1) last_end = i;
-    if (last_end < 0) continue;
-    bool ok = true, previous_zero = false;
-    for (int start = 0; start <= last_end;) {
-      int end = start;
-      while (!(index >> (7 - end) & 1)) ++end;
-      const int length = end - start + 1;
-      uint32_t amplitude = 0;
-      for (int i = start; i <= end; ++i) amplitude = amplitude << 1 | static_cast<uint32_t>(index >> (3 - i) & 1);
-      const bool zero = amplitude == 0;
-      if ((zero && previous_zero) || (!zero && amplitude >> (length - 1) != 1)) ok = false;
-      if (e.items == 0) e.first_zero = zero;
-      ++e.items;
-      e.last_zero = previous_zero = zero;
-      if (zero && length > 1) {
-        e.run_bits = static_cast<uint8_t>(length);
-        e.before_run = e.values;
-      } else {
-        e.magnitudes |= amplitude << byte_shift(e.values);
-        if (!zero) {
-          e.nonzero |= static_cast<uint8_t>(1 << e.values);
-          ++e.signs;
-        }
-        ++e.values;
-      }
-      start = end + 1;
+// with a leading 0, a zero after a zero) leaves kOk clear and goes to the reference, which names the errors.
+Entry make_entry(int index) {
+  Entry e;
+  int last_end = -1;
+  for (int i = 0; i < kWindow; ++i)
+    if (index >> (15 - i) & 1) last_end = i;
+  if (last_end < 0) return e;
+  bool ok = true, previous_zero = false;
+  int values = 0, signs = 0, items = 0, runs = 0, zf_offset = 0;
+  for (int start = 0; start <= last_end;) {
+    int end = start;
+    while (!(index >> (15 - end) & 1)) ++end;
+    const int length = end - start + 1;
+    uint64_t amplitude = 0;
+    for (int i = start; i <= end; ++i) amplitude = amplitude << 1 | static_cast<uint64_t>(index >> (7 - i) & 1);
+    const bool zero = amplitude == 0;
+    if (zero && length > 1 && runs == kMaxRuns) {
+      last_end = start - 1;  // the window ends before a run it cannot hold
+      break;
     }
-    if (e.run_bits == 0) e.before_run = e.values;
-    e.bits = static_cast<uint8_t>(last_end + 1);
-    e.ok = ok;
+    if (length > 4 || (zero && previous_zero) || (!zero && amplitude >> (length - 1) != 1)) ok = false;
+    if (items == 0 && zero) e.flags |= kFirstZero;
+    ++items;
+    previous_zero = zero;
+    if (zero && length > 1) {
+      if (length <= 4) {
+        e.runs[runs++] = static_cast<uint8_t>(values << 4 | length);
+        e.zf_leads |= static_cast<uint8_t>(0x80 >> zf_offset);
+        zf_offset += length;
+      }
+    } else {
+      if (length <= 4) e.magnitudes |= amplitude << byte_shift(values);
+      if (!zero) {
+        e.nonzero |= static_cast<uint8_t>(1 << values);
+        ++signs;
+      }
+      ++values;
+    }
+    start = end + 1;
   }
-  return table;
+  for (int k = runs; k < kMaxRuns; ++k) e.runs[k] = static_cast<uint8_t>(values << 4);  // no run: empty groups
+  if (last_end < 0) return Entry{};
+  e.bits = static_cast<uint8_t>(last_end + 1);
+  e.zf_bits = static_cast<uint8_t>(zf_offset);
+  e.counts = static_cast<uint8_t>(signs << 4 | values);
+  if (previous_zero) e.flags |= kLastZero;
+  if (ok) e.flags |= kOk;
+  e.flags |= static_cast<uint8_t>(items << 4);
+  return e;
 }
-constexpr std::array<Entry, 256> kEntries = make_entries();
 
-// Sign masks: index = the window's non-zero mask << 4 | the next 4 SF bits; byte i is 0xFF when the i-th value
-// is negative. (m ^ x) + (m & 1) negates a byte x in 1..15 without a carry into the next byte.
+const std::array<Entry, 1 << 16>& entries() {
+  static const auto table = [] {
+    auto t = std::make_unique<std::array<Entry, 1 << 16>>();
+    for (int index = 0; index < (1 << 16); ++index) (*t)[index] = make_entry(index);
+    return t;
+  }();
+  return *table;
+}
+
+// Sign masks: index = 4 values' non-zero mask << 4 | the next 4 SF bits; byte i is 0xFF when the i-th value is
+// negative. (m ^ x) + (m & 1) negates a byte x in 1..15 without a carry into the next byte.
 constexpr std::array<uint32_t, 256> make_signs() {
   std::array<uint32_t, 256> table{};
   for (int index = 0; index < 256; ++index) {
     int sign = 3;  // the SF bit for the next non-zero value, MSB first
-    for (int slot = 0; slot < kWindow; ++slot)
+    for (int slot = 0; slot < 4; ++slot)
       if (index >> (4 + slot) & 1) {
-        if (index >> sign & 1) table[index] |= uint32_t{0xFF} << byte_shift(slot);
+        if (index >> sign & 1) table[index] |= uint32_t{0xFF} << (8 * (std::endian::native == std::endian::little ? slot : 3 - slot));
         --sign;
       }
   }
@@ -102,10 +119,19 @@ constexpr std::array<uint32_t, 256> make_signs() {
 }
 constexpr std::array<uint32_t, 256> kSigns = make_signs();
 
-// The bytes of `values` from slot `slot` on, moved to slot 0.
-inline uint32_t drop_slots(uint32_t values, int slot) {
-  const uint64_t wide = values;
-  return static_cast<uint32_t>(std::endian::native == std::endian::little ? wide >> (8 * slot) : wide << (8 * slot));
+// The byte mask of the negative values among 8: the first 4 values' signs, then the next 4 after theirs.
+inline uint64_t negative_mask(uint8_t nonzero, uint64_t sf) {
+  const uint32_t low = kSigns[(nonzero & 0xF) << 4 | sf >> 60];
+  // Set bits of the low nibble, nibble-wise from a constant: std::popcount is a library call without -mpopcnt.
+  const int low_signs = static_cast<int>(0x4332322132212110u >> (4 * (nonzero & 0xF)) & 0xF);
+  const uint32_t high = kSigns[(nonzero >> 4) << 4 | (sf << low_signs) >> 60];
+  return std::endian::native == std::endian::little ? uint64_t{high} << 32 | low : uint64_t{low} << 32 | high;
+}
+
+// The bytes of `values` from slot `slot` (0..8) on, moved to slot 0.
+inline uint64_t drop_slots(uint64_t values, int slot) {
+  const int half = 4 * slot;  // two shifts: a shift by 64 is undefined
+  return std::endian::native == std::endian::little ? values >> half >> half : values << half << half;
 }
 
 // MSB-first bit buffer of one field with a refill that does not branch; the unread bits are left-aligned.
@@ -152,6 +178,7 @@ uint32_t decode_block(const Layout& layout, State& state, int8_t* block, uint32_
   Field zf(zf_begin, image + layout.available, state.zf_bit);
   bool last_zero = state.last_was_zero;
   uint64_t items = state.items;
+  const std::array<Entry, 1 << 16>& table = entries();
   int8_t* d = block;
   // A window may start at or before block + last_start, so that its up to kMaxPerWindow values fit `room`.
   const uint32_t last_start = room >= kMaxPerWindow ? room - kMaxPerWindow : 0;
@@ -166,31 +193,40 @@ uint32_t decode_block(const Layout& layout, State& state, int8_t* block, uint32_
     if (lf.available <= kWindowsPerRefill * kWindow) break;  // LF's last bits: the reference reads them
     for (int window = 0; window < kWindowsPerRefill && fits(); ++window) {
       const uint64_t ends = lf.bits ^ (lf.bits << 1);  // bit i set: an item ends at bit i (MSB first)
-      const Entry& e = kEntries[(ends >> 56 & 0xF0) | af.bits >> 60];
-      const int run_bits = e.run_bits;
+      const Entry& e = table[(ends >> 48 & 0xFF00) | af.bits >> 56];
+      const int signs = e.counts >> 4;
       // Bitwise, not short-circuit: one well-predicted branch for every case left to the reference.
-      if ((e.ok == 0) | (e.first_zero & last_zero) | (e.signs > sf.available) |
-          ((run_bits != 0) & ((run_bits > zf.available) | !(zf.bits >> 63)))) {
+      if (((e.flags & kOk) == 0) | ((e.flags & kFirstZero) != 0 && last_zero) | (signs > sf.available) |
+          (e.zf_bits > zf.available) | ((zf.bits >> 56 & e.zf_leads) != e.zf_leads)) {
         stalled = true;
         break;
       }
-      // The window's length from the ends alone: up to its last end (bit 4 keeps the count defined without one).
-      const int bits = kWindow - std::countr_zero(static_cast<uint32_t>(ends >> 60) | 0x10u);
-      const uint32_t zeros = static_cast<uint32_t>(zf.bits >> 1 >> (63 - run_bits));  // 0 without a run
-      const uint32_t negative = kSigns[e.nonzero << 4 | sf.bits >> 60];
-      const uint32_t values = (e.magnitudes ^ negative) + (negative & 0x01010101u);
-      std::memcpy(d, &values, 4);
-      std::memset(d + e.before_run, 0, 16);  // the run's zeros, if any
-      int8_t* after = d + e.before_run + zeros;
-      const uint32_t rest = drop_slots(values, e.before_run);
-      std::memcpy(after, &rest, 4);
-      d = after + (e.values - e.before_run);
+      // The window's length from the ends alone: up to its last end (bit 8 keeps the count defined without one).
+      const int bits = e.bits;
+      const uint64_t negative = negative_mask(e.nonzero, sf.bits);
+      const uint64_t values = (e.magnitudes ^ negative) + (negative & 0x0101010101010101u);
+      // Groups of values between the runs: each stored whole, then the run's zeros over what follows it.
+      uint64_t zf_bits = zf.bits;
+      int slot = 0;
+      for (int k = 0; k < kMaxRuns; ++k) {
+        const int before = e.runs[k] >> 4, run_bits = e.runs[k] & 0xF;
+        const uint64_t group = drop_slots(values, slot);
+        std::memcpy(d, &group, 8);
+        d += before - slot;
+        std::memset(d, 0, 16);
+        d += zf_bits >> 1 >> (63 - run_bits);  // the run's zeros, 0 without a run
+        zf_bits <<= run_bits;
+        slot = before;
+      }
+      const uint64_t group = drop_slots(values, slot);
+      std::memcpy(d, &group, 8);
+      d += (e.counts & 0xF) - slot;
       lf.consume(bits);
       af.consume(bits);
-      sf.consume(e.signs);
-      zf.consume(run_bits);
-      last_zero = e.last_zero;
-      items += e.items;
+      sf.consume(signs);
+      zf.consume(e.zf_bits);
+      last_zero = (e.flags & kLastZero) != 0;
+      items += e.flags >> 4;
     }
   }
   state.item_bit = lf.position(lf_begin);
@@ -211,7 +247,7 @@ bool integrate_block(State& state, const int8_t* d, uint32_t size, int64_t* y) {
   } else {
     std::array<int64_t, N> acc;
     std::copy_n(state.acc.begin(), N, acc.begin());
-    uint64_t largest = kMaxPerWindow;
+    uint64_t largest = kMaxValue;
     for (int64_t a : acc) largest = std::max(largest, a < 0 ? 0 - static_cast<uint64_t>(a) : static_cast<uint64_t>(a));
     if (std::bit_width(largest) + N * std::bit_width(size + 1u) > 63) return false;
     for (uint32_t i = 0; i < size; ++i) {
@@ -244,9 +280,6 @@ void decode_order(const Layout& layout, State& state, int64_t* out, uint32_t cou
     const uint32_t room = std::min(kBlock, left);
     const State before = state;
     const uint32_t filled = decode_block(layout, state, block, room);
-#ifdef DY10_DEBUG
-    fprintf(stderr, "block: room %u filled %u item_bit %lu items %lu\n", room, filled, state.item_bit, state.items);
-#endif
     if (filled > 0 && !integrate_block<N>(state, block, filled, out + done)) {
       state = before;  // the overflow bound does not hold: the reference reads the same items with its tests
       reference_decode_samples(layout, state, out + done, filled);
