@@ -12,18 +12,17 @@
 namespace vepro::dy10::detail {
 namespace {
 
-// A window is the items that end within the next kWindow LF/AF bits. Where they end follows from LF alone
-// (an item ends where LF changes), so the next window's start is a count of trailing zeros away and does not
-// wait for the table load; the table then says what the items are. Eight bits hold at most three zero runs
-// (a run takes >= 2 bits and never follows a zero), so a window is up to four groups of values between runs.
+// A window is the items that end within the next kWindow LF/AF bits (an item ends where LF changes), up to
+// before a second zero run: values, at most one run, values. One table load per window gives its items' D,
+// sign and ZF needs and its length; D is written to an int8 block, which is integrated afterwards in one loop.
 constexpr int kWindow = 8;
 constexpr int kWindowsPerRefill = 4;    // 4 windows of 8 bits and the end bit after the last fit the 33 of a refill
-constexpr uint32_t kMaxPerWindow = 23;  // a 4-bit run (15 zeros), a value, a 3-bit run (7)
+constexpr uint32_t kMaxPerWindow = 255;  // an 8-bit run
 constexpr uint32_t kBlock = 1024;       // D values decoded before they are integrated
-constexpr uint32_t kSlack = 64;         // a window stores up to 40 bytes past its first value
+constexpr uint32_t kSlack = 32;         // a window stores up to 16 bytes past its last D value
 constexpr uint32_t kFallback = 32;      // samples the reference reads after a window the table does not take
 constexpr int kMaxRuns = 1;
-constexpr uint64_t kMaxValue = 15;      // |D| of a 4-bit item
+constexpr uint64_t kMaxValue = 127;     // |D| of a 7-bit value: D fits int8
 static_assert(kWindowsPerRefill * kWindow + 1 <= 33);
 
 // 16 bytes, so the 2^16 entries take 1 MiB; real data touches few of them.
@@ -42,8 +41,9 @@ constexpr uint8_t kOk = 1, kFirstZero = 2, kLastZero = 4;
 constexpr int byte_shift(int slot) { return 8 * (std::endian::native == std::endian::little ? slot : 7 - slot); }
 
 // Index: the item-end flags of the window's 8 bits (high byte, the window's first bit as its MSB) and its 8 AF
-// bits. Anything the entry cannot say (an item that does not end in the window, more than 4 bits, an amplitude
-// with a leading 0, a zero after a zero) leaves kOk clear and goes to the reference, which names the errors.
+// bits. Anything the entry cannot say (an item that does not end in the window, a value of more than 7 bits,
+// an amplitude with a leading 0, a zero after a zero) leaves kOk clear and goes to the reference, which names
+// the errors.
 Entry make_entry(int index) {
   Entry e;
   int last_end = -1;
@@ -63,18 +63,18 @@ Entry make_entry(int index) {
       last_end = start - 1;  // the window ends before a run it cannot hold
       break;
     }
-    if (length > 4 || (zero && previous_zero) || (!zero && amplitude >> (length - 1) != 1)) ok = false;
+    if ((!zero && length > 7) || (zero && previous_zero) || (!zero && amplitude >> (length - 1) != 1)) ok = false;
     if (items == 0 && zero) e.flags |= kFirstZero;
     ++items;
     previous_zero = zero;
     if (zero && length > 1) {
-      if (length <= 4) {
+      {
         e.runs[runs++] = static_cast<uint8_t>(values << 4 | length);
         e.zf_leads |= static_cast<uint8_t>(0x80 >> zf_offset);
         zf_offset += length;
       }
     } else {
-      if (length <= 4) e.magnitudes |= amplitude << byte_shift(values);
+      if (length <= 7) e.magnitudes |= amplitude << byte_shift(values);
       if (!zero) {
         e.nonzero |= static_cast<uint8_t>(1 << values);
         ++signs;
@@ -104,7 +104,7 @@ const std::array<Entry, 1 << 16>& entries() {
 }
 
 // Sign masks: index = 4 values' non-zero mask << 4 | the next 4 SF bits; byte i is 0xFF when the i-th value is
-// negative. (m ^ x) + (m & 1) negates a byte x in 1..15 without a carry into the next byte.
+// negative. (m ^ x) + (m & 1) negates a byte x in 1..127 without a carry into the next byte.
 constexpr std::array<uint32_t, 256> make_signs() {
   std::array<uint32_t, 256> table{};
   for (int index = 0; index < 256; ++index) {
@@ -164,7 +164,7 @@ struct Field {
 };
 
 // Decodes windows from `state` into block[0..] as D values, stopping before a window the table does not take,
-// at LF's last 32 bits, or when the next window might not fit `room`. Returns the D values written; updates
+// at LF's last 32 bits, or before a window that does not fit `room`. Returns the D values written; updates
 // the bit positions, items and last_was_zero in `state`, not its sample count.
 uint32_t decode_block(const Layout& layout, State& state, int8_t* block, uint32_t room) {
   const uint32_t* image = layout.image;
@@ -180,47 +180,39 @@ uint32_t decode_block(const Layout& layout, State& state, int8_t* block, uint32_
   uint64_t items = state.items;
   const std::array<Entry, 1 << 16>& table = entries();
   int8_t* d = block;
-  // A window may start at or before block + last_start, so that its up to kMaxPerWindow values fit `room`.
-  const uint32_t last_start = room >= kMaxPerWindow ? room - kMaxPerWindow : 0;
-  auto fits = [&] { return static_cast<uint32_t>(d - block) <= last_start; };
-
-  bool stalled = room < kMaxPerWindow;
-  while (!stalled && fits()) {
+  bool stopped = false;
+  while (!stopped) {
     lf.refill();
     af.refill();
     sf.refill();
     zf.refill();
     if (lf.available <= kWindowsPerRefill * kWindow) break;  // LF's last bits: the reference reads them
-    for (int window = 0; window < kWindowsPerRefill && fits(); ++window) {
+    for (int window = 0; window < kWindowsPerRefill; ++window) {
       const uint64_t ends = lf.bits ^ (lf.bits << 1);  // bit i set: an item ends at bit i (MSB first)
       const Entry& e = table[(ends >> 48 & 0xFF00) | af.bits >> 56];
-      const int signs = e.counts >> 4;
-      // Bitwise, not short-circuit: one well-predicted branch for every case left to the reference.
+      const int signs = e.counts >> 4, run_bits = e.runs[0] & 0xF;
+      const uint64_t zeros = zf.bits >> 1 >> (63 - run_bits);  // the run's zeros, 0 without a run
+      // Bitwise, not short-circuit: one well-predicted branch for every case left to the reference, and for
+      // a window whose D does not fit `room` (it cannot overrun the samples then: room <= the samples left).
       if (((e.flags & kOk) == 0) | ((e.flags & kFirstZero) != 0 && last_zero) | (signs > sf.available) |
-          (e.zf_bits > zf.available) | ((zf.bits >> 56 & e.zf_leads) != e.zf_leads)) {
-        stalled = true;
+          (e.zf_bits > zf.available) | ((zf.bits >> 56 & e.zf_leads) != e.zf_leads) |
+          (static_cast<uint64_t>(d - block) + (e.counts & 0xF) + zeros > room)) {
+        stopped = true;
         break;
       }
-      // The window's length from the ends alone: up to its last end (bit 8 keeps the count defined without one).
       const int bits = e.bits;
       const uint64_t negative = negative_mask(e.nonzero, sf.bits);
       const uint64_t values = (e.magnitudes ^ negative) + (negative & 0x0101010101010101u);
-      // Groups of values between the runs: each stored whole, then the run's zeros over what follows it.
-      uint64_t zf_bits = zf.bits;
-      int slot = 0;
-      for (int k = 0; k < kMaxRuns; ++k) {
-        const int before = e.runs[k] >> 4, run_bits = e.runs[k] & 0xF;
-        const uint64_t group = drop_slots(values, slot);
-        std::memcpy(d, &group, 8);
-        d += before - slot;
-        std::memset(d, 0, 16);
-        d += zf_bits >> 1 >> (63 - run_bits);  // the run's zeros, 0 without a run
-        zf_bits <<= run_bits;
-        slot = before;
-      }
-      const uint64_t group = drop_slots(values, slot);
-      std::memcpy(d, &group, 8);
-      d += (e.counts & 0xF) - slot;
+      // The values before the run stored whole, the run's zeros over what follows them, the values after it.
+      const int before = e.runs[0] >> 4;
+      std::memcpy(d, &values, 8);
+      d += before;
+      std::memset(d, 0, 16);
+      if (zeros > 16) [[unlikely]] std::memset(d + 16, 0, zeros - 16);
+      d += zeros;
+      const uint64_t after = drop_slots(values, before);
+      std::memcpy(d, &after, 8);
+      d += (e.counts & 0xF) - before;
       lf.consume(bits);
       af.consume(bits);
       sf.consume(signs);
@@ -285,7 +277,7 @@ void decode_order(const Layout& layout, State& state, int64_t* out, uint32_t cou
       reference_decode_samples(layout, state, out + done, filled);
     }
     done += filled;
-    if (room == kBlock && room - filled < kMaxPerWindow) continue;  // the block is full, nothing stalled
+    if (room == kBlock && filled > kBlock - kMaxPerWindow) continue;  // the block is full, nothing stalled
     // A window the table does not take, LF's last bits, or the last samples of the call.
     const uint32_t take = std::min(kFallback, count - done);
     reference_decode_samples(layout, state, out + done, take);
