@@ -72,9 +72,11 @@ Server::Impl::Impl(ServerOptions o, Runner& r) : options(std::move(o)), runner(r
     throw std::invalid_argument("--watch-token needs a different --token for control");
   }
   if (options.history == 0 || options.max_watchers == 0 || options.max_controllers == 0 || options.max_uploaders == 0 ||
-      options.max_unauthenticated == 0 || options.max_unauthenticated_total == 0) {
-    throw std::invalid_argument("history and connection limits must be positive");
+      options.max_unauthenticated == 0 || options.max_unauthenticated_total == 0 || options.guess_rate == 0 ||
+      options.guess_burst == 0) {
+    throw std::invalid_argument("history, connection and token-guess limits must be positive");
   }
+  if (options.hello_grace.count() < 0) throw std::invalid_argument("the hello grace must not be negative");
   using std::chrono::milliseconds;
   for (const milliseconds d : {options.idle_timeout, options.handshake_timeout, options.heartbeat, options.stall_timeout}) {
     if (d.count() <= 0) throw std::invalid_argument("the idle, handshake, heartbeat and stall times must be positive");
@@ -127,35 +129,76 @@ void Server::Impl::accept() {
 void Server::Impl::admit_unauthenticated(Session& s) {
   unauthenticated[s.address()].push_back(&s);
   unauthenticated_all.push_back(&s);
-  // The oldest gives way: a client that says hello at once always gets in, a slow one cannot hold the slot.
-  const auto drop_oldest = [this](Session* oldest, const std::string& why) {
-    forget(*oldest);
-    oldest->fail(ErrorCode::kBusy, why + "; the oldest is dropped");
+  const auto now = Clock::now();
+  // Who makes room: a connection past the grace that has sent nothing (not even bytes still unread in its
+  // socket), else the oldest one past the grace (a slow hello). A prompt client says hello within the grace, so
+  // it is never the one; only beyond the total limit, when all are within the grace, goes the oldest silent one
+  // or else the newcomer.
+  const auto make_room = [&](const std::list<Session*>& peers, bool total) -> Session* {
+    Session* slow = nullptr;
+    for (Session* p : peers) {  // oldest first, so the ones within the grace come last
+      if (p == &s || now - p->connected() < options.hello_grace) break;
+      if (p->silent()) return p;
+      if (!slow) slow = p;
+    }
+    if (slow || !total) return slow;
+    for (Session* p : peers) {
+      if (p != &s && p->silent()) return p;
+    }
+    return &s;
+  };
+  const auto drop = [this, now](Session* victim, const std::string& why) {
+    forget(*victim);
+    const auto waited = std::chrono::duration_cast<std::chrono::milliseconds>(now - victim->connected()).count();
+    victim->fail(ErrorCode::kBusy, why + "; this one, " + (victim->silent() ? "silent" : "without a whole hello") +
+                                       " for " + std::to_string(waited) + " ms, is dropped");
   };
   if (const auto& same = unauthenticated[s.address()]; same.size() > options.max_unauthenticated) {
-    drop_oldest(same.front(), "more than " + std::to_string(options.max_unauthenticated) + " connections from " +
-                                  s.address() + " without a hello");
+    if (Session* victim = make_room(same, false)) {
+      drop(victim, "more than " + std::to_string(options.max_unauthenticated) + " connections from " + s.address() +
+                       " without a hello");
+    }
   }
   if (unauthenticated_all.size() > options.max_unauthenticated_total) {
-    drop_oldest(unauthenticated_all.front(),
-                "more than " + std::to_string(options.max_unauthenticated_total) + " connections without a hello");
+    drop(make_room(unauthenticated_all, true),
+         "more than " + std::to_string(options.max_unauthenticated_total) + " connections without a hello");
   }
 }
 
-bool Server::Impl::admit(Session& s, ClientKind kind) {
+std::optional<Clock::time_point> Server::Impl::book_guess(const std::string& address, Clock::time_point now) {
+  const Clock::duration interval = std::chrono::duration_cast<Clock::duration>(std::chrono::seconds(1)) / options.guess_rate;
+  const Clock::duration burst = interval * (options.guess_burst - 1);
+  std::erase_if(guess_due, [now](const auto& entry) { return entry.second <= now; });
+  auto& due = guess_due.try_emplace(address, now).first->second;
+  const auto at = std::max(now, std::max(due, now) - burst);
+  if (at - now > options.handshake_timeout) return std::nullopt;  // not booked: the budget is not spent further
+  due = std::max(due, now) + interval;
+  return at;
+}
+
+void Server::Impl::refund_guess(const std::string& address) {
+  if (auto it = guess_due.find(address); it != guess_due.end()) {
+    it->second -= std::chrono::duration_cast<Clock::duration>(std::chrono::seconds(1)) / options.guess_rate;
+    if (it->second <= Clock::now()) guess_due.erase(it);
+  }
+}
+
+bool Server::Impl::admit(Session& s, ClientKind kind, Role role) {
   forget(s);
-  auto& peers = members[kind];
+  auto& peers = members[{kind, role}];
   const size_t limit = kind == ClientKind::kWatcher ? options.max_watchers
                        : kind == ClientKind::kUploader ? options.max_uploaders : options.max_controllers;
+  const std::string which = to_string(role) + "-token " + to_string(kind) + "s";
   if (peers.size() >= limit) {
     if (kind != ClientKind::kController) {
-      s.fail(ErrorCode::kBusy, "too many " + to_string(kind) + "s (the limit is " + std::to_string(limit) + ")");
+      s.fail(ErrorCode::kBusy, "too many " + which + " (the limit is " + std::to_string(limit) + ")");
       return false;
     }
-    // Control always gets through: the oldest controller gives way.
+    // Control always gets through: the oldest controller of the same role gives way, so a flood of
+    // watch-token controllers never displaces a control-token one.
     Session* oldest = peers.front();
     peers.pop_front();
-    oldest->fail(ErrorCode::kBusy, "replaced by a newer controller (the limit is " + std::to_string(limit) + ")");
+    oldest->fail(ErrorCode::kBusy, "replaced by a newer controller (the limit is " + std::to_string(limit) + " " + which + ")");
   }
   peers.push_back(&s);
   return true;

@@ -27,10 +27,18 @@ struct ServerOptions {
   size_t max_watchers = 64;
   size_t max_controllers = 16;
   size_t max_uploaders = 4;
-  // Connections that have not yet said a valid hello, per client address and in all; a new one beyond either
-  // limit replaces the oldest, so that a legitimate client's prompt hello always gets in.
+  // Connections that have not yet said a valid hello, per client address and in all. A new one beyond either
+  // limit makes room by closing the oldest connection older than `hello_grace` that has sent no byte, else the
+  // oldest older than the grace; a connection within the grace is never the one closed (only beyond the total
+  // limit, when every one is within it: then the oldest silent one, else the newcomer).
   size_t max_unauthenticated = 8;
   size_t max_unauthenticated_total = 256;
+  std::chrono::milliseconds hello_grace{500};
+  // Hellos with a token judged per client address: `guess_rate` per second after a burst of `guess_burst`,
+  // counted when the hello arrives. A hello beyond the budget waits for its turn (a right token and a wrong
+  // one alike); one whose turn is further off than the handshake time is refused unjudged (busy).
+  uint32_t guess_rate = 8;
+  uint32_t guess_burst = 8;
   std::chrono::milliseconds handshake_timeout{5'000};  // a complete hello within this, or the connection ends
   std::chrono::milliseconds wrong_token_delay{1'000};  // a wrong token is answered (and the connection ends) after it
   std::chrono::milliseconds idle_timeout{30'000};      // no whole frame from the client in this time: closed

@@ -76,7 +76,12 @@ struct Server::Impl {
   // Admission: a new connection counts as unauthenticated until its hello; then in its kind's limit. Either
   // returns false when the session was refused (it is closing).
   void admit_unauthenticated(Session& s);
-  bool admit(Session& s, ClientKind kind);
+  bool admit(Session& s, ClientKind kind, Role role);
+  // When a hello with a token from `address` may be judged: now, or later when the address's guess budget
+  // has room; nullopt when the budget is booked beyond the handshake time (the hello is refused unjudged).
+  std::optional<Clock::time_point> book_guess(const std::string& address, Clock::time_point now);
+  // A right token gives its turn back: only clients holding a token make hellos beyond the budget unlimited.
+  void refund_guess(const std::string& address);
   void forget(Session& s);  // the session closed
 
   Pacer::Tick tick(RunState& run);
@@ -99,7 +104,12 @@ struct Server::Impl {
   std::set<std::shared_ptr<Session>> sessions;
   std::map<std::string, std::list<Session*>> unauthenticated;  // by client address, oldest first
   std::list<Session*> unauthenticated_all;                     // oldest first
-  std::map<ClientKind, std::list<Session*>> members;           // authenticated, by kind, oldest first
+  // Authenticated, by kind and role, oldest first: each role has its kind's limit, so that watch-token clients
+  // never take or replace a control-token client's slot.
+  std::map<std::pair<ClientKind, Role>, std::list<Session*>> members;
+  // Per client address, when its next token guess is due (a GCRA: one guess per 1/guess_rate, a burst of
+  // guess_burst); an entry whose time is past is dropped.
+  std::map<std::string, Clock::time_point> guess_due;
   std::vector<std::byte> image;  // the last accepted upload
   ServerState state = ServerState::kIdle;
   uint32_t last_run_id = 0;
@@ -120,6 +130,9 @@ class Session : public std::enable_shared_from_this<Session> {
   const std::string& address() const { return address_; }  // the client's IP
   const std::string& name() const { return name_; }
   bool closed() const { return closed_; }
+  Clock::time_point connected() const { return connected_; }
+  // Before its hello: no byte of it has been read, and none waits unread in its socket.
+  bool silent();
 
   // Ends the connection with one error frame (written before it closes).
   void fail(ErrorCode code, const std::string& message);
@@ -149,6 +162,11 @@ class Session : public std::enable_shared_from_this<Session> {
   void check();
   void read();
   void received(const boost::system::error_code& ec, size_t n);
+  // Handles the whole frames decoded so far, then reads on unless the connection waits for its answer.
+  void process();
+  bool reading_paused() const { return reject_at_ || judge_at_; }
+  // Decides a hello whose turn in its address's guess budget has come.
+  void judge(const Hello& m);
   void written(const boost::system::error_code& ec);
   void handle(const Frame& frame);
   bool allowed(MessageType type) const;
@@ -175,7 +193,10 @@ class Session : public std::enable_shared_from_this<Session> {
   std::optional<ClientKind> kind_;  // set once authenticated
   Role role_ = Role::kControl;
   std::optional<Clock::time_point> reject_at_;  // a wrong token is answered then
-  boost::asio::steady_timer timer_;
+  std::optional<Clock::time_point> judge_at_;   // a hello beyond its address's guess budget is judged then
+  std::optional<Hello> parked_hello_;
+  bool received_any_ = false;
+  boost::asio::steady_timer timer_, judge_timer_;
   Clock::time_point connected_{}, last_frame_{}, last_sent_{}, write_started_{};
   std::optional<Clock::time_point> cut_at_;  // when it was cut as lagged
   std::vector<std::byte> upload_;

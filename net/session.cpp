@@ -33,11 +33,18 @@ std::string ms_text(std::chrono::milliseconds d) { return std::to_string(d.count
 }  // namespace
 
 Session::Session(Server::Impl& server, tcp::socket socket)
-    : server_(server), socket_(std::move(socket)), decoder_(kMaxHelloPayload), timer_(server.io) {
+    : server_(server), socket_(std::move(socket)), decoder_(kMaxHelloPayload), timer_(server.io), judge_timer_(server.io) {
   boost::system::error_code ec;
   const auto peer = socket_.remote_endpoint(ec);
   address_ = ec ? "unknown" : peer.address().to_string();
   name_ = ec ? "client" : "client " + address_ + ":" + std::to_string(peer.port());
+}
+
+bool Session::silent() {
+  if (received_any_) return false;
+  boost::system::error_code ec;
+  const size_t pending = socket_.available(ec);
+  return ec || pending == 0;
 }
 
 void Session::start() {
@@ -136,6 +143,7 @@ void Session::close() {
   socket_.shutdown(tcp::socket::shutdown_both, ignored);
   socket_.close(ignored);
   timer_.cancel();
+  judge_timer_.cancel();
   detach();
   server_.waiting.erase(this);
   server_.forget(*this);
@@ -158,7 +166,7 @@ void Session::check() {
   if (reject_at_ && now >= *reject_at_) {
     reject_at_.reset();
     fail(ErrorCode::kUnauthorized, "wrong token");
-  } else if (!kind_ && !closing_ && !reject_at_ && now - connected_ >= o.handshake_timeout) {
+  } else if (!kind_ && !closing_ && !reading_paused() && now - connected_ >= o.handshake_timeout) {
     fail(ErrorCode::kUnauthorized, "no complete hello within " + ms_text(o.handshake_timeout));
   }
   if (writing_ && now - write_started_ >= o.idle_timeout) {
@@ -171,6 +179,13 @@ void Session::check() {
     return close();
   }
   if (kind_ && !closing_) {
+    if (now - last_frame_ >= o.idle_timeout && writing_) {
+      // Silent and not reading (a frozen client): the error frame would wait behind the write in flight, which
+      // may not complete for another idle time; the connection ends at the idle time.
+      server_.log(name_ + ": " + to_string(ErrorCode::kIdle) + ": no frame for " + ms_text(o.idle_timeout) +
+                  " and a write pending for " + ms_text(std::chrono::duration_cast<std::chrono::milliseconds>(now - write_started_)));
+      return close();
+    }
     if (now - last_frame_ >= o.idle_timeout) {
       fail(ErrorCode::kIdle, "no frame for " + ms_text(o.idle_timeout));
     } else if (!writing_ && out_.empty() && now - last_sent_ >= o.heartbeat) {
@@ -193,9 +208,14 @@ void Session::received(const boost::system::error_code& ec, size_t n) {
     close();
     return;
   }
+  received_any_ = received_any_ || n > 0;
   decoder_.push(std::span(read_buffer_).first(n));
+  process();
+}
+
+void Session::process() {
   try {
-    while (!closed_ && !closing_ && !reject_at_) {
+    while (!closed_ && !closing_ && !reading_paused()) {
       auto frame = decoder_.next();
       if (!frame) break;
       last_frame_ = Clock::now();  // only whole frames count against the idle time
@@ -204,8 +224,8 @@ void Session::received(const boost::system::error_code& ec, size_t n) {
   } catch (const ProtocolError& e) {
     fail(ErrorCode::kBadFrame, e.what());
   }
-  // A connection waiting for its wrong-token answer reads no more: what it sends stays in its socket.
-  if (!closed_ && !closing_ && !reject_at_) read();
+  // A connection waiting for the answer to its hello reads no more: what it sends stays in its socket.
+  if (!closed_ && !closing_ && !reading_paused()) read();
 }
 
 void Session::written(const boost::system::error_code& ec) {
@@ -264,7 +284,37 @@ void Session::handle(const Frame& frame) {
 }
 
 void Session::hello(const Hello& m) {
-  if (kind_) throw ProtocolError("a second hello");
+  if (kind_ || parked_hello_) throw ProtocolError("a second hello");
+  const ServerOptions& o = server_.options;
+  if (!o.token.empty() && !m.token.empty()) {
+    // Every token is a guess until judged: the address's budget is spent when the hello arrives, whether the
+    // token is right or wrong, so a client that does not wait for answers guesses no faster.
+    const auto now = Clock::now();
+    const auto turn = server_.book_guess(address_, now);
+    if (!turn) {
+      return fail(ErrorCode::kBusy, "more than " + std::to_string(o.guess_rate) + " tokens per second from " + address_ +
+                                        " (and a burst of " + std::to_string(o.guess_burst) + "); try again later");
+    }
+    if (*turn > now) {
+      parked_hello_ = m;
+      judge_at_ = *turn;
+      server_.log(name_ + ": hello beyond the token budget of " + address_ + "; judged in " +
+                  ms_text(std::chrono::duration_cast<std::chrono::milliseconds>(*turn - now)));
+      judge_timer_.expires_at(*turn);
+      judge_timer_.async_wait([self = shared_from_this()](const boost::system::error_code& ec) {
+        if (ec || self->closed_ || self->closing_) return;
+        self->judge_at_.reset();
+        const Hello parked = *self->parked_hello_;
+        self->judge(parked);
+        self->process();
+      });
+      return;
+    }
+  }
+  judge(m);
+}
+
+void Session::judge(const Hello& m) {
   const ServerOptions& o = server_.options;
   std::optional<Role> role;
   if (o.token.empty()) {
@@ -276,16 +326,16 @@ void Session::hello(const Hello& m) {
   }
   if (!role) {
     if (m.token.empty()) return fail(ErrorCode::kUnauthorized, "the server needs a token");
-    // A wrong token is answered late, and the connection keeps its unauthenticated slot until then, which
-    // bounds how fast one address can guess.
+    // A wrong token is answered late, and the connection keeps its unauthenticated slot until then.
     reject_at_ = Clock::now() + o.wrong_token_delay;
     server_.log(name_ + ": wrong token; answering in " + ms_text(o.wrong_token_delay));
     return;
   }
+  if (!o.token.empty()) server_.refund_guess(address_);
   if (*role == Role::kWatch && m.kind == ClientKind::kUploader) {
     return fail(ErrorCode::kUnauthorized, "the watch token does not allow uploading");
   }
-  if (!server_.admit(*this, m.kind)) return;
+  if (!server_.admit(*this, m.kind, *role)) return;
   kind_ = m.kind;
   role_ = *role;
   if (m.kind == ClientKind::kWatcher) {

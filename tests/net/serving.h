@@ -114,7 +114,7 @@ struct Watched {
 };
 
 // Reads events until the run ends, or until `stop_after` rows when given; checks the sequence numbers run on.
-Watched watch(Client& client, uint64_t from = 0, std::optional<size_t> stop_after = std::nullopt) {
+inline Watched watch(Client& client, uint64_t from = 0, std::optional<size_t> stop_after = std::nullopt) {
   Watched w;
   w.first = from;
   uint64_t next = from;
@@ -135,7 +135,7 @@ Watched watch(Client& client, uint64_t from = 0, std::optional<size_t> stop_afte
   return w;
 }
 
-void wait_subscribed_then_run(const std::string& address, const std::string& program) {
+inline void wait_subscribed_then_run(const std::string& address, const std::string& program) {
   Client uploader(address, "", ClientKind::kUploader);
   uploader.upload(FakeRunner::image(program));
   uploader.run();
@@ -155,7 +155,7 @@ std::string refused(Request&& request, ErrorCode code) {
 }
 
 // Reads until the server's error frame (returned) or the connection closes (nullopt).
-std::optional<Error> error_reply(Client& c) {
+inline std::optional<Error> error_reply(Client& c) {
   try {
     while (true) {
       Frame f = c.receive(10s);
