@@ -65,12 +65,12 @@ int upload(const UploadOptions& o) {
   if (why.empty()) in.open(o.program, std::ios::binary);
   if (why.empty() && !in) why = errno_text();
   if (!why.empty()) {
-    std::cerr << "vepro upload: error: " << o.program << ": cannot open the file: " << why << '\n';
+    std::cerr << "vepro upload: error: " << net::escape_controls(o.program) << ": cannot open the file: " << why << '\n';
     return kExitInputError;
   }
   const std::vector<char> raw((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (in.bad()) {
-    std::cerr << "vepro upload: error: " << o.program << ": cannot read the file: " << errno_text() << '\n';
+    std::cerr << "vepro upload: error: " << net::escape_controls(o.program) << ": cannot read the file: " << errno_text() << '\n';
     return kExitInputError;
   }
   return with_client("upload", o.server.address, [&] {
@@ -79,14 +79,14 @@ int upload(const UploadOptions& o) {
       client.upload(std::as_bytes(std::span(raw.data(), raw.size())));
     } catch (const net::ServerError& e) {
       // The server names where the image is bad; the file is what the user knows it by.
-      std::cerr << "vepro upload: error: " << o.program << ": " << net::escape_controls(e.what()) << '\n';
+      std::cerr << "vepro upload: error: " << net::escape_controls(o.program) << ": " << net::escape_controls(e.what()) << '\n';
       return int(kExitInputError);
     }
     if (o.no_run) return int(kExitOk);
     try {
       client.run();  // waits as long as the server computes (it sends heartbeats meanwhile)
     } catch (const net::ServerError& e) {
-      std::cerr << "vepro upload: error: " << o.program << ": " << net::escape_controls(e.what()) << '\n';
+      std::cerr << "vepro upload: error: " << net::escape_controls(o.program) << ": " << net::escape_controls(e.what()) << '\n';
       return int(e.code == net::ErrorCode::kRunFailed ? kExitFault : kExitInputError);
     }
     std::cout << "run " << client.status().run << " started (server instance " << net::instance_text(client.instance())
@@ -134,14 +134,15 @@ std::optional<ResumedFile> open_for_resume(const std::string& path, int fd, std:
   }
   ResumedFile f;
   const size_t keep = text.rfind('\n') == std::string::npos ? 0 : text.rfind('\n') + 1;
+  // The header is checked before anything is trimmed: a file that is not a setpoint CSV is left as it is.
+  const size_t header_end = text.find('\n');
+  if (header_end == std::string::npos || text.rfind("t,", 0) != 0) {
+    return error = path + ":1: no setpoint CSV header to resume after", std::nullopt;
+  }
   f.trimmed = text.size() - keep;
   text.resize(keep);
   if (f.trimmed && ::ftruncate(fd, static_cast<off_t>(keep)) != 0) {
     return error = path + ": cannot trim the torn last row: " + std::strerror(errno), std::nullopt;
-  }
-  const size_t header_end = text.find('\n');
-  if (header_end == std::string::npos || text.rfind("t,", 0) != 0) {
-    return error = path + ":1: no setpoint CSV header to resume after", std::nullopt;
   }
   f.header = text.substr(0, header_end);
   if (keep > header_end + 1) {
@@ -155,6 +156,16 @@ std::optional<ResumedFile> open_for_resume(const std::string& path, int fd, std:
     f.rows = std::stoull(t) + 1;
   }
   return f;
+}
+
+// `text` as one shell word: unchanged when it holds only safe characters, else in single quotes.
+std::string shell_quoted(const std::string& text) {
+  const bool safe = !text.empty() && text.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                                             "0123456789@%+=:,./_-") == std::string::npos;
+  if (safe) return net::escape_controls(text);
+  std::string out = "'";
+  for (char c : text) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return net::escape_controls(out + "'");
 }
 
 std::string csv_rows(uint64_t first, std::span<const int64_t> values, size_t width) {
@@ -212,6 +223,7 @@ int watch(const WatchOptions& o) {
   const bool overlap = resumed && from > 0;
   uint32_t run = o.run;
   uint64_t next = from;
+  uint64_t first_written = from;  // the sequence number of the first row this watch wrote
   uint64_t server_instance = instance;
   bool started = false;  // the stream began: the file has (or may have) rows of this run
   const int rc = with_client("watch", o.server.address, [&] {
@@ -226,6 +238,7 @@ int watch(const WatchOptions& o) {
           run = start->run;
           started = true;
           next = start->first + (overlap ? 1 : 0);
+          first_written = resumed ? 0 : next;  // a resumed file counts the rows it held
           std::ostringstream header;
           net::write_csv_header(header, start->axes);
           if (resumed && header.str() != resumed->header + "\n") {
@@ -266,10 +279,14 @@ int watch(const WatchOptions& o) {
       if (interrupted) std::cerr << "vepro watch: " << e.what() << '\n';
       else std::cerr << "vepro watch: error: " << o.server.address << ": " << net::escape_controls(e.what()) << '\n';
       if (started) {
-        std::cerr << "vepro watch: note: " << next << " setpoints of run " << run << " (server instance "
-                  << net::instance_text(server_instance) << ") were written; resume with --run " << run << " --instance "
-                  << net::instance_text(server_instance)
-                  << (o.output.empty() ? " --from " + std::to_string(next) : " --resume -o " + o.output) << '\n';
+        // The count is of rows written (a --live watch starts at the sequence number it joined at); the command
+        // is quoted for the shell, so a file name with spaces or quotes pastes back as it is.
+        std::cerr << "vepro watch: note: " << next - first_written << " setpoints of run " << run << " (server instance "
+                  << net::instance_text(server_instance) << ") were written"
+                  << (first_written ? " (sequence numbers " + std::to_string(first_written) + " to " +
+                                          std::to_string(next - 1) + ")" : std::string())
+                  << "; resume with --run " << run << " --instance " << net::instance_text(server_instance)
+                  << (o.output.empty() ? " --from " + std::to_string(next) : " --resume -o " + shell_quoted(o.output)) << '\n';
       }
       return interrupted ? 128 + interrupted->signal : int(kExitInputError);
     }

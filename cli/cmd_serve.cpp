@@ -13,6 +13,7 @@
 
 #include <csignal>
 #include <iostream>
+#include <vector>
 #include <memory>
 
 namespace vepro::cli {
@@ -39,7 +40,7 @@ class TableSink : public periph::SetpointSink {
   void write(const periph::SetpointBlock& block) override {
     if (failed_) return;
     if (limits_.cancel && limits_.cancel->load(std::memory_order_relaxed)) fail("the run was cancelled");
-    if (table.rows() + block.size() > max_setpoints_) {
+    if (max_setpoints_ && table.rows() + block.size() > max_setpoints_) {
       fail("the program emits more than " + std::to_string(max_setpoints_) + " setpoints (--max-setpoints)");
     }
     const size_t needed = table.values.size() + block.size() * table.width();
@@ -58,11 +59,20 @@ class TableSink : public periph::SetpointSink {
   net::SetpointTable table;
 
  private:
+  // The VM stops at the OUT with a fault; its label is set right from limit() (the VM has no output-limit kind).
   [[noreturn]] void fail(const std::string& why) {
     failed_ = true;
+    limit_ = why;
     periph::fault(periph::FaultKind::kStepLimit, why);
   }
+
+ public:
+  // The output limit the run met ("" when none): a cancel, --max-setpoints or --max-run-memory.
+  const std::string& limit() const { return limit_; }
+
+ private:
   bool failed_ = false;
+  std::string limit_;
   uint64_t max_setpoints_;
   net::RunLimits limits_;
 };
@@ -87,6 +97,17 @@ class VmRunner : public net::Runner {
     options.cancel = limits.cancel;
     vm::Machine machine(std::move(*program), sink, options);
     const vm::RunResult result = machine.run();
+    if (result.fault && !sink.limit().empty() && result.fault->what == sink.limit()) {
+      // "kernel 0 at 0x108 `OUT C(2)`: memory limit: ..." rather than the VM's step-limit label.
+      const std::string label = sink.limit().find("--max-run-memory") != std::string::npos ? "memory limit"
+                                : sink.limit().find("--max-setpoints") != std::string::npos ? "setpoint limit" : "cancelled";
+      std::string message = result.fault->message();
+      const std::string tail = std::string(periph::fault_kind_name(result.fault->kind)) + ": " + result.fault->what;
+      if (message.size() >= tail.size() && message.compare(message.size() - tail.size(), tail.size(), tail) == 0) {
+        message.replace(message.size() - tail.size(), tail.size(), label + ": " + result.fault->what);
+      }
+      return unexpected(message);
+    }
     if (result.fault) return unexpected(result.fault->message());
     return std::move(sink.table);
   }
@@ -104,6 +125,16 @@ int serve(ServeOptions& o) {
   o.server.stall_timeout = ms(o.stall_seconds);
   o.server.wrong_token_delay = ms(o.wrong_token_seconds);
   o.server.log = [](const std::string& line) { std::cerr << "vepro serve: " << line << '\n'; };
+  try {
+    // Each run reserves its budget as address space: a budget the machine cannot reserve is refused here,
+    // not by every run.
+    std::vector<int64_t> probe;
+    probe.reserve(o.server.max_run_memory / sizeof(int64_t));
+  } catch (const std::exception&) {
+    std::cerr << "vepro serve: error: --max-run-memory " << o.server.max_run_memory
+              << ": this machine cannot reserve that many bytes for a run\n";
+    return kExitUsage;
+  }
   VmRunner runner(o.max_steps, o.max_setpoints);
   std::unique_ptr<net::Server> server;
   try {
@@ -157,7 +188,7 @@ RegisterCommand reg{60, [](CLI::App& app, int& rc) {
   add_number(*sub, "--idle-timeout", options.idle_seconds, "seconds without a whole frame before a client is dropped", real(0.001, 86400, "s"));
   add_number(*sub, "--history", options.server.history, "setpoints kept per run for slow and resuming watchers", whole(1, 1 << 24));
   add_number(*sub, "--max-steps", options.max_steps, "instructions per kernel before a run is stopped (0: no limit)", ranges::max_steps());
-  add_number(*sub, "--max-setpoints", options.max_setpoints, "setpoints a run may emit", whole(1, uint64_t{1} << 40));
+  add_number(*sub, "--max-setpoints", options.max_setpoints, "setpoints a run may emit (0: no limit)", whole(0, uint64_t{1} << 40));
   sub->callback(guarded("serve", options.server.listen, rc, [] { return serve(options); }));
 }};
 

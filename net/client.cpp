@@ -33,6 +33,11 @@ size_t Client::complete(Start start, Clock::time_point give_up, const std::strin
   // Four heartbeat intervals of silence (at least a second) mean the server is frozen or gone.
   const auto silence = std::max<Clock::duration>(std::chrono::seconds(1), 4 * std::chrono::milliseconds(welcome_.heartbeat_ms));
   while (result == asio::error::would_block) {
+    // What has arrived is taken first: after the process was stopped (SIGSTOP, Ctrl-Z) and continued, the
+    // silence below is the client's own, not the server's, and the pending bytes prove the server alive.
+    if (io_.stopped()) io_.restart();
+    io_.poll();
+    if (result != asio::error::would_block) break;
     const auto now = Clock::now();
     std::optional<ClientError> failure;
     if (interrupted_) {
@@ -137,6 +142,8 @@ Frame Client::receive(std::optional<std::chrono::milliseconds> timeout) {
     }
     const size_t n = complete([&](auto handler) { socket_.async_read_some(asio::buffer(buffer), handler); }, limit,
                               "receive", alive_check);
+    // Any byte is a sign of life: a long frame read in pieces does not look like silence between them.
+    if (n > 0) last_heard_ = Clock::now();
     decoder_.push(std::span(buffer).first(n));
   }
 }

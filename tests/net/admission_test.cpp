@@ -11,6 +11,16 @@
 namespace vepro::net {
 namespace {
 
+template <class Ready>
+bool wait_for_log(Ready ready, std::chrono::milliseconds limit) {
+  const auto until = std::chrono::steady_clock::now() + limit;
+  while (!ready()) {
+    if (std::chrono::steady_clock::now() > until) return false;
+    std::this_thread::sleep_for(5ms);
+  }
+  return true;
+}
+
 // A watch-token client opening controller connections in a loop cannot take a control-token client's slot:
 // every feed, status and the final stop of the control panel get through.
 TEST(Admission, AWatchTokenFloodOfControllersCannotRefuseAControlTokenStop) {
@@ -176,6 +186,37 @@ TEST(Admission, TokenGuessesAreLimitedWhenTheHelloArrives) {
   EXPECT_GT(refused_unjudged, 200);
   // 17 turns of 1/8 s lie before the right token's (a lower bound: load only makes it later).
   EXPECT_GE(right_waited, 2000ms);
+}
+
+// A watcher that freezes (reads and sends nothing) is closed at the idle time, even though its socket filled
+// up and a write has been pending since long before.
+TEST(Admission, AFrozenWatcherIsClosedAtTheIdleTime) {
+  ServerOptions o = options(1000);
+  o.idle_timeout = 6000ms;
+  o.heartbeat = 500ms;
+  std::mutex mutex;
+  std::optional<std::chrono::steady_clock::time_point> closed_at;
+  std::string close_line;
+  o.log = [&](const std::string& line) {
+    std::lock_guard lock(mutex);
+    if (!closed_at && line.find("idle") != std::string::npos) closed_at = std::chrono::steady_clock::now(), close_line = line;
+  };
+  Serving s(o);
+  RawSocket frozen(s.server.port(), 4096);
+  frozen.send(hello_frame(""));
+  ASSERT_TRUE(frozen.frame_within(10s));  // welcome
+  frozen.send(encode_frame(MessageType::kSubscribe, 1, encode(Subscribe{0, 0, 0, 0})));
+  const auto subscribed = std::chrono::steady_clock::now();
+  wait_subscribed_then_run(s.address(), "FAKE 60000 15");  // 152 bytes a row: the socket fills within seconds
+  ASSERT_TRUE(wait_for_log([&] { std::lock_guard lock(mutex); return closed_at.has_value(); }, 20s));
+  {
+    std::lock_guard lock(mutex);
+    EXPECT_NE(close_line.find("a write pending for"), std::string::npos) << close_line;
+    EXPECT_GE(*closed_at - subscribed, 6000ms);
+    // Without this, the close waits for the pending write's own idle time: 6 s after the socket filled.
+    EXPECT_LT(*closed_at - subscribed, 7500ms) << close_line;
+  }
+  Client(s.address(), "", ClientKind::kController).stop();
 }
 
 }  // namespace
