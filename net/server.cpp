@@ -214,6 +214,7 @@ void Server::Impl::forget(Session& s) {
 }
 
 Pacer::Tick Server::Impl::tick(RunState& run) {
+  if (run.finished) return Pacer::Tick::kDone;
   const bool unpaced = options.servo_hz == 0;
   if (unpaced) {
     // Unpaced, a run that would only repeat its position waits for a feed that moves it, and it waits for a
@@ -241,6 +242,7 @@ Pacer::Tick Server::Impl::tick(RunState& run) {
 
 void Server::Impl::finish(RunState& run, RunOutcome outcome, std::string message) {
   run.finished = true;
+  run.interpolator.release();  // its ticks are in the history; the table would double the next run's peak
   run.outcome = outcome;
   run.end_message = std::move(message);
   if (current.get() == &run && state == ServerState::kRunning)

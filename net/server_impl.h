@@ -50,8 +50,8 @@ class Session;
 struct RunState {
   uint32_t id = 0;
   int axes = 0;
-  std::shared_ptr<const SetpointTable> table;
-  FeedInterpolator interpolator;
+  size_t width = 0;  // values per row
+  FeedInterpolator interpolator;  // holds the run's setpoint table until the run ends
   History history;
   std::vector<int64_t> last_row;
   std::set<Session*> subscribers;
@@ -61,7 +61,7 @@ struct RunState {
   std::unique_ptr<Pacer> pacer;
 
   RunState(uint32_t id, std::shared_ptr<const SetpointTable> t, size_t history_rows)
-      : id(id), axes(t->axes), table(t), interpolator(t), history(history_rows, t->width()) {}
+      : id(id), axes(t->axes), width(t->width()), interpolator(t), history(history_rows, t->width()) {}
   uint64_t produced() const { return history.end(); }
 };
 

@@ -473,8 +473,8 @@ void Session::next_stream_frame() {
   }
   if (available < server_.flush_rows && !run.finished) return;
   const uint64_t rows = std::min<uint64_t>(available, kMaxRowsPerFrame);
-  Setpoints batch{run.id, cursor_, static_cast<uint16_t>(run.table->width()), {}};
-  batch.values.reserve(rows * run.table->width());
+  Setpoints batch{run.id, cursor_, static_cast<uint16_t>(run.width), {}};
+  batch.values.reserve(rows * run.width);
   run.history.copy(cursor_, cursor_ + rows, batch.values);
   cursor_ += rows;
   queue(batch);

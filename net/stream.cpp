@@ -18,8 +18,14 @@ FeedInterpolator::FeedInterpolator(std::shared_ptr<const SetpointTable> table) :
   if (table_->rows() > 0) point_.emplace(table_->rows());
 }
 
+void FeedInterpolator::release() {
+  released_sample_ = sample();
+  point_.reset();
+  table_.reset();
+}
+
 bool FeedInterpolator::holds(int32_t feed_permille) const {
-  return started_ && (feed_permille == 0 || (feed_permille < 0 && point_->at_start()));
+  return started_ && point_ && (feed_permille == 0 || (feed_permille < 0 && point_->at_start()));
 }
 
 bool FeedInterpolator::next(int32_t feed_permille, std::span<int64_t> row) {

@@ -63,14 +63,18 @@ class FeedInterpolator {
   // The next tick would repeat the current position: feed 0, or going back while at the first setpoint.
   bool holds(int32_t feed_permille) const;
   // The program setpoint at or before the last tick's point on the path.
-  uint64_t sample() const { return point_ ? point_->index() : 0; }
+  uint64_t sample() const { return point_ ? point_->index() : released_sample_; }
+  // Lets go of the table once the run has ended (its ticks are in the history): a finished run then holds no
+  // setpoint table while the next one is computed. sample() stays; next() returns false.
+  void release();
 
  private:
   void put(std::span<int64_t> row) const;
 
   std::shared_ptr<const SetpointTable> table_;
-  std::optional<periph::FeedInterpolator> point_;  // none for an empty table
+  std::optional<periph::FeedInterpolator> point_;  // none for an empty table, or once released
   bool started_ = false;
+  uint64_t released_sample_ = 0;
 };
 
 // The setpoint CSV of `vepro run` (docs/vm.md): header t,x,y,z,...,plc,rapid,event; t is the row's number in the
