@@ -173,10 +173,11 @@ RegisterCommand reg{60, [](CLI::App& app, int& rc) {
   add_number(*sub, "--servo-hz", options.server.servo_hz, "setpoints per second; 0 streams unpaced", whole(0, 1000000, "Hz"));
   add_number(*sub, "--max-watchers", options.server.max_watchers, "watch connections served at once", whole(1, 4096));
   add_number(*sub, "--max-controllers", options.server.max_controllers,
-             "feed/stop/status connections at once; a new one replaces the oldest", whole(1, 4096));
+             "feed/stop/status connections at once per token role; a new one replaces the oldest of its role", whole(1, 4096));
   add_number(*sub, "--max-uploaders", options.server.max_uploaders, "upload connections at once", whole(1, 4096));
   add_number(*sub, "--max-unauthenticated", options.server.max_unauthenticated,
-             "connections per address before their hello; a new one replaces the oldest", whole(1, 4096));
+             "connections per address before their hello; a new one closes the oldest silent one past the hello grace",
+             whole(1, 4096));
   add_number(*sub, "--handshake-timeout", options.handshake_seconds, "seconds for a new connection's complete hello", real(0.001, 3600, "s"));
   add_number(*sub, "--heartbeat", options.heartbeat_seconds, "seconds between heartbeats on a quiet connection", real(0.001, 3600, "s"));
   add_number(*sub, "--stall-timeout", options.stall_seconds,

@@ -89,6 +89,10 @@ TEST(Admission, ASameAddressReconnectStormAndSlowlorisDoNotRefuseRealClients) {
         } catch (const std::exception&) {
         }
         if (held.size() > 32) held.pop_front();  // reconnects: the oldest closes, a new one opens
+        // Paced a little: unpaced, the storm fills the kernel's accept queue (thousands of connections the
+        // server has not yet accepted), and every call waits in it for minutes; eviction is what is tested, and
+        // 64 silent connections held always exceed the address's 8.
+        std::this_thread::sleep_for(1ms);
       }
     });
   }
