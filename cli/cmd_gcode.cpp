@@ -21,6 +21,8 @@ struct GcodeArgs {
   std::string stream, output;
   vepro::output::GcodeOptions options;
   double clearance_z = std::numeric_limits<double>::quiet_NaN();  // mm
+  std::string units = "mm";
+  vepro::cli::PostOptions post;
   // The options a job.json gives when they are not on the command line.
   CLI::Option *cpm = nullptr, *feed = nullptr, *plunge_feed = nullptr, *clearance = nullptr, *tolerance = nullptr;
 };
@@ -32,6 +34,9 @@ void take_job_values(GcodeArgs& args, const vepro::jobs::JobDescription& job) {
   if (args.plunge_feed->count() == 0) args.options.plunge_feed_mm_per_min = job.plunge_feed;
   if (args.clearance->count() == 0) args.clearance_z = job.stock_top + job.clearance;
   if (args.tolerance->count() == 0) args.options.tolerance_mm = job.gcode_tolerance;
+  if (args.post.post->count() == 0) args.options.post = job.post;
+  if (args.post.units->count() == 0) args.units = job.gcode_units;
+  if (args.post.line_numbers->count() == 0) args.options.line_numbers = job.line_numbers;
 }
 
 int export_gcode(GcodeArgs& args) {
@@ -51,6 +56,7 @@ int export_gcode(GcodeArgs& args) {
   }
   try {
     vepro::output::GcodeOptions options = args.options;
+    options.units = args.units == "inch" ? vepro::output::GcodeUnits::kInch : vepro::output::GcodeUnits::kMm;
     if (!std::isnan(args.clearance_z)) options.clearance_z = std::llround(args.clearance_z * options.counts_per_mm);
     vepro::output::write_gcode(in, out.stream(), options);
   } catch (const vepro::output::StreamCsvError& e) {
@@ -69,7 +75,7 @@ int export_gcode(GcodeArgs& args) {
 
 vepro::cli::RegisterCommand reg{67, [](CLI::App& app, int& rc) {
   static GcodeArgs args;
-  auto* sub = app.add_subcommand("gcode", "Export a setpoint stream CSV (of `vepro run`) or a job folder as G-code: G0 rapid, G1/G2/G3 cutting moves, mm");
+  auto* sub = app.add_subcommand("gcode", "Export a setpoint stream CSV (of `vepro run`) or a job folder as G-code: G0 rapid, G1/G2/G3 cutting moves, for LinuxCNC, GRBL, Sinumerik or a generic controller, mm or inch");
   vepro::cli::add_input(*sub, "stream", args.stream,
                         "setpoint stream CSV (t,x,y,z,plc,rapid,event), or a job folder (its stream.csv); a job.json there gives "
                         "the defaults of the options below")
@@ -84,6 +90,7 @@ vepro::cli::RegisterCommand reg{67, [](CLI::App& app, int& rc) {
                                    "absolute Z of the clearance plane: G0 only for rapid moves wholly at or above it, G1 below", cli::ranges::height_mm());
   args.tolerance = cli::add_number(*sub, "--gcode-tolerance", args.options.tolerance_mm,
                                    "how far a setpoint may lie from the G1/G2/G3 path; 0: one G1 per setpoint", cli::ranges::gcode_tolerance_mm());
+  args.post = cli::add_post_options(*sub, args.options.post, args.units, args.options.line_numbers);
   sub->callback([&rc] {
     try {
       rc = export_gcode(args);

@@ -7,6 +7,8 @@
 #include "interrupt.h"
 #include "number_option.h"
 
+#include "export/post/post.h"
+
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -28,6 +30,17 @@ void add_job_folder_option(CLI::App& sub, std::string& output) {
       ->type_name("FOLDER");
 }
 
+PostOptions add_post_options(CLI::App& sub, std::string& post, std::string& units, bool& line_numbers) {
+  std::string posts;
+  for (const output::PostTable& t : output::post_tables()) posts.append("; ").append(t.name).append(": ").append(t.description);
+  PostOptions o;
+  o.post = add_choice(sub, "--post", post, "the controller the G-code is for (default linuxcnc)" + posts, output::post_names());
+  o.units = add_choice(sub, "--units", units, "G-code units: mm (G21) or inch (G20; Sinumerik G71/G70), coordinates and feeds converted",
+                       {"mm", "inch"});
+  o.line_numbers = sub.add_flag("--line-numbers", line_numbers, "number the G-code blocks N10, N20, ...");
+  return o;
+}
+
 void add_machine_options(CLI::App& sub, jobs::JobSettings& job, const char* feed_help, const char* plunge_help,
                          const char* tool_option) {
   add_number(sub, "--feed", job.feed, feed_help, ranges::feed_mm_per_min());
@@ -36,6 +49,7 @@ void add_machine_options(CLI::App& sub, jobs::JobSettings& job, const char* feed
   add_number(sub, "--spindle", job.spindle_rpm, "spindle speed (S, M3); 0: no spindle words", whole(0, 100000, "rpm"));
   if (tool_option)  // pocket declares its own: a list, one number per tool of a sequence
     add_number(sub, tool_option, job.tool, "tool number (T n M6); 0: no tool change", whole(0, 63));
+  add_post_options(sub, job.post, job.gcode_units, job.line_numbers);
   add_number(sub, "--gcode-tolerance", job.gcode_tolerance, "job.ngc: how far a setpoint may lie from the G1/G2/G3 path; 0: one G1 per setpoint",
              ranges::gcode_tolerance_mm());
 }

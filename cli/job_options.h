@@ -27,6 +27,13 @@ void add_job_folder_option(CLI::App& sub, std::string& output);
 
 // --feed, --plunge-feed, --rapid-feed, --spindle, --gcode-tolerance and the tool number (`tool_option`: its name
 // differs by command; nullptr: the command declares its own).
+// --post, --units, --line-numbers: the dialect of the G-code written (export/post/post.h); the options, so a
+// command can tell which were given.
+struct PostOptions {
+  CLI::Option *post = nullptr, *units = nullptr, *line_numbers = nullptr;
+};
+PostOptions add_post_options(CLI::App& sub, std::string& post, std::string& units, bool& line_numbers);
+
 void add_machine_options(CLI::App& sub, jobs::JobSettings& job, const char* feed_help, const char* plunge_help,
                          const char* tool_option);
 

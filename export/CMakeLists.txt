@@ -1,7 +1,7 @@
 # vepro_export: what a setpoint stream becomes for people and machines: the stream CSV reader, G-code and its
 # fitter, plots, the 3D viewer page, the size table and progress bars.
 add_library(vepro_export STATIC
-  stream_csv.cpp stream_parts.cpp gcode.cpp gcode_fit.cpp plot.cpp plot_render.cpp viewer.cpp summary_table.cpp progress.cpp)
+  stream_csv.cpp stream_parts.cpp gcode.cpp gcode_fit.cpp post/post.cpp plot.cpp plot_render.cpp viewer.cpp summary_table.cpp progress.cpp)
 target_include_directories(vepro_export PUBLIC ${PROJECT_SOURCE_DIR})
 # Setpoints and PLC words come from peripherals/; plot.h shares drawing/'s 2D point (Vec2).
 target_link_libraries(vepro_export PUBLIC vepro_peripherals vepro_drawing)

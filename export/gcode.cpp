@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <optional>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -55,12 +56,45 @@ std::int64_t integer(std::string_view field, const char* column, std::size_t lin
   return v;
 }
 
+// The program's lines: block numbers when asked (comment-only lines go unnumbered, as they are no blocks).
+class Lines {
+ public:
+  Lines(std::ostream& out, const PostTable& post, bool numbers) : out_(out), post_(post), numbers_(numbers) {}
+  void block(std::string_view text) {
+    if (numbers_) {
+      number_ += 10;
+      char prefix[24];
+      char* end = std::to_chars(prefix + 1, prefix + sizeof prefix - 1, number_).ptr;
+      prefix[0] = 'N';
+      *end++ = ' ';
+      out_.write(prefix, end - prefix);
+    }
+    out_.write(text.data(), static_cast<std::streamsize>(text.size()));
+    out_.put('\n');
+  }
+  // A comment in the post's style; parentheses inside become brackets, so a `(` comment cannot end early.
+  void comment(std::string_view text) {
+    std::string line = post_.comment == ';' ? "; " : "(";
+    for (char c : text) line += c == '(' ? '[' : c == ')' ? ']' : c;
+    if (post_.comment != ';') line += ')';
+    out_ << line << '\n';
+  }
+
+ private:
+  std::ostream& out_;
+  const PostTable& post_;
+  bool numbers_;
+  std::uint64_t number_ = 0;
+};
+
 class Writer {
  public:
-  Writer(std::ostream& out, const GcodeOptions& o) : out_(out), cpm_(o.counts_per_mm), decimals_(gcode_decimals(o.counts_per_mm)) {
+  Writer(Lines& out, const GcodeOptions& o)
+      : out_(out), cpm_(o.counts_per_mm), inch_(o.units == GcodeUnits::kInch),
+        decimals_(inch_ ? gcode_inch_decimals(o.counts_per_mm) : gcode_decimals(o.counts_per_mm)) {
     std::uint64_t scale = 1;
     for (int k = 0; k < decimals_ && k < 18; ++k) scale *= 10;
-    power_of_ten_ = static_cast<double>(scale) == cpm_;
+    power_of_ten_ = !inch_ && static_cast<double>(scale) == cpm_;
     scale_ = scale;
   }
 
@@ -76,8 +110,7 @@ class Writer {
         append_mm(line_, p[a]);
       }
     if (!rapid) line_ += ' ', line_ += feed;
-    line_ += '\n';
-    out_.write(line_.data(), static_cast<std::streamsize>(line_.size()));
+    out_.block(line_);
     last_ = p;
   }
 
@@ -93,8 +126,8 @@ class Writer {
     append_mm(line_, move.center[0] - (*last_)[0]);
     line_ += " J";
     append_mm(line_, move.center[1] - (*last_)[1]);
-    line_ += ' ', line_ += feed, line_ += '\n';
-    out_.write(line_.data(), static_cast<std::streamsize>(line_.size()));
+    line_ += ' ', line_ += feed;
+    out_.block(line_);
     last_ = p;
   }
   const std::optional<std::array<std::int64_t, 3>>& last() const { return last_; }
@@ -102,8 +135,22 @@ class Writer {
  private:
   // counts / cpm with trailing zeros removed: 12.5, 7, -0.001. Exact integer digits when cpm is a power of ten
   // (every case: 1000), which is also far faster than printf on million-line programs.
+  // Inches: counts rounded to the decimals' grid, then written by the same integer digits.
   void append_mm(std::string& text, std::int64_t counts) const {
-    if (power_of_ten_) {
+    if (inch_) return append_fixed(text, std::llround(static_cast<double>(counts) * static_cast<double>(scale_) / (cpm_ * 25.4)));
+    if (power_of_ten_) return append_fixed(text, counts);
+    char buffer[64];
+    std::snprintf(buffer, sizeof buffer, "%.*f", decimals_, static_cast<double>(counts) / cpm_);
+    std::string s = buffer;
+    if (s.find('.') != std::string::npos) {
+      s.erase(s.find_last_not_of('0') + 1);
+      if (s.back() == '.') s.pop_back();
+    }
+    text += s == "-0" ? "0" : s;
+  }
+  // `units` in steps of 10^-decimals_ as a decimal with trailing zeros removed.
+  void append_fixed(std::string& text, std::int64_t counts) const {
+    {
       const std::uint64_t magnitude = counts < 0 ? 0 - static_cast<std::uint64_t>(counts) : static_cast<std::uint64_t>(counts);
       if (counts < 0) text += '-';
       char digits[24];
@@ -118,20 +165,12 @@ class Writer {
         text.append(static_cast<std::size_t>(width - (end - digits)), '0');
         text.append(digits, static_cast<std::size_t>(end - digits));
       }
-      return;
     }
-    char buffer[64];
-    std::snprintf(buffer, sizeof buffer, "%.*f", decimals_, static_cast<double>(counts) / cpm_);
-    std::string s = buffer;
-    if (s.find('.') != std::string::npos) {
-      s.erase(s.find_last_not_of('0') + 1);
-      if (s.back() == '.') s.pop_back();
-    }
-    text += s == "-0" ? "0" : s;
   }
 
-  std::ostream& out_;
+  Lines& out_;
   double cpm_;
+  bool inch_;
   int decimals_;
   bool power_of_ten_ = false;
   std::uint64_t scale_ = 1;
@@ -160,6 +199,11 @@ int gcode_decimals(double counts_per_mm) {
   return static_cast<int>(std::ceil(digits)) + 1;
 }
 
+int gcode_inch_decimals(double counts_per_mm) {
+  gcode_decimals(counts_per_mm);  // the same range check
+  return static_cast<int>(std::ceil(std::log10(counts_per_mm * 25.4) - 1e-12));
+}
+
 namespace {
 
 // A stream the program cannot make safe G-code of (a tool change below the clearance plane); the CSV reader names
@@ -182,7 +226,8 @@ struct Row {
 class Program {
  public:
   Program(std::ostream& out, const GcodeOptions& options, bool has_z)
-      : out_(out), options_(options), has_z_(has_z), writer_(out, options) {
+      : post_(post_table(options.post)), lines_(out, post_, options.line_numbers), options_(options), has_z_(has_z),
+        inch_(options.units == GcodeUnits::kInch), writer_(lines_, options) {
     if (!(options.feed_mm_per_min > 0 && std::isfinite(options.feed_mm_per_min)))
       throw std::invalid_argument("feed must be a positive number of mm/min");
     if (!(options.plunge_feed_mm_per_min >= 0 && std::isfinite(options.plunge_feed_mm_per_min)))
@@ -192,9 +237,12 @@ class Program {
     tolerance_ = options.tolerance_mm * options.counts_per_mm;
     feed_ = f_word(options.feed_mm_per_min);
     plunge_ = options.plunge_feed_mm_per_min > 0 ? f_word(options.plunge_feed_mm_per_min) : feed_;
-    out << "(VEPRO setpoint stream, " << options.counts_per_mm << " counts/mm: G0 rapid, G1/G2/G3 cutting moves within "
-        << options.tolerance_mm << " mm)\n"
-        << "G17 G21 G90 G91.1 G94\n" << feed_ << '\n';
+    std::ostringstream head;
+    head << "VEPRO setpoint stream, " << options.counts_per_mm << " counts/mm: G0 rapid, G1/G2/G3 cutting moves within "
+         << options.tolerance_mm << " mm";
+    lines_.comment(head.str());
+    lines_.block("G17 " + std::string(inch_ ? post_.inch_word : post_.mm_word) + " " + std::string(post_.modes));
+    lines_.block(feed_);
   }
 
   void row(const Row& r) {
@@ -222,7 +270,7 @@ class Program {
     }
     if (r.event) {
       flush();
-      out_ << "(EVENT " << *r.event << ")\n";
+      lines_.comment("EVENT " + std::to_string(*r.event));
     }
     ++setpoints_;
   }
@@ -231,15 +279,16 @@ class Program {
 
   void end() {
     flush();
-    if (machine_.spindle_rpm != 0) out_ << "M5\n";
-    if (machine_.coolant) out_ << "M9\n";
-    out_ << "M2\n";
+    if (machine_.spindle_rpm != 0) lines_.block("M5");
+    if (machine_.coolant) lines_.block("M9");
+    lines_.block(post_.program_end);
   }
 
  private:
-  static std::string f_word(double f) {
+  // F in mm/min, or in/min for inch programs (six significant digits, as %g gives).
+  std::string f_word(double f) const {
     char text[64];
-    std::snprintf(text, sizeof text, "F%g", f);
+    std::snprintf(text, sizeof text, "F%g", inch_ ? f / 25.4 : f);
     return text;
   }
 
@@ -254,7 +303,7 @@ class Program {
   // its length offset taken (G43 H n); the spindle restarts after it.
   void machine_words(std::int64_t word) {
     flush();
-    out_ << "(PLC " << word << ")\n";
+    lines_.comment("PLC " + std::to_string(word));
     const periph::PlcState next = periph::decode_plc(static_cast<std::uint32_t>(word));
     const bool tool_change = next.tool != machine_.tool && next.tool != 0;
     if (tool_change) {
@@ -262,14 +311,20 @@ class Program {
       if (at && has_z_ && options_.clearance_z && (*at)[2] < *options_.clearance_z)
         throw UnsafeStream("tool change to T" + std::to_string(next.tool) + " below the clearance plane (Z " +
                                  std::to_string((*at)[2]) + " counts)");
-      if (machine_.spindle_rpm != 0) out_ << "M5\n";
-      out_ << "T" << next.tool << " M6\nG43 H" << next.tool << '\n';
+      if (machine_.spindle_rpm != 0) lines_.block("M5");
+      const std::string t = std::to_string(next.tool);
+      switch (post_.tool_change) {
+        case ToolChange::kM6WithG43: lines_.block("T" + t + " M6"), lines_.block("G43 H" + t); break;
+        case ToolChange::kPauseM0: lines_.comment("MSG, change to tool " + t), lines_.block("M0"); break;
+        case ToolChange::kM6WithD: lines_.block("T" + t + " D1 M6"); break;
+        case ToolChange::kM6: lines_.block("T" + t + " M6"); break;
+      }
     }
     const bool restart = tool_change && next.spindle_rpm != 0;
     if (next.spindle_rpm != 0 && (restart || next.spindle_rpm != machine_.spindle_rpm || next.clockwise != machine_.clockwise))
-      out_ << "S" << next.spindle_rpm << (next.clockwise ? " M3" : " M4") << '\n';
-    if (next.spindle_rpm == 0 && machine_.spindle_rpm != 0 && !tool_change) out_ << "M5\n";
-    if (next.coolant != machine_.coolant) out_ << (next.coolant ? "M8\n" : "M9\n");
+      lines_.block("S" + std::to_string(next.spindle_rpm) + (next.clockwise ? " M3" : " M4"));
+    if (next.spindle_rpm == 0 && machine_.spindle_rpm != 0 && !tool_change) lines_.block("M5");
+    if (next.coolant != machine_.coolant) lines_.block(next.coolant ? "M8" : "M9");
     machine_ = next;
   }
 
@@ -300,9 +355,10 @@ class Program {
     flush_rapid();
   }
 
-  std::ostream& out_;
+  const PostTable& post_;
+  Lines lines_;
   const GcodeOptions& options_;
-  bool has_z_;
+  bool has_z_, inch_;
   Writer writer_;
   double tolerance_ = 0;  // counts
   std::string feed_, plunge_;

@@ -1,10 +1,13 @@
 // `vepro gcode`: a setpoint stream CSV as RS-274 (G-code) for LinuxCNC and other controllers: G0 rapids, G1/G2/G3 feed moves.
 #pragma once
 
+#include "post/post.h"
+
 #include <cstdint>
 #include <istream>
 #include <optional>
 #include <ostream>
+#include <string>
 
 #include "peripherals/setpoint.h"
 
@@ -17,7 +20,13 @@ struct GcodeOptions {
   std::optional<std::int64_t> clearance_z;  // counts: a rapid row that does not lie wholly at or above it is
                                             // written as a feed move (G0 only above the clearance plane)
   double tolerance_mm = 0.005;  // how far a setpoint may lie from the fitted G1/G2/G3 path; 0: a G1 per setpoint
+  std::string post = "linuxcnc";  // the controller's dialect (export/post/post.h)
+  GcodeUnits units = GcodeUnits::kMm;  // inch: G20 (Sinumerik G70), coordinates and feeds divided by 25.4
+  bool line_numbers = false;  // N10, N20, ... before every block but comment-only lines
 };
+
+// Decimals of inch coordinates: the fewest whose last digit is at most one count (1000 counts/mm: 5, 0.254 µm).
+int gcode_inch_decimals(double counts_per_mm);
 
 // Decimals that keep every count: k for counts_per_mm = 10^k (exact), else one more than its digits (within
 // 0.05 count).
@@ -30,9 +39,10 @@ int gcode_decimals(double counts_per_mm);
 // for descents and Z-only moves, else the feed) as the fewest G1 lines and G2/G3 arcs (XY, helical with Z) that
 // keep every setpoint within the tolerance of the path (export/gcode_fit.h), F on every line; unchanged
 // coordinates of G0/G1 are left out (modal). A change of the PLC word ends a run and becomes a comment and the
-// machine words it means: a new tool M5 (if the spindle runs), T n M6, G43 H n, then S rpm M3/M4 again; S rpm
+// machine words it means: a new tool M5 (if the spindle runs), the post's tool change (LinuxCNC: T n M6, G43 H n;
+// GRBL: a (MSG, ...) comment and M0; Sinumerik: T n D1 M6; generic: T n M6), then S rpm M3/M4 again; S rpm
 // M3/M4 for a new spindle speed, M5 when it stops, M8/M9 for coolant; the program ends with M5 M9 where needed
-// and M2. Every event ends a run and becomes a comment. Throws StreamCsvError (export/stream_csv.h) naming the
+// and the post's end (M2 or M30). Every event ends a run and becomes a comment. Throws StreamCsvError (export/stream_csv.h) naming the
 // line for a malformed row, an axis column other than x y z, an empty stream, or a tool change below the
 // clearance plane; std::invalid_argument for bad options.
 void write_gcode(std::istream& stream_csv, std::ostream& out, const GcodeOptions& options);

@@ -140,6 +140,9 @@ JobDescription describe_job(const JobFolder& folder, const JobSettings& settings
   job.rapid_feed = settings.rapid_feed;
   job.spindle_rpm = settings.spindle_rpm;
   job.gcode_tolerance = settings.gcode_tolerance;
+  job.post = settings.post;
+  job.gcode_units = settings.gcode_units;
+  job.line_numbers = settings.line_numbers;
   return job;
 }
 
@@ -328,6 +331,9 @@ JobResult run_job_folder(const JobFolder& folder, const JobSettings& settings, s
     g.plunge_feed_mm_per_min = settings.plunge_feed;
     g.clearance_z = std::llround((folder.check.stock_top + folder.check.clearance) * folder.check.counts_per_mm);
     g.tolerance_mm = settings.gcode_tolerance;
+    g.post = settings.post;
+    g.units = settings.gcode_units == "inch" ? output::GcodeUnits::kInch : output::GcodeUnits::kMm;
+    g.line_numbers = settings.line_numbers;
     output::write_gcode(stream, out, g);  // as `vepro gcode stream.csv` writes it (tests/export/gcode_test.cpp)
     closed(out, dir / "job.ngc");
   }

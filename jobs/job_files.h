@@ -24,6 +24,9 @@ struct JobSettings {
   std::uint32_t spindle_rpm = 0;   // 0: no spindle words
   std::uint32_t tool = 0;          // 0: no tool change
   double gcode_tolerance = 0.005;  // mm: how far job.ngc's path may lie from a setpoint (export/gcode.h)
+  std::string post = "linuxcnc";   // job.ngc's dialect (export/post/post.h)
+  std::string gcode_units = "mm";  // job.ngc's units: mm or inch
+  bool line_numbers = false;       // job.ngc's N words
   // The number of each tool of a sequence (PocketPlan::tools); empty: `tool` for one tool, 1, 2, ... for several.
   std::vector<std::uint32_t> tool_numbers;
   bool plots = true;

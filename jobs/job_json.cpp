@@ -1,6 +1,8 @@
 // job.json written with nlohmann::json and read back key by key, every value checked before a command uses it.
 #include "job_json.h"
 
+#include "export/post/post.h"
+
 #include <nlohmann/json.hpp>
 
 #include <cmath>
@@ -45,13 +47,13 @@ class Reader {
       fail(path, "expected a whole number in 0.." + std::to_string(hi) + ", got " + v.dump());
     return static_cast<std::uint32_t>(v.get<std::int64_t>());
   }
-  std::string word(const json& object, const std::string& prefix, const char* key, std::initializer_list<const char*> allowed) const {
+  std::string word(const json& object, const std::string& prefix, const char* key, const std::vector<std::string>& allowed) const {
     const std::string path = prefix + key;
     const json& v = at(object, path, key);
     std::string list;
-    for (const char* a : allowed) {
+    for (const std::string& a : allowed) {
       if (v.is_string() && v.get<std::string>() == a) return a;
-      list += (list.empty() ? "" : " or ") + std::string(a);
+      list += (list.empty() ? "" : " or ") + a;
     }
     fail(path, "expected " + list + ", got " + v.dump());
   }
@@ -96,6 +98,7 @@ void write_job_json(const std::filesystem::path& file, const JobDescription& job
       {"spindle_rpm", job.spindle_rpm},
       {"tools", tools},
       {"gcode_tolerance", job.gcode_tolerance},
+      {"gcode", {{"post", job.post}, {"units", job.gcode_units}, {"line_numbers", job.line_numbers}}},
       {"entry", {{"kind", job.entry}, {"plunge_allowed", job.plunge_entries_allowed}}},
       {"allowance", job.allowance},
   };
@@ -145,6 +148,10 @@ JobDescription read_job_json(const std::filesystem::path& file) {
     job.tools.push_back(t);
   }
   job.gcode_tolerance = r.number(doc, "", "gcode_tolerance", 0, 1);
+  const json& gcode = r.object(doc, "", "gcode");
+  job.post = r.word(gcode, "gcode.", "post", output::post_names());
+  job.gcode_units = r.word(gcode, "gcode.", "units", {"mm", "inch"});
+  job.line_numbers = r.flag(gcode, "gcode.", "line_numbers");
   const json& entry = r.object(doc, "", "entry");
   job.entry = r.word(entry, "entry.", "kind", {"ramp", "plunge"});
   job.plunge_entries_allowed = r.flag(entry, "entry.", "plunge_allowed");

@@ -27,6 +27,9 @@ struct JobDescription {
   std::uint32_t spindle_rpm = 0;
   std::vector<JobTool> tools;
   double gcode_tolerance = 0.005;
+  std::string post = "linuxcnc";   // job.ngc's post-processor (export/post/post.h)
+  std::string gcode_units = "mm";  // job.ngc's units (the values here stay in mm)
+  bool line_numbers = false;
   std::string entry = "ramp";        // ramp or plunge: how the job enters the material
   bool plunge_entries_allowed = false;  // a straight descent into material is no violation (centre-cutting tools)
   double allowance = 0;              // stock left on the walls
