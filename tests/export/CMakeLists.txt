@@ -1,6 +1,6 @@
 # Tests of vepro_export: the stream CSV, G-code and its fitter, plots and their PNGs, the viewer page, the size
 # table and the progress bar; the viewer in a headless browser.
-add_executable(vepro_export_tests plot_test.cpp viewer_test.cpp gcode_test.cpp gcode_fit_test.cpp table_progress_test.cpp)
+add_executable(vepro_export_tests plot_test.cpp viewer_test.cpp gcode_test.cpp gcode_fit_test.cpp post_test.cpp table_progress_test.cpp)
 target_link_libraries(vepro_export_tests PRIVATE vepro_export PkgConfig::CAIRO nlohmann_json::nlohmann_json GTest::gtest_main)  # cairo decodes the plots' PNGs
 gtest_discover_tests(vepro_export_tests DISCOVERY_TIMEOUT 60)
 
