@@ -140,9 +140,10 @@ TEST(Post, GrblGetsOnlyWordsGrbl11Accepts) {
     }
   // The same check refuses LinuxCNC's program: its M6 and G43 are no GRBL words.
   const std::vector<std::string> linuxcnc = not_grbl(program("linuxcnc"));
-  ASSERT_EQ(linuxcnc.size(), 4u);
+  ASSERT_EQ(linuxcnc.size(), 6u);  // per tool change: M6, G43, H n
   EXPECT_NE(linuxcnc[0].find(": M6"), std::string::npos) << linuxcnc[0];
   EXPECT_NE(linuxcnc[1].find(": G43"), std::string::npos) << linuxcnc[1];
+  EXPECT_NE(linuxcnc[2].find(": H1"), std::string::npos) << linuxcnc[2];
 }
 
 TEST(Post, GrblPausesForAToolChangeWithTheSpindleStopped) {
