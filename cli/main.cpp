@@ -1,6 +1,7 @@
 // The `vepro` command: one binary, one subcommand per tool (asm, disasm, run, debug, dy10, offset, ...).
 #include "command.h"
 #include "file_options.h"
+#include "manual.h"
 #include "number_option.h"
 
 #include "amobs/keep_memory.h"
@@ -42,7 +43,7 @@ int main(int argc, char** argv) {
   vepro::amobs::keep_freed_memory();  // GCOs and offsets reuse their working memory (amobs/keep_memory.h)
   CLI::App app{"vepro: VEPRO motion-command toolchain (assembler, VM, ΔY10 codec, AMOBS offsets)"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "vepro 0.1.0");
+  app.set_version_flag("--version", version_text());
   int exit_code = kExitOk;
 
   auto commands = command_registry();
@@ -52,6 +53,21 @@ int main(int argc, char** argv) {
   if (argc == 2 && std::string(argv[1]) == "--list-numeric-options") {  // hidden: for the CLI property test
     list_numeric_options(app, std::cout);
     list_file_options(std::cout);
+    return kExitOk;
+  }
+  // Hidden: the installed man page and completions are written by the build from this same table (cli/manual.h).
+  if (argc == 2 && std::string(argv[1]) == "--man") {
+    write_man_page(app, std::cout);
+    return kExitOk;
+  }
+  if (argc == 3 && std::string(argv[1]) == "--completion") {
+    const std::string shell = argv[2];
+    if (shell == "bash") write_bash_completion(app, std::cout);
+    else if (shell == "zsh") write_zsh_completion(app, std::cout);
+    else {
+      std::cerr << "vepro: error: --completion " << shell << ": expected bash or zsh\n";
+      return kExitUsage;
+    }
     return kExitOk;
   }
   // CLI11 would take an unknown first word, or an unknown option before any, for a missing subcommand.

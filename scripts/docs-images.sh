@@ -9,7 +9,7 @@ for f in "$job/rabbit-top.png" "$job/view.html"; do
   [ -f "$f" ] || { echo "docs-images: error: $f not found: run ./scripts/main.sh first" >&2; exit 1; }
 done
 chromium=$(command -v chromium || command -v chromium-browser || true)
-[ -n "$chromium" ] || { echo "docs-images: error: chromium not found (scripts/setup.sh installs it)" >&2; exit 1; }
+[ -n "$chromium" ] || { echo "docs-images: error: chromium not found (scripts/setup.sh --test installs it)" >&2; exit 1; }
 mkdir -p "$img"
 cp "$job/rabbit-top.png" "$img/rabbit-top.png"
 # WebGL through SwiftShader (no GPU needed); the virtual time budget lets the page load, parse and draw first;

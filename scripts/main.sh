@@ -6,6 +6,7 @@ cd "$(dirname "$0")/.."
 ./scripts/fetch-web.sh build/web   # three.js, bundled into `vepro view` at build time
 jobs=${VEPRO_JOBS:-$(nproc)}
 export CCACHE_BASEDIR=$PWD   # cache hits across clones in different folders
-cmake -S . -B build/release -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
+# Tests and benchmarks are scripts/test.sh's (their packages too).
+cmake -S . -B build/release -G Ninja -DCMAKE_BUILD_TYPE=Release -DVEPRO_TESTS=OFF -DVEPRO_BENCH=OFF >/dev/null
 cmake --build build/release -j "$jobs" --target vepro vepro_gen_cases
 exec ./examples/cases/run-all.sh --vepro build/release/cli/vepro --out out rabbit

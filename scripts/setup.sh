@@ -1,24 +1,36 @@
 #!/usr/bin/env bash
-# Installs the Debian packages VEPRO builds, tests and benchmarks with; idempotent, as root or through sudo.
+# Installs the Debian packages VEPRO builds with (and, with --test, those its tests and benchmarks add); idempotent, as root or through sudo.
+# Usage: scripts/setup.sh [--test]
 set -euo pipefail
 
+# What building vepro and running the main job (scripts/main.sh) take.
 packages=(
   build-essential cmake ninja-build pkg-config git ccache
-  clang libclang-rt-14-dev          # libFuzzer and the sanitizer runtimes
   libeigen3-dev libboost-dev libspdlog-dev libfmt-dev libcli11-dev nlohmann-json3-dev
-  libgtest-dev libgmock-dev libbenchmark-dev
   libedit-dev                       # line editing for `vepro debug`
-  libpng-dev                        # the plots' palette PNGs; libpng reads rsvg-convert's PNGs in the import check
+  libpng-dev                        # the plots' palette PNGs
   zlib1g-dev                        # CRC-32 of the object files and network frames
   libcairo2-dev fonts-dejavu-core   # `vepro plot`: PNG, SVG and PDF through cairo, its labels in DejaVu Sans
-  chromium                          # test-only: the headless browser that opens view.html (tests/export/view_browser.sh); docs screenshots
-  libzstd-dev liblzma-dev zstd xz-utils   # benchmark-only comparison codecs
-  libpolyclipping-dev               # Clipper: the import's region union and stroke outlines; cross-check of AMOBS
-  linuxcnc-uspace                   # test-only: LinuxCNC's rs274 reads the `vepro gcode` export
+  libpolyclipping-dev               # Clipper: the import's region union and stroke outlines
   libpugixml-dev                    # the XML parser under `vepro import`
-  librsvg2-bin                      # test-only: rsvg-convert, the reference renderer for the import check
+  libtomlplusplus-dev               # toml++: the tool library and machine defaults (vepro.toml)
+  zstd                              # the main job's size table (examples/cases/run-all.sh)
 )
-# npm fetches the public test drawings (scripts/fetch-corpus.sh) and the viewer's packages (scripts/fetch-web.sh); a machine with Node.js from elsewhere keeps it.
+# What the tests, benchmarks and fuzzers add (scripts/test.sh): `setup.sh --test`.
+test_packages=(
+  clang libclang-rt-14-dev          # libFuzzer and the sanitizer runtimes
+  libgtest-dev libgmock-dev libbenchmark-dev
+  chromium                          # the headless browser that opens view.html (tests/export/view_browser.sh); docs screenshots
+  libzstd-dev liblzma-dev xz-utils  # the ΔY10 benchmark's comparison codecs
+  linuxcnc-uspace                   # LinuxCNC's rs274 reads the `vepro gcode` export
+  librsvg2-bin                      # rsvg-convert, the reference renderer for the import check; libpng reads its PNGs
+)
+case "${1:-}" in
+  --test) packages+=("${test_packages[@]}") ;;
+  "") ;;
+  *) echo "setup: error: unknown argument '$1' (usage: setup.sh [--test])" >&2; exit 2 ;;
+esac
+# npm fetches three.js for `vepro view` (scripts/fetch-web.sh) and the public test drawings (scripts/fetch-corpus.sh); a machine with Node.js from elsewhere keeps it.
 command -v npm >/dev/null || packages+=(nodejs npm)
 
 missing=()

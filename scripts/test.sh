@@ -2,7 +2,7 @@
 # Sets everything up and runs every test: release suite, ASan+UBSan suite, TSan on the threaded tests, short fuzz runs.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-./scripts/setup.sh
+./scripts/setup.sh --test
 ./scripts/fetch-corpus.sh build/corpus   # public drawings (npm icon packages) the tests import and offset
 ./scripts/fetch-web.sh build/web         # three.js (built into `vepro view`) and puppeteer-core (the browser test)
 ./scripts/fetch-node-tests.sh            # the pinned npm packages of the editor tests (DAP client, grammar)
@@ -17,7 +17,7 @@ stage() { printf '\n=== %s ===\n' "$*"; }
 terminal='DebugCli\.CtrlC'
 
 stage "release build and tests"
-cmake -S . -B build/release -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake -S . -B build/release -G Ninja -DCMAKE_BUILD_TYPE=Release -DVEPRO_TESTS=ON -DVEPRO_BENCH=ON >/dev/null
 cmake --build build/release -j "$jobs"
 ctest --test-dir build/release --output-on-failure -j "$jobs" -E "$terminal"
 ctest --test-dir build/release --output-on-failure -R "$terminal" --repeat until-pass:3

@@ -12,3 +12,7 @@ target_include_directories(cli_bounded_test PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(cli_bounded_test PRIVATE VEPRO_BINARY="$<TARGET_FILE:vepro>")
 add_dependencies(cli_bounded_test vepro)
 gtest_discover_tests(cli_bounded_test TEST_PREFIX "cli." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "cli" TIMEOUT 120)
+
+# `cmake --install` into a temporary prefix: the binary, vepro(1), the completions, the docs.
+add_test(NAME cli.install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${CMAKE_BINARY_DIR} ${CMAKE_COMMAND})
+set_tests_properties(cli.install PROPERTIES LABELS "cli" TIMEOUT 120)

@@ -1,0 +1,47 @@
+#!/usr/bin/env bash
+# `cmake --install BUILD --prefix P` gives P/bin/vepro (its --version names version and commit), vepro(1) listing
+# every subcommand and option, and bash and zsh completions that complete subcommands, options and choices.
+# Usage: install_test.sh BUILD_DIR CMAKE
+set -euo pipefail
+build=${1:?usage: install_test.sh BUILD_DIR CMAKE} cmake=${2:?}
+prefix=$(mktemp -d)
+trap 'rm -rf "$prefix"' EXIT
+fail() { echo "install_test: FAILED: $*"; exit 1; }
+"$cmake" --install "$build" --prefix "$prefix" >/dev/null || fail "cmake --install"
+vepro=$prefix/bin/vepro man=$prefix/share/man/man1/vepro.1
+bash_completion=$prefix/share/bash-completion/completions/vepro zsh_completion=$prefix/share/zsh/vendor-completions/_vepro
+for f in "$vepro" "$man" "$bash_completion" "$zsh_completion" "$prefix/share/doc/vepro/README.md" \
+         "$prefix/share/doc/vepro/docs/reference/posts.md"; do
+  [ -s "$f" ] || fail "$f missing or empty"
+done
+version=$("$vepro" --version)
+[[ $version =~ ^vepro\ [0-9]+\.[0-9]+\.[0-9]+\ \(commit\ ([0-9a-f]{12}(-dirty)?|unknown)\)$ ]] || fail "--version says '$version'"
+
+# The man page has every subcommand `vepro --help` lists, and the job options of this issue.
+subcommands=$("$vepro" --help | awk '/^Subcommands:/ { on = 1; next } on && NF { print $1 }')
+[ -n "$subcommands" ] || fail "vepro --help lists no subcommands"
+for s in $subcommands; do grep -q "^\.SS \"vepro $s\"" "$man" || fail "vepro.1 has no section for vepro $s"; done
+grep -q '^\.TH VEPRO 1' "$man" || fail "vepro.1 has no .TH line"
+grep -q '\\-\\-post' "$man" || fail "vepro.1 does not list --post"
+if command -v groff >/dev/null; then
+  groff -man -Tutf8 -z "$man" 2>"$prefix/groff.err" || fail "groff cannot format vepro.1"
+  # Layout notes ("cannot adjust line" for a long CSV header) are no faults; bad characters and requests are.
+  ! grep -E "error|invalid|unknown|not defined" "$prefix/groff.err" || fail "groff: $(head -3 "$prefix/groff.err")"
+fi
+
+# bash: complete as the shell would, word by word.
+complete_words() {  # words of the command line, the last one being completed
+  bash -c 'source "$1"; shift; COMP_WORDS=("$@"); COMP_CWORD=$(($# - 1)); _vepro; printf "%s\n" "${COMPREPLY[@]}"' _ "$bash_completion" "$@"
+}
+complete_words vepro po | grep -qx pocket || fail "bash: 'vepro po' does not complete to pocket"
+complete_words vepro pocket --po | grep -qx -- --post || fail "bash: 'vepro pocket --po' does not complete to --post"
+[ "$(complete_words vepro gcode --post g | sort | tr '\n' ' ')" = "generic grbl " ] || fail "bash: --post g gives '$(complete_words vepro gcode --post g | tr '\n' ' ')'"
+complete_words vepro dy10 en | grep -qx encode || fail "bash: 'vepro dy10 en' does not complete to encode"
+complete_words vepro dy10 encode --o | grep -qx -- --output || fail "bash: 'vepro dy10 encode --o' gives no --output"
+if complete_words vepro pocket --po | grep -qx -- --bogus; then fail "bash: invented option"; fi
+
+# zsh: the function parses, when zsh is there.
+head -1 "$zsh_completion" | grep -qx '#compdef vepro' || fail "_vepro does not start with #compdef vepro"
+grep -q -- "--post" "$zsh_completion" || fail "_vepro does not list --post"
+if command -v zsh >/dev/null; then zsh -n "$zsh_completion" || fail "zsh cannot parse _vepro"; fi
+echo "install_test: ok: $(echo $subcommands | wc -w) subcommands in vepro.1 and the completions, $version"
