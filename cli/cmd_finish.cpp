@@ -27,7 +27,33 @@ struct FinishArgs {
   cli::SvgInput svg;
   jobs::FinishOptions plan;
   jobs::JobSettings job;
+  cli::MachineOptions machine;
+  CLI::Option *diameter = nullptr, *shape_option = nullptr, *stock_top = nullptr, *clearance = nullptr, *safe_z = nullptr;
 };
+
+// The tool library's values for what the command line left out: --tool N gives the diameter, shape, feeds and
+// spindle speed; [machine] the post, units and heights.
+void apply_library(FinishArgs& a) {
+  const std::optional<jobs::ToolLibrary> library = cli::load_tool_library("finish", a.machine, a.input);
+  if (library) {
+    const jobs::LibraryTool* tool =
+        a.diameter->count() > 0 ? library->tool(a.job.tool) : cli::library_tool("finish", *library, a.job.tool);
+    cli::apply_tool_library(*library, tool, a.machine, a.job);
+    if (tool && a.diameter->count() == 0) {
+      a.plan.tool_diameter = tool->diameter;
+      a.job.library_values.push_back("tool " + std::to_string(tool->number) + ": diameter");
+    }
+    if (tool && a.shape_option->count() == 0) {
+      a.shape = tool->shape;
+      a.job.library_values.push_back("tool " + std::to_string(tool->number) + ": shape");
+    }
+    cli::library_height(*library, library->machine.stock_top, "stock_top", a.stock_top, a.plan.stock_top, a.job);
+    cli::library_height(*library, library->machine.clearance, "clearance", a.clearance, a.plan.clearance, a.job);
+    cli::library_height(*library, library->machine.safe_z, "safe_z", a.safe_z, a.plan.safe_z, a.job);
+  }
+  if (a.plan.tool_diameter == 0)
+    cli::refuse("finish", "--tool-diameter", "", "--tool-diameter D (or --tool N of the tool library) is required");
+}
 
 // A CSV profile: header x,z (mm), one point per row.
 std::vector<drawing::CountPoint> read_profile_csv(std::istream& in, const std::string& name, double cpm) {
@@ -82,21 +108,27 @@ int run_finish(FinishArgs& a) {
   }
   place_job(a.job, a.output, a.input);
   a.job.dir = staged.dir();
+  output::JobProgress progress("finish");  // on a terminal, for jobs over a second
+  a.job.progress = &progress;
   jobs::JobResult result;
   try {
     result = jobs::write_finish_job(std::move(profile), a.plan, a.job, std::cerr);
   } catch (const jobs::JobOptionError& e) {
+    progress.clear();
     std::cerr << "vepro finish: error: " << e.what() << '\n';
     return kExitUsage;
   } catch (const std::invalid_argument& e) {
+    progress.clear();
     if (interrupted()) return interrupted_job("finish");
     std::cerr << "vepro finish: error: " << a.input << ": " << e.what() << '\n';
     return kExitInputError;
   } catch (const std::exception& e) {
+    progress.clear();
     if (interrupted()) return interrupted_job("finish");
     std::cerr << "vepro finish: error: " << e.what() << '\n';
     return kExitInputError;
   }
+  progress.clear();
   if (interrupted()) return interrupted_job("finish");
   if (const int failed = staged.commit("finish")) return failed;
   a.job.dir = a.output;
@@ -111,21 +143,23 @@ vepro::cli::RegisterCommand reg{63, [](CLI::App& app, int& rc) {
   auto* sub = app.add_subcommand("finish", "Finish a surface: an XZ profile swept along Y in zig-zag passes, to a safe job folder");
   cli::add_input(*sub, "profile", a.input, "the profile: CSV with header x,z in mm, or an SVG whose first open set (a stroked path, --strokes centerline) is it, y up = z")->required();
   cli::add_job_folder_option(*sub, a.output);
-  cli::add_number(*sub, "--tool-diameter", a.plan.tool_diameter, "tool diameter", cli::ranges::tool_diameter_mm())->required();
-  cli::add_choice(*sub, "--tool-shape", a.shape, "ball (the centre path is the profile offset by the radius) or flat", {"ball", "flat"});
+  a.diameter = cli::add_number(*sub, "--tool-diameter", a.plan.tool_diameter, "tool diameter (required unless --tool names a tool of the tool library)",
+                               cli::ranges::tool_diameter_mm());
+  a.shape_option = cli::add_choice(*sub, "--tool-shape", a.shape, "ball (the centre path is the profile offset by the radius) or flat", {"ball", "flat"});
   cli::add_number(*sub, "--length", a.plan.length, "length of the sweep along Y", cli::real(0.001, 2000, "mm"))->required();
   cli::add_number(*sub, "--stepover", a.plan.stepover, "largest distance between passes along Y", cli::real(0.001, 100, "mm"))->required();
-  cli::add_number(*sub, "--stock-top", a.plan.stock_top, "Z of the stock top (default: the profile's highest point)", cli::ranges::z_mm());
-  cli::add_number(*sub, "--clearance", a.plan.clearance, "height above the stock top where rapids end", cli::ranges::clearance_mm());
-  cli::add_number(*sub, "--safe-z", a.plan.safe_z, "absolute Z of rapid travel, start and end (default: stock top + 5)", cli::ranges::height_mm());
+  a.stock_top = cli::add_number(*sub, "--stock-top", a.plan.stock_top, "Z of the stock top (default: the profile's highest point)", cli::ranges::z_mm());
+  a.clearance = cli::add_number(*sub, "--clearance", a.plan.clearance, "height above the stock top where rapids end", cli::ranges::clearance_mm());
+  a.safe_z = cli::add_number(*sub, "--safe-z", a.plan.safe_z, "absolute Z of rapid travel, start and end (default: stock top + 5)", cli::ranges::height_mm());
   a.job.max_memory = jobs::kDefaultJobMemory;
   cli::add_number(*sub, "--max-memory", a.job.max_memory, "bytes the job may take (0: no budget): a job whose stream would need more is refused",
                   cli::whole(0, INT64_MAX, "bytes"));
-  cli::add_machine_options(*sub, a.job, "cutting feed (G-code F)", "feed of descents", "--tool");
+  a.machine = cli::add_machine_options(*sub, a.job, "cutting feed (G-code F)", "feed of descents", "--tool");
   cli::add_svg_options(*sub, a.svg, "SVG profile: scale so its larger extent is this many mm (default: 1:1, as vepro import)",
                        "SVG profile: sampling step");
   // Passes are length / stepover, each a sweep of the whole profile: checked before any work.
   cli::after_parse(*sub, [] {
+    apply_library(a);
     if (a.plan.length / a.plan.stepover > kMaxPasses)
       cli::refuse("finish", "--stepover", cli::default_text_of(a.plan.stepover),
                   "makes " + std::to_string(std::llround(std::ceil(a.plan.length / a.plan.stepover))) + " passes over --length " +

@@ -9,6 +9,8 @@
 #include "jobs/job_budget.h"
 #include "jobs/pocket_plan.h"
 
+#include "export/progress.h"
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -30,6 +32,8 @@ struct PocketArgs {
   std::string sequence;
   std::vector<std::uint32_t> tool_numbers{0};
   CLI::Option* tool_option = nullptr;
+  CLI::Option *stock_top = nullptr, *clearance = nullptr, *safe_z = nullptr;
+  cli::MachineOptions machine;
   cli::SvgInput svg;
   jobs::PocketOptions plan;
   jobs::JobSettings job;
@@ -57,7 +61,7 @@ std::vector<std::string> split(const std::string& text, char separator) {
 void read_tools(PocketArgs& a) {
   if (a.sequence.empty() == a.tool_diameters.empty())
     cli::refuse("pocket", a.sequence.empty() ? "--tool-diameter" : "--sequence", a.sequence,
-                a.sequence.empty() ? "--tool-diameter D (or --sequence D:DEPTH,...) is required"
+                a.sequence.empty() ? "--tool-diameter D (or --sequence D:DEPTH,..., or --tool N of the tool library) is required"
                                    : "--tool-diameter and --sequence exclude each other (--sequence gives the diameters)");
   std::vector<jobs::SequenceEntry> entries;
   if (!a.sequence.empty()) {
@@ -91,6 +95,27 @@ void read_tools(PocketArgs& a) {
   }
 }
 
+// The tool library's values for what the command line left out: --tool numbers without --tool-diameter take the
+// library's diameters; the first tool gives the feeds and spindle speed; [machine] the post, units and heights.
+void apply_library(PocketArgs& a) {
+  const std::optional<jobs::ToolLibrary> library = cli::load_tool_library("pocket", a.machine, a.input);
+  if (!library) return;
+  const bool diameters_given = !a.tool_diameters.empty() || !a.sequence.empty();
+  std::vector<const jobs::LibraryTool*> tools;
+  if (a.tool_option->count() > 0)
+    for (std::uint32_t n : a.tool_numbers)
+      if (const jobs::LibraryTool* t = diameters_given ? library->tool(n) : cli::library_tool("pocket", *library, n)) tools.push_back(t);
+  cli::apply_tool_library(*library, tools.empty() ? nullptr : tools.front(), a.machine, a.job);
+  if (!diameters_given)
+    for (const jobs::LibraryTool* t : tools) {
+      a.tool_diameters.push_back(t->diameter);
+      a.job.library_values.push_back("tool " + std::to_string(t->number) + ": diameter");
+    }
+  cli::library_height(*library, library->machine.stock_top, "stock_top", a.stock_top, a.plan.stock_top, a.job);
+  cli::library_height(*library, library->machine.clearance, "clearance", a.clearance, a.plan.clearance, a.job);
+  cli::library_height(*library, library->machine.safe_z, "safe_z", a.safe_z, a.plan.safe_z, a.job);
+}
+
 int run_pocket(PocketArgs& a) {
   using namespace vepro::cli;
   std::ifstream in;
@@ -102,6 +127,8 @@ int run_pocket(PocketArgs& a) {
   std::ostringstream text;
   text << in.rdbuf();
   std::vector<drawing::BaseSet> sets;
+  output::JobProgress progress("pocket");  // on a terminal, for jobs over a second
+  progress.stage("import");
   try {
     a.plan.stepover = a.stepover.suffixed ? a.stepover.value : a.stepover.value * a.plan.tool_diameter;
     // A fraction of the diameter applies to each tool of a sequence.
@@ -112,7 +139,8 @@ int run_pocket(PocketArgs& a) {
     std::ostringstream sweep;  // refused before the planner takes the memory
     const double levels = a.plan.step_down > 0 ? std::ceil(a.plan.depth / a.plan.step_down - 1e-9) : 1.0;
     sweep << "--stepover " << cli::default_text_of(a.stepover.value) << (a.stepover.suffixed ? "mm" : "") << " over " << levels << (levels == 1 ? " level" : " levels") << " of the drawing's area";
-    jobs::check_budget(jobs::pocket_setpoints(sets, a.plan), a.job.max_memory, sweep.str());
+    a.job.expected_setpoints = jobs::pocket_setpoints(sets, a.plan);
+    jobs::check_budget(a.job.expected_setpoints, a.job.max_memory, sweep.str());
   } catch (const drawing::SvgError& e) {
     print_svg_error(a.input, e);
     return kExitInputError;
@@ -121,26 +149,33 @@ int run_pocket(PocketArgs& a) {
     return kExitUsage;
   }
   jobs::PocketPlan plan;
+  progress.stage("plan");
   try {
     plan = jobs::plan_pocket(std::move(sets), a.plan);
   } catch (const std::invalid_argument& e) {
+    progress.clear();
     std::cerr << "vepro pocket: error: " << a.input << ": " << e.what() << '\n';
     return kExitInputError;
   }
+  progress.clear();
   for (const std::string& note : plan.notes) std::cerr << "vepro pocket: warning: " << a.input << ": " << note << '\n';
   place_job(a.job, a.output, a.input);
   a.job.dir = staged.dir();
+  a.job.progress = &progress;
   jobs::JobResult result;
   try {
     result = jobs::write_pocket_job(plan, a.plan, a.job, std::cerr);
   } catch (const jobs::JobOptionError& e) {
+    progress.clear();
     std::cerr << "vepro pocket: error: " << e.what() << '\n';
     return kExitUsage;
   } catch (const std::exception& e) {
+    progress.clear();
     if (interrupted()) return interrupted_job("pocket");
     std::cerr << "vepro pocket: error: " << e.what() << '\n';
     return kExitInputError;
   }
+  progress.clear();
   if (interrupted()) return interrupted_job("pocket");
   if (const int failed = staged.commit("pocket")) return failed;
   a.job.dir = a.output;
@@ -162,9 +197,9 @@ vepro::cli::RegisterCommand reg{62, [](CLI::App& app, int& rc) {
   cli::add_number(*sub, "--step-down", a.plan.step_down, "depth per level (default: the whole depth)", cli::real(0.001, 1000, "mm"));
   cli::add_quantity(*sub, "--stepover", a.stepover, "distance between passes: a fraction of the tool diameter (0.5) or a distance (2.5mm)",
                     stepover_range(), "0.5");
-  cli::add_number(*sub, "--stock-top", a.plan.stock_top, "Z of the stock top", cli::ranges::z_mm());
-  cli::add_number(*sub, "--clearance", a.plan.clearance, "height above the stock top where rapids end", cli::ranges::clearance_mm());
-  cli::add_number(*sub, "--safe-z", a.plan.safe_z, "absolute Z of rapid travel, start and end (default: stock top + 5)", cli::ranges::height_mm());
+  a.stock_top = cli::add_number(*sub, "--stock-top", a.plan.stock_top, "Z of the stock top", cli::ranges::z_mm());
+  a.clearance = cli::add_number(*sub, "--clearance", a.plan.clearance, "height above the stock top where rapids end", cli::ranges::clearance_mm());
+  a.safe_z = cli::add_number(*sub, "--safe-z", a.plan.safe_z, "absolute Z of rapid travel, start and end (default: stock top + 5)", cli::ranges::height_mm());
   cli::add_number(*sub, "--allowance", a.plan.allowance, "stock left on the walls", cli::real(0, 100, "mm"));
   sub->add_flag("--finish-pass", a.plan.finish_pass, "one last wall pass at full depth, at the tool radius");
   cli::add_choice(*sub, "--direction", a.direction, "climb or conventional (spindle clockwise, M3)", {"climb", "conventional"});
@@ -176,13 +211,18 @@ vepro::cli::RegisterCommand reg{62, [](CLI::App& app, int& rc) {
   a.job.max_memory = jobs::kDefaultJobMemory;
   cli::add_number(*sub, "--max-memory", a.job.max_memory, "bytes the job may take (0: no budget): a job whose stream would need more is refused",
                   cli::whole(0, INT64_MAX, "bytes"));
-  cli::add_machine_options(*sub, a.job, "cutting feed (G-code F)", "feed of descents (plunges and ramps)", nullptr);
+  a.machine = cli::add_machine_options(*sub, a.job, "cutting feed (G-code F)", "feed of descents (plunges and ramps)", nullptr);
   a.tool_option = cli::add_number_list(*sub, "--tool", a.tool_numbers,
-                                       "tool number (T n M6), one per distinct diameter (1,2,3); 0: no tool change", cli::whole(0, 63));
+                                       "tool number (T n M6), one per distinct diameter (1,2,3); 0: no tool change; without "
+                                       "--tool-diameter, the tool library's tools of these numbers give the diameters (the first its "
+                                       "feeds and spindle speed)",
+                                       cli::whole(0, 63));
+  a.machine.tool = a.tool_option;
   cli::add_svg_options(*sub, a.svg, "scale the drawing so its larger extent is this many mm (default: 1:1, as vepro import)",
                        "sampling step along the drawing");
   // Levels are depth / step-down: a level per micrometre of a metre-deep pocket is no job (checked before any work).
   cli::after_parse(*sub, [] {
+    apply_library(a);
     read_tools(a);
     if (a.plan.step_down > 0 && a.plan.depth / a.plan.step_down > kMaxLevels)
       cli::refuse("pocket", "--step-down", cli::default_text_of(a.plan.step_down),

@@ -41,17 +41,75 @@ PostOptions add_post_options(CLI::App& sub, std::string& post, std::string& unit
   return o;
 }
 
-void add_machine_options(CLI::App& sub, jobs::JobSettings& job, const char* feed_help, const char* plunge_help,
-                         const char* tool_option) {
-  add_number(sub, "--feed", job.feed, feed_help, ranges::feed_mm_per_min());
-  add_number(sub, "--plunge-feed", job.plunge_feed, plunge_help, ranges::feed_mm_per_min());
-  add_number(sub, "--rapid-feed", job.rapid_feed, "the machine's rapid rate: only for the time estimate", real(10, 200000, "mm/min"));
-  add_number(sub, "--spindle", job.spindle_rpm, "spindle speed (S, M3); 0: no spindle words", whole(0, 100000, "rpm"));
+MachineOptions add_machine_options(CLI::App& sub, jobs::JobSettings& job, const char* feed_help, const char* plunge_help,
+                                   const char* tool_option) {
+  MachineOptions m;
+  m.feed = add_number(sub, "--feed", job.feed, feed_help, ranges::feed_mm_per_min());
+  m.plunge_feed = add_number(sub, "--plunge-feed", job.plunge_feed, plunge_help, ranges::feed_mm_per_min());
+  m.rapid_feed = add_number(sub, "--rapid-feed", job.rapid_feed, "the machine's rapid rate: only for the time estimate", real(10, 200000, "mm/min"));
+  m.spindle = add_number(sub, "--spindle", job.spindle_rpm, "spindle speed (S, M3); 0: no spindle words", whole(0, 100000, "rpm"));
   if (tool_option)  // pocket declares its own: a list, one number per tool of a sequence
-    add_number(sub, tool_option, job.tool, "tool number (T n M6); 0: no tool change", whole(0, 63));
-  add_post_options(sub, job.post, job.gcode_units, job.line_numbers);
+    m.tool = add_number(sub, tool_option, job.tool,
+                        "tool number (T n M6); 0: no tool change; a tool of the tool library gives its diameter, feeds and spindle speed",
+                        whole(0, 63));
+  m.post = add_post_options(sub, job.post, job.gcode_units, job.line_numbers);
   add_number(sub, "--gcode-tolerance", job.gcode_tolerance, "job.ngc: how far a setpoint may lie from the G1/G2/G3 path; 0: one G1 per setpoint",
              ranges::gcode_tolerance_mm());
+  m.library_file = &job.tool_library;
+  add_input(sub, "--tool-library", job.tool_library,
+                 "the tool library and machine defaults (TOML; default: vepro.toml beside the input, else ~/.config/vepro/vepro.toml); "
+                 "options given override its values")
+      ->type_name("FILE");
+  return m;
+}
+
+std::optional<jobs::ToolLibrary> load_tool_library(const char* command, const MachineOptions& given, const std::string& input) {
+  std::optional<std::filesystem::path> file;
+  if (!given.library_file->empty()) file = *given.library_file;
+  else file = jobs::find_tool_library(std::filesystem::path(input).parent_path());
+  if (!file) return std::nullopt;
+  try {
+    return jobs::read_tool_library(std::filesystem::absolute(*file).lexically_normal());  // job.json names it wherever it is read
+  } catch (const jobs::ToolLibraryError& e) {
+    throw OptionValueError("vepro " + std::string(command) + ": error: " + e.what());
+  }
+}
+
+const jobs::LibraryTool* library_tool(const char* command, const jobs::ToolLibrary& library, std::uint32_t number) {
+  if (number == 0) return nullptr;
+  if (const jobs::LibraryTool* t = library.tool(number)) return t;
+  std::string known;
+  for (const jobs::LibraryTool& t : library.tools) known += (known.empty() ? "" : ", ") + std::to_string(t.number);
+  refuse(command, "--tool", std::to_string(number),
+         "the tool library " + library.file.string() + " has no tool " + std::to_string(number) +
+             (known.empty() ? " (it has none)" : " (it has " + known + ")"));
+}
+
+void apply_tool_library(const jobs::ToolLibrary& library, const jobs::LibraryTool* tool, const MachineOptions& given,
+                        jobs::JobSettings& job) {
+  job.tool_library = library.file.string();
+  const auto take = [&job](const auto& value, const CLI::Option* option, auto& target, const std::string& what) {
+    if (!value || option->count() > 0) return;
+    target = *value;
+    job.library_values.push_back(what);
+  };
+  if (tool) {
+    const std::string t = "tool " + std::to_string(tool->number) + ": ";
+    take(tool->feed, given.feed, job.feed, t + "feed");
+    take(tool->plunge_feed, given.plunge_feed, job.plunge_feed, t + "plunge_feed");
+    take(tool->spindle, given.spindle, job.spindle_rpm, t + "spindle");
+  }
+  take(library.machine.post, given.post.post, job.post, "machine: post");
+  take(library.machine.units, given.post.units, job.gcode_units, "machine: units");
+  take(library.machine.rapid_feed, given.rapid_feed, job.rapid_feed, "machine: rapid_feed");
+}
+
+void library_height(const jobs::ToolLibrary& library, const std::optional<double>& value, const char* key,
+                    const CLI::Option* given, double& height, jobs::JobSettings& job) {
+  if (!value || given->count() > 0) return;
+  height = *value;
+  job.tool_library = library.file.string();
+  job.library_values.push_back(std::string("machine: ") + key);
 }
 
 void add_svg_options(CLI::App& sub, SvgInput& svg, const char* size_help, const char* step_help) {

@@ -3,6 +3,7 @@
 
 #include "drawing/svg_import.h"
 #include "jobs/job_files.h"
+#include "jobs/tool_library.h"
 
 #include <CLI/CLI.hpp>
 
@@ -34,8 +35,31 @@ struct PostOptions {
 };
 PostOptions add_post_options(CLI::App& sub, std::string& post, std::string& units, bool& line_numbers);
 
-void add_machine_options(CLI::App& sub, jobs::JobSettings& job, const char* feed_help, const char* plunge_help,
-                         const char* tool_option);
+// The machine options as added, so a command can tell which were given (a tool library fills the others),
+// and --tool-library FILE.
+struct MachineOptions {
+  CLI::Option *feed = nullptr, *plunge_feed = nullptr, *rapid_feed = nullptr, *spindle = nullptr, *tool = nullptr;
+  PostOptions post;
+  std::string* library_file = nullptr;  // --tool-library; empty: found (jobs/tool_library.h)
+};
+MachineOptions add_machine_options(CLI::App& sub, jobs::JobSettings& job, const char* feed_help, const char* plunge_help,
+                                   const char* tool_option);
+
+// The tool library of a job whose input is `input`: --tool-library, else vepro.toml beside the input, else
+// ~/.config/vepro/vepro.toml; none: nullopt. A library that cannot be read is refused (OptionValueError naming
+// the file, line and why).
+std::optional<jobs::ToolLibrary> load_tool_library(const char* command, const MachineOptions& given, const std::string& input);
+
+// The library's tool `number` (0: none), refused naming --tool when the library has no such tool.
+const jobs::LibraryTool* library_tool(const char* command, const jobs::ToolLibrary& library, std::uint32_t number);
+
+// Fills what the command line left out from `tool` (feed, plunge feed, spindle; may be nullptr) and the library's
+// machine settings (post, units, rapid rate), and records the library and each value it gave in `job`.
+void apply_tool_library(const jobs::ToolLibrary& library, const jobs::LibraryTool* tool, const MachineOptions& given,
+                        jobs::JobSettings& job);
+// A height the command line left out from the library's machine settings (and recorded).
+void library_height(const jobs::ToolLibrary& library, const std::optional<double>& value, const char* key,
+                    const CLI::Option* given, double& height, jobs::JobSettings& job);
 
 // --size, --scale, --strokes and --step.
 void add_svg_options(CLI::App& sub, SvgInput& svg, const char* size_help, const char* step_help);

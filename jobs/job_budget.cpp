@@ -65,6 +65,7 @@ void BudgetSink::write(const periph::SetpointBlock& block) {
     periph::fault(periph::FaultKind::kStepLimit, "the stream passes " + std::to_string(max_setpoints_) + " setpoints (--max-memory)");
   }
   memory.write(block);
+  if (progress) progress->set(memory.stream.size());
 }
 
 }  // namespace vepro::jobs

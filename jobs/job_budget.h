@@ -45,6 +45,7 @@ class BudgetSink : public periph::SetpointSink {
   void write(const periph::SetpointBlock& block) override;
   bool over() const { return over_; }
   periph::MemorySink memory;
+  output::JobProgress* progress = nullptr;  // told the setpoints so far
 
  private:
   std::uint64_t max_setpoints_;

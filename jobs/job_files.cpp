@@ -143,6 +143,8 @@ JobDescription describe_job(const JobFolder& folder, const JobSettings& settings
   job.post = settings.post;
   job.gcode_units = settings.gcode_units;
   job.line_numbers = settings.line_numbers;
+  job.tool_library = settings.tool_library;
+  job.library_values = settings.library_values;
   return job;
 }
 
@@ -243,11 +245,14 @@ JobResult run_job_folder(const JobFolder& folder, const JobSettings& settings, s
   namespace fs = std::filesystem;
   const fs::path& dir = settings.dir;
   JobResult result;
-  auto lap = [&result, start = std::clock()](const char* stage) mutable {
+  // `next`: the stage that follows, for the progress line.
+  auto lap = [&result, &settings, start = std::clock()](const char* stage, const char* next) mutable {
     const std::clock_t now = std::clock();
     result.stage_seconds.emplace_back(stage, double(now - start) / CLOCKS_PER_SEC);
     start = now;
+    if (settings.progress && next) settings.progress->stage(next);
   };
+  if (settings.progress) settings.progress->stage("assemble");
   result.base_points = folder.base_points;
   result.base_bytes = 8 * folder.base_points;
   result.compressed_bytes = folder.compressed_bytes;
@@ -282,9 +287,11 @@ JobResult run_job_folder(const JobFolder& folder, const JobSettings& settings, s
     closed(listing, dir / "job.lst");
   }
   result.image_bytes = image.size();
-  lap("assemble");
+  lap("assemble", nullptr);
+  if (settings.progress) settings.progress->stage("run", static_cast<std::uint64_t>(settings.expected_setpoints), "setpoints");
 
   BudgetSink sink(3, setpoint_budget(settings.max_memory));
+  sink.progress = settings.progress;
   vm::MachineOptions machine_options;
   machine_options.kernels = 1;
   machine_options.offsets = folder.offsets;
@@ -303,7 +310,7 @@ JobResult run_job_folder(const JobFolder& folder, const JobSettings& settings, s
                          " setpoints --max-memory " + std::to_string(settings.max_memory) + " allows (" +
                          std::to_string(std::uint64_t(kJobBytesPerSetpoint)) + " bytes per setpoint)");
   if (run.fault) throw std::runtime_error("the job program faulted: " + run.fault->message());
-  lap("run");
+  lap("run", "stream.csv");
   const periph::SetpointBlock& stream = sink.memory.stream;
   result.stream_setpoints = stream.size();
   {
@@ -313,7 +320,7 @@ JobResult run_job_folder(const JobFolder& folder, const JobSettings& settings, s
     writer.finish();
     closed(out, dir / "stream.csv");
   }
-  lap("stream.csv");
+  lap("stream.csv", "check");
 
   std::vector<Setpoint> points(stream.size());
   for (std::size_t i = 0; i < stream.size(); ++i) {
@@ -321,7 +328,7 @@ JobResult run_job_folder(const JobFolder& folder, const JobSettings& settings, s
     points[i] = {row[0], row[1], row[2], stream.rapid(i), periph::decode_plc(stream.plc[i]).tool};
   }
   result.check = check_stream(points, folder.check);
-  lap("check");
+  lap("check", "gcode");
 
   {
     auto out = open_out(dir / "job.ngc");
@@ -338,7 +345,7 @@ JobResult run_job_folder(const JobFolder& folder, const JobSettings& settings, s
     closed(out, dir / "job.ngc");
   }
   write_job_json(dir / "job.json", describe_job(folder, settings));
-  lap("gcode");
+  lap("gcode", settings.plots ? "plots" : nullptr);
 
   result.minutes = machining_minutes(points, settings, folder.check.counts_per_mm);
 
@@ -369,7 +376,8 @@ JobResult run_job_folder(const JobFolder& folder, const JobSettings& settings, s
     closed(html, dir / "view.html");
   }
 
-  if (settings.plots) lap("plots");
+  if (settings.plots) lap("plots", nullptr);
+  if (settings.progress) settings.progress->clear();  // the summary follows on the same stream
 
   std::ostringstream summary;
   summary.setf(std::ios::fixed);

@@ -5,6 +5,8 @@
 #include "job_json.h"
 #include "pocket_plan.h"
 
+#include "export/progress.h"
+
 #include <array>
 #include <atomic>
 #include <filesystem>
@@ -27,10 +29,14 @@ struct JobSettings {
   std::string post = "linuxcnc";   // job.ngc's dialect (export/post/post.h)
   std::string gcode_units = "mm";  // job.ngc's units: mm or inch
   bool line_numbers = false;       // job.ngc's N words
+  std::string tool_library;        // the vepro.toml the job took values from ("" none; jobs/tool_library.h)
+  std::vector<std::string> library_values;  // which: "tool 3: feed", "machine: post", ...
   // The number of each tool of a sequence (PocketPlan::tools); empty: `tool` for one tool, 1, 2, ... for several.
   std::vector<std::uint32_t> tool_numbers;
   bool plots = true;
   const std::atomic<bool>* cancel = nullptr;  // raised: the job's run stops (vm::MachineOptions::cancel)
+  output::JobProgress* progress = nullptr;    // the stages and the run's setpoints reported there (none: silent)
+  double expected_setpoints = 0;              // the run's estimated stream (its percent); 0: a count
   std::uint64_t max_memory = 0;               // bytes the job may take (job_budget.h); 0: no budget
 };
 

@@ -85,7 +85,7 @@ void write_job_json(const std::filesystem::path& file, const JobDescription& job
     if (t.depth) tool["depth"] = *t.depth;
     tools.push_back(tool);
   }
-  const ordered document = {
+  ordered document = {
       {"format", kFormat},
       {"version", kVersion},
       {"kind", job.kind},
@@ -102,6 +102,8 @@ void write_job_json(const std::filesystem::path& file, const JobDescription& job
       {"entry", {{"kind", job.entry}, {"plunge_allowed", job.plunge_entries_allowed}}},
       {"allowance", job.allowance},
   };
+  if (!job.tool_library.empty())  // what came from the tool library rather than the command line
+    document["tool_library"] = {{"file", job.tool_library}, {"values", job.library_values}};
   std::ofstream out(file, std::ios::binary | std::ios::trunc);
   if (!out) throw std::runtime_error(file.string() + ": cannot open for writing");
   out << document.dump(2) << '\n';

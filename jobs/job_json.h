@@ -30,6 +30,8 @@ struct JobDescription {
   std::string post = "linuxcnc";   // job.ngc's post-processor (export/post/post.h)
   std::string gcode_units = "mm";  // job.ngc's units (the values here stay in mm)
   bool line_numbers = false;
+  std::string tool_library;                 // written only: the vepro.toml used ("": none)
+  std::vector<std::string> library_values;  // the values it gave
   std::string entry = "ramp";        // ramp or plunge: how the job enters the material
   bool plunge_entries_allowed = false;  // a straight descent into material is no violation (centre-cutting tools)
   double allowance = 0;              // stock left on the walls

@@ -1,9 +1,11 @@
-// The Table 5-10 style size summary and the progress bar.
+// The Table 5-10 style size summary, the progress bar and a job's stage line.
 #include "export/progress.h"
 #include "export/summary_table.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <sstream>
 
@@ -113,6 +115,49 @@ TEST(Progress, DrawsOnlyWhenTheShownValueChangesAndEndsTheLine) {
   EXPECT_EQ(redraws, 1001u);  // 0.0 % .. 100.0 % in 0.1 % steps
   EXPECT_NE(text.find("work [##############################] 100.0 %\n"), std::string::npos);
   EXPECT_EQ(text.back(), '\n');
+  std::fclose(f);
+}
+
+
+// A job's stage line: nothing on a file, nothing before the delay, then stage, percent and time left, cleared at
+// the end (the line blanked, the cursor back at its start).
+TEST(JobProgress, SilentOnAFileAndForShortJobs) {
+  std::FILE* f = std::tmpfile();
+  {
+    output::JobProgress progress("pocket", f);  // a file is no terminal
+    progress.stage("run", 1000);
+    for (int i = 0; i < 5000; ++i) progress.set(i % 1000);
+  }
+  {
+    output::JobProgress progress("pocket", f, output::ProgressBar::Display::kAlways, 3600);  // a job shorter than an hour
+    progress.stage("run", 1000);
+    for (int i = 0; i < 5000; ++i) progress.set(i % 1000);
+  }
+  EXPECT_EQ(captured(f), "");
+  std::fclose(f);
+}
+
+TEST(JobProgress, ShowsStagePercentAndTimeLeftThenClears) {
+  std::FILE* f = std::tmpfile();
+  {
+    output::JobProgress progress("pocket", f, output::ProgressBar::Display::kAlways, 0);
+    progress.stage("plan");
+    progress.stage("run", 200000, "setpoints");
+    const auto start = std::chrono::steady_clock::now();
+    // Half the run at an even pace for 0.6 s or more, so the rate (and the time left) is known.
+    for (std::uint64_t i = 0; i < 100000 || std::chrono::steady_clock::now() - start < std::chrono::milliseconds(700); ++i)
+      progress.set(std::min<std::uint64_t>(i / 8, 100000));
+    progress.stage("check");
+  }
+  const std::string text = captured(f);
+  EXPECT_NE(text.find("\rvepro pocket: plan"), std::string::npos) << text;
+  EXPECT_NE(text.find("\rvepro pocket: run   0 %"), std::string::npos) << text;
+  EXPECT_NE(text.find(" s left"), std::string::npos) << text;
+  EXPECT_NE(text.find("\rvepro pocket: check"), std::string::npos) << text;
+  EXPECT_EQ(text.find("100 %"), std::string::npos) << text;  // an estimated total never shows as done
+  EXPECT_EQ(text.back(), '\r');                               // cleared: the next output starts on a clean line
+  const std::size_t last = text.rfind('\r', text.size() - 2);
+  EXPECT_EQ(text.substr(last + 1, text.size() - last - 2).find_first_not_of(' '), std::string::npos) << text.substr(last);
   std::fclose(f);
 }
 
