@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Installs the viewer's pinned npm packages (web/package.json + web/package-lock.json: three, bundled into vepro at
-# build time, and puppeteer-core, which drives Debian's chromium in the browser test) into build/web/node_modules.
+# build time; puppeteer-core, which drives Debian's chromium in the browser test; gcode-parser, which reads the GRBL test's G-code) into build/web/node_modules.
 # Usage: scripts/fetch-web.sh [DIR]   (default build/web; idempotent: kept while the lock file is unchanged)
 # CMake reads three from DIR (cache variable VEPRO_WEB_DIR) and stops with a message naming this script when it is missing.
 set -euo pipefail

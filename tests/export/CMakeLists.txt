@@ -12,3 +12,13 @@ add_test(NAME cases.view_browser
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/view_browser.sh $<TARGET_FILE:vepro> ${VEPRO_WEB_DIR} ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/view_browser)
 set_tests_properties(cases.view_browser PROPERTIES LABELS slow TIMEOUT 300 RESOURCE_LOCK chromium)
+
+# GRBL 1.1 programs read by the npm G-code parser gcode-parser (scripts/fetch-web.sh installs it into VEPRO_WEB_DIR):
+# every word one GRBL accepts, tool changes as pauses with the spindle stopped.
+find_program(NODE node)
+if(NODE)
+  add_test(NAME export.grbl_parser
+           COMMAND ${NODE} ${CMAKE_CURRENT_SOURCE_DIR}/grbl_parser_test.mjs $<TARGET_FILE:vepro> ${VEPRO_WEB_DIR} ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/grbl_parser)
+  set_tests_properties(export.grbl_parser PROPERTIES TIMEOUT 120)
+endif()
