@@ -57,18 +57,20 @@ int run_finish(FinishArgs& a) {
   std::vector<drawing::CountPoint> profile;
   try {
     a.plan.shape = a.shape == "ball" ? jobs::ToolShape::kBall : jobs::ToolShape::kFlat;
+    std::ostringstream text;
+    text << in.rdbuf();
+    // A drawing by its content (SVG, SVGZ, DXF) or its .svg name; anything else is the x,z profile CSV.
     const bool svg = a.input.size() > 4 && a.input.compare(a.input.size() - 4, 4, ".svg") == 0;
-    if (svg) {
-      std::ostringstream text;
-      text << in.rdbuf();
-      const auto sets = drawing::import_svg(text.str(), import_options(a.svg, a.input, a.plan.counts_per_mm));  // the drawing's y becomes the profile's z
+    if (svg || drawing::detect_format(text.str()) != drawing::DrawingFormat::unknown) {
+      const auto sets = drawing::import_drawing(text.str(), import_options(a.svg, a.input, a.plan.counts_per_mm));  // the drawing's y becomes the profile's z
       const auto open = std::find_if(sets.begin(), sets.end(), [](const drawing::BaseSet& s) { return !s.closed; });
       if (open == sets.end())
         throw std::runtime_error(a.input + ": no open path to take as the profile (a stroked path, with --strokes centerline)");
       if (sets.size() > 1) std::cerr << "vepro finish: warning: " << a.input << ": the first open path is the profile, " << sets.size() - 1 << " other sets are ignored\n";
       profile = open->points;
     } else {
-      profile = read_profile_csv(in, a.input, a.plan.counts_per_mm);
+      std::istringstream csv(text.str());
+      profile = read_profile_csv(csv, a.input, a.plan.counts_per_mm);
     }
   } catch (const drawing::SvgError& e) {
     print_svg_error(a.input, e);
@@ -109,7 +111,7 @@ vepro::cli::RegisterCommand reg{63, [](CLI::App& app, int& rc) {
   a.plan.stock_top = std::numeric_limits<double>::quiet_NaN();
   a.plan.safe_z = std::numeric_limits<double>::quiet_NaN();
   auto* sub = app.add_subcommand("finish", "Finish a surface: an XZ profile swept along Y in zig-zag passes, to a safe job folder");
-  cli::add_input(*sub, "profile", a.input, "the profile: CSV with header x,z in mm, or an SVG whose first open set (a stroked path, --strokes centerline) is it, y up = z")->required();
+  cli::add_input(*sub, "profile", a.input, "the profile: CSV with header x,z in mm, or an SVG, SVGZ or DXF drawing whose first open set (a stroked path or open DXF chain, --strokes centerline) is it, y up = z")->required();
   cli::add_job_folder_option(*sub, a.output);
   cli::add_number(*sub, "--tool-diameter", a.plan.tool_diameter, "tool diameter", cli::ranges::tool_diameter_mm())->required();
   cli::add_choice(*sub, "--tool-shape", a.shape, "ball (the centre path is the profile offset by the radius) or flat", {"ball", "flat"});

@@ -1,4 +1,4 @@
-// `vepro import`: an SVG drawing's filled region to AMOBS base sets in counts (CSV set,x,y), see docs/reference/import.md.
+// `vepro import`: an SVG, SVGZ or DXF drawing's filled region to AMOBS base sets in counts (CSV set,x,y), see docs/reference/import.md.
 #include "command.h"
 #include "file_error.h"
 #include "file_options.h"
@@ -7,7 +7,7 @@
 #include "number_option.h"
 #include "output_file.h"
 
-#include "drawing/svg_import.h"
+#include "drawing/drawing_import.h"
 
 #include <fstream>
 #include <iostream>
@@ -30,7 +30,7 @@ int run_import(ImportArgs& args) {
     std::cerr << args.input << ':' << w.where.line << ':' << w.where.column << ": warning: " << w.message << '\n';
   };
   try {
-    const auto sets = vepro::drawing::import_svg(text.str(), args.options);
+    const auto sets = vepro::drawing::import_drawing(text.str(), args.options);
     OutputFile out(args.output);
     if (out.is_open()) vepro::drawing::write_base_csv(out.stream(), sets);
     if (!out.is_open() || !out.finish()) {
@@ -53,8 +53,8 @@ int run_import(ImportArgs& args) {
 vepro::cli::RegisterCommand reg{60, [](CLI::App& app, int& rc) {
   namespace cli = vepro::cli;
   static ImportArgs args;
-  auto* sub = app.add_subcommand("import", "SVG drawing's filled region to base sets in counts (CSV set,x,y)");
-  cli::add_input(*sub, "drawing", args.input, "SVG file")->required();
+  auto* sub = app.add_subcommand("import", "SVG, SVGZ or DXF drawing's filled region to base sets in counts (CSV set,x,y)");
+  cli::add_input(*sub, "drawing", args.input, "SVG, SVGZ or DXF file (read by its content)")->required();
   auto* size = cli::add_number(*sub, "--size", args.options.size_mm,
                                "scale so the region's larger extent is this many mm (default: 1:1 at the drawing's size)", cli::real(0.1, 2000, "mm"));
   cli::add_number(*sub, "--scale", args.options.scale, "the drawing's physical size times this", cli::real(0.001, 1000, ""))->excludes(size);
@@ -62,6 +62,8 @@ vepro::cli::RegisterCommand reg{60, [](CLI::App& app, int& rc) {
                   {"outline", "centerline", "ignore"});
   cli::add_number(*sub, "--cpm", args.options.counts_per_mm, "encoder counts per mm (as vepro pocket)", cli::ranges::counts_per_mm());
   cli::add_number(*sub, "--step", args.options.step_um, "arc-length sampling step (as vepro pocket)", cli::real(0.01, 10000, "um"));
+  cli::add_number(*sub, "--join", args.options.chain_tolerance_mm,
+                  "DXF: loose entities whose ends lie this close are chained into one outline", cli::real(0, 10, "mm"));
   cli::add_output(*sub, "-o,--output", args.output, "output CSV (set,x,y; - for standard output)")->required();
   // A step below one count would make consecutive samples coincide: --step and --cpm together, before any work.
   cli::after_parse(*sub, [] {

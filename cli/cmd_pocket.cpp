@@ -1,4 +1,4 @@
-// `vepro pocket`: a user's SVG drawing to a safe, machine-ready pocketing job folder in one command (docs/reference/jobs.md).
+// `vepro pocket`: a user's SVG or DXF drawing to a safe, machine-ready pocketing job folder in one command (docs/reference/jobs.md).
 #include "command.h"
 #include "file_options.h"
 #include "input_file.h"
@@ -108,7 +108,7 @@ int run_pocket(PocketArgs& a) {
     if (!a.plan.sequence.empty() && !a.stepover.suffixed) a.plan.stepover_fraction = a.stepover.value;
     a.plan.direction = a.direction == "climb" ? jobs::Direction::kClimb : jobs::Direction::kConventional;
     a.plan.entry = a.entry == "ramp" ? jobs::Entry::kRamp : jobs::Entry::kPlunge;
-    sets = drawing::import_svg(text.str(), import_options(a.svg, a.input, a.plan.counts_per_mm));
+    sets = drawing::import_drawing(text.str(), import_options(a.svg, a.input, a.plan.counts_per_mm));
     std::ostringstream sweep;  // refused before the planner takes the memory
     const double levels = a.plan.step_down > 0 ? std::ceil(a.plan.depth / a.plan.step_down - 1e-9) : 1.0;
     sweep << "--stepover " << cli::default_text_of(a.stepover.value) << (a.stepover.suffixed ? "mm" : "") << " over " << levels << (levels == 1 ? " level" : " levels") << " of the drawing's area";
@@ -150,8 +150,8 @@ int run_pocket(PocketArgs& a) {
 vepro::cli::RegisterCommand reg{62, [](CLI::App& app, int& rc) {
   static PocketArgs a;
   a.plan.safe_z = std::numeric_limits<double>::quiet_NaN();
-  auto* sub = app.add_subcommand("pocket", "Pocket a drawing's filled regions: an SVG to a safe job folder (stream, G-code, plots)");
-  cli::add_input(*sub, "drawing", a.input, "SVG drawing; its filled regions are pocketed")->required();
+  auto* sub = app.add_subcommand("pocket", "Pocket a drawing's filled regions (an SVG's fills, a DXF's closed outlines) to a safe job folder (stream, G-code, plots)");
+  cli::add_input(*sub, "drawing", a.input, "SVG, SVGZ or DXF drawing (read by its content); its filled regions, a DXF's closed outlines even-odd, are pocketed")->required();
   cli::add_job_folder_option(*sub, a.output);
   cli::add_number_list(*sub, "--tool-diameter", a.tool_diameters,
                        "end mill diameter; several (6,4,2): each smaller tool cuts only what the larger ones left",

@@ -46,6 +46,8 @@ void add_svg_options(CLI::App& sub, SvgInput& svg, const char* size_help, const 
   add_choice(sub, "--strokes", svg.strokes, "stroked elements: outline (material), centerline (open sets) or ignore (as vepro import)",
              {"outline", "centerline", "ignore"});
   add_number(sub, "--step", svg.step_um, step_help, ranges::step_um());
+  add_number(sub, "--join", svg.join_mm, "DXF: loose entities whose ends lie this close are chained into one outline (as vepro import)",
+             real(0, 10, "mm"));
 }
 
 drawing::ImportOptions import_options(const SvgInput& svg, const std::string& input, double counts_per_mm) {
@@ -58,6 +60,7 @@ drawing::ImportOptions import_options(const SvgInput& svg, const std::string& in
   };
   import.counts_per_mm = counts_per_mm;
   import.step_um = svg.step_um;
+  import.chain_tolerance_mm = svg.join_mm;
   return import;
 }
 

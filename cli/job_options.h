@@ -1,7 +1,7 @@
 // What the job commands (`vepro pocket`, `vepro finish`) share: the job folder, machine and SVG options, the end check.
 #pragma once
 
-#include "drawing/svg_import.h"
+#include "drawing/drawing_import.h"
 #include "jobs/job_files.h"
 
 #include <CLI/CLI.hpp>
@@ -16,6 +16,7 @@ namespace vepro::cli {
 // --size and --scale are 0 when not given (1:1); --strokes is outline, centerline or ignore.
 struct SvgInput {
   double size = 0, scale = 0, step_um = drawing::ImportOptions{}.step_um;
+  double join_mm = drawing::ImportOptions{}.chain_tolerance_mm;  // DXF: loose entities' ends this close meet
   std::string strokes = "outline";  // its value when the options are added is the default shown
 };
 
@@ -30,7 +31,7 @@ void add_job_folder_option(CLI::App& sub, std::string& output);
 void add_machine_options(CLI::App& sub, jobs::JobSettings& job, const char* feed_help, const char* plunge_help,
                          const char* tool_option);
 
-// --size, --scale, --strokes and --step.
+// --size, --scale, --strokes, --step and --join.
 void add_svg_options(CLI::App& sub, SvgInput& svg, const char* size_help, const char* step_help);
 
 // The import options of `svg`, warnings printed as <input>:line:column: warning: ...

@@ -65,7 +65,9 @@ Box control_box(const SvgDrawing& drawing, Strokes strokes) {
   return box;
 }
 
-void validate(const ImportOptions& o) {
+}  // namespace
+
+void check_import_options(const ImportOptions& o) {
   if (!(o.counts_per_mm > 0) || !(o.step_um > 0)) throw std::invalid_argument("--cpm and --step must be positive");
   if (!(o.size_mm >= 0) || !(o.scale >= 0)) throw std::invalid_argument("--size and --scale must be positive");
   if (o.size_mm > 0 && o.scale > 0) throw std::invalid_argument("--size and --scale exclude each other");
@@ -74,6 +76,8 @@ void validate(const ImportOptions& o) {
   if (o.step_um / 1000 * o.counts_per_mm < 1)
     throw std::invalid_argument("--step is smaller than one count: consecutive samples would coincide");
 }
+
+namespace {
 
 void warn(const ImportOptions& o, SourcePosition where, const std::string& message) {
   if (o.warn) o.warn({where, message});
@@ -137,8 +141,17 @@ std::vector<BaseSet> untangle(const std::vector<std::vector<CountPoint>>& contou
 }  // namespace
 
 std::vector<BaseSet> import_svg(std::string_view svg, const ImportOptions& options) {
-  validate(options);
-  const SvgDrawing drawing = read_drawing(svg, options.warn);
+  check_import_options(options);
+  return import_shapes(read_drawing(svg, options.warn), options);
+}
+
+double flattening_tolerance_mm(const ImportOptions& options, double scale) {
+  const double step = options.step_um / 1000 * options.counts_per_mm;
+  return std::clamp(step * kTolerancePerStep, kToleranceCounts, kMaxToleranceCounts) / (options.counts_per_mm * scale);
+}
+
+std::vector<BaseSet> import_shapes(const SvgDrawing& drawing, const ImportOptions& options) {
+  check_import_options(options);
   const Box control = control_box(drawing, options.strokes);
   if (drawing.shapes.empty() || !(control.extent() > 0))
     throw SvgError(drawing.root, "the drawing paints nothing: no visible filled or stroked shape with an extent");
@@ -157,7 +170,7 @@ std::vector<BaseSet> import_svg(std::string_view svg, const ImportOptions& optio
   RegionOptions region_options;
   region_options.strokes = options.strokes;
   const double step = options.step_um / 1000 * cpm;
-  region_options.tolerance_mm = std::clamp(step * kTolerancePerStep, kToleranceCounts, kMaxToleranceCounts) / (cpm * scale);
+  region_options.tolerance_mm = flattening_tolerance_mm(options, scale);
   region_options.origin = {control.min_x, control.min_y};
   const Region region = material_region(drawing, region_options);
 

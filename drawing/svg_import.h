@@ -20,6 +20,7 @@ struct ImportOptions {
   double scale = 0;            // with size_mm 0: the drawing's physical size times this (0 means 1)
   Strokes strokes = Strokes::outline;
   WarningSink warn = {};       // what was ignored, and what was done with strokes; nothing is reported when empty
+  double chain_tolerance_mm = 0.01;  // DXF: loose entities whose ends lie this close are joined into one outline
 };
 
 struct CountPoint {
@@ -43,6 +44,16 @@ struct BaseSet {
 // narrower than one (mean width 2 area / length) is dropped with a warning.
 // Throws std::invalid_argument for bad options, SvgError (position in `svg`) for a bad or unusable drawing.
 std::vector<BaseSet> import_svg(std::string_view svg, const ImportOptions& options);
+
+// Throws std::invalid_argument for options no import can use (non-positive step or cpm, --size with --scale, ...).
+void check_import_options(const ImportOptions& options);
+
+// The same for a drawing already read (an SVG document, or a DXF drawing's outlines as shapes, dxf_import.h).
+std::vector<BaseSet> import_shapes(const SvgDrawing& drawing, const ImportOptions& options);
+
+// How close to the true curves a drawing is flattened at `scale` (drawing mm to output mm): 1/64 of the step,
+// between 1/8 and 1/2 count, in drawing millimetres.
+double flattening_tolerance_mm(const ImportOptions& options, double scale);
 
 // CSV with header `set,x,y`, one row per point, set = 0-based base-set index. A closed set ends with its first
 // point again, so a set in the file is closed exactly when its last point equals its first (as GCO and

@@ -9,13 +9,15 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libedit-dev                       # line editing for `vepro debug`
   libpng-dev                        # the plots' palette PNGs; libpng reads rsvg-convert's PNGs in the import check
-  zlib1g-dev                        # CRC-32 of the object files and network frames
+  zlib1g-dev                        # CRC-32 of the object files and network frames; SVGZ drawings inflated
   libcairo2-dev fonts-dejavu-core   # `vepro plot`: PNG, SVG and PDF through cairo, its labels in DejaVu Sans
   chromium                          # test-only: the headless browser that opens view.html (tests/export/view_browser.sh); docs screenshots
   libzstd-dev liblzma-dev zstd xz-utils   # benchmark-only comparison codecs
   libpolyclipping-dev               # Clipper: the import's region union and stroke outlines; cross-check of AMOBS
   linuxcnc-uspace                   # test-only: LinuxCNC's rs274 reads the `vepro gcode` export
   libpugixml-dev                    # the XML parser under `vepro import`
+  libdxflib-dev                     # QCAD's DXF reader under `vepro import` of .dxf drawings
+  python3-ezdxf                     # test-only: writes the DXF test parts and their SVG twins (tests/drawing/dxf)
   librsvg2-bin                      # test-only: rsvg-convert, the reference renderer for the import check
 )
 # npm fetches the public test drawings (scripts/fetch-corpus.sh) and the viewer's packages (scripts/fetch-web.sh); a machine with Node.js from elsewhere keeps it.

@@ -12,3 +12,14 @@ target_link_libraries(vepro_svg_corpus_tests PRIVATE vepro_drawing PNG::PNG GTes
 target_compile_definitions(vepro_svg_corpus_tests PRIVATE VEPRO_RSVG_CONVERT="${RSVG_CONVERT}"
                            VEPRO_CORPUS_DIR="${VEPRO_CORPUS_DIR}" VEPRO_SVG_TEST_DRAWINGS="${CMAKE_CURRENT_SOURCE_DIR}/svg")
 gtest_discover_tests(vepro_svg_corpus_tests DISCOVERY_TIMEOUT 60)
+
+# DXF import against SVG twins: tests/drawing/dxf/make_twins.py writes each part as DXF with ezdxf (Debian
+# python3-ezdxf, under Debian's python3) and as SVG from ezdxf's own geometry, before the tests run.
+find_program(VEPRO_EZDXF_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
+set(VEPRO_DXF_TWINS ${CMAKE_CURRENT_BINARY_DIR}/dxf_twins)
+add_executable(vepro_dxf_tests dxf_import_test.cpp)
+target_link_libraries(vepro_dxf_tests PRIVATE vepro_drawing GTest::gtest_main)
+target_compile_definitions(vepro_dxf_tests PRIVATE VEPRO_DXF_TWINS="${VEPRO_DXF_TWINS}")
+add_test(NAME drawing.dxf_twins COMMAND ${VEPRO_EZDXF_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/dxf/make_twins.py ${VEPRO_DXF_TWINS})
+set_tests_properties(drawing.dxf_twins PROPERTIES FIXTURES_SETUP dxf_twins)
+gtest_discover_tests(vepro_dxf_tests DISCOVERY_TIMEOUT 60 PROPERTIES FIXTURES_REQUIRED dxf_twins)
