@@ -23,3 +23,9 @@ target_compile_definitions(vepro_dxf_tests PRIVATE VEPRO_DXF_TWINS="${VEPRO_DXF_
 add_test(NAME drawing.dxf_twins COMMAND ${VEPRO_EZDXF_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/dxf/make_twins.py ${VEPRO_DXF_TWINS})
 set_tests_properties(drawing.dxf_twins PROPERTIES FIXTURES_SETUP dxf_twins)
 gtest_discover_tests(vepro_dxf_tests DISCOVERY_TIMEOUT 60 PROPERTIES FIXTURES_REQUIRED dxf_twins)
+
+# A DXF and its SVG twin pocketed give the same job; the reader by content; a malformed DXF on the command line.
+add_test(NAME drawing.dxf_pocket_twin
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dxf_pocket_twin.sh $<TARGET_FILE:vepro> ${VEPRO_DXF_TWINS}
+                 ${CMAKE_CURRENT_BINARY_DIR}/dxf_pocket_twin)
+set_tests_properties(drawing.dxf_pocket_twin PROPERTIES FIXTURES_REQUIRED dxf_twins TIMEOUT 300)

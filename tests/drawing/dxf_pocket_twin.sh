@@ -1,0 +1,50 @@
+#!/usr/bin/env bash
+# `vepro pocket` of an ezdxf-written DXF gives the job of its SVG twin (same regions, levels and passes; cutting and
+# rapid lengths within 0.5 and 2 %); `vepro import` picks the reader by content (a DXF named .svg, an SVG named .dxf);
+# a malformed DXF is refused with its line.
+# Usage: dxf_pocket_twin.sh VEPRO TWINS_DIR WORK_DIR   (TWINS_DIR as tests/drawing/dxf/make_twins.py writes it)
+set -euo pipefail
+vepro=$1 twins=$2 work=$3
+rm -rf "$work" && mkdir -p "$work"
+fail() { echo "dxf_pocket_twin: FAIL: $*" >&2; exit 1; }
+
+for part in plate blocks; do
+  for kind in dxf svg; do
+    "$vepro" pocket "$twins/$part.$kind" -o "$work/$part-$kind" --tool-diameter 3 --depth 2 --step-down 1 \
+      >/dev/null 2>"$work/$part-$kind.err" || fail "$part.$kind: pocket failed: $(cat "$work/$part-$kind.err")"
+    grep -q '^check: passed' "$work/$part-$kind/summary.txt" || fail "$part.$kind: check did not pass"
+  done
+  # line 1: job name, kind, regions, levels, passes, tool, stepover
+  a=$(head -1 "$work/$part-dxf/summary.txt") b=$(head -1 "$work/$part-svg/summary.txt")
+  [ "$a" = "$b" ] || fail "$part: '$a' differs from the SVG twin's '$b'"
+  # the stream line's lengths: cutting within 0.5 %, rapids (their order follows the sets' start points) within 2 %
+  for limit in cutting:0.005 rapid:0.02; do
+    what=${limit%%:*}
+    x=$(grep '^stream:' "$work/$part-dxf/summary.txt" | sed -n "s/.* $what \([0-9.]*\) mm.*/\1/p")
+    y=$(grep '^stream:' "$work/$part-svg/summary.txt" | sed -n "s/.* $what \([0-9.]*\) mm.*/\1/p")
+    awk -v x="$x" -v y="$y" -v k="${limit#*:}" 'BEGIN { d = x - y; if (d < 0) d = -d; exit !(y > 0 && d <= k * y) }' ||
+      fail "$part: $what $x mm, the SVG twin $y mm"
+    echo "$part: $what $x mm (SVG twin $y mm)"
+  done
+done
+
+# The reader by content: the same sets whatever the name says.
+cp "$twins/plate.dxf" "$work/plate-dxf.svg"
+cp "$twins/plate.svg" "$work/plate-svg.dxf"
+"$vepro" import "$twins/plate.dxf" -o "$work/a.csv" 2>/dev/null
+"$vepro" import "$work/plate-dxf.svg" -o "$work/b.csv" 2>/dev/null
+cmp -s "$work/a.csv" "$work/b.csv" || fail "a DXF named .svg imports differently"
+"$vepro" import "$twins/plate.svg" -o "$work/c.csv"
+"$vepro" import "$work/plate-svg.dxf" -o "$work/d.csv"
+cmp -s "$work/c.csv" "$work/d.csv" || fail "an SVG named .dxf imports differently"
+
+# A coordinate that is no number: file:line:1: error, exit 1.
+printf '0\nSECTION\n2\nENTITIES\n0\nLINE\n8\n0\n10\nx1\n20\n0\n11\n1\n21\n1\n0\nENDSEC\n0\nEOF\n' >"$work/bad.dxf"
+set +e
+"$vepro" import "$work/bad.dxf" -o "$work/bad.csv" 2>"$work/bad.err"
+rc=$?
+set -e
+[ "$rc" = 1 ] || fail "malformed DXF: exit $rc, not 1"
+grep -q "bad.dxf:10:1: error: DXF: group 10 of LINE should be a number, not \"x1\"" "$work/bad.err" ||
+  fail "malformed DXF: $(cat "$work/bad.err")"
+echo "dxf_pocket_twin: passed"
