@@ -38,6 +38,14 @@ cmp -s "$work/a.csv" "$work/b.csv" || fail "a DXF named .svg imports differently
 "$vepro" import "$work/plate-svg.dxf" -o "$work/d.csv"
 cmp -s "$work/c.csv" "$work/d.csv" || fail "an SVG named .dxf imports differently"
 
+# SVGZ: the gzip-compressed SVG gives the SVG's sets; a cut-off stream is refused.
+gzip -c "$twins/plate.svg" >"$work/plate.svgz"
+"$vepro" import "$work/plate.svgz" -o "$work/e.csv"
+cmp -s "$work/c.csv" "$work/e.csv" || fail "the SVGZ imports differently from its SVG"
+head -c 300 "$work/plate.svgz" >"$work/cut.svgz"
+if "$vepro" import "$work/cut.svgz" -o "$work/cut.csv" 2>"$work/cut.err"; then fail "a cut-off SVGZ was read"; fi
+grep -q "SVGZ: the gzip stream cannot be inflated" "$work/cut.err" || fail "cut-off SVGZ: $(cat "$work/cut.err")"
+
 # A coordinate that is no number: file:line:1: error, exit 1.
 printf '0\nSECTION\n2\nENTITIES\n0\nLINE\n8\n0\n10\nx1\n20\n0\n11\n1\n21\n1\n0\nENDSEC\n0\nEOF\n' >"$work/bad.dxf"
 set +e
