@@ -52,6 +52,21 @@ bool number(std::string_view s, double& value) {
   return end == text.c_str() + text.size() && std::isfinite(value);
 }
 
+// Digits with an optional sign, as dxflib's integer reading takes them whole; at most 5 digits (codes end at 1071).
+bool group_code(std::string_view s, long& code) {
+  s = trimmed(s);
+  bool negative = false;
+  if (!s.empty() && (s.front() == '-' || s.front() == '+')) negative = s.front() == '-', s.remove_prefix(1);
+  if (s.empty() || s.size() > 5) return false;
+  code = 0;
+  for (char c : s) {
+    if (c < '0' || c > '9') return false;
+    code = code * 10 + (c - '0');
+  }
+  if (negative) code = -code;
+  return true;
+}
+
 }  // namespace
 
 void check_dxf_groups(std::string_view text) {
@@ -70,11 +85,10 @@ void check_dxf_groups(std::string_view text) {
   while (next(code_text)) {
     const std::size_t code_line = line;
     if (trimmed(code_text).empty() && at >= text.size()) break;  // the file's last line break
-    double code_number = 0;
-    if (!number(code_text, code_number) || code_number != std::floor(code_number))
+    long code = 0;
+    if (!group_code(code_text, code))
       throw SvgError({code_line, 1}, "DXF: a group code (an integer) should stand here, not \"" +
                                          std::string(trimmed(code_text)).substr(0, 40) + "\"");
-    const long code = static_cast<long>(code_number);
     const Value kind = value_of(code);
     if (kind == Value::unknown)
       throw SvgError({code_line, 1}, "DXF: " + std::to_string(code) + " is no DXF group code");

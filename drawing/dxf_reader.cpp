@@ -268,6 +268,15 @@ double mm_per(int insunits, std::string& name) {
   return 0;
 }
 
+// An angle span brought into (0, full] (a zero span, or one a rounding away from a whole turn, is the whole turn);
+// not finite when the span is not.
+double sweep_of(double span, double full) {
+  double sweep = std::fmod(span, full);
+  if (sweep <= 0) sweep += full;
+  if (sweep < full * 1e-10 || sweep > full * (1 - 1e-10)) sweep = full;
+  return std::isfinite(span) ? sweep : span;
+}
+
 Affine rotation(double radians) {
   const double c = std::cos(radians), s = std::sin(radians);
   return {c, s, -s, c, 0, 0};
@@ -308,9 +317,8 @@ class Expander {
           piece.closed = true;
           break;
         case Kind::arc: {
-          double sweep = e.angle2 - e.angle1;  // degrees, counter-clockwise from angle1 to angle2
-          while (sweep <= 0) sweep += 360;
-          while (sweep > 360) sweep -= 360;
+          const double sweep = sweep_of(e.angle2 - e.angle1, 360);  // degrees, counter-clockwise from angle1 to angle2
+          if (!std::isfinite(sweep) || !std::isfinite(e.angle1)) fail(piece.source, "angles that are no finite number of turns");
           piece.line = dxf::arc_points(e.a, e.radius, e.angle1 * kPi / 180, sweep * kPi / 180, tolerance);
           break;
         }
@@ -363,10 +371,10 @@ class Expander {
     const Vec2 major = e.b;
     const double side = e.flipped ? -1 : 1;  // minor axis = extrusion x major
     const Vec2 minor{-side * e.ratio * major.y, side * e.ratio * major.x};
-    double t0 = e.angle1, t1 = e.angle2;
-    while (t1 <= t0) t1 += 2 * kPi;
-    while (t1 - t0 > 2 * kPi + 1e-12) t1 -= 2 * kPi;
-    piece.closed = std::fabs(t1 - t0 - 2 * kPi) < 1e-9;
+    const double sweep = sweep_of(e.angle2 - e.angle1, 2 * kPi);
+    if (!std::isfinite(sweep) || !std::isfinite(e.angle1)) fail(piece.source, "parameters that are no finite number of turns");
+    const double t0 = e.angle1, t1 = t0 + sweep;
+    piece.closed = sweep == 2 * kPi;
     if (!(std::hypot(major.x, major.y) > 0) || !(e.ratio > 0) || !(e.ratio <= 1 + 1e-9))
       fail(piece.source, "a major axis of zero length or an axis ratio outside (0, 1]");
     piece.line = dxf::ellipse_points(e.a, major, minor, t0, t1, tolerance);

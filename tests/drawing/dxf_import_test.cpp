@@ -182,6 +182,14 @@ TEST(DxfImport, MalformedFilesAreRefusedWithTheirLine) {
   // only an open line
   EXPECT_NE(error_of(r12(line(0, 0, 1, 1))).find("no closed one"), std::string::npos);
   EXPECT_NE(error_of("AutoCAD Binary DXF\r\n\x1a").find("ASCII DXF"), std::string::npos);
+  // an arc ending 1e300 degrees on (the fuzzer's: no loop of whole turns), a group code of 40 digits
+  try {
+    const auto sets = import_drawing(r12("0\nARC\n8\n0\n10\n0\n20\n0\n40\n1\n50\n0\n51\n1e300\n"), at_1to1());
+    for (const auto& set : sets) EXPECT_GE(set.points.size(), 3u);
+  } catch (const SvgError& e) {
+    EXPECT_NE(std::string(e.what()).find("no closed one"), std::string::npos) << e.what();
+  }
+  EXPECT_NE(error_of(r12("0\nLINE\n8\n0\n2888888888888888888888888888888888888888\n1\n")).find("group code"), std::string::npos);
 }
 
 TEST(DxfImport, TruncatedFilesGiveAnErrorOrAResultNeverACrash) {
