@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # `vepro pocket` of an ezdxf-written DXF gives the job of its SVG twin (same regions, levels and passes; cutting and
 # rapid lengths within 0.5 and 2 %); `vepro import` picks the reader by content (a DXF named .svg, an SVG named .dxf);
-# a malformed DXF is refused with its line.
+# `vepro finish` reads a DXF profile; a malformed DXF is refused with its line.
 # Usage: dxf_pocket_twin.sh VEPRO TWINS_DIR WORK_DIR   (TWINS_DIR as tests/drawing/dxf/make_twins.py writes it)
 set -euo pipefail
 vepro=$1 twins=$2 work=$3
@@ -45,6 +45,12 @@ cmp -s "$work/c.csv" "$work/e.csv" || fail "the SVGZ imports differently from it
 head -c 300 "$work/plate.svgz" >"$work/cut.svgz"
 if "$vepro" import "$work/cut.svgz" -o "$work/cut.csv" 2>"$work/cut.err"; then fail "a cut-off SVGZ was read"; fi
 grep -q "SVGZ: the gzip stream cannot be inflated" "$work/cut.err" || fail "cut-off SVGZ: $(cat "$work/cut.err")"
+
+# `vepro finish` takes a DXF's open polyline (one bulged segment, one straight) as its profile.
+printf '0\nSECTION\n2\nHEADER\n9\n$INSUNITS\n70\n4\n0\nENDSEC\n0\nSECTION\n2\nENTITIES\n0\nLWPOLYLINE\n8\n0\n90\n3\n70\n0\n10\n0\n20\n0\n42\n0.3\n10\n30\n20\n5\n10\n60\n20\n0\n0\nENDSEC\n0\nEOF\n' >"$work/profile.dxf"
+"$vepro" finish "$work/profile.dxf" -o "$work/finish" --strokes centerline --tool-diameter 6 --stepover 1 --length 20 \
+  >/dev/null 2>"$work/finish.err" || fail "finish of a DXF profile: $(cat "$work/finish.err")"
+grep -q '^check: passed' "$work/finish/summary.txt" || fail "finish of a DXF profile: check did not pass"
 
 # A coordinate that is no number: file:line:1: error, exit 1.
 printf '0\nSECTION\n2\nENTITIES\n0\nLINE\n8\n0\n10\nx1\n20\n0\n11\n1\n21\n1\n0\nENDSEC\n0\nEOF\n' >"$work/bad.dxf"
