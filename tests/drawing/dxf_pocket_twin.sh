@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # `vepro pocket` of an ezdxf-written DXF gives the job of its SVG twin (same regions, levels and passes; cutting and
-# rapid lengths within 0.5 and 2 %); `vepro import` picks the reader by content (a DXF named .svg, an SVG named .dxf);
+# rapid lengths within 0.5 and 2 %); `vepro import` picks the reader by content (a DXF named .svg, an SVG named .dxf, SVGZ);
 # `vepro finish` reads a DXF profile; a malformed DXF is refused with its line.
 # Usage: dxf_pocket_twin.sh VEPRO TWINS_DIR WORK_DIR   (TWINS_DIR as tests/drawing/dxf/make_twins.py writes it)
 set -euo pipefail

@@ -88,7 +88,7 @@ outline = chained((make_path(bottom), False), (make_path(right), False), (make_p
                   (make_path(left), False))
 write("plate", doc, [outline] + [make_path(e) for e in (hole, island, slot)], 120, 80)
 
-# curves: half an ellipse closed by a LINE, a rotated full ELLIPSE, a clamped cubic SPLINE closing on itself and a
+# curves: half an ellipse closed by a LINE, a rotated full ELLIPSE, a closed 2D POLYLINE with a bulge, a clamped cubic SPLINE closing on itself and a
 # rational quadratic SPLINE that is exactly a circle of radius 5 (its twin is a CIRCLE).
 doc = ezdxf.new("R2010")
 doc.header["$INSUNITS"] = 4
@@ -100,9 +100,10 @@ blob = msp.add_open_spline([(20, 5), (30, 5), (32, 12), (25, 18), (18, 12), (20,
 w = math.sqrt(0.5)
 circle_points = [(80, 10), (80, 15), (75, 15), (70, 15), (70, 10), (70, 5), (75, 5), (80, 5), (80, 10)]
 msp.add_rational_spline(circle_points, [1, w, 1, w, 1, w, 1, w, 1], degree=2, knots=[0, 0, 0, 1, 1, 2, 2, 3, 3, 4, 4, 4])
+tab = msp.add_polyline2d([(58, 3, 0, 0, 0), (66, 3, 0, 0, 0.5), (66, 9, 0, 0, 0), (58, 9, 0, 0, 0)], format="xyseb", close=True)
 scratch = ezdxf.new().modelspace()
 write("curves", doc, [chained((make_path(arc), False), (make_path(base), False)), make_path(oval),
-                      make_path(blob), make_path(scratch.add_circle((75, 10), 5))], 100, 32)
+                      make_path(blob), make_path(scratch.add_circle((75, 10), 5)), make_path(tab)], 100, 32)
 
 # blocks: block PEG (a triangle and a circle on layer 0), block PAIR of two PEGs (one rotated), inserted rotated and
 # scaled, mirrored, on a layer (PEG's layer-0 entities take it), as a 2 x 3 array, and once on a frozen layer.
