@@ -155,6 +155,7 @@ std::string gunzip(std::string_view bytes, std::size_t max_bytes) {
 std::vector<BaseSet> import_dxf(std::string_view text, const ImportOptions& options) {
   check_import_options(options);
   if (!(options.chain_tolerance_mm >= 0)) throw std::invalid_argument("the chaining tolerance must not be negative");
+  if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);  // a UTF-8 byte-order mark, as some editors save
   double scale = options.scale > 0 ? options.scale : 1;
   if (options.size_mm > 0) {
     // The scale follows from the extent: a first, coarse and silent reading measures it (its chords lie inside

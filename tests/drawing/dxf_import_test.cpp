@@ -163,6 +163,7 @@ TEST(DxfImport, AHandWrittenTriangleOfLinesInAnyDirectionCloses) {
   ASSERT_EQ(r.sets.size(), 1u);
   EXPECT_NEAR(area(r.sets[0]) / 1e6, 50, 0.01);
   EXPECT_TRUE(r.warnings.empty()) << r.warnings.front();
+  EXPECT_EQ(import("\xEF\xBB\xBF" + text).sets.size(), 1u);  // after a byte-order mark too
 }
 
 TEST(DxfImport, MalformedFilesAreRefusedWithTheirLine) {
