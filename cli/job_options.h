@@ -1,7 +1,7 @@
 // What the job commands (`vepro pocket`, `vepro finish`) share: the job folder, machine and SVG options, the end check.
 #pragma once
 
-#include "drawing/svg_import.h"
+#include "drawing/drawing_import.h"
 #include "jobs/job_files.h"
 #include "jobs/tool_library.h"
 
@@ -17,6 +17,7 @@ namespace vepro::cli {
 // --size and --scale are 0 when not given (1:1); --strokes is outline, centerline or ignore.
 struct SvgInput {
   double size = 0, scale = 0, step_um = drawing::ImportOptions{}.step_um;
+  double join_mm = drawing::ImportOptions{}.chain_tolerance_mm;  // DXF: loose entities' ends this close meet
   std::string strokes = "outline";  // its value when the options are added is the default shown
 };
 
@@ -61,7 +62,7 @@ void apply_tool_library(const jobs::ToolLibrary& library, const jobs::LibraryToo
 void library_height(const jobs::ToolLibrary& library, const std::optional<double>& value, const char* key,
                     const CLI::Option* given, double& height, jobs::JobSettings& job);
 
-// --size, --scale, --strokes and --step.
+// --size, --scale, --strokes, --step and --join.
 void add_svg_options(CLI::App& sub, SvgInput& svg, const char* size_help, const char* step_help);
 
 // The import options of `svg`, warnings printed as <input>:line:column: warning: ...

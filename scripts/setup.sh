@@ -9,11 +9,12 @@ packages=(
   libeigen3-dev libboost-dev libspdlog-dev libfmt-dev libcli11-dev nlohmann-json3-dev
   libedit-dev                       # line editing for `vepro debug`
   libpng-dev                        # the plots' palette PNGs
-  zlib1g-dev                        # CRC-32 of the object files and network frames
+  zlib1g-dev                        # CRC-32 of the object files and network frames; SVGZ drawings inflated
   libcairo2-dev fonts-dejavu-core   # `vepro plot`: PNG, SVG and PDF through cairo, its labels in DejaVu Sans
   libpolyclipping-dev               # Clipper: the import's region union and stroke outlines
   libpugixml-dev                    # the XML parser under `vepro import`
   libtomlplusplus-dev               # toml++: the tool library and machine defaults (vepro.toml)
+  libdxflib-dev                     # QCAD's DXF reader under `vepro import` of .dxf drawings
   zstd                              # the main job's size table (examples/cases/run-all.sh)
 )
 # What the tests, benchmarks and fuzzers add (scripts/test.sh): `setup.sh --test`.
@@ -24,6 +25,7 @@ test_packages=(
   libzstd-dev liblzma-dev xz-utils  # the ΔY10 benchmark's comparison codecs
   linuxcnc-uspace                   # LinuxCNC's rs274 reads the `vepro gcode` export
   librsvg2-bin                      # rsvg-convert, the reference renderer for the import check; libpng reads its PNGs
+  python3-ezdxf                     # writes the DXF test parts and their SVG twins (tests/drawing/dxf)
 )
 case "${1:-}" in
   --test) packages+=("${test_packages[@]}") ;;
