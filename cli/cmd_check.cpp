@@ -29,7 +29,7 @@ struct CheckArgs {
               *tools_option = nullptr, *allow_plunge = nullptr, *cpm = nullptr;
 };
 
-// The job's values for the options not given; a pocket job's walls are its base.csv, at its smallest tool's radius.
+// The job's values for the options not given; a pocket or profile job's walls are its base.csv, at its smallest tool's radius.
 void take_job_values(CheckArgs& a, const cli::JobInput& input) {
   const jobs::JobDescription& job = *input.job;
   if (a.stock_top->count() == 0) a.options.stock_top = job.stock_top;
@@ -37,7 +37,8 @@ void take_job_values(CheckArgs& a, const cli::JobInput& input) {
   if (a.safe_z->count() == 0) a.options.safe_z = job.safe_z;
   if (a.cpm->count() == 0) a.options.counts_per_mm = job.counts_per_mm;
   if (a.allow_plunge->count() == 0) a.options.allow_plunge = job.plunge_entries_allowed;
-  if (job.kind != "pocket") return;
+  // A profile job's base.csv is the region its tool centre may cut in (none for a profile on the line).
+  if (job.kind != "pocket" && !(job.kind == "profile" && std::filesystem::exists(input.folder / "base.csv"))) return;
   if (a.tool_diameter->count() == 0) {
     a.options.tool_diameter = job.tools.front().diameter;
     for (const jobs::JobTool& t : job.tools) a.options.tool_diameter = std::min(a.options.tool_diameter, t.diameter);

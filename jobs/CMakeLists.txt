@@ -3,10 +3,12 @@
 # on the VM).
 set(pocketing ${PROJECT_SOURCE_DIR}/examples/pocketing/pocketing.vasm)
 set(finishing ${PROJECT_SOURCE_DIR}/examples/finishing/finishing.vasm)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${pocketing} ${finishing})  # edits reconfigure
+set(profiling ${PROJECT_SOURCE_DIR}/examples/profiling/profile.vasm)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${pocketing} ${finishing} ${profiling})  # edits reconfigure
 file(READ ${pocketing} VEPRO_POCKETING_PROGRAM)
 file(READ ${finishing} VEPRO_FINISHING_PROGRAM)
+file(READ ${profiling} VEPRO_PROFILE_PROGRAM)
 configure_file(programs.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/programs.cpp @ONLY)
-add_library(vepro_jobs STATIC geometry.cpp raster.cpp coverage.cpp pocket_plan.cpp check.cpp job_files.cpp job_json.cpp job_budget.cpp finish_job.cpp ${CMAKE_CURRENT_BINARY_DIR}/programs.cpp)
+add_library(vepro_jobs STATIC geometry.cpp raster.cpp coverage.cpp pocket_plan.cpp check.cpp job_files.cpp job_json.cpp job_budget.cpp finish_job.cpp profile_plan.cpp profile_job.cpp ${CMAKE_CURRENT_BINARY_DIR}/programs.cpp)
 target_include_directories(vepro_jobs PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(vepro_jobs PUBLIC vepro_cases vepro_export vepro_drawing vepro_vm vepro_amobs vepro_asm vepro_dy10 vepro_object vepro_peripherals PRIVATE nlohmann_json::nlohmann_json)

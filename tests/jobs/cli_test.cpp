@@ -327,3 +327,43 @@ TEST_F(Cli, AMultiLevelSequenceEntersNoRestPieceByAPlunge) {
   EXPECT_EQ(shell(vepro + " check " + job), 0) << log();
   EXPECT_NE(log().find(" 0 plunges"), std::string::npos) << log();
 }
+
+// `vepro profile`: the whole folder, `vepro check JOB/` passes it (with the walls of base.csv for a side, none on
+// the line), it reruns to the same stream, and bad options or drawings are refused with their exit codes.
+TEST_F(Cli, ProfileWritesASafeJobFolderOnEverySide) {
+  const fs::path svg = dir / "part.svg";
+  write(svg, "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"60mm\" height=\"40mm\" viewBox=\"0 0 60 40\">"
+             "<path fill-rule=\"evenodd\" d=\"M2 2H58V38H2Z M20 15H40V25H20Z\"/></svg>");
+  for (const char* side : {"outside", "inside", "on"}) {
+    const fs::path job = dir / side;
+    ASSERT_EQ(shell(vepro + " profile " + svg.string() + " -o " + job.string() + " --side " + side +
+                    " --tool-diameter 3 --depth 3 --step-down 1 --tabs 3 --spindle 12000 --tool 2"), 0) << log();
+    for (const char* f : {"job.vasm", "layout.vasm", "job.vbin", "stream.csv", "job.ngc", "job.json", "summary.txt", "job-top.png",
+                          "job-iso.svg", "view.html", "path-x.dy10", "path-y.dy10", "path-z.dy10"})
+      EXPECT_TRUE(fs::exists(job / f)) << side << ": " << f;
+    EXPECT_EQ(fs::exists(job / "base.csv"), std::string(side) != "on") << side;
+    EXPECT_NE(read(job / "job.json").find("\"profile\""), std::string::npos);
+    EXPECT_NE(read(job / "summary.txt").find(std::string("profile ") + side + ", 2 loops, 3 levels"), std::string::npos) << read(job / "summary.txt");
+    EXPECT_EQ(shell(vepro + " check " + job.string()), 0) << log();
+    EXPECT_NE(log().find(" 0 plunges"), std::string::npos) << log();
+    EXPECT_NE(log().find("passed"), std::string::npos) << log();
+  }
+  // An outside profile's stream is a gouge against the part when checked as an inside one: the walls matter.
+  EXPECT_EQ(shell(vepro + " check " + (dir / "outside" / "stream.csv").string() + " --base " + (dir / "inside" / "base.csv").string() +
+                  " --tool-diameter 3"), 1) << log();
+  ASSERT_EQ(shell(vepro + " asm " + (dir / "outside" / "job.vasm").string() + " -o " + (dir / "again.vbin").string()), 0) << log();
+  ASSERT_EQ(shell(vepro + " run " + (dir / "again.vbin").string() + " -o " + (dir / "again.csv").string() + " --kernels 1"), 0) << log();
+  EXPECT_EQ(shell("cmp " + (dir / "again.csv").string() + " " + (dir / "outside" / "stream.csv").string()), 0);
+  const std::string run = vepro + " profile " + svg.string() + " -o " + (dir / "bad").string();
+  EXPECT_EQ(shell(run + " --tool-diameter 3 --depth 1 --tabs 2 --tab-height 1"), 2);
+  EXPECT_NE(log().find("--tab-height"), std::string::npos) << log();
+  EXPECT_EQ(shell(run + " --tool-diameter 3 --depth 1 --side left"), 2);
+  EXPECT_EQ(shell(run + " --depth 1"), 2);  // --tool-diameter is required
+  EXPECT_EQ(shell(run + " --tool-diameter 30 --depth 1 --side inside"), 1);
+  EXPECT_NE(log().find("too small"), std::string::npos) << log();
+  EXPECT_FALSE(fs::exists(dir / "bad"));
+  write(dir / "open.svg", "<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"0 0 60 40\"><path fill=\"none\" stroke=\"black\" d=\"M2 2L58 38\"/></svg>");
+  EXPECT_EQ(shell(vepro + " profile " + (dir / "open.svg").string() + " -o " + (dir / "bad").string() +
+                  " --tool-diameter 3 --depth 1 --strokes centerline"), 1);
+  EXPECT_NE(log().find("no closed outline to profile"), std::string::npos) << log();
+}

@@ -1,0 +1,124 @@
+// `vepro profile`: a drawing's outlines cut out (outside), cut in (inside) or along (on) with tabs, to a safe job folder (docs/reference/jobs.md).
+#include "command.h"
+#include "file_options.h"
+#include "input_file.h"
+#include "interrupt.h"
+#include "job_options.h"
+#include "number_option.h"
+
+#include "jobs/job_budget.h"
+#include "jobs/profile_job.h"
+
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <limits>
+#include <sstream>
+
+namespace {
+
+using namespace vepro;
+
+constexpr int kMaxLevels = 10000;
+
+struct ProfileArgs {
+  std::string input, output, side = "outside", direction = "climb";
+  cli::SvgInput svg;
+  jobs::ProfileOptions plan;
+  jobs::JobSettings job;
+};
+
+int run_profile(ProfileArgs& a) {
+  using namespace vepro::cli;
+  std::ifstream in;
+  if (!open_input(in, "profile", a.input)) return kExitInputError;
+  StagedJobFolder staged;
+  if (const int refused = staged.stage("profile", a.output)) return refused;
+  catch_interrupts();
+  a.job.cancel = &stop_requested;
+  std::ostringstream text;
+  text << in.rdbuf();
+  a.plan.side = a.side == "outside" ? jobs::Side::kOutside : a.side == "inside" ? jobs::Side::kInside : jobs::Side::kOn;
+  a.plan.direction = a.direction == "climb" ? jobs::Direction::kClimb : jobs::Direction::kConventional;
+  std::vector<drawing::BaseSet> sets;
+  try {
+    sets = drawing::import_svg(text.str(), import_options(a.svg, a.input, a.plan.counts_per_mm));
+  } catch (const drawing::SvgError& e) {
+    print_svg_error(a.input, e);
+    return kExitInputError;
+  }
+  jobs::ProfilePlan plan;
+  try {
+    plan = jobs::plan_profile(sets, a.plan);
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "vepro profile: error: " << a.input << ": " << e.what() << '\n';
+    return kExitInputError;
+  }
+  for (const std::string& note : plan.notes) std::cerr << "vepro profile: warning: " << a.input << ": " << note << '\n';
+  place_job(a.job, a.output, a.input);
+  a.job.dir = staged.dir();
+  jobs::JobResult result;
+  try {
+    result = jobs::write_profile_job(plan, a.plan, a.job, std::cerr);
+  } catch (const jobs::JobOptionError& e) {
+    std::cerr << "vepro profile: error: " << e.what() << '\n';
+    return kExitUsage;
+  } catch (const std::exception& e) {
+    if (interrupted()) return interrupted_job("profile");
+    std::cerr << "vepro profile: error: " << e.what() << '\n';
+    return kExitInputError;
+  }
+  if (interrupted()) return interrupted_job("profile");
+  if (const int failed = staged.commit("profile")) return failed;
+  a.job.dir = a.output;
+  return job_exit_code("profile", result, a.job);
+}
+
+vepro::cli::RegisterCommand reg{64, [](CLI::App& app, int& rc) {
+  static ProfileArgs a;
+  a.plan.safe_z = std::numeric_limits<double>::quiet_NaN();
+  auto* sub = app.add_subcommand("profile", "Cut a drawing's outlines out (or in, or along) with holding tabs: an SVG to a safe job folder");
+  cli::add_input(*sub, "drawing", a.input, "SVG drawing; the outlines of its filled regions are profiled")->required();
+  cli::add_job_folder_option(*sub, a.output);
+  cli::add_choice(*sub, "--side", a.side,
+                  "outside: the filled region is the part, the tool stays off it (contours cut outside, holes inside); inside: the "
+                  "filled region is waste, the tool stays in it; on: the tool centre on the outline",
+                  {"outside", "inside", "on"});
+  cli::add_number(*sub, "--tool-diameter", a.plan.tool_diameter, "end mill diameter", cli::ranges::tool_diameter_mm())->required();
+  cli::add_number(*sub, "--depth", a.plan.depth, "cut depth below the stock top (through the stock: its thickness)", cli::real(0.001, 1000, "mm"))->required();
+  cli::add_number(*sub, "--step-down", a.plan.step_down, "depth per level (default: the whole depth)", cli::real(0.001, 1000, "mm"));
+  cli::add_number(*sub, "--tabs", a.plan.tabs, "holding tabs per outline, evenly spaced and off corners, left standing on the last levels",
+                  cli::whole(0, 64));
+  cli::add_number(*sub, "--tab-width", a.plan.tab_width, "width of a tab at its top (default: the tool diameter)", cli::real(0.1, 100, "mm"));
+  cli::add_number(*sub, "--tab-height", a.plan.tab_height, "height of a tab above the final depth (default: a third of --depth, at most 1.5)",
+                  cli::real(0.01, 100, "mm"));
+  cli::add_number(*sub, "--lead-radius", a.plan.lead_radius, "radius of the tangent lead-in and lead-out arcs (default and least: the tool radius)",
+                  cli::real(0, 100, "mm"));
+  cli::add_choice(*sub, "--direction", a.direction, "climb or conventional (spindle clockwise, M3)", {"climb", "conventional"});
+  cli::add_number(*sub, "--ramp-angle", a.plan.ramp_degrees, "slope of the descent along the lead-in and the outline, level to level",
+                  cli::real(0.1, 45, "degrees"));
+  cli::add_number(*sub, "--stock-top", a.plan.stock_top, "Z of the stock top", cli::ranges::z_mm());
+  cli::add_number(*sub, "--clearance", a.plan.clearance, "height above the stock top where rapids end", cli::ranges::clearance_mm());
+  cli::add_number(*sub, "--safe-z", a.plan.safe_z, "absolute Z of rapid travel, start and end (default: stock top + 5)", cli::ranges::height_mm());
+  a.job.max_memory = jobs::kDefaultJobMemory;
+  cli::add_number(*sub, "--max-memory", a.job.max_memory, "bytes the job may take (0: no budget): a job whose stream would need more is refused",
+                  cli::whole(0, INT64_MAX, "bytes"));
+  cli::add_machine_options(*sub, a.job, "cutting feed (G-code F)", "feed of descents (ramps)", "--tool");
+  cli::add_svg_options(*sub, a.svg, "scale the drawing so its larger extent is this many mm (default: 1:1, as vepro import)",
+                       "sampling step along the drawing");
+  cli::after_parse(*sub, [] {
+    if (a.plan.step_down > 0 && a.plan.depth / a.plan.step_down > kMaxLevels)
+      cli::refuse("profile", "--step-down", cli::default_text_of(a.plan.step_down),
+                  "makes " + std::to_string(std::llround(std::ceil(a.plan.depth / a.plan.step_down))) + " levels of --depth " +
+                      cli::default_text_of(a.plan.depth) + ", more than " + std::to_string(kMaxLevels));
+    if (a.plan.tabs > 0 && a.plan.tab_height > 0 && a.plan.tab_height >= a.plan.depth)
+      cli::refuse("profile", "--tab-height", cli::default_text_of(a.plan.tab_height),
+                  "must lie below --depth " + cli::default_text_of(a.plan.depth) + " (a tab stands on the final depth)");
+    if (!std::isnan(a.plan.safe_z) && a.plan.safe_z < a.plan.stock_top + a.plan.clearance)
+      cli::refuse("profile", "--safe-z", cli::default_text_of(a.plan.safe_z),
+                  "must lie at or above the clearance plane, --stock-top + --clearance = " + cli::default_text_of(a.plan.stock_top + a.plan.clearance) + " mm");
+  });
+  sub->callback([&rc] { rc = run_profile(a); });
+}};
+
+}  // namespace
