@@ -381,12 +381,4 @@ ProfilePlan plan_profile(const std::vector<BaseSet>& sets, const ProfileOptions&
   return plan;
 }
 
-double profile_setpoints(const ProfilePlan& plan) {
-  double length = 0;
-  for (const auto& piece : plan.pieces)
-    for (std::size_t i = 1; i < piece.size(); ++i)
-      length += std::hypot(double(piece[i][0]) - piece[i - 1][0], double(piece[i][1]) - piece[i - 1][1], double(piece[i][2]) - piece[i - 1][2]);
-  return length / 50 + 4.0 * double(plan.pieces.size() + 1) * 1000;
-}
-
 }  // namespace vepro::jobs

@@ -2,6 +2,7 @@
 #pragma once
 
 #include "geometry.h"
+#include "path_job.h"
 #include "pocket_plan.h"
 
 #include <array>
@@ -55,7 +56,7 @@ struct ProfilePlan {
   std::vector<ProfileLoop> loops;  // in cutting order: inner contours first, nearest next
   // The tool centre's whole path, one piece per loop (x, y, z counts): the lead-in, the ramp and every level, the
   // tabs on the levels below their top, the lead-out.
-  std::vector<std::vector<std::array<std::int32_t, 3>>> pieces;
+  std::vector<PathPiece> pieces;
   // The region the tool centre may cut in, for the check's walls (even-odd); empty for --side on.
   std::vector<BaseSet> walls;
   std::vector<std::int32_t> levels;  // counts, top down
@@ -72,8 +73,5 @@ struct ProfilePlan {
 // lead-in and the loop from level to level with one whole lap at each level, tabs evenly spaced and moved off
 // corners. Throws std::invalid_argument for bad options or a drawing without closed sets.
 ProfilePlan plan_profile(const std::vector<BaseSet>& sets, const ProfileOptions& options);
-
-// About how many setpoints the plan makes (one per 50 µm of path, the program's SIL).
-double profile_setpoints(const ProfilePlan& plan);
 
 }  // namespace vepro::jobs

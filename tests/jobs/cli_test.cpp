@@ -367,3 +367,33 @@ TEST_F(Cli, ProfileWritesASafeJobFolderOnEverySide) {
                   " --tool-diameter 3 --depth 1 --strokes centerline"), 1);
   EXPECT_NE(log().find("no closed outline to profile"), std::string::npos) << log();
 }
+
+// `vepro engrave`: strokes are followed along their centre lines by default; the folder passes `vepro check JOB/`.
+TEST_F(Cli, EngraveFollowsStrokeCentreLinesToACheckedJobFolder) {
+  const fs::path svg = dir / "text.svg", job = dir / "job";
+  write(svg, "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"60mm\" height=\"30mm\" viewBox=\"0 0 60 30\">"
+             "<path fill=\"none\" stroke=\"black\" stroke-width=\"0.5\" d=\"M5 5 L15 25 L25 5 M30 5 V25 H45\"/>"
+             "<circle cx=\"50\" cy=\"15\" r=\"4\" fill=\"none\" stroke=\"black\" stroke-width=\"0.5\"/></svg>");
+  ASSERT_EQ(shell(vepro + " engrave " + svg.string() + " -o " + job.string() + " --depth 0.6 --step-down 0.3 --tool-diameter 0.5"), 0) << log();
+  for (const char* f : {"job.vasm", "stream.csv", "job.ngc", "job.json", "summary.txt", "job-top.png", "view.html", "path-z.dy10"})
+    EXPECT_TRUE(fs::exists(job / f)) << f;
+  EXPECT_FALSE(fs::exists(job / "base.csv"));
+  EXPECT_NE(read(job / "summary.txt").find("engrave 3 paths (2 open), 2 levels, 0.6 mm deep"), std::string::npos) << read(job / "summary.txt");
+  EXPECT_NE(read(job / "job.json").find("\"engrave\""), std::string::npos);
+  EXPECT_EQ(shell(vepro + " check " + job.string()), 0) << log();
+  EXPECT_NE(log().find(" 0 plunges"), std::string::npos) << log();
+  // The stream never goes deeper than --depth and reaches it.
+  std::ifstream stream(job / "stream.csv");
+  std::string row;
+  std::getline(stream, row);
+  long lowest = 0;
+  for (; std::getline(stream, row);) {  // t,x,y,z,...
+    std::size_t at = 0;
+    for (int comma = 0; comma < 3; ++comma) at = row.find(',', at) + 1;
+    lowest = std::min(lowest, std::stol(row.substr(at)));
+  }
+  EXPECT_EQ(lowest, -600);
+  EXPECT_EQ(shell(vepro + " engrave " + svg.string() + " -o " + (dir / "bad").string() + " --depth 0.5"), 2);  // --tool-diameter required
+  EXPECT_EQ(shell(vepro + " engrave " + svg.string() + " -o " + (dir / "bad").string() + " --depth 0.5 --tool-diameter 0.5 --strokes ignore"), 1);
+  EXPECT_NE(log().find("the drawing fills nothing"), std::string::npos) << log();  // the importer says so
+}

@@ -1,0 +1,108 @@
+// `vepro engrave`: the tool centre along a drawing's paths (stroke centre lines, outlines) to a depth, to a safe job folder (docs/reference/jobs.md).
+#include "command.h"
+#include "file_options.h"
+#include "input_file.h"
+#include "interrupt.h"
+#include "job_options.h"
+#include "number_option.h"
+
+#include "jobs/engrave_plan.h"
+#include "jobs/job_budget.h"
+
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <limits>
+#include <sstream>
+
+namespace {
+
+using namespace vepro;
+
+constexpr int kMaxLevels = 10000;
+
+struct EngraveArgs {
+  std::string input, output;
+  cli::SvgInput svg;
+  jobs::EngraveOptions plan;
+  jobs::JobSettings job;
+};
+
+int run_engrave(EngraveArgs& a) {
+  using namespace vepro::cli;
+  std::ifstream in;
+  if (!open_input(in, "engrave", a.input)) return kExitInputError;
+  StagedJobFolder staged;
+  if (const int refused = staged.stage("engrave", a.output)) return refused;
+  catch_interrupts();
+  a.job.cancel = &stop_requested;
+  std::ostringstream text;
+  text << in.rdbuf();
+  std::vector<drawing::BaseSet> sets;
+  try {
+    sets = drawing::import_svg(text.str(), import_options(a.svg, a.input, a.plan.counts_per_mm));
+  } catch (const drawing::SvgError& e) {
+    print_svg_error(a.input, e);
+    return kExitInputError;
+  }
+  jobs::EngravePlan plan;
+  try {
+    plan = jobs::plan_engrave(sets, a.plan);
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "vepro engrave: error: " << a.input << ": " << e.what() << '\n';
+    return kExitInputError;
+  }
+  for (const std::string& note : plan.notes) std::cerr << "vepro engrave: warning: " << a.input << ": " << note << '\n';
+  place_job(a.job, a.output, a.input);
+  a.job.dir = staged.dir();
+  jobs::JobResult result;
+  try {
+    result = jobs::write_engrave_job(plan, a.plan, a.job, std::cerr);
+  } catch (const jobs::JobOptionError& e) {
+    std::cerr << "vepro engrave: error: " << e.what() << '\n';
+    return kExitUsage;
+  } catch (const std::exception& e) {
+    if (interrupted()) return interrupted_job("engrave");
+    std::cerr << "vepro engrave: error: " << e.what() << '\n';
+    return kExitInputError;
+  }
+  if (interrupted()) return interrupted_job("engrave");
+  if (const int failed = staged.commit("engrave")) return failed;
+  a.job.dir = a.output;
+  return job_exit_code("engrave", result, a.job);
+}
+
+vepro::cli::RegisterCommand reg{65, [](CLI::App& app, int& rc) {
+  static EngraveArgs a;
+  a.plan.safe_z = std::numeric_limits<double>::quiet_NaN();
+  auto* sub = app.add_subcommand("engrave", "Engrave along a drawing's paths (stroke centre lines and outlines) to a depth: an SVG to a safe job folder");
+  cli::add_input(*sub, "drawing", a.input, "SVG drawing; its stroked paths (centre lines) and filled outlines are engraved")->required();
+  cli::add_job_folder_option(*sub, a.output);
+  cli::add_number(*sub, "--depth", a.plan.depth, "engraving depth below the stock top", cli::real(0.001, 1000, "mm"))->required();
+  cli::add_number(*sub, "--tool-diameter", a.plan.tool_diameter, "the cut's width at --depth (a V-bit's there, an end mill's diameter)",
+                  cli::ranges::tool_diameter_mm())->required();
+  cli::add_number(*sub, "--step-down", a.plan.step_down, "depth per level (default: the whole depth)", cli::real(0.001, 1000, "mm"));
+  cli::add_number(*sub, "--ramp-angle", a.plan.ramp_degrees, "slope of the descent along the path, level to level", cli::real(0.1, 45, "degrees"));
+  cli::add_number(*sub, "--stock-top", a.plan.stock_top, "Z of the stock top", cli::ranges::z_mm());
+  cli::add_number(*sub, "--clearance", a.plan.clearance, "height above the stock top where rapids end", cli::ranges::clearance_mm());
+  cli::add_number(*sub, "--safe-z", a.plan.safe_z, "absolute Z of rapid travel, start and end (default: stock top + 5)", cli::ranges::height_mm());
+  a.job.max_memory = jobs::kDefaultJobMemory;
+  cli::add_number(*sub, "--max-memory", a.job.max_memory, "bytes the job may take (0: no budget): a job whose stream would need more is refused",
+                  cli::whole(0, INT64_MAX, "bytes"));
+  cli::add_machine_options(*sub, a.job, "cutting feed (G-code F)", "feed of descents (ramps)", "--tool");
+  a.svg.strokes = "centerline";  // engraving follows a stroke's centre line (its value here is the default shown)
+  cli::add_svg_options(*sub, a.svg, "scale the drawing so its larger extent is this many mm (default: 1:1, as vepro import)",
+                       "sampling step along the drawing");
+  cli::after_parse(*sub, [] {
+    if (a.plan.step_down > 0 && a.plan.depth / a.plan.step_down > kMaxLevels)
+      cli::refuse("engrave", "--step-down", cli::default_text_of(a.plan.step_down),
+                  "makes " + std::to_string(std::llround(std::ceil(a.plan.depth / a.plan.step_down))) + " levels of --depth " +
+                      cli::default_text_of(a.plan.depth) + ", more than " + std::to_string(kMaxLevels));
+    if (!std::isnan(a.plan.safe_z) && a.plan.safe_z < a.plan.stock_top + a.plan.clearance)
+      cli::refuse("engrave", "--safe-z", cli::default_text_of(a.plan.safe_z),
+                  "must lie at or above the clearance plane, --stock-top + --clearance = " + cli::default_text_of(a.plan.stock_top + a.plan.clearance) + " mm");
+  });
+  sub->callback([&rc] { rc = run_engrave(a); });
+}};
+
+}  // namespace
