@@ -122,7 +122,7 @@ JobDescription read_job_json(const std::filesystem::path& file) {
   if (r.whole(doc, "", "version", 1000) != kVersion) r.fail("version", "expected " + std::to_string(kVersion));
   r.word(doc, "", "units", {"mm"});
   JobDescription job;
-  job.kind = r.word(doc, "", "kind", {"pocket", "finish", "profile", "engrave"});
+  job.kind = r.word(doc, "", "kind", {"pocket", "finish", "profile", "engrave", "drill"});
   job.counts_per_mm = r.number(doc, "", "counts_per_mm", 1, 1e9);
   job.stock_top = r.number(doc, "", "stock_top", -kLargestMm, kLargestMm);
   job.clearance = r.number(doc, "", "clearance", 0, kLargestMm);

@@ -20,7 +20,7 @@ struct JobTool {
 
 // Everything in millimetres, mm/min and rpm (docs/reference/formats.md, "job.json").
 struct JobDescription {
-  std::string kind;  // pocket, finish, profile or engrave
+  std::string kind;  // pocket, finish, profile, engrave or drill
   double counts_per_mm = 1000;
   double stock_top = 0, clearance = 2, safe_z = 5;  // safe_z absolute, clearance above the stock top
   double feed = 1000, plunge_feed = 300, rapid_feed = 5000;

@@ -78,6 +78,7 @@ JobResult write_path_job(const PathJob& job, const JobSettings& settings, std::o
   folder.check.tool_diameter = job.tool_diameter;
   folder.check.counts_per_mm = job.counts_per_mm;
   folder.check.walls = job.walls.empty() ? nullptr : &walls;
+  folder.check.allow_plunge = job.plunges;
   folder.summary = job.head;
   folder.notes = job.notes;
   folder.base_points = points;
@@ -89,8 +90,8 @@ JobResult write_path_job(const PathJob& job, const JobSettings& settings, std::o
   }
   folder.description.kind = job.kind;
   folder.description.tools = {{settings.tool, job.tool_diameter, "flat", job.depth}};
-  folder.description.entry = "ramp";
-  folder.description.plunge_entries_allowed = false;
+  folder.description.entry = job.plunges ? "plunge" : "ramp";
+  folder.description.plunge_entries_allowed = job.plunges;
   return run_job_folder(folder, settings, log);
 }
 

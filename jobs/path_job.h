@@ -15,7 +15,8 @@ using PathPiece = std::vector<std::array<std::int32_t, 3>>;  // x, y, z counts, 
 
 // What write_path_job needs of a profile or engraving plan.
 struct PathJob {
-  std::string kind;                  // job.json's kind and the layout's comment: profile or engrave
+  std::string kind;                  // job.json's kind and the layout's comment: profile, engrave or drill
+  bool plunges = false;              // the job descends straight into material (drilling): job.json's entry, the check
   std::string head;                  // summary.txt's first line
   std::vector<PathPiece> pieces;     // in cutting order; the DCU retracts after each
   std::vector<BaseSet> walls;        // the region the tool centre may cut in (base.csv, the check); empty: none

@@ -1,6 +1,6 @@
-# Tests of vepro_jobs: the stream check, pocket, profile and engrave planning on synthetic and public drawings, and the job folder
+# Tests of vepro_jobs: the stream check, pocket, profile, engrave and drill planning on synthetic and public drawings, and the job folder
 # through the `vepro` command (G-code read back by LinuxCNC's rs274 where it is installed).
-add_executable(vepro_jobs_tests check_test.cpp pocket_test.cpp sequence_test.cpp finish_test.cpp budget_test.cpp profile_test.cpp engrave_test.cpp)
+add_executable(vepro_jobs_tests check_test.cpp pocket_test.cpp sequence_test.cpp finish_test.cpp budget_test.cpp profile_test.cpp engrave_test.cpp drill_test.cpp)
 target_link_libraries(vepro_jobs_tests PRIVATE vepro_jobs GTest::gtest_main)
 target_compile_definitions(vepro_jobs_tests PRIVATE VEPRO_CORPUS_DIR="${VEPRO_CORPUS_DIR}")
 gtest_discover_tests(vepro_jobs_tests TEST_PREFIX "jobs." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "jobs" TIMEOUT 300)

@@ -397,3 +397,21 @@ TEST_F(Cli, EngraveFollowsStrokeCentreLinesToACheckedJobFolder) {
   EXPECT_EQ(shell(vepro + " engrave " + svg.string() + " -o " + (dir / "bad").string() + " --depth 0.5 --tool-diameter 0.5 --strokes ignore"), 1);
   EXPECT_NE(log().find("the drawing fills nothing"), std::string::npos) << log();  // the importer says so
 }
+
+// `vepro drill`: the bracket's two 10 mm bolt holes in pecks; the folder passes `vepro check JOB/` (its job.json
+// allows the plunges), and a drawing without such circles is an input error.
+TEST_F(Cli, DrillPecksTheCirclesAndTheFolderPassesItsCheck) {
+  const std::string bracket = std::string(VEPRO_SOURCE_DIR) + "/examples/parts/bracket.svg", job = (dir / "job").string();
+  ASSERT_EQ(shell(vepro + " drill " + bracket + " -o " + job + " --tool-diameter 10 --depth 6 --peck 2"), 0) << log();
+  EXPECT_NE(log().find("is not a circle"), std::string::npos) << log();  // the bracket's outline
+  EXPECT_NE(read(dir / "job" / "summary.txt").find("drill 2 holes, 6 mm deep, drill 10 mm, 3 pecks each"), std::string::npos);
+  EXPECT_EQ(shell(vepro + " check " + job), 0) << log();
+  EXPECT_NE(log().find(" 6 plunges"), std::string::npos) << log();
+  // The stream alone, without the job.json beside it that allows them: the plunges are violations.
+  fs::copy_file(dir / "job" / "stream.csv", dir / "alone.csv");
+  EXPECT_EQ(shell(vepro + " check " + (dir / "alone.csv").string() + " --safe-z 5"), 1) << log();
+  EXPECT_NE(log().find("plunge"), std::string::npos) << log();
+  EXPECT_EQ(shell(vepro + " drill " + bracket + " -o " + (dir / "bad").string() + " --tool-diameter 3 --depth 6"), 1);
+  EXPECT_NE(log().find("no circle of at most 3 mm"), std::string::npos) << log();
+  EXPECT_EQ(shell(vepro + " drill " + bracket + " -o " + (dir / "bad").string() + " --tool-diameter 10 --depth 6 --peck 0"), 2);
+}
