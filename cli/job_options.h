@@ -1,4 +1,4 @@
-// What the job commands (`vepro pocket`, `vepro finish`) share: the job folder, machine and SVG options, the end check.
+// What the job commands (`vepro pocket`, `profile`, `engrave`, `drill`, `finish`) share: the job folder, machine and SVG options, the end check.
 #pragma once
 
 #include "drawing/svg_import.h"
