@@ -192,6 +192,9 @@ class CliProperty : public ::testing::Test {
     const fs::path in = root_ / "in";
     std::ofstream(in / "drawing.svg")
         << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"20mm\" height=\"20mm\" viewBox=\"0 0 20 20\"><rect x=\"2\" y=\"2\" width=\"16\" height=\"16\"/></svg>\n";
+    std::ofstream(in / "holes.svg")
+        << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"20mm\" height=\"20mm\" viewBox=\"0 0 20 20\"><circle cx=\"6\" cy=\"6\" r=\"1.5\"/>"
+           "<circle cx=\"14\" cy=\"12\" r=\"1.5\"/></svg>\n";
     std::ofstream(in / "profile.csv") << "x,z\n0,0\n10,-1\n20,0\n";
     std::ofstream(in / "base.csv") << "set,x,y\n0,0,0\n0,10000,0\n0,10000,10000\n0,0,10000\n0,0,0\n";
     std::ofstream(in / "data.csv") << "x,y\n0,0\n5,3\n9,8\n12,15\n";
@@ -224,6 +227,9 @@ class CliProperty : public ::testing::Test {
         {"offset", {{"base", in + "base.csv"}, {"-r", "100"}, {"-o", "{out}/o.csv"}, {"--plot", "{out}/o.svg"}}},
         {"import", {{"drawing", in + "drawing.svg"}, {"--cpm", "1000"}, {"--step", "100"}, {"-o", "{out}/b.csv"}}},
         {"pocket", {{"drawing", in + "drawing.svg"}, {"-o", "{out}/job"}, {"--tool-diameter", "2"}, {"--depth", "1"}}},
+        {"profile", {{"drawing", in + "drawing.svg"}, {"-o", "{out}/job"}, {"--tool-diameter", "2"}, {"--depth", "1"}}},
+        {"engrave", {{"drawing", in + "drawing.svg"}, {"-o", "{out}/job"}, {"--tool-diameter", "0.5"}, {"--depth", "0.2"}}},
+        {"drill", {{"drawing", in + "holes.svg"}, {"-o", "{out}/job"}, {"--tool-diameter", "3"}, {"--depth", "1"}}},
         {"finish", {{"profile", in + "profile.csv"}, {"-o", "{out}/job"}, {"--tool-diameter", "2"}, {"--length", "5"}, {"--stepover", "1"}}},
         {"check", {{"stream", in + "stream.csv"}, {"--base", in + "base.csv"}, {"--tool-diameter", "2"}}},
         {"gcode", {{"stream", in + "stream.csv"}, {"-o", "{out}/g.ngc"}}},
