@@ -293,7 +293,11 @@ TEST_F(Cli, GeneratedProgramsAssembleWithoutWarningsAndPointAtTheirDocs) {
   ASSERT_EQ(shell(vepro + " pocket " + icon("puzzle") + " --size 30 -o " + (dir / "pocket").string() + " --tool-diameter 3 --depth 1"), 0) << log();
   ASSERT_EQ(shell(vepro + " finish " + profile.string() + " -o " + (dir / "finish").string() +
                   " --tool-diameter 3 --length 10 --stepover 2 --tool-shape flat --tool 4"), 0) << log();
-  for (const char* job : {"pocket", "finish"}) {
+  const std::string bracket = std::string(VEPRO_SOURCE_DIR) + "/examples/parts/bracket.svg";
+  ASSERT_EQ(shell(vepro + " profile " + bracket + " -o " + (dir / "profile").string() + " --tool-diameter 3 --depth 1 --tabs 2"), 0) << log();
+  ASSERT_EQ(shell(vepro + " engrave " + bracket + " -o " + (dir / "engrave").string() + " --tool-diameter 0.5 --depth 0.2"), 0) << log();
+  ASSERT_EQ(shell(vepro + " drill " + bracket + " -o " + (dir / "drill").string() + " --tool-diameter 10 --depth 3"), 0) << log();
+  for (const char* job : {"pocket", "finish", "profile", "engrave", "drill"}) {
     ASSERT_EQ(shell(vepro + " asm " + (dir / job / "job.vasm").string() + " -o " + (dir / "again.vbin").string()), 0) << log();
     EXPECT_EQ(log().find("warning"), std::string::npos) << job << ": " << log();
     std::ifstream layout(dir / job / "layout.vasm");
