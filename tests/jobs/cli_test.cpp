@@ -419,3 +419,32 @@ TEST_F(Cli, DrillPecksTheCirclesAndTheFolderPassesItsCheck) {
   EXPECT_NE(log().find("no circle of at most 3 mm"), std::string::npos) << log();
   EXPECT_EQ(shell(vepro + " drill " + bracket + " -o " + (dir / "bad").string() + " --tool-diameter 10 --depth 6 --peck 0"), 2);
 }
+
+// rs274 interprets the profile, engrave and drill jobs' G-code (lead arcs, ramps over tabs, pecks): every setpoint
+// of each stream lies within the G-code tolerance (5 um, plus rs274's printed 0.1 um) of the interpreted path.
+TEST_F(Cli, EverySetpointOfAProfileEngraveAndDrillJobLiesOnTheInterpretedGcodePath) {
+  if (!on_path("rs274")) GTEST_SKIP() << "rs274 not found: install linuxcnc-uspace (scripts/setup.sh)";
+  const std::string bracket = std::string(VEPRO_SOURCE_DIR) + "/examples/parts/bracket.svg";
+  const std::string plate = std::string(VEPRO_SOURCE_DIR) + "/examples/parts/nameplate.svg";
+  const std::vector<std::pair<std::string, std::string>> jobs{
+      {"profile", " profile " + bracket + " --tool-diameter 6 --depth 6 --step-down 2 --tabs 4"},
+      {"engrave", " engrave " + plate + " --tool-diameter 0.5 --depth 0.4 --step-down 0.2"},
+      {"drill", " drill " + bracket + " --tool-diameter 10 --depth 6 --peck 2"}};
+  for (const auto& [name, args] : jobs) {
+    const fs::path job = dir / name;
+    ASSERT_EQ(shell(vepro + args + " -o " + job.string()), 0) << log();
+    ASSERT_EQ(shell("rs274 -g " + (job / "job.ngc").string() + " " + (dir / "canon.txt").string() + " </dev/null"), 0) << log();
+    const std::vector<vepro::test::PathMove> path = vepro::test::read_canon((dir / "canon.txt").string(), 1000);
+    std::ifstream in(job / "stream.csv");
+    std::vector<std::array<double, 3>> points;
+    std::string line;
+    std::getline(in, line);
+    while (std::getline(in, line)) {
+      long long t = 0, x = 0, y = 0, z = 0;
+      ASSERT_EQ(std::sscanf(line.c_str(), "%lld,%lld,%lld,%lld", &t, &x, &y, &z), 4) << line;
+      points.push_back({double(x), double(y), double(z)});
+    }
+    EXPECT_GT(points.size(), 1000u) << name;
+    EXPECT_LE(vepro::test::largest_deviation(points, path), 5.2) << name;
+  }
+}
