@@ -55,9 +55,18 @@ DrillPlan plan_drill(const std::vector<BaseSet>& sets, const DrillOptions& o) {
       note << "the " << diameter << " mm hole at " << where.str() << " is drilled " << o.tool_diameter << " mm (the drill is larger)";
       plan.notes.push_back(note.str());
     }
-    found.push_back({{static_cast<std::int32_t>(std::lround(cx)), static_cast<std::int32_t>(std::lround(cy))}, diameter});
-    BaseSet circle = set;
-    plan.circles.push_back(std::move(circle));
+    // Circles about one centre (a stroked circle's outline has two, its inner and outer edge) are one hole.
+    const DrillHole hole{{static_cast<std::int32_t>(std::lround(cx)), static_cast<std::int32_t>(std::lround(cy))}, diameter};
+    const auto same = std::find_if(found.begin(), found.end(), [&](const DrillHole& h) {
+      return std::hypot(double(h.centre.x) - hole.centre.x, double(h.centre.y) - hole.centre.y) <= kHoleTolerance * cpm;
+    });
+    if (same == found.end()) {
+      found.push_back(hole);
+      plan.circles.push_back(set);
+    } else if (diameter > same->diameter) {
+      *same = hole;
+      plan.circles[static_cast<std::size_t>(same - found.begin())] = set;
+    }
   }
   if (found.empty()) {
     std::ostringstream why;

@@ -56,6 +56,18 @@ TEST(Drill, CirclesUpToTheDiameterAreHolesAndTheRestIsNamed) {
   EXPECT_THROW(plan_drill(plate(), drill(6, 0)), std::invalid_argument);
 }
 
+// A stroked circle's outline is two circles about one centre (its edges): one hole, of the larger diameter.
+TEST(Drill, ARingIsOneHole) {
+  const std::vector<BaseSet> ring = test::svg_drawing("M45 50a5 5 0 1 0 10 0a5 5 0 1 0 -10 0Z M46 50a4 4 0 1 0 8 0a4 4 0 1 0 -8 0Z", 10);  // 10 mm across
+  DrillOptions o = drill(3);
+  o.max_diameter = 12;
+  const DrillPlan plan = plan_drill(ring, o);
+  ASSERT_EQ(plan.holes.size(), 1u);
+  EXPECT_NEAR(plan.holes[0].diameter, 10, 0.05);
+  EXPECT_EQ(plan.pieces.size(), 1u);
+  EXPECT_EQ(plan.circles.size(), 1u);
+}
+
 // Pecks of 2 mm to 5 mm: down to −2, out, back to −1.9, down to −4, out, back to −3.9, down to −5, the DCU retracts.
 TEST(Drill, PecksRetractAboveTheStockAndComeBackJustAboveTheLastBottom) {
   const DrillPlan plan = plan_drill(plate(), drill(6, 5, 2));
