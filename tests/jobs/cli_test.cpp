@@ -293,7 +293,11 @@ TEST_F(Cli, GeneratedProgramsAssembleWithoutWarningsAndPointAtTheirDocs) {
   ASSERT_EQ(shell(vepro + " pocket " + icon("puzzle") + " --size 30 -o " + (dir / "pocket").string() + " --tool-diameter 3 --depth 1"), 0) << log();
   ASSERT_EQ(shell(vepro + " finish " + profile.string() + " -o " + (dir / "finish").string() +
                   " --tool-diameter 3 --length 10 --stepover 2 --tool-shape flat --tool 4"), 0) << log();
-  for (const char* job : {"pocket", "finish"}) {
+  const std::string bracket = std::string(VEPRO_SOURCE_DIR) + "/examples/parts/bracket.svg";
+  ASSERT_EQ(shell(vepro + " profile " + bracket + " -o " + (dir / "profile").string() + " --tool-diameter 3 --depth 1 --tabs 2"), 0) << log();
+  ASSERT_EQ(shell(vepro + " engrave " + bracket + " -o " + (dir / "engrave").string() + " --tool-diameter 0.5 --depth 0.2"), 0) << log();
+  ASSERT_EQ(shell(vepro + " drill " + bracket + " -o " + (dir / "drill").string() + " --tool-diameter 10 --depth 3"), 0) << log();
+  for (const char* job : {"pocket", "finish", "profile", "engrave", "drill"}) {
     ASSERT_EQ(shell(vepro + " asm " + (dir / job / "job.vasm").string() + " -o " + (dir / "again.vbin").string()), 0) << log();
     EXPECT_EQ(log().find("warning"), std::string::npos) << job << ": " << log();
     std::ifstream layout(dir / job / "layout.vasm");
@@ -326,4 +330,121 @@ TEST_F(Cli, AMultiLevelSequenceEntersNoRestPieceByAPlunge) {
                   " --size 100 -o " + job + " --sequence 6:3,2:3 --step-down 1"), 0) << log();
   EXPECT_EQ(shell(vepro + " check " + job), 0) << log();
   EXPECT_NE(log().find(" 0 plunges"), std::string::npos) << log();
+}
+
+// `vepro profile`: the whole folder, `vepro check JOB/` passes it (with the walls of base.csv for a side, none on
+// the line), it reruns to the same stream, and bad options or drawings are refused with their exit codes.
+TEST_F(Cli, ProfileWritesASafeJobFolderOnEverySide) {
+  const fs::path svg = dir / "part.svg";
+  write(svg, "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"60mm\" height=\"40mm\" viewBox=\"0 0 60 40\">"
+             "<path fill-rule=\"evenodd\" d=\"M2 2H58V38H2Z M20 15H40V25H20Z\"/></svg>");
+  for (const char* side : {"outside", "inside", "on"}) {
+    const fs::path job = dir / side;
+    ASSERT_EQ(shell(vepro + " profile " + svg.string() + " -o " + job.string() + " --side " + side +
+                    " --tool-diameter 3 --depth 3 --step-down 1 --tabs 3 --spindle 12000 --tool 2"), 0) << log();
+    for (const char* f : {"job.vasm", "layout.vasm", "job.vbin", "stream.csv", "job.ngc", "job.json", "summary.txt", "job-top.png",
+                          "job-iso.svg", "view.html", "path-x.dy10", "path-y.dy10", "path-z.dy10"})
+      EXPECT_TRUE(fs::exists(job / f)) << side << ": " << f;
+    EXPECT_EQ(fs::exists(job / "base.csv"), std::string(side) != "on") << side;
+    EXPECT_NE(read(job / "job.json").find("\"profile\""), std::string::npos);
+    EXPECT_NE(read(job / "summary.txt").find(std::string("profile ") + side + ", 2 loops, 3 levels"), std::string::npos) << read(job / "summary.txt");
+    EXPECT_EQ(shell(vepro + " check " + job.string()), 0) << log();
+    EXPECT_NE(log().find(" 0 plunges"), std::string::npos) << log();
+    EXPECT_NE(log().find("passed"), std::string::npos) << log();
+  }
+  // An outside profile's stream is a gouge against the part when checked as an inside one: the walls matter.
+  EXPECT_EQ(shell(vepro + " check " + (dir / "outside" / "stream.csv").string() + " --base " + (dir / "inside" / "base.csv").string() +
+                  " --tool-diameter 3"), 1) << log();
+  ASSERT_EQ(shell(vepro + " asm " + (dir / "outside" / "job.vasm").string() + " -o " + (dir / "again.vbin").string()), 0) << log();
+  ASSERT_EQ(shell(vepro + " run " + (dir / "again.vbin").string() + " -o " + (dir / "again.csv").string() + " --kernels 1"), 0) << log();
+  EXPECT_EQ(shell("cmp " + (dir / "again.csv").string() + " " + (dir / "outside" / "stream.csv").string()), 0);
+  const std::string run = vepro + " profile " + svg.string() + " -o " + (dir / "bad").string();
+  EXPECT_EQ(shell(run + " --tool-diameter 3 --depth 1 --tabs 2 --tab-height 1"), 2);
+  EXPECT_NE(log().find("--tab-height"), std::string::npos) << log();
+  EXPECT_EQ(shell(run + " --tool-diameter 3 --depth 1 --side left"), 2);
+  EXPECT_EQ(shell(run + " --depth 1"), 2);  // --tool-diameter is required
+  EXPECT_EQ(shell(run + " --tool-diameter 30 --depth 1 --side inside"), 1);
+  EXPECT_NE(log().find("too small"), std::string::npos) << log();
+  EXPECT_FALSE(fs::exists(dir / "bad"));
+  write(dir / "open.svg", "<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"0 0 60 40\"><path fill=\"none\" stroke=\"black\" d=\"M2 2L58 38\"/></svg>");
+  EXPECT_EQ(shell(vepro + " profile " + (dir / "open.svg").string() + " -o " + (dir / "bad").string() +
+                  " --tool-diameter 3 --depth 1 --strokes centerline"), 1);
+  EXPECT_NE(log().find("no closed outline to profile"), std::string::npos) << log();
+}
+
+// `vepro engrave`: strokes are followed along their centre lines by default; the folder passes `vepro check JOB/`.
+TEST_F(Cli, EngraveFollowsStrokeCentreLinesToACheckedJobFolder) {
+  const fs::path svg = dir / "text.svg", job = dir / "job";
+  write(svg, "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"60mm\" height=\"30mm\" viewBox=\"0 0 60 30\">"
+             "<path fill=\"none\" stroke=\"black\" stroke-width=\"0.5\" d=\"M5 5 L15 25 L25 5 M30 5 V25 H45\"/>"
+             "<circle cx=\"50\" cy=\"15\" r=\"4\" fill=\"none\" stroke=\"black\" stroke-width=\"0.5\"/></svg>");
+  ASSERT_EQ(shell(vepro + " engrave " + svg.string() + " -o " + job.string() + " --depth 0.6 --step-down 0.3 --tool-diameter 0.5"), 0) << log();
+  for (const char* f : {"job.vasm", "stream.csv", "job.ngc", "job.json", "summary.txt", "job-top.png", "view.html", "path-z.dy10"})
+    EXPECT_TRUE(fs::exists(job / f)) << f;
+  EXPECT_FALSE(fs::exists(job / "base.csv"));
+  EXPECT_NE(read(job / "summary.txt").find("engrave 3 paths (2 open), 2 levels, 0.6 mm deep"), std::string::npos) << read(job / "summary.txt");
+  EXPECT_NE(read(job / "job.json").find("\"engrave\""), std::string::npos);
+  EXPECT_EQ(shell(vepro + " check " + job.string()), 0) << log();
+  EXPECT_NE(log().find(" 0 plunges"), std::string::npos) << log();
+  // The stream never goes deeper than --depth and reaches it.
+  std::ifstream stream(job / "stream.csv");
+  std::string row;
+  std::getline(stream, row);
+  long lowest = 0;
+  for (; std::getline(stream, row);) {  // t,x,y,z,...
+    std::size_t at = 0;
+    for (int comma = 0; comma < 3; ++comma) at = row.find(',', at) + 1;
+    lowest = std::min(lowest, std::stol(row.substr(at)));
+  }
+  EXPECT_EQ(lowest, -600);
+  EXPECT_EQ(shell(vepro + " engrave " + svg.string() + " -o " + (dir / "bad").string() + " --depth 0.5"), 2);  // --tool-diameter required
+  EXPECT_EQ(shell(vepro + " engrave " + svg.string() + " -o " + (dir / "bad").string() + " --depth 0.5 --tool-diameter 0.5 --strokes ignore"), 1);
+  EXPECT_NE(log().find("the drawing fills nothing"), std::string::npos) << log();  // the importer says so
+}
+
+// `vepro drill`: the bracket's two 10 mm bolt holes in pecks; the folder passes `vepro check JOB/` (its job.json
+// allows the plunges), and a drawing without such circles is an input error.
+TEST_F(Cli, DrillPecksTheCirclesAndTheFolderPassesItsCheck) {
+  const std::string bracket = std::string(VEPRO_SOURCE_DIR) + "/examples/parts/bracket.svg", job = (dir / "job").string();
+  ASSERT_EQ(shell(vepro + " drill " + bracket + " -o " + job + " --tool-diameter 10 --depth 6 --peck 2"), 0) << log();
+  EXPECT_NE(log().find("is not a circle"), std::string::npos) << log();  // the bracket's outline
+  EXPECT_NE(read(dir / "job" / "summary.txt").find("drill 2 holes, 6 mm deep, drill 10 mm, 3 pecks each"), std::string::npos);
+  EXPECT_EQ(shell(vepro + " check " + job), 0) << log();
+  EXPECT_NE(log().find(" 6 plunges"), std::string::npos) << log();
+  // The stream alone, without the job.json beside it that allows them: the plunges are violations.
+  fs::copy_file(dir / "job" / "stream.csv", dir / "alone.csv");
+  EXPECT_EQ(shell(vepro + " check " + (dir / "alone.csv").string() + " --safe-z 5"), 1) << log();
+  EXPECT_NE(log().find("plunge"), std::string::npos) << log();
+  EXPECT_EQ(shell(vepro + " drill " + bracket + " -o " + (dir / "bad").string() + " --tool-diameter 3 --depth 6"), 1);
+  EXPECT_NE(log().find("no circle of at most 3 mm"), std::string::npos) << log();
+  EXPECT_EQ(shell(vepro + " drill " + bracket + " -o " + (dir / "bad").string() + " --tool-diameter 10 --depth 6 --peck 0"), 2);
+}
+
+// rs274 interprets the profile, engrave and drill jobs' G-code (lead arcs, ramps over tabs, pecks): every setpoint
+// of each stream lies within the G-code tolerance (5 um, plus rs274's printed 0.1 um) of the interpreted path.
+TEST_F(Cli, EverySetpointOfAProfileEngraveAndDrillJobLiesOnTheInterpretedGcodePath) {
+  if (!on_path("rs274")) GTEST_SKIP() << "rs274 not found: install linuxcnc-uspace (scripts/setup.sh)";
+  const std::string bracket = std::string(VEPRO_SOURCE_DIR) + "/examples/parts/bracket.svg";
+  const std::string plate = std::string(VEPRO_SOURCE_DIR) + "/examples/parts/nameplate.svg";
+  const std::vector<std::pair<std::string, std::string>> jobs{
+      {"profile", " profile " + bracket + " --tool-diameter 6 --depth 6 --step-down 2 --tabs 4"},
+      {"engrave", " engrave " + plate + " --tool-diameter 0.5 --depth 0.4 --step-down 0.2"},
+      {"drill", " drill " + bracket + " --tool-diameter 10 --depth 6 --peck 2"}};
+  for (const auto& [name, args] : jobs) {
+    const fs::path job = dir / name;
+    ASSERT_EQ(shell(vepro + args + " -o " + job.string()), 0) << log();
+    ASSERT_EQ(shell("rs274 -g " + (job / "job.ngc").string() + " " + (dir / "canon.txt").string() + " </dev/null"), 0) << log();
+    const std::vector<vepro::test::PathMove> path = vepro::test::read_canon((dir / "canon.txt").string(), 1000);
+    std::ifstream in(job / "stream.csv");
+    std::vector<std::array<double, 3>> points;
+    std::string line;
+    std::getline(in, line);
+    while (std::getline(in, line)) {
+      long long t = 0, x = 0, y = 0, z = 0;
+      ASSERT_EQ(std::sscanf(line.c_str(), "%lld,%lld,%lld,%lld", &t, &x, &y, &z), 4) << line;
+      points.push_back({double(x), double(y), double(z)});
+    }
+    EXPECT_GT(points.size(), 1000u) << name;
+    EXPECT_LE(vepro::test::largest_deviation(points, path), 5.2) << name;
+  }
 }
