@@ -15,6 +15,7 @@
 #include <optional>
 #include <sstream>
 #include <stdexcept>
+#include <tuple>
 
 namespace vepro::jobs {
 namespace {
@@ -203,10 +204,10 @@ RegionPasses plan_passes(const periph::Curve& base, vm::OffsetMemo& memo, double
   return p;
 }
 
-// The ranges of a pass' curves where the tool reaches material still to cut (`need`: the cells within the tool
-// radius of it), each run grown by `overlap` of travel at both ends, so it starts and ends in cleared area, and
-// runs less than kBridge apart along a loop joined (cutting through the gap costs less than a retract).
-std::vector<Range> needed_ranges(const periph::Curve& c, const Raster& need, double overlap) {
+// The ranges of a pass' curves where the tool reaches material still to cut (`need` of a point of the pass), each
+// run grown by `overlap` of travel at both ends, so it starts and ends in cleared area, and runs less than kBridge
+// apart along a loop joined (cutting through the gap costs less than a retract).
+std::vector<Range> needed_ranges(const periph::Curve& c, const std::function<bool(double, double)>& need, double overlap) {
   std::vector<Range> out;
   for (std::size_t piece = 0; piece < c.piece_count(); ++piece) {
     const auto [b, e] = c.piece(piece);
@@ -222,7 +223,7 @@ std::vector<Range> needed_ranges(const periph::Curve& c, const Raster& need, dou
     auto has_next = [&](std::size_t i) { return closed || i + 1 < m; };
     std::vector<char> flag(m);
     std::size_t count = 0;
-    for (std::size_t i = 0; i < m; ++i) count += static_cast<std::size_t>(flag[i] = need.at(x(i), y(i)));
+    for (std::size_t i = 0; i < m; ++i) count += static_cast<std::size_t>(flag[i] = need(x(i), y(i)));
     if (count == 0) continue;
     if (count < m) {
       std::vector<char> grown = flag;
@@ -312,6 +313,44 @@ std::vector<std::vector<CountPoint>> polygons(const std::vector<BaseSet>& sets) 
   std::vector<std::vector<CountPoint>> p;
   for (const BaseSet& s : sets) p.push_back(s.points);
   return p;
+}
+
+// What an earlier step of a region cleared at its level and every level above it: everywhere a disc of its tool
+// radius fits whose centre lies inside its outermost pass (`reach`, that pass' loops as walls). Each step cuts all
+// the material its tool reaches that the steps before it left, so together they cleared the union of these areas.
+struct Cleared {
+  std::int32_t z = 0;
+  double radius = 0;  // counts
+  const Walls* reach = nullptr;
+};
+
+// Closeness (counts) below which the ranges treat material as cut: the offset curves' chords stay this near their
+// arcs, so a smaller tool's pass along a wall the larger one followed finds nothing left there.
+constexpr double kReachTolerance = 30;
+
+// Whether a disc of `radius` at the point reaches material no earlier step cleared at this level: it does unless
+// one of them covers it, that is unless a centre inside that step's reach lies within the difference of the radii
+// (then its disc holds this one). It can report material that a union of several earlier discs covers; the
+// ranges then cut a little more than needed, never less.
+bool reaches_material(double x, double y, double radius, std::span<const Cleared> cleared) {
+  // (A tool no larger than this one that cleared the level reached wherever this one can.)
+  for (const Cleared& c : cleared)
+    if (c.reach->inside(x, y) || c.reach->any_closer(x, y, std::max(0.0, c.radius - radius) + kReachTolerance)) return false;
+  return true;
+}
+
+std::vector<BaseSet> loops_of(const periph::Curve& c) {
+  std::vector<BaseSet> loops;
+  for (std::size_t piece = 0; piece < c.piece_count(); ++piece) {
+    const auto [b, e] = c.piece(piece);
+    BaseSet set;
+    for (std::size_t i = b; i < e; ++i) set.points.push_back({c.at(1, i), c.at(2, i)});
+    if (set.points.size() > 1 && set.points.front().x == set.points.back().x && set.points.front().y == set.points.back().y)
+      set.points.pop_back();
+    set.closed = true;
+    if (set.points.size() >= 2) loops.push_back(std::move(set));
+  }
+  return loops;
 }
 
 }  // namespace
@@ -452,6 +491,18 @@ PocketPlan plan_pocket(std::vector<BaseSet> sets, const PocketOptions& o) {
     state.inside.fill_inside(polygons(ordered[g].region.sets));
   }
 
+  // Rest machining: per region, what each step so far cleared, and its tools' outermost passes as walls.
+  std::vector<std::vector<Cleared>> history(rest ? ordered.size() : 0);
+  std::map<std::tuple<std::size_t, std::uint32_t, bool>, std::unique_ptr<Walls>> reaches;
+  auto reach_of = [&](std::size_t g, std::uint32_t t, bool finish) -> const Walls* {
+    std::unique_ptr<Walls>& at = reaches[{g, t, finish}];
+    if (!at) {
+      const RegionPasses& rp = ordered[g].passes[t];
+      at = std::make_unique<Walls>(loops_of(finish ? *rp.finish : rp.clearing.front()));
+    }
+    return at.get();
+  };
+
   DryRun dry(plan);
   std::optional<std::uint32_t> tool_in_spindle;
   struct Skipped {
@@ -488,17 +539,20 @@ PocketPlan plan_pocket(std::vector<BaseSet> sets, const PocketOptions& o) {
         }
         // The ranges each pass cuts: everything, or where the tool reaches what the earlier steps left here.
         std::vector<std::vector<Range>> ranges(curves.size());
-        std::optional<Raster> need, left;
+        std::optional<Raster> left;  // the material left at this level, for the entries' material top
+        std::vector<Cleared> earlier;  // the steps before this one that cleared this level
         if (rest) {
+          for (const Cleared& c : history[g])
+            if (c.z <= z) earlier.push_back(c);
           auto swept = rest_state[g].cleared.find(z);
           if (swept != rest_state[g].cleared.end() && swept->second.any()) {
             left = rest_state[g].inside;
             left->subtract(swept->second);
-            need = left->dilated(radius);
           }
         }
+        const auto need = [&](double x, double y) { return reaches_material(x, y, radius, earlier); };
         for (std::size_t k = 0; k < curves.size(); ++k) {
-          if (need) ranges[k] = needed_ranges(*curves[k], *need, radius);
+          if (!earlier.empty()) ranges[k] = needed_ranges(*curves[k], need, radius);
           else ranges[k] = {{0, static_cast<std::uint32_t>(curves[k]->length() - 1)}};
         }
         // The level as the program hands it to the DCU: the ranges of every pass, outermost pass first.
@@ -538,6 +592,7 @@ PocketPlan plan_pocket(std::vector<BaseSet> sets, const PocketOptions& o) {
         }
         step.end_pass = static_cast<std::uint32_t>(plan.passes.size());
         plan.steps.push_back(step);
+        if (rest) history[g].push_back({z, radius, reach_of(g, t, finish)});
         if (rest && e + 1 < entries.size()) {
           // What this step swept clears its level and every level above it (for the entries after it).
           RestState& state = rest_state[g];

@@ -123,9 +123,34 @@ void run_sequence(const SequenceJob& job, const fs::path& drawing, const fs::pat
 
 }  // namespace
 
+constexpr const char* kUsage =
+    "usage: bench_pocket [--sequences-only] [OUT_DIR]\n"
+    "  OUT_DIR           where the job folders go (default: the temporary directory's vepro-bench-pocket)\n"
+    "  --sequences-only  only the thesis's Rabbit and Flower sequence jobs (no corpus drawings)\n";
+
 int main(int argc, char** argv) {
   amobs::keep_freed_memory();
-  const fs::path out = argc > 1 ? fs::path(argv[1]) : fs::temp_directory_path() / "vepro-bench-pocket";
+  // The first argument not an option names the output folder: an unknown option must not become one.
+  fs::path out = fs::temp_directory_path() / "vepro-bench-pocket";
+  bool sequences_only = false, out_given = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "-h" || a == "--help") {
+      std::fputs(kUsage, stdout);
+      return 0;
+    }
+    if (a == "--sequences-only") {
+      sequences_only = true;
+    } else if (a.starts_with("-")) {
+      std::fprintf(stderr, "bench_pocket: error: unknown option '%s'\n%s", a.c_str(), kUsage);
+      return 2;
+    } else if (out_given) {
+      std::fprintf(stderr, "bench_pocket: error: one output folder only ('%s' after '%s')\n%s", a.c_str(), out.c_str(), kUsage);
+      return 2;
+    } else {
+      out = a, out_given = true;
+    }
+  }
   const fs::path rabbit = fs::path(VEPRO_SOURCE_DIR) / "examples/cases/rabbit/rabbit.svg";
   // The case's size, and FreeCAD's reference job of ../shared/CAM-NOTES.md (the same drawing at 100 mm, 6 mm tool,
   // 1.5 mm step-down to 3 mm, stepover 50 %: 33 retracts, 26 with "keep tool down").
@@ -136,6 +161,7 @@ int main(int argc, char** argv) {
   run_sequence({"rabbit", 244.1, {{6, 2.5}, {4, 2.5}, {2, 2.5}, {2, 3.5}}, 320, 117123}, rabbit, out);
   run_sequence({"flower", 189.4, {{6, 2}, {4, 2}, {2, 1}, {2, 2.5}, {4, 3.5}, {2, 3.5}}, 420, 191626}, flower, out);
   std::printf("(cut: of what the smallest tool can reach at the final depth, the share the stream swept there)\n\n");
+  if (sequences_only) return 0;
   const fs::path mdi = fs::path(VEPRO_CORPUS_DIR) / "mdi_svg" / "svg";
   for (const char* icon : {"anchor", "apple", "bell", "bike", "car", "cat", "cloud", "cog", "fire", "fish", "flower",
                            "heart", "home", "key", "leaf", "lock", "phone", "puzzle", "rabbit", "star"})
