@@ -285,16 +285,25 @@ struct RestState {
   std::map<std::int32_t, Raster> cleared;  // by level Z: swept by a step at that level or a deeper one
 };
 
-// The highest material a rest step at level `z` meets: the earlier steps cleared each level down from the top
-// (a step clears its level and those above it), so under the step's footprint (its tool discs, two cells wider
-// for the raster's borders) the material still left at `z` (`left`) stands as high as the lowest level above `z`
-// not clearing all of it, or `stock_top`.
-std::int32_t rest_material_top(const RestState& state, const Raster& left, const periph::Curve& level, double radius,
+// The highest material a rest piece (a range of a pass) at level `z` meets: the earlier steps cleared each level
+// down from the top (a step clears its level and those above it), so under the piece's footprint (its tool discs,
+// two cells wider for the raster's borders) the material still left at `z` (`left`) stands as high as the lowest
+// level above `z` not clearing all of it, or `stock_top`. Works on the cells around the piece only.
+std::int32_t rest_material_top(const RestState& state, const Raster& left, const periph::Curve& piece, double radius,
                                std::int32_t z, const std::vector<std::int32_t>& levels, std::int32_t stock_top) {
-  Raster touched(state.box, kRestCell);
-  const std::span<const std::int32_t> xs = level.axis(1), ys = level.axis(2);
-  for (std::size_t i = 0; i < xs.size(); ++i) touched.stamp_disc(xs[i], ys[i], radius + 2 * kRestCell);
-  touched.intersect(left);
+  const std::span<const std::int32_t> xs = piece.axis(1), ys = piece.axis(2);
+  if (xs.empty()) return z;
+  const double reach = radius + 3 * kRestCell;
+  Box box{double(xs[0]), double(ys[0]), double(xs[0]), double(ys[0])};
+  for (std::size_t i = 0; i < xs.size(); ++i)
+    box = {std::min(box.min_x, double(xs[i])), std::min(box.min_y, double(ys[i])), std::max(box.max_x, double(xs[i])),
+           std::max(box.max_y, double(ys[i]))};
+  box = {box.min_x - reach, box.min_y - reach, box.max_x + reach, box.max_y + reach};
+  Raster touched = left.crop(box);
+  Raster footprint = touched;
+  footprint.subtract(touched);  // empty, on the crop's cells
+  for (std::size_t i = 0; i < xs.size(); ++i) footprint.stamp_disc(xs[i], ys[i], radius + 2 * kRestCell);
+  touched.intersect(footprint);
   if (!touched.any()) return z;  // all of it cleared at this level already
   std::int32_t top = stock_top;
   for (std::int32_t above : levels) {  // top down
@@ -302,7 +311,7 @@ std::int32_t rest_material_top(const RestState& state, const Raster& left, const
     const auto cleared = state.cleared.find(above);
     if (cleared == state.cleared.end()) break;
     Raster uncleared = touched;
-    uncleared.subtract(cleared->second);
+    uncleared.subtract(cleared->second.crop(box));
     if (uncleared.any()) break;
     top = above;
   }
@@ -555,44 +564,68 @@ PocketPlan plan_pocket(std::vector<BaseSet> sets, const PocketOptions& o) {
           if (!earlier.empty()) ranges[k] = needed_ranges(*curves[k], need, radius);
           else ranges[k] = {{0, static_cast<std::uint32_t>(curves[k]->length() - 1)}};
         }
-        // The level as the program hands it to the DCU: the ranges of every pass, outermost pass first.
-        std::optional<periph::Curve> level;
-        Step step{z, static_cast<std::uint32_t>(plan.passes.size()), 0, finish};
-
-        for (std::size_t k = 0; k < curves.size(); ++k) {
-          if (ranges[k].empty()) continue;
-          Pass pass{radii[k], static_cast<std::uint32_t>(plan.ranges.size()), 0};
-          for (const Range& r : ranges[k]) {
-            plan.ranges.push_back(r);
-            const periph::Curve piece = curves[k]->slice(r.first, r.last);
-            level = level ? level->concatenated(piece) : piece;
+        // The pieces the step cuts, each with the material top its entry starts from: in a sequence, the material
+        // the earlier steps left under the piece's footprint; alone, the stock top or the level above.
+        struct Piece {
+          std::size_t pass;
+          Range range;
+          std::int32_t top;
+        };
+        std::vector<Piece> pieces;
+        for (std::size_t k = 0; k < curves.size(); ++k)
+          for (const Range& r : ranges[k]) pieces.push_back({k, r, step_top});
+        if (rest) {
+          const Raster& material = left ? *left : rest_state[g].inside;
+          for (Piece& piece : pieces)
+            piece.top = std::min(step_top, rest_material_top(rest_state[g], material, curves[piece.pass]->slice(piece.range.first, piece.range.last),
+                                                             radius, z, plan.levels, step_top));
+        }
+        // One step per material top (SMT is the step's): the pieces under material left higher up are entered from
+        // there, the others from just above what is left of them. Highest top first.
+        std::vector<std::int32_t> tops;
+        for (const Piece& piece : pieces) tops.push_back(piece.top);
+        std::sort(tops.begin(), tops.end(), std::greater<>());
+        tops.erase(std::unique(tops.begin(), tops.end()), tops.end());
+        std::optional<periph::Curve> swept_level;  // every piece of the level, for the raster of what it swept
+        for (const std::int32_t top : tops) {
+          // The step as the program hands it to the DCU: its ranges of every pass, outermost pass first.
+          std::optional<periph::Curve> level;
+          Step step{z, static_cast<std::uint32_t>(plan.passes.size()), 0, finish};
+          for (std::size_t k = 0; k < curves.size(); ++k) {
+            Pass pass{radii[k], static_cast<std::uint32_t>(plan.ranges.size()), 0};
+            for (const Piece& piece : pieces) {
+              if (piece.pass != k || piece.top != top) continue;
+              plan.ranges.push_back(piece.range);
+              const periph::Curve cut = curves[k]->slice(piece.range.first, piece.range.last);
+              level = level ? level->concatenated(cut) : cut;
+            }
+            pass.end_range = static_cast<std::uint32_t>(plan.ranges.size());
+            if (pass.end_range > pass.first_range) plan.passes.push_back(pass);
           }
-          pass.end_range = static_cast<std::uint32_t>(plan.ranges.size());
-          plan.passes.push_back(pass);
+          step.entry_z = std::min(plan.clearance_z, top + kEntryGap);
+          if (tool_in_spindle && *tool_in_spindle != t) dry.tool_change();
+          tool_in_spindle = t;
+          const double keep = (finish ? radius : radius + allowance) - kWallTolerance;
+          const StepMotion motion = dry.pass(*level, z, step.entry_z, walls, keep, cap, helix, min_helix);
+          step.link_limit = motion.link_limit;
+          step.helix_radius = motion.helix_radius;
+          if (!motion.uncut.empty()) {
+            std::ostringstream note;
+            note << "region " << mm_box(ordered[g].region.box, cpm) << ", level " << z / cpm << " mm, " << plan.tools[t].diameter
+                 << " mm tool: " << output::counted(motion.uncut.size(), "loop", "loops") << " (the first at ("
+                 << motion.uncut.front().front().x / cpm << ", " << motion.uncut.front().front().y / cpm
+                 << ") mm) fit neither a ramp nor a helix clear of the walls; not cut";
+            plan.notes.push_back(note.str());
+            for (const std::vector<CountPoint>& loop : motion.uncut)
+              skipped.push_back({{loop, z}, static_cast<std::uint32_t>(g), plan.visits.size() + 1});
+          }
+          step.end_pass = static_cast<std::uint32_t>(plan.passes.size());
+          plan.steps.push_back(step);
+          swept_level = swept_level ? swept_level->concatenated(*level) : *level;
         }
-        if (!level) return;  // nothing left at this level for this tool
-        const std::int32_t top = left ? std::min(step_top, rest_material_top(rest_state[g], *left, *level, radius, z, plan.levels, step_top))
-                                      : step_top;
-        step.entry_z = std::min(plan.clearance_z, top + kEntryGap);
-        if (tool_in_spindle && *tool_in_spindle != t) dry.tool_change();
-        tool_in_spindle = t;
-        const double keep = (finish ? radius : radius + allowance) - kWallTolerance;
-        const StepMotion motion = dry.pass(*level, z, step.entry_z, walls, keep, cap, helix, min_helix);
-        step.link_limit = motion.link_limit;
-        step.helix_radius = motion.helix_radius;
-        if (!motion.uncut.empty()) {
-          std::ostringstream note;
-          note << "region " << mm_box(ordered[g].region.box, cpm) << ", level " << z / cpm << " mm, " << plan.tools[t].diameter
-               << " mm tool: " << output::counted(motion.uncut.size(), "loop", "loops") << " (the first at ("
-               << motion.uncut.front().front().x / cpm << ", " << motion.uncut.front().front().y / cpm
-               << ") mm) fit neither a ramp nor a helix clear of the walls; not cut";
-          plan.notes.push_back(note.str());
-          for (const std::vector<CountPoint>& loop : motion.uncut)
-            skipped.push_back({{loop, z}, static_cast<std::uint32_t>(g), plan.visits.size() + 1});
-        }
-        step.end_pass = static_cast<std::uint32_t>(plan.passes.size());
-        plan.steps.push_back(step);
+        if (!swept_level) return;  // nothing left at this level for this tool
         if (rest) history[g].push_back({z, radius, reach_of(g, t, finish)});
+        const std::optional<periph::Curve>& level = swept_level;
         if (rest && e + 1 < entries.size()) {
           // What this step swept clears its level and every level above it (for the entries after it).
           RestState& state = rest_state[g];

@@ -96,6 +96,23 @@ void Raster::unite(const Raster& o) {
   for (std::size_t i = 0; i < cells_.size(); ++i) cells_[i] |= o.cells_[i];
 }
 
+Raster Raster::crop(const Box& b) const {
+  auto index = [](double v, double origin, double cell, long n) {
+    return std::clamp(static_cast<long>(std::floor((v - origin) / cell)), 0L, n - 1);
+  };
+  const long ix0 = index(b.min_x, x0_, cell_, nx_), ix1 = index(b.max_x, x0_, cell_, nx_);
+  const long iy0 = index(b.min_y, y0_, cell_, ny_), iy1 = index(b.max_y, y0_, cell_, ny_);
+  Raster out;
+  out.cell_ = cell_;
+  out.x0_ = x0_ + static_cast<double>(ix0) * cell_, out.y0_ = y0_ + static_cast<double>(iy0) * cell_;
+  out.nx_ = std::max(0L, ix1 - ix0 + 1), out.ny_ = std::max(0L, iy1 - iy0 + 1);
+  out.cells_.resize(static_cast<std::size_t>(out.nx_ * out.ny_));
+  for (long y = 0; y < out.ny_; ++y)
+    std::memcpy(&out.cells_[static_cast<std::size_t>(y * out.nx_)], &cells_[static_cast<std::size_t>((iy0 + y) * nx_ + ix0)],
+                static_cast<std::size_t>(out.nx_));
+  return out;
+}
+
 bool Raster::at(double x, double y) const {
   const double fx = std::floor((x - x0_) / cell_), fy = std::floor((y - y0_) / cell_);
   if (fx < 0 || fy < 0 || fx >= double(nx_) || fy >= double(ny_)) return false;

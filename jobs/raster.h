@@ -31,6 +31,10 @@ class Raster {
   void intersect(const Raster& other);
   void unite(const Raster& other);
 
+  // The cells of this grid that cover the box, clipped to the grid, as a raster of their own on the same cells
+  // (so that set operations between two crops of one box line up).
+  Raster crop(const Box& box) const;
+
   // The cell holding the point; false outside the grid.
   bool at(double x, double y) const;
   std::size_t count() const;
