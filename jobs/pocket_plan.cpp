@@ -278,6 +278,19 @@ std::vector<Range> needed_ranges(const periph::Curve& c, const std::function<boo
   return out;
 }
 
+// The tool's discs along a path, a disc wherever the next point would lie farther than kStampSpacing from the last
+// disc (and at both ends): consecutive discs stay that close, so their union falls short of the band the tool swept
+// by at most kStampSpacing²/(8·radius), 8 µm for a 1 mm radius, and no point of the path is left without one near.
+constexpr double kStampSpacing = 250;  // counts
+void stamp_path(Raster& raster, std::span<const std::int32_t> xs, std::span<const std::int32_t> ys, double radius) {
+  double lx = 0, ly = 0;
+  for (std::size_t i = 0; i < xs.size(); ++i) {
+    if (i != 0 && i + 1 != xs.size() && std::hypot(double(xs[i + 1]) - lx, double(ys[i + 1]) - ly) <= kStampSpacing) continue;
+    raster.stamp_disc(xs[i], ys[i], radius);
+    lx = xs[i], ly = ys[i];
+  }
+}
+
 // What rest machining knows of one region: its material, and at each level what the steps so far swept there.
 struct RestState {
   Box box;
@@ -302,7 +315,7 @@ std::int32_t rest_material_top(const RestState& state, const Raster& left, const
   Raster touched = left.crop(box);
   Raster footprint = touched;
   footprint.subtract(touched);  // empty, on the crop's cells
-  for (std::size_t i = 0; i < xs.size(); ++i) footprint.stamp_disc(xs[i], ys[i], radius + 2 * kRestCell);
+  stamp_path(footprint, xs, ys, radius + 2 * kRestCell);
   touched.intersect(footprint);
   if (!touched.any()) return z;  // all of it cleared at this level already
   std::int32_t top = stock_top;
@@ -630,8 +643,7 @@ PocketPlan plan_pocket(std::vector<BaseSet> sets, const PocketOptions& o) {
           // What this step swept clears its level and every level above it (for the entries after it).
           RestState& state = rest_state[g];
           Raster swept(state.box, kRestCell);
-          const std::span<const std::int32_t> xs = level->axis(1), ys = level->axis(2);
-          for (std::size_t i = 0; i < xs.size(); ++i) swept.stamp_disc(xs[i], ys[i], radius + kSweptTolerance);
+          stamp_path(swept, level->axis(1), level->axis(2), radius + kSweptTolerance);
           for (std::int32_t above : plan.levels) {
             if (above < z) continue;
             auto [at, added] = state.cleared.try_emplace(above, swept);
