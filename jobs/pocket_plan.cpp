@@ -256,10 +256,7 @@ std::vector<Range> needed_ranges(const periph::Curve& c, const std::function<boo
       if (first == last) (last + 1 < e ? ++last : --first);
       out.push_back({static_cast<std::uint32_t>(first), static_cast<std::uint32_t>(last)});
     };
-    // A run across a loop's start would be two ranges, the second beginning at the seam inside material, where the
-    // DCU (taking pieces nearest first) may enter it straight down: such a loop is cut whole, one closed piece
-    // entered by a ramp or a helix like any loop.
-    if (count == m || (closed && flag[0] && flag[m - 1])) {
+    if (count == m) {
       add(b, e - 1);
       continue;
     }
@@ -272,7 +269,15 @@ std::vector<Range> needed_ranges(const periph::Curve& c, const std::function<boo
       if (!flag[i] || (has_prev(i) && flag[prev(i)])) continue;  // not the first point of a run
       std::size_t last = i, steps = 0;
       while (has_next(last) && flag[next(last)] && steps < m) last = next(last), ++steps;
-      add(b + i, b + last);  // never across the loop's start (above)
+      if (last >= i) {
+        add(b + i, b + last);
+      } else {
+        // A run across a loop's start is two ranges, to the closing point and on from the seam: the DCU takes the
+        // second right after the first (a piece that starts where another ends continues it), so the run is
+        // entered where it begins, in cleared area, and the seam inside material is passed at depth.
+        add(b + i, e - 1);
+        if (last > 0) add(b, b + last);
+      }
     }
   }
   return out;

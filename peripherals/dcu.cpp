@@ -106,12 +106,34 @@ bool is_closed(const std::vector<std::array<int32_t, kMaxAxis>>& piece) { return
 
 // With links at depth (SLK), the pieces of one OUT are cut nearest first, and a closed one is entered at its
 // point nearest the tool, so that a pass follows the last one a stepover away instead of where GCO began it.
+// An open piece that starts where another open piece still to cut ends continues it: it comes right after that
+// one and is never taken first (a run split at a loop's seam is cut as one run, entered where it begins).
 void Dcu::order_nearest_first(std::vector<std::vector<Point>>& pieces) const {
+  // follows[k]: piece k continues another open piece (taken right after it, so never chosen by distance).
+  std::vector<char> follows(pieces.size());
+  for (size_t k = 0; k < pieces.size(); ++k)
+    for (size_t j = 0; j < pieces.size() && !follows[k]; ++j)
+      follows[k] = j != k && !pieces[k].empty() && !pieces[j].empty() && !is_closed(pieces[k]) && !is_closed(pieces[j]) &&
+                   pieces[j].back() == pieces[k].front();
+  auto take = [&](size_t done, size_t k) {
+    std::swap(pieces[done], pieces[k]);
+    std::swap(follows[done], follows[k]);
+  };
   Point at = current_;
   for (size_t done = 0; done < pieces.size(); ++done) {
+    if (done > 0 && !pieces[done - 1].empty() && !is_closed(pieces[done - 1])) {
+      size_t next = done;
+      while (next < pieces.size() && !(follows[next] && pieces[next].front() == pieces[done - 1].back())) ++next;
+      if (next < pieces.size()) {
+        take(done, next);
+        at = pieces[done].back();
+        continue;
+      }
+    }
     size_t best_piece = done, best_index = 0;
     double best = -1;
     for (size_t k = done; k < pieces.size(); ++k) {
+      if (follows[k]) continue;
       const auto& piece = pieces[k];
       const size_t candidates = is_closed(piece) ? piece.size() - 1 : 1;  // an open piece keeps its direction
       for (size_t i = 0; i < candidates; ++i) {
@@ -119,7 +141,7 @@ void Dcu::order_nearest_first(std::vector<std::vector<Point>>& pieces) const {
         if (best < 0 || d < best) best = d, best_piece = k, best_index = i;
       }
     }
-    std::swap(pieces[done], pieces[best_piece]);
+    take(done, best_piece);
     auto& chosen = pieces[done];
     if (best_index > 0) {  // closed: start and end at the nearest point
       chosen.pop_back();

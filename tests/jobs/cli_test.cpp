@@ -317,9 +317,9 @@ TEST_F(Cli, GeneratedProgramsAssembleWithoutWarningsAndPointAtTheirDocs) {
                   " --tool-diameter 3 --length 10 --stepover 2 --tool ball"), 2);
 }
 
-// A multi-level sequence on the Rabbit: the 2 mm tool's rest runs that wrap across a loop's start are cut as the
-// whole loop, so no piece begins at the seam inside material, where the DCU would enter it straight down (the job's
-// own check found such plunges at each level).
+// A multi-level sequence on the Rabbit: the 2 mm tool's rest runs that wrap across a loop's start are two ranges the
+// DCU cuts in turn, so no piece is entered at the seam inside material, where it would go straight down (the job's
+// own check found such plunges at each level when the second range could come first).
 TEST_F(Cli, AMultiLevelSequenceEntersNoRestPieceByAPlunge) {
   const std::string job = (dir / "job").string();
   ASSERT_EQ(shell(vepro + " pocket " + (fs::path(VEPRO_SOURCE_DIR) / "examples/cases/rabbit/rabbit.svg").string() +

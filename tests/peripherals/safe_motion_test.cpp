@@ -113,6 +113,31 @@ TEST(SafeMotion, ANearPieceAtTheSameLevelIsLinkedAtDepth) {
   EXPECT_EQ(top, kSafe);
 }
 
+// A run split at a loop's seam is two open pieces, the second starting where the first ends: the second is cut
+// right after the first, never first, even when its start (inside material) is the nearest to the tool.
+TEST(SafeMotion, AnOpenPieceThatStartsWhereAnotherEndsContinuesIt) {
+  Drive r;
+  r.pos = {10000, -100, kDepth};
+  Curve first, second;
+  first.set_axis(1, {3000, 10000});
+  first.set_axis(2, {0, 0});
+  second.set_axis(1, {10000, 10000});
+  second.set_axis(2, {0, 3000});
+  r.dcu.out(second.concatenated(first), r.pos, safe(/*link=*/500));
+  const SetpointBlock& s = r.finish();
+  size_t entry = s.size(), seam_passed = s.size();
+  for (size_t i = 0; i < s.size(); ++i) {
+    if (entry == s.size() && s.row(i)[0] == 3000 && s.row(i)[1] == 0 && s.row(i)[2] == kDepth) entry = i;
+    if (seam_passed == s.size() && s.row(i)[0] == 10000 && s.row(i)[1] > 0 && s.row(i)[2] == kDepth) seam_passed = i;
+  }
+  ASSERT_LT(entry, s.size());
+  ASSERT_LT(seam_passed, s.size());
+  EXPECT_LT(entry, seam_passed);
+  // Entered straight down at the first piece's start, then along both at depth: no retract after the entry.
+  EXPECT_EQ(s.row(entry - 1)[0], 3000);
+  for (size_t i = entry; i < s.size() && s.row(i)[1] < 3000; ++i) EXPECT_EQ(s.row(i)[2], kDepth) << "row " << i;
+}
+
 double xy_step(const SetpointBlock& s, size_t i) {
   return std::hypot(double(s.row(i)[0]) - s.row(i - 1)[0], double(s.row(i)[1]) - s.row(i - 1)[1]);
 }
