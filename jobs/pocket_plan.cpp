@@ -225,6 +225,7 @@ std::vector<Range> needed_ranges(const periph::Curve& c, const std::function<boo
     std::size_t count = 0;
     for (std::size_t i = 0; i < m; ++i) count += static_cast<std::size_t>(flag[i] = need(x(i), y(i)));
     if (count == 0) continue;
+    const std::vector<char> reaches = flag;  // before the runs grow: where the tool's disc meets material
     if (count < m) {
       std::vector<char> grown = flag;
       auto grow = [&](std::size_t from, bool forward) {
@@ -252,12 +253,26 @@ std::vector<Range> needed_ranges(const periph::Curve& c, const std::function<boo
       flag = std::move(grown);
       count = static_cast<std::size_t>(std::count(flag.begin(), flag.end(), 1));
     }
-    auto add = [&](std::size_t first, std::size_t last) {
+    auto add = [&](std::size_t first, std::size_t last, bool continues = false) {
       if (first == last) (last + 1 < e ? ++last : --first);
-      out.push_back({static_cast<std::uint32_t>(first), static_cast<std::uint32_t>(last)});
+      out.push_back({static_cast<std::uint32_t>(first), static_cast<std::uint32_t>(last), continues});
     };
     if (count == m) {
-      add(b, e - 1);
+      // A whole loop ramped into from the highest material on it would ramp over the floor the earlier steps
+      // cleared: where the loop passes through cleared area it is cut as two ranges from the middle of that
+      // stretch, entered straight down there and around to it (the DCU cuts the second right after the first).
+      const auto clear = closed ? std::find(reaches.begin(), reaches.end(), 0) : reaches.end();
+      std::size_t from = static_cast<std::size_t>(clear - reaches.begin()), to = from;
+      while (to + 1 < m && !reaches[to + 1]) ++to;
+      if (to < from + 2) {  // no stretch of three points in cleared area
+        add(b, e - 1);
+        continue;
+      }
+      // The second range stops a point short of the first one's start (both points in cleared area), so it
+      // ends nowhere another range starts.
+      const std::size_t start = (from + to) / 2;
+      add(b + start, e - 1);
+      if (start >= 2) add(b, b + start - 1, true);
       continue;
     }
     // Runs in travel order; on a loop from just after a point not cut.
@@ -276,7 +291,7 @@ std::vector<Range> needed_ranges(const periph::Curve& c, const std::function<boo
         // second right after the first (a piece that starts where another ends continues it), so the run is
         // entered where it begins, in cleared area, and the seam inside material is passed at depth.
         add(b + i, e - 1);
-        if (last > 0) add(b, b + last);
+        if (last > 0) add(b, b + last, true);
       }
     }
   }
@@ -597,6 +612,10 @@ PocketPlan plan_pocket(std::vector<BaseSet> sets, const PocketOptions& o) {
           for (Piece& piece : pieces)
             piece.top = std::min(step_top, rest_material_top(rest_state[g], material, curves[piece.pass]->slice(piece.range.first, piece.range.last),
                                                              radius, z, plan.levels, step_top));
+          // A range that continues the one before it goes into the same step (one OUT), so the DCU cuts it next.
+          for (std::size_t i = 1; i < pieces.size(); ++i)
+            if (pieces[i].range.continues && pieces[i].pass == pieces[i - 1].pass)
+              pieces[i].top = pieces[i - 1].top = std::max(pieces[i].top, pieces[i - 1].top);
         }
         // One step per material top (SMT is the step's): the pieces under material left higher up are entered from
         // there, the others from just above what is left of them. Highest top first.

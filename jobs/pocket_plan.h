@@ -52,6 +52,7 @@ struct Pass {
 // Elements first..last (inclusive) of a pass' offset curves as GCO returns them (closed loops repeat their first point).
 struct Range {
   std::uint32_t first = 0, last = 0;
+  bool continues = false;  // starts where the range before it ends (a run split at a loop's seam): cut in its step
 };
 struct Tool {
   double diameter = 0;      // mm

@@ -132,8 +132,9 @@ void Dcu::order_nearest_first(std::vector<std::vector<Point>>& pieces) const {
     }
     size_t best_piece = done, best_index = 0;
     double best = -1;
+    const bool chained = std::all_of(follows.begin() + static_cast<std::ptrdiff_t>(done), follows.end(), [](char f) { return f; });
     for (size_t k = done; k < pieces.size(); ++k) {
-      if (follows[k]) continue;
+      if (follows[k] && !chained) continue;  // (pieces that all continue each other: by distance)
       const auto& piece = pieces[k];
       const size_t candidates = is_closed(piece) ? piece.size() - 1 : 1;  // an open piece keeps its direction
       for (size_t i = 0; i < candidates; ++i) {
