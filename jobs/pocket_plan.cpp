@@ -15,6 +15,7 @@
 #include <optional>
 #include <sstream>
 #include <stdexcept>
+#include <tuple>
 
 namespace vepro::jobs {
 namespace {
@@ -203,10 +204,10 @@ RegionPasses plan_passes(const periph::Curve& base, vm::OffsetMemo& memo, double
   return p;
 }
 
-// The ranges of a pass' curves where the tool reaches material still to cut (`need`: the cells within the tool
-// radius of it), each run grown by `overlap` of travel at both ends, so it starts and ends in cleared area, and
-// runs less than kBridge apart along a loop joined (cutting through the gap costs less than a retract).
-std::vector<Range> needed_ranges(const periph::Curve& c, const Raster& need, double overlap) {
+// The ranges of a pass' curves where the tool reaches material still to cut (`need` of a point of the pass), each
+// run grown by `overlap` of travel at both ends, so it starts and ends in cleared area, and runs less than kBridge
+// apart along a loop joined (cutting through the gap costs less than a retract).
+std::vector<Range> needed_ranges(const periph::Curve& c, const std::function<bool(double, double)>& need, double overlap) {
   std::vector<Range> out;
   for (std::size_t piece = 0; piece < c.piece_count(); ++piece) {
     const auto [b, e] = c.piece(piece);
@@ -222,8 +223,9 @@ std::vector<Range> needed_ranges(const periph::Curve& c, const Raster& need, dou
     auto has_next = [&](std::size_t i) { return closed || i + 1 < m; };
     std::vector<char> flag(m);
     std::size_t count = 0;
-    for (std::size_t i = 0; i < m; ++i) count += static_cast<std::size_t>(flag[i] = need.at(x(i), y(i)));
+    for (std::size_t i = 0; i < m; ++i) count += static_cast<std::size_t>(flag[i] = need(x(i), y(i)));
     if (count == 0) continue;
+    const std::vector<char> reaches = flag;  // before the runs grow: where the tool's disc meets material
     if (count < m) {
       std::vector<char> grown = flag;
       auto grow = [&](std::size_t from, bool forward) {
@@ -251,15 +253,26 @@ std::vector<Range> needed_ranges(const periph::Curve& c, const Raster& need, dou
       flag = std::move(grown);
       count = static_cast<std::size_t>(std::count(flag.begin(), flag.end(), 1));
     }
-    auto add = [&](std::size_t first, std::size_t last) {
+    auto add = [&](std::size_t first, std::size_t last, bool continues = false) {
       if (first == last) (last + 1 < e ? ++last : --first);
-      out.push_back({static_cast<std::uint32_t>(first), static_cast<std::uint32_t>(last)});
+      out.push_back({static_cast<std::uint32_t>(first), static_cast<std::uint32_t>(last), continues});
     };
-    // A run across a loop's start would be two ranges, the second beginning at the seam inside material, where the
-    // DCU (taking pieces nearest first) may enter it straight down: such a loop is cut whole, one closed piece
-    // entered by a ramp or a helix like any loop.
-    if (count == m || (closed && flag[0] && flag[m - 1])) {
-      add(b, e - 1);
+    if (count == m) {
+      // A whole loop ramped into from the highest material on it would ramp over the floor the earlier steps
+      // cleared: where the loop passes through cleared area it is cut as two ranges from the middle of that
+      // stretch, entered straight down there and around to it (the DCU cuts the second right after the first).
+      const auto clear = closed ? std::find(reaches.begin(), reaches.end(), 0) : reaches.end();
+      std::size_t from = static_cast<std::size_t>(clear - reaches.begin()), to = from;
+      while (to + 1 < m && !reaches[to + 1]) ++to;
+      if (to < from + 2) {  // no stretch of three points in cleared area
+        add(b, e - 1);
+        continue;
+      }
+      // The second range stops a point short of the first one's start (both points in cleared area), so it
+      // ends nowhere another range starts.
+      const std::size_t start = (from + to) / 2;
+      add(b + start, e - 1);
+      if (start >= 2) add(b, b + start - 1, true);
       continue;
     }
     // Runs in travel order; on a loop from just after a point not cut.
@@ -271,10 +284,31 @@ std::vector<Range> needed_ranges(const periph::Curve& c, const Raster& need, dou
       if (!flag[i] || (has_prev(i) && flag[prev(i)])) continue;  // not the first point of a run
       std::size_t last = i, steps = 0;
       while (has_next(last) && flag[next(last)] && steps < m) last = next(last), ++steps;
-      add(b + i, b + last);  // never across the loop's start (above)
+      if (last >= i) {
+        add(b + i, b + last);
+      } else {
+        // A run across a loop's start is two ranges, to the closing point and on from the seam: the DCU takes the
+        // second right after the first (a piece that starts where another ends continues it), so the run is
+        // entered where it begins, in cleared area, and the seam inside material is passed at depth.
+        add(b + i, e - 1);
+        if (last > 0) add(b, b + last, true);
+      }
     }
   }
   return out;
+}
+
+// The tool's discs along a path, a disc wherever the next point would lie farther than kStampSpacing from the last
+// disc (and at both ends): consecutive discs stay that close, so their union falls short of the band the tool swept
+// by at most kStampSpacing²/(8·radius), 8 µm for a 1 mm radius, and no point of the path is left without one near.
+constexpr double kStampSpacing = 250;  // counts
+void stamp_path(Raster& raster, std::span<const std::int32_t> xs, std::span<const std::int32_t> ys, double radius) {
+  double lx = 0, ly = 0;
+  for (std::size_t i = 0; i < xs.size(); ++i) {
+    if (i != 0 && i + 1 != xs.size() && std::hypot(double(xs[i + 1]) - lx, double(ys[i + 1]) - ly) <= kStampSpacing) continue;
+    raster.stamp_disc(xs[i], ys[i], radius);
+    lx = xs[i], ly = ys[i];
+  }
 }
 
 // What rest machining knows of one region: its material, and at each level what the steps so far swept there.
@@ -284,16 +318,25 @@ struct RestState {
   std::map<std::int32_t, Raster> cleared;  // by level Z: swept by a step at that level or a deeper one
 };
 
-// The highest material a rest step at level `z` meets: the earlier steps cleared each level down from the top
-// (a step clears its level and those above it), so under the step's footprint (its tool discs, two cells wider
-// for the raster's borders) the material still left at `z` (`left`) stands as high as the lowest level above `z`
-// not clearing all of it, or `stock_top`.
-std::int32_t rest_material_top(const RestState& state, const Raster& left, const periph::Curve& level, double radius,
+// The highest material a rest piece (a range of a pass) at level `z` meets: the earlier steps cleared each level
+// down from the top (a step clears its level and those above it), so under the piece's footprint (its tool discs,
+// two cells wider for the raster's borders) the material still left at `z` (`left`) stands as high as the lowest
+// level above `z` not clearing all of it, or `stock_top`. Works on the cells around the piece only.
+std::int32_t rest_material_top(const RestState& state, const Raster& left, const periph::Curve& piece, double radius,
                                std::int32_t z, const std::vector<std::int32_t>& levels, std::int32_t stock_top) {
-  Raster touched(state.box, kRestCell);
-  const std::span<const std::int32_t> xs = level.axis(1), ys = level.axis(2);
-  for (std::size_t i = 0; i < xs.size(); ++i) touched.stamp_disc(xs[i], ys[i], radius + 2 * kRestCell);
-  touched.intersect(left);
+  const std::span<const std::int32_t> xs = piece.axis(1), ys = piece.axis(2);
+  if (xs.empty()) return z;
+  const double reach = radius + 3 * kRestCell;
+  Box box{double(xs[0]), double(ys[0]), double(xs[0]), double(ys[0])};
+  for (std::size_t i = 0; i < xs.size(); ++i)
+    box = {std::min(box.min_x, double(xs[i])), std::min(box.min_y, double(ys[i])), std::max(box.max_x, double(xs[i])),
+           std::max(box.max_y, double(ys[i]))};
+  box = {box.min_x - reach, box.min_y - reach, box.max_x + reach, box.max_y + reach};
+  Raster touched = left.crop(box);
+  Raster footprint = touched;
+  footprint.subtract(touched);  // empty, on the crop's cells
+  stamp_path(footprint, xs, ys, radius + 2 * kRestCell);
+  touched.intersect(footprint);
   if (!touched.any()) return z;  // all of it cleared at this level already
   std::int32_t top = stock_top;
   for (std::int32_t above : levels) {  // top down
@@ -301,7 +344,7 @@ std::int32_t rest_material_top(const RestState& state, const Raster& left, const
     const auto cleared = state.cleared.find(above);
     if (cleared == state.cleared.end()) break;
     Raster uncleared = touched;
-    uncleared.subtract(cleared->second);
+    uncleared.subtract(cleared->second.crop(box));
     if (uncleared.any()) break;
     top = above;
   }
@@ -312,6 +355,44 @@ std::vector<std::vector<CountPoint>> polygons(const std::vector<BaseSet>& sets) 
   std::vector<std::vector<CountPoint>> p;
   for (const BaseSet& s : sets) p.push_back(s.points);
   return p;
+}
+
+// What an earlier step of a region cleared at its level and every level above it: everywhere a disc of its tool
+// radius fits whose centre lies inside its outermost pass (`reach`, that pass' loops as walls). Each step cuts all
+// the material its tool reaches that the steps before it left, so together they cleared the union of these areas.
+struct Cleared {
+  std::int32_t z = 0;
+  double radius = 0;  // counts
+  const Walls* reach = nullptr;
+};
+
+// Closeness (counts) below which the ranges treat material as cut: the offset curves' chords stay this near their
+// arcs, so a smaller tool's pass along a wall the larger one followed finds nothing left there.
+constexpr double kReachTolerance = 30;
+
+// Whether a disc of `radius` at the point reaches material no earlier step cleared at this level: it does unless
+// one of them covers it, that is unless a centre inside that step's reach lies within the difference of the radii
+// (then its disc holds this one). It can report material that a union of several earlier discs covers; the
+// ranges then cut a little more than needed, never less.
+bool reaches_material(double x, double y, double radius, std::span<const Cleared> cleared) {
+  // (A tool no larger than this one that cleared the level reached wherever this one can.)
+  for (const Cleared& c : cleared)
+    if (c.reach->inside(x, y) || c.reach->any_closer(x, y, std::max(0.0, c.radius - radius) + kReachTolerance)) return false;
+  return true;
+}
+
+std::vector<BaseSet> loops_of(const periph::Curve& c) {
+  std::vector<BaseSet> loops;
+  for (std::size_t piece = 0; piece < c.piece_count(); ++piece) {
+    const auto [b, e] = c.piece(piece);
+    BaseSet set;
+    for (std::size_t i = b; i < e; ++i) set.points.push_back({c.at(1, i), c.at(2, i)});
+    if (set.points.size() > 1 && set.points.front().x == set.points.back().x && set.points.front().y == set.points.back().y)
+      set.points.pop_back();
+    set.closed = true;
+    if (set.points.size() >= 2) loops.push_back(std::move(set));
+  }
+  return loops;
 }
 
 }  // namespace
@@ -452,6 +533,18 @@ PocketPlan plan_pocket(std::vector<BaseSet> sets, const PocketOptions& o) {
     state.inside.fill_inside(polygons(ordered[g].region.sets));
   }
 
+  // Rest machining: per region, what each step so far cleared, and its tools' outermost passes as walls.
+  std::vector<std::vector<Cleared>> history(rest ? ordered.size() : 0);
+  std::map<std::tuple<std::size_t, std::uint32_t, bool>, std::unique_ptr<Walls>> reaches;
+  auto reach_of = [&](std::size_t g, std::uint32_t t, bool finish) -> const Walls* {
+    std::unique_ptr<Walls>& at = reaches[{g, t, finish}];
+    if (!at) {
+      const RegionPasses& rp = ordered[g].passes[t];
+      at = std::make_unique<Walls>(loops_of(finish ? *rp.finish : rp.clearing.front()));
+    }
+    return at.get();
+  };
+
   DryRun dry(plan);
   std::optional<std::uint32_t> tool_in_spindle;
   struct Skipped {
@@ -488,62 +581,93 @@ PocketPlan plan_pocket(std::vector<BaseSet> sets, const PocketOptions& o) {
         }
         // The ranges each pass cuts: everything, or where the tool reaches what the earlier steps left here.
         std::vector<std::vector<Range>> ranges(curves.size());
-        std::optional<Raster> need, left;
+        std::optional<Raster> left;  // the material left at this level, for the entries' material top
+        std::vector<Cleared> earlier;  // the steps before this one that cleared this level
         if (rest) {
+          for (const Cleared& c : history[g])
+            if (c.z <= z) earlier.push_back(c);
           auto swept = rest_state[g].cleared.find(z);
           if (swept != rest_state[g].cleared.end() && swept->second.any()) {
             left = rest_state[g].inside;
             left->subtract(swept->second);
-            need = left->dilated(radius);
           }
         }
+        const auto need = [&](double x, double y) { return reaches_material(x, y, radius, earlier); };
         for (std::size_t k = 0; k < curves.size(); ++k) {
-          if (need) ranges[k] = needed_ranges(*curves[k], *need, radius);
+          if (!earlier.empty()) ranges[k] = needed_ranges(*curves[k], need, radius);
           else ranges[k] = {{0, static_cast<std::uint32_t>(curves[k]->length() - 1)}};
         }
-        // The level as the program hands it to the DCU: the ranges of every pass, outermost pass first.
-        std::optional<periph::Curve> level;
-        Step step{z, static_cast<std::uint32_t>(plan.passes.size()), 0, finish};
-
-        for (std::size_t k = 0; k < curves.size(); ++k) {
-          if (ranges[k].empty()) continue;
-          Pass pass{radii[k], static_cast<std::uint32_t>(plan.ranges.size()), 0};
-          for (const Range& r : ranges[k]) {
-            plan.ranges.push_back(r);
-            const periph::Curve piece = curves[k]->slice(r.first, r.last);
-            level = level ? level->concatenated(piece) : piece;
+        // The pieces the step cuts, each with the material top its entry starts from: in a sequence, the material
+        // the earlier steps left under the piece's footprint; alone, the stock top or the level above.
+        struct Piece {
+          std::size_t pass;
+          Range range;
+          std::int32_t top;
+        };
+        std::vector<Piece> pieces;
+        for (std::size_t k = 0; k < curves.size(); ++k)
+          for (const Range& r : ranges[k]) pieces.push_back({k, r, step_top});
+        if (rest) {
+          const Raster& material = left ? *left : rest_state[g].inside;
+          for (Piece& piece : pieces)
+            piece.top = std::min(step_top, rest_material_top(rest_state[g], material, curves[piece.pass]->slice(piece.range.first, piece.range.last),
+                                                             radius, z, plan.levels, step_top));
+          // A range that continues the one before it goes into the same step (one OUT), so the DCU cuts it next.
+          for (std::size_t i = 1; i < pieces.size(); ++i)
+            if (pieces[i].range.continues && pieces[i].pass == pieces[i - 1].pass)
+              pieces[i].top = pieces[i - 1].top = std::max(pieces[i].top, pieces[i - 1].top);
+        }
+        // One step per material top (SMT is the step's): the pieces under material left higher up are entered from
+        // there, the others from just above what is left of them. Highest top first.
+        std::vector<std::int32_t> tops;
+        for (const Piece& piece : pieces) tops.push_back(piece.top);
+        std::sort(tops.begin(), tops.end(), std::greater<>());
+        tops.erase(std::unique(tops.begin(), tops.end()), tops.end());
+        std::optional<periph::Curve> swept_level;  // every piece of the level, for the raster of what it swept
+        for (const std::int32_t top : tops) {
+          // The step as the program hands it to the DCU: its ranges of every pass, outermost pass first.
+          std::optional<periph::Curve> level;
+          Step step{z, static_cast<std::uint32_t>(plan.passes.size()), 0, finish};
+          for (std::size_t k = 0; k < curves.size(); ++k) {
+            Pass pass{radii[k], static_cast<std::uint32_t>(plan.ranges.size()), 0};
+            for (const Piece& piece : pieces) {
+              if (piece.pass != k || piece.top != top) continue;
+              plan.ranges.push_back(piece.range);
+              const periph::Curve cut = curves[k]->slice(piece.range.first, piece.range.last);
+              level = level ? level->concatenated(cut) : cut;
+            }
+            pass.end_range = static_cast<std::uint32_t>(plan.ranges.size());
+            if (pass.end_range > pass.first_range) plan.passes.push_back(pass);
           }
-          pass.end_range = static_cast<std::uint32_t>(plan.ranges.size());
-          plan.passes.push_back(pass);
+          step.entry_z = std::min(plan.clearance_z, top + kEntryGap);
+          if (tool_in_spindle && *tool_in_spindle != t) dry.tool_change();
+          tool_in_spindle = t;
+          const double keep = (finish ? radius : radius + allowance) - kWallTolerance;
+          const StepMotion motion = dry.pass(*level, z, step.entry_z, walls, keep, cap, helix, min_helix);
+          step.link_limit = motion.link_limit;
+          step.helix_radius = motion.helix_radius;
+          if (!motion.uncut.empty()) {
+            std::ostringstream note;
+            note << "region " << mm_box(ordered[g].region.box, cpm) << ", level " << z / cpm << " mm, " << plan.tools[t].diameter
+                 << " mm tool: " << output::counted(motion.uncut.size(), "loop", "loops") << " (the first at ("
+                 << motion.uncut.front().front().x / cpm << ", " << motion.uncut.front().front().y / cpm
+                 << ") mm) fit neither a ramp nor a helix clear of the walls; not cut";
+            plan.notes.push_back(note.str());
+            for (const std::vector<CountPoint>& loop : motion.uncut)
+              skipped.push_back({{loop, z}, static_cast<std::uint32_t>(g), plan.visits.size() + 1});
+          }
+          step.end_pass = static_cast<std::uint32_t>(plan.passes.size());
+          plan.steps.push_back(step);
+          swept_level = swept_level ? swept_level->concatenated(*level) : *level;
         }
-        if (!level) return;  // nothing left at this level for this tool
-        const std::int32_t top = left ? std::min(step_top, rest_material_top(rest_state[g], *left, *level, radius, z, plan.levels, step_top))
-                                      : step_top;
-        step.entry_z = std::min(plan.clearance_z, top + kEntryGap);
-        if (tool_in_spindle && *tool_in_spindle != t) dry.tool_change();
-        tool_in_spindle = t;
-        const double keep = (finish ? radius : radius + allowance) - kWallTolerance;
-        const StepMotion motion = dry.pass(*level, z, step.entry_z, walls, keep, cap, helix, min_helix);
-        step.link_limit = motion.link_limit;
-        step.helix_radius = motion.helix_radius;
-        if (!motion.uncut.empty()) {
-          std::ostringstream note;
-          note << "region " << mm_box(ordered[g].region.box, cpm) << ", level " << z / cpm << " mm, " << plan.tools[t].diameter
-               << " mm tool: " << output::counted(motion.uncut.size(), "loop", "loops") << " (the first at ("
-               << motion.uncut.front().front().x / cpm << ", " << motion.uncut.front().front().y / cpm
-               << ") mm) fit neither a ramp nor a helix clear of the walls; not cut";
-          plan.notes.push_back(note.str());
-          for (const std::vector<CountPoint>& loop : motion.uncut)
-            skipped.push_back({{loop, z}, static_cast<std::uint32_t>(g), plan.visits.size() + 1});
-        }
-        step.end_pass = static_cast<std::uint32_t>(plan.passes.size());
-        plan.steps.push_back(step);
+        if (!swept_level) return;  // nothing left at this level for this tool
+        if (rest) history[g].push_back({z, radius, reach_of(g, t, finish)});
+        const std::optional<periph::Curve>& level = swept_level;
         if (rest && e + 1 < entries.size()) {
           // What this step swept clears its level and every level above it (for the entries after it).
           RestState& state = rest_state[g];
           Raster swept(state.box, kRestCell);
-          const std::span<const std::int32_t> xs = level->axis(1), ys = level->axis(2);
-          for (std::size_t i = 0; i < xs.size(); ++i) swept.stamp_disc(xs[i], ys[i], radius + kSweptTolerance);
+          stamp_path(swept, level->axis(1), level->axis(2), radius + kSweptTolerance);
           for (std::int32_t above : plan.levels) {
             if (above < z) continue;
             auto [at, added] = state.cleared.try_emplace(above, swept);
