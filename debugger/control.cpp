@@ -1,4 +1,5 @@
 // A session's call stacks, reverse-continue (one replay that finds the previous stop) and state edits.
+#include <algorithm>
 #include <cstdio>
 #include <stdexcept>
 
@@ -31,6 +32,16 @@ Stop Session::reverse_continue() {
   rebuild();
   for (Watch& w : seen) read_watch(w);
   for (size_t i = 0; i < now; ++i) {
+    if (interrupt_ && interrupt_->exchange(false)) {  // the session stays where the replay got to, as backstep's
+      checkpoints_.truncate(i);
+      history_.resize(i);
+      std::erase_if(edits_, [i](const Edit& e) { return e.at > i; });
+      replay_edits(i);
+      for (Watch& w : watches_) read_watch(w);
+      show(kernel_);
+      return Stop{Stop::Reason::kInterrupted, kernel_,
+                  {"interrupted: reverse-continue stopped at instruction " + std::to_string(i) + " of " + std::to_string(now)}};
+    }
     replay_edits(i);
     if (kernel_of(history_[i]) == kernel_ && i > 0) {
       std::string note;

@@ -1,6 +1,7 @@
 // Run control of a debugging session: the scheduler loop with breakpoints and watches, and undo by replay.
 #include "debugger/session.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <functional>
@@ -35,6 +36,7 @@ Session::Session(object::Program program, SessionOptions options)
       tracer_(symbols_) {
   rebuild();
   remember_registers();
+  show(kernel_);  // the banner shows kernel 0's first instruction
 }
 
 void Session::rebuild() {
@@ -47,6 +49,7 @@ void Session::select_kernel(int k) {
     throw std::invalid_argument("kernel " + std::to_string(k) + " does not exist: the machine has kernels 0.." +
                                 std::to_string(machine().kernel_count() - 1));
   kernel_ = k;
+  show(k);  // the user looks at it where it stands
 }
 
 void Session::remember_registers() {
@@ -61,9 +64,16 @@ void Session::remember_registers() {
   }
 }
 
+Session::Position Session::position(int k) const { return {stepper_->machine().kernel(k).steps(), stepper_->upcoming(k)}; }
+
+void Session::show(int k) {
+  shown_.resize(static_cast<size_t>(machine().kernel_count()));
+  shown_[static_cast<size_t>(k)] = position(k);
+}
+
 bool Session::at_resume_point(int k) const {
-  const auto& [steps, upcoming] = resume_[static_cast<size_t>(k)];
-  return stepper_->machine().kernel(k).steps() == steps && stepper_->upcoming(k) == upcoming;
+  const size_t i = static_cast<size_t>(k);
+  return i < shown_.size() && shown_[i] && *shown_[i] == position(k);
 }
 
 const Breakpoint* Session::breakpoint_at(int k, size_t pc, std::vector<std::string>& notes) {
@@ -109,13 +119,13 @@ Stop Session::run(Goal& goal) {
     case Stop::Reason::kUntil: kernel_ = stop.kernel; break;
     default: break;
   }
+  show(kernel_);
+  if (stop.kernel >= 0 && stop.kernel < machine().kernel_count()) show(stop.kernel);
   return stop;
 }
 
 Stop Session::run_until(Goal& goal) {
   remember_registers();
-  resume_.clear();
-  for (int k = 0; k < machine().kernel_count(); ++k) resume_.emplace_back(machine().kernel(k).steps(), stepper_->upcoming(k));
   for (;;) {
     if (stepper_->finished()) return Stop{Stop::Reason::kEnded, 0, {}};
     if (interrupt_ && interrupt_->exchange(false)) return Stop{Stop::Reason::kInterrupted, kernel_, {"interrupted"}};
@@ -183,7 +193,8 @@ Stop Session::next(uint64_t count) {
   return run(goal);
 }
 
-Stop Session::resume() {
+Stop Session::resume(bool step_over) {
+  if (!step_over && static_cast<size_t>(kernel_) < shown_.size()) shown_[static_cast<size_t>(kernel_)].reset();
   Goal goal;
   return run(goal);
 }
@@ -194,6 +205,10 @@ Stop Session::until(uint32_t address) {
   }
   Goal goal{address, {}};
   return run(goal);
+}
+
+bool Session::has_history(int k) const {
+  return std::find_if(history_.rbegin(), history_.rend(), [k](uint8_t e) { return kernel_of(e) == k; }) != history_.rend();
 }
 
 uint64_t Session::backstep(uint64_t count) {
@@ -211,6 +226,7 @@ uint64_t Session::backstep(uint64_t count) {
   for (size_t i = keep; i < history_.size(); ++i) ++undo_.by_kernel[static_cast<size_t>(kernel_of(history_[i]))];
   replay(keep);
   undo_.undone = undo_.by_kernel[static_cast<size_t>(kernel_)];
+  show(kernel_);
   for (Watch& w : watches_) read_watch(w);
   if (trace_.is_open()) trace_ << "# backstep: back to instruction " << history_.size() << '\n';
   return undo_.undone;
@@ -251,6 +267,9 @@ void Session::restart() {
   checkpoints_.clear();
   edits_.clear();
   rebuild();
+  shown_.clear();
+  kernel_ = 0;  // as at the start: kernel 0 and its first instruction are shown
+  show(0);
   for (Watch& w : watches_) read_watch(w);
   if (trace_.is_open()) trace_ << "# restart\n";
 }

@@ -96,7 +96,9 @@ class Session {
   // breakpoint, watch, fault or `until` selects the kernel it is about, as GDB's current thread follows a stop.
   Stop step(uint64_t count);
   Stop next(uint64_t count);  // as step, but a JSR runs to its return
-  Stop resume();              // `continue`
+  // `continue`. `step_over`: the selected kernel does not stop at a breakpoint where it stands (it has been shown
+  // there); false when nothing has been shown yet (a DAP launch that does not stop on entry).
+  Stop resume(bool step_over = true);
   Stop until(uint32_t address);  // until any kernel is about to execute the address (the selected one first)
   // Undoes the selected kernel's last `count` instructions, whatever any kernel did after the first of them,
   // and what other kernels ran just before each of them while it waited (so `step` then `backstep` is an
@@ -104,6 +106,8 @@ class Session {
   // undone; last_undo() tells the rest. Throws std::invalid_argument when the kernel has executed nothing.
   uint64_t backstep(uint64_t count);
   const Undo& last_undo() const { return undo_; }
+  // Kernel k has executed an instruction backstep can undo.
+  bool has_history(int k) const;
   void restart();
   // Runs until the selected kernel returns from its current subroutine (throws std::invalid_argument outside one).
   Stop finish();
@@ -169,7 +173,14 @@ class Session {
   std::vector<Watch> watches_;
   int next_id_ = 1;
   std::vector<std::vector<int32_t>> previous_;
-  std::vector<std::pair<uint64_t, std::optional<size_t>>> resume_;  // each kernel's (steps, upcoming) at the run's start
+  // Where a kernel stands: its executed instructions and its next one.
+  using Position = std::pair<uint64_t, std::optional<size_t>>;
+  Position position(int k) const;
+  // Where each kernel was last shown (selected when a command ended, or the kernel a stop was about): a run
+  // steps over a breakpoint there, as GDB's stopped thread does. A kernel never shown at its position (a block
+  // entered while another kernel was stopped) stops at a breakpoint on its first instruction.
+  std::vector<std::optional<Position>> shown_;
+  void show(int k);
   std::ofstream trace_;
   std::string trace_path_;
   Tracer tracer_;

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <set>
 #include <sstream>
 
 #include "assembler/assembler.h"
@@ -57,10 +58,19 @@ bool Adapter::handle(const json& message) {
     return true;
   }
   const json* arguments = member(message, "arguments");
+  static const std::set<std::string> while_running{"initialize", "threads", "stackTrace", "pause", "terminate", "disconnect", "restart"};
+  if (running() && !while_running.contains(it->first)) {
+    respond(message, false, nullptr,
+            it->first == "evaluate" ? "the program is running: pause it to evaluate an expression or run a command"
+                                    : "the program is running: pause it first (" + it->first + " needs a stopped program)");
+    return true;
+  }
   after_ = nullptr;
+  deferred_ = false;
+  request_ = message;
   try {
     json body = std::invoke(it->second, *this, arguments && arguments->is_object() ? *arguments : json::object());
-    respond(message, true, std::move(body));
+    if (!deferred_) respond(message, true, std::move(body));
   } catch (const std::exception& e) {  // RequestError, a session's invalid_argument, a json type_error, a FaultError
     after_ = nullptr;
     respond(message, false, nullptr, e.what());
@@ -75,7 +85,58 @@ bool Adapter::handle(const json& message) {
   return !disconnected_;
 }
 
-void Adapter::respond(const json& request, bool success, json body, const std::string& message) {
+bool Adapter::running() {
+  std::lock_guard lock(mutex_);
+  return running_;
+}
+
+void Adapter::send(json message, bool last) {
+  std::lock_guard lock(mutex_);
+  if (last) {  // before the client can see it and ask about the stopped program
+    running_ = false;
+    interrupt_ = false;
+  }
+  send_(std::move(message));
+}
+
+void Adapter::background(std::function<void()> job) {
+  if (worker_.joinable()) worker_.join();  // a command that has sent its last message, or ended
+  interrupt_ = false;
+  halting_ = false;
+  quiet_ = false;
+  {
+    std::lock_guard lock(mutex_);
+    running_ = true;
+  }
+  worker_ = std::thread([this, job = std::move(job)] {
+    try {
+      job();
+    } catch (const std::exception& e) {
+      output(std::string("error: ") + e.what() + "\n", "stderr");
+    }
+    std::lock_guard lock(mutex_);  // a command that sent no last message (a run after the end, an error)
+    running_ = false;
+    interrupt_ = false;
+  });
+}
+
+void Adapter::stop_running(bool quiet) {
+  if (!worker_.joinable()) return;
+  {
+    std::lock_guard lock(mutex_);
+    if (running_) {
+      quiet_ = quiet;
+      halting_ = true;
+      interrupt_ = true;
+    }
+  }
+  worker_.join();
+  quiet_ = false;
+}
+
+void Adapter::halt() { stop_running(true); }
+
+void Adapter::respond(const json& request, bool success, json body, const std::string& message, bool last) {
   json r{{"type", "response"}, {"success", success}, {"request_seq", 0}, {"command", ""}};
   if (request.is_object()) {
     if (const json* seq = member(request, "seq"); seq && seq->is_number_integer()) r["request_seq"] = *seq;
@@ -86,11 +147,11 @@ void Adapter::respond(const json& request, bool success, json body, const std::s
     if (!success) r["body"] = {{"error", {{"id", 1}, {"format", message}, {"showUser", true}}}};
   }
   if (success && !body.is_null()) r["body"] = std::move(body);
-  send_(std::move(r));
+  send(std::move(r), last);
 }
 
-void Adapter::event(const std::string& name, json body) {
-  send_(json{{"type", "event"}, {"event", name}, {"body", std::move(body)}});
+void Adapter::event(const std::string& name, json body, bool last) {
+  send(json{{"type", "event"}, {"event", name}, {"body", std::move(body)}}, last);
 }
 
 void Adapter::output(const std::string& text, const std::string& category) {
@@ -169,7 +230,10 @@ json Adapter::launch(const json& a) {
   options.source_dirs.insert(options.source_dirs.end(), include.begin(), include.end());
   source_dirs_ = options.source_dirs;
   session_.emplace(std::move(*program), options);
-  session_->set_interrupt(&interrupt_->flag);
+  session_->set_interrupt(&interrupt_);
+  kernel_count_ = session_->machine().kernel_count();
+  for (int k = 0; k < kernel_count_; ++k)
+    if (k == 0 || session_->machine().code().block(k)) threads_.push_back({{"id", k}, {"name", "kernel " + std::to_string(k)}});
   launch_arguments_ = a;
   after_ = [this] { event("initialized"); };  // now breakpoints can be checked against the program's line table
   return json::object();
@@ -188,7 +252,8 @@ void Adapter::start() {
     event("stopped", {{"reason", "entry"}, {"threadId", 0}, {"allThreadsStopped", true}});
     return;
   }
-  run([this] { return session().resume(); }, "breakpoint", true);
+  // Nothing has been shown: a breakpoint on kernel 0's first instruction stops it.
+  run([this] { return session().resume(false); }, "breakpoint", true);
 }
 
 // A line table file name as the client names sources: an absolute path (as found in the source folders).
@@ -265,17 +330,23 @@ json Adapter::set_function_breakpoints(const json& a) {
   return {{"breakpoints", result}};
 }
 
-json Adapter::threads(const json&) {
-  json list = json::array();
-  if (session_)
-    for (int k = 0; k < session_->machine().kernel_count(); ++k)
-      if (k == 0 || session_->machine().code().block(k)) list.push_back({{"id", k}, {"name", "kernel " + std::to_string(k)}});
-  return {{"threads", list}};
+json Adapter::threads(const json&) { return {{"threads", threads_}}; }
+
+// While a command runs, a kernel's stack is one frame that says so (the machine changes under it).
+json Adapter::running_frame(int k) const {
+  json frame{{"id", k * 1000}, {"name", "kernel " + std::to_string(k) + " (running)"}, {"line", 0}, {"column", 0},
+             {"presentationHint", "label"}};
+  return {{"stackFrames", json::array({frame})}, {"totalFrames", 1}};
 }
 
 json Adapter::stack_trace(const json& a) {
-  const int k = integer(a, "threadId", session().kernel());
-  if (k < 0 || k >= session().machine().kernel_count()) throw RequestError("no thread " + std::to_string(k));
+  if (!session_) throw RequestError("no program: launch one first");
+  const json* thread = member(a, "threadId");
+  if (!thread) throw RequestError("stackTrace needs \"threadId\"");
+  const int k = integer(a, "threadId", 0);
+  if (k < 0 || k >= kernel_count_) throw RequestError("no thread " + std::to_string(k));
+  integer(a, "startFrame", 0), integer(a, "levels", 0);  // wrong types are refused while running too
+  if (running()) return running_frame(k);
   std::vector<Frame> frames = session().call_stack(k);
   const size_t first = static_cast<size_t>(std::max(0, integer(a, "startFrame", 0)));
   const int levels = integer(a, "levels", 0);
@@ -304,15 +375,24 @@ json Adapter::evaluate(const json& a) {
   } catch (const std::invalid_argument&) {
     if (string(a, "context", "") != "repl") throw;
   }
-  const uint64_t before = session().executed();
-  Debugger debugger(session());
-  std::ostringstream out;
-  debugger.execute(text, out);
-  if (session().executed() != before) {
-    scopes_.clear();
-    after_ = [this] { event("stopped", {{"reason", "step"}, {"threadId", session().kernel()}, {"allThreadsStopped", true}}); };
-  }
-  return {{"result", out.str()}, {"variablesReference", 0}};
+  // A command may run the program: on the worker thread, so that pause and Stop reach it; it answers itself.
+  deferred_ = true;
+  after_ = [this, text, request = request_] {
+    background([this, text, request] {
+      const uint64_t before = session().executed();
+      Debugger debugger(session());
+      std::ostringstream out;
+      const size_t errors = debugger.errors();
+      debugger.execute(text, out);
+      const bool failed = debugger.errors() != errors;
+      const bool moved = session().executed() != before;
+      if (moved) scopes_.clear();
+      if (failed) respond(request, false, nullptr, out.str().empty() ? "the command failed" : out.str(), !moved);
+      else respond(request, true, {{"result", out.str()}, {"variablesReference", 0}}, "", !moved);
+      if (moved) event("stopped", {{"reason", "step"}, {"threadId", session().kernel()}, {"allThreadsStopped", true}}, true);
+    });
+  };
+  return nullptr;
 }
 
 json Adapter::disassemble(const json& a) {
@@ -359,6 +439,8 @@ json Adapter::read_memory(const json& a) {
 }
 
 json Adapter::restart(const json&) {
+  session();
+  stop_running(true);
   session().restart();
   for (auto& [path, list] : breakpoints_)
     for (SourceBreakpoint& b : list) b.hits = 0;
@@ -370,6 +452,7 @@ json Adapter::restart(const json&) {
 
 json Adapter::terminate(const json&) {
   session();
+  stop_running(true);
   after_ = [this] {
     if (!ended_) event("terminated");
     ended_ = true;
@@ -378,6 +461,7 @@ json Adapter::terminate(const json&) {
 }
 
 json Adapter::disconnect(const json&) {
+  stop_running(true);
   disconnected_ = true;
   return json::object();
 }

@@ -7,7 +7,9 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <mutex>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "debugger/session.h"
@@ -27,29 +29,21 @@ class Adapter {
   // `send` gets every response and event, without "seq" (the transport numbers them).
   using Send = std::function<void(json message)>;
   explicit Adapter(Send send) : send_(std::move(send)) {}
+  ~Adapter() { halt(); }
+  Adapter(const Adapter&) = delete;
+  Adapter& operator=(const Adapter&) = delete;
 
-  // Handles one request (or reports a message that is not one); false once the client has disconnected.
+  // Handles one request (or reports a message that is not one); false once the client has disconnected. A run
+  // command (continue, the steps, stepBack, reverseContinue, a REPL command) runs on a worker thread, so that
+  // this returns at once: while it runs, threads, stackTrace (a running frame), pause, terminate, disconnect and
+  // restart are answered, every other request is refused as needing a stopped program.
   bool handle(const json& message);
   // An error response naming no request, for a frame the transport could not make a message of.
   void refuse(const std::string& why) { respond(nullptr, false, nullptr, why); }
-  // How a pause reaches a running command: the transport's reader counts each pause it reads and raises the
-  // flag the session polls; when the transport has handled that pause (in order, after the command it stopped)
-  // the flag goes down again, unless a later pause was read meanwhile (that one must stop the command queued
-  // before it). Shared with the reader thread.
-  struct Interrupt {
-    std::atomic<bool> flag{false};
-    std::atomic<uint64_t> read{0};
-    uint64_t handled = 0;  // the request loop's own
-    void pause_read() {
-      ++read;  // before the flag, and pause_handled lowers the flag before it reads `read`: whichever way
-      flag = true;  // the threads interleave, a pause read after the one handled leaves the flag up
-    }
-    void pause_handled() {
-      flag = false;
-      if (read > ++handled) flag = true;
-    }
-  };
-  std::shared_ptr<Interrupt> interrupt() const { return interrupt_; }
+  // Stops a running command without a stopped event and waits for its thread (the client has gone).
+  void halt();
+  // Whether a command runs on the worker thread.
+  bool running();
 
  private:
   // Log points and hit counts live here: the session only knows "stop at this address if".
@@ -72,8 +66,16 @@ class Adapter {
   using Handler = std::function<json(Adapter&, const json& arguments)>;
   static const std::map<std::string, Handler>& handlers();
 
-  void respond(const json& request, bool success, json body, const std::string& message = "");
-  void event(const std::string& name, json body = json::object());
+  // Every message goes out through send(); `last`: the worker's final message of a command (a stopped or
+  // terminated event, or a REPL command's response): the program counts as stopped before the client sees it.
+  void send(json message, bool last = false);
+  void respond(const json& request, bool success, json body, const std::string& message = "", bool last = false);
+  void event(const std::string& name, json body = json::object(), bool last = false);
+  // Runs `job` on the worker thread (after the response is sent); its end marks the program stopped.
+  void background(std::function<void()> job);
+  // Interrupts a running command and waits for its thread; `quiet`: it sends no stopped event.
+  void stop_running(bool quiet);
+  json running_frame(int k) const;
   void output(const std::string& text, const std::string& category = "console");
   Session& session();
   int kernel_of_thread(const json& arguments);
@@ -104,7 +106,8 @@ class Adapter {
   json step_back(const json& a);
   json reverse_continue(const json& a);
   json pause(const json& a);
-  void run(std::function<Stop()> command, const std::string& reason, bool resumes);
+  void run(std::function<Stop()> command, const std::string& reason, bool resumes);  // on the worker
+  void run_here(std::function<Stop()> command, const std::string& reason, bool resumes);
   void report(const Stop& stop, const std::string& reason, const std::vector<int>& hit);
   SourceBreakpoint* hit_breakpoint(const std::vector<uint64_t>& hits_before, int& session_id);
   std::string interpolate(const std::string& message, int kernel);
@@ -121,7 +124,14 @@ class Adapter {
   int reference(Scope scope);
 
   Send send_;
-  std::shared_ptr<Interrupt> interrupt_ = std::make_shared<Interrupt>();
+  std::mutex mutex_;                // the output, and running_ with it
+  bool running_ = false;            // a command runs on worker_
+  std::thread worker_;
+  std::atomic<bool> interrupt_{false};  // the session polls it before every instruction
+  std::atomic<bool> halting_{false};    // a command of several runs (a line step, a log point's resume) stops too
+  std::atomic<bool> quiet_{false};      // the interrupted command sends no stopped event (terminate, restart)
+  json threads_ = json::array();       // the kernels with a block, fixed at launch: answered while running
+  int kernel_count_ = 0;
   std::optional<Session> session_;
   json launch_arguments_;
   std::vector<std::string> source_dirs_;  // where the line table's relative file names are looked for
@@ -129,6 +139,8 @@ class Adapter {
   std::vector<int> watches_;  // the session's watch ids of the data breakpoints
   std::vector<Scope> scopes_;  // variablesReference - 1; cleared when the program moves
   std::function<void()> after_;  // what a request does once its response is sent (run, send stopped)
+  bool deferred_ = false;        // the handler's request is answered later (a REPL command, by the worker)
+  json request_;                 // the request being handled
   bool configured_ = false;
   bool ended_ = false;
   bool disconnected_ = false;

@@ -44,6 +44,7 @@ Stop Adapter::by_line(const std::function<Stop()>& one) {
   for (;;) {
     Stop stop = one();
     if (stop.reason != Stop::Reason::kDone || line_of(k) != start || start.second == 0) return stop;
+    if (halting_) return Stop{Stop::Reason::kInterrupted, k, {"interrupted"}};
   }
 }
 
@@ -75,22 +76,32 @@ json Adapter::step_out(const json& a) {
 }
 
 json Adapter::step_back(const json& a) {
-  kernel_of_thread(a);
+  const int k = kernel_of_thread(a);
   const bool by_line = string(a, "granularity", "line") != "instruction";
+  // Refused before the response: a stepBack that answers success must be followed by a stopped event.
+  if (!session().has_history(k))
+    throw RequestError("kernel " + std::to_string(k) + " has executed no instruction: nothing to step back over");
   after_ = [this, by_line] {
-    const int k = session().kernel();
-    // Back to the first instruction of the previous line: back until the line changes, on until it changes
-    // again (one too far, unless at the start), then one step forward.
-    const auto start = line_of(k);
-    uint64_t undone = session().backstep(1);
-    if (by_line) {
-      while (undone && line_of(k) == start) undone = session().backstep(1);
-      const auto previous = line_of(k);
-      while (undone && line_of(k) == previous) undone = session().backstep(1);
-      if (undone) session().step(1);
-    }
-    scopes_.clear();
-    event("stopped", {{"reason", "step"}, {"threadId", session().kernel()}, {"allThreadsStopped", true}});
+    background([this, by_line] {
+      const int k = session().kernel();
+      // Back to the first instruction of the previous line: back until the line changes, on until it changes
+      // again (one too far, unless at the start), then one step forward.
+      const auto start = line_of(k);
+      // Nothing further back (the kernel's first instruction of the session): it stands at the line's start.
+      auto back = [this, k]() -> uint64_t {
+        if (halting_ || session().last_undo().interrupted || !session().has_history(k)) return 0;
+        return session().backstep(1);
+      };
+      uint64_t undone = session().backstep(1);
+      if (by_line) {
+        while (undone && line_of(k) == start) undone = back();
+        const auto previous = line_of(k);
+        while (undone && line_of(k) == previous) undone = back();
+        if (undone && !halting_) session().step(1);
+      }
+      scopes_.clear();
+      if (!quiet_) event("stopped", {{"reason", halting_ ? "pause" : "step"}, {"threadId", session().kernel()}, {"allThreadsStopped", true}}, true);
+    });
   };
   return json::object();
 }
@@ -101,9 +112,15 @@ json Adapter::reverse_continue(const json& a) {
   return json::object();
 }
 
-json Adapter::pause(const json&) {
-  // A pause that arrived while a command ran has stopped it already; idle, there is nothing to stop. The
-  // transport lowers the flag (Interrupt::pause_handled).
+json Adapter::pause(const json& a) {
+  integer(a, "threadId", 0);
+  // Answered at once; the command stops within an instruction and sends the stopped event. Stopped, there is
+  // nothing to do.
+  std::lock_guard lock(mutex_);
+  if (running_) {
+    halting_ = true;
+    interrupt_ = true;
+  }
   return json::object();
 }
 
@@ -123,6 +140,10 @@ Adapter::SourceBreakpoint* Adapter::hit_breakpoint(const std::vector<uint64_t>& 
 // Runs `command`; a log point prints and goes on, a hit condition that does not hold goes on, anything else is
 // reported. `resumes`: the command is `continue` (going on means resuming; for a step it means reporting).
 void Adapter::run(std::function<Stop()> command, const std::string& reason, bool resumes) {
+  background([this, command = std::move(command), reason, resumes] { run_here(command, reason, resumes); });
+}
+
+void Adapter::run_here(std::function<Stop()> command, const std::string& reason, bool resumes) {
   scopes_.clear();
   for (;;) {
     std::vector<uint64_t> before;
@@ -138,7 +159,7 @@ void Adapter::run(std::function<Stop()> command, const std::string& reason, bool
           output(interpolate(b->log_message, stop.kernel) + "\n");
           stops = false;
         }
-        if (!stops && resumes) {
+        if (!stops && resumes && !halting_) {
           command = [this] { return session().resume(); };
           continue;
         }
@@ -181,7 +202,7 @@ void Adapter::report(const Stop& stop, const std::string& reason, const std::vec
       if (fault) output("fault: " + fault->message() + "\n", "stderr");
       if (!ended_) {
         event("exited", {{"exitCode", fault ? 3 : 0}});
-        event("terminated");
+        event("terminated", json::object(), true);
       }
       ended_ = true;
       return;
@@ -203,7 +224,7 @@ void Adapter::report(const Stop& stop, const std::string& reason, const std::vec
   }
   if (!stop.notes.empty()) body["description"] = stop.notes.back();
   if (stop.kernel >= 0 && stop.kernel < session().machine().kernel_count()) session().select_kernel(stop.kernel);
-  event("stopped", body);
+  if (!quiet_) event("stopped", body, true);
 }
 
 }  // namespace vepro::debugger::dap

@@ -41,15 +41,6 @@ struct Queue {
   }
 };
 
-// Whether a frame is a pause, which interrupts a running command (a short frame: bigger ones are not parsed
-// twice). A disconnect or terminate waits for the command, so that a client may send requests without waiting.
-bool interrupts(const std::string& body) {
-  if (body.size() > 4096) return false;
-  json m = json::parse(body, nullptr, false);
-  if (!m.is_object() || !m.contains("command") || !m["command"].is_string()) return false;
-  return m["command"] == "pause";
-}
-
 }  // namespace
 
 Connection::Connection(std::ostream& out, std::ostream& log)
@@ -59,13 +50,6 @@ Connection::Connection(std::ostream& out, std::ostream& log)
       }) {}
 
 bool Connection::handle(const std::string& body) {
-  const bool pause = interrupts(body);  // the reader's test, so that every pause it counted is counted here
-  const bool more = dispatch(body);
-  if (pause) adapter_.interrupt()->pause_handled();
-  return more;
-}
-
-bool Connection::dispatch(const std::string& body) {
   bool deep = false;  // the parser keeps nothing below kMaxNesting, so a deep body costs no memory either
   auto shallow = [&deep](int depth, json::parse_event_t, json&) { return !(deep = deep || depth > kMaxNesting); };
   json message = json::parse(body, shallow, false);
@@ -85,12 +69,9 @@ bool Connection::dispatch(const std::string& body) {
 int serve(std::istream& in, std::ostream& out, std::ostream& log, bool detach) {
   Connection connection(out, log);
   auto queue = std::make_shared<Queue>();
-  std::thread reader([queue, &in, interrupt = connection.interrupt()] {
+  std::thread reader([queue, &in] {
     try {
-      while (std::optional<std::string> body = read_frame(in)) {
-        if (interrupts(*body)) interrupt->pause_read();
-        queue->push({std::move(*body), false, ""});
-      }
+      while (std::optional<std::string> body = read_frame(in)) queue->push({std::move(*body), false, ""});
       queue->push({"", true, ""});
     } catch (const FrameError& e) {
       queue->push({"", true, e.what()});
@@ -100,6 +81,7 @@ int serve(std::istream& in, std::ostream& out, std::ostream& log, bool detach) {
   for (;;) {
     Item item = queue->pop();
     if (item.end) {
+      connection.close();
       if (!item.error.empty()) {
         log << "vepro dap: error: malformed frame: " << item.error << '\n';
         status = 1;

@@ -1,5 +1,5 @@
-// `vepro dap`'s transport: frames in from a stream (a reader thread, so that pause reaches a running program),
-// requests handled in order on the calling thread, responses and events framed out.
+// `vepro dap`'s transport: frames in from a stream (a reader thread), requests handled in order on the calling
+// thread (a run command goes on on the adapter's worker thread), responses and events framed out.
 #pragma once
 
 #include <atomic>
@@ -24,18 +24,17 @@ class Connection {
   // Handles one frame's body (one that is not JSON or nests deeper than kMaxNesting gets an error response
   // naming no request, and a line on `log`); false once the client has disconnected.
   bool handle(const std::string& body);
-  // What the reader tells of each pause it reads, so that the running command stops.
-  std::shared_ptr<Adapter::Interrupt> interrupt() const { return adapter_.interrupt(); }
+  // The client has gone (its input ended): a running command stops and its thread is joined.
+  void close() { adapter_.halt(); }
 
  private:
-  bool dispatch(const std::string& body);
 
   std::ostream& log_;
-  int seq_ = 0;
+  int seq_ = 0;  // the adapter sends under its own lock
   Adapter adapter_;
 };
 
-// Serves one client until it disconnects or the input ends. Returns 0, or 1 after a frame that cannot be read
+// Serves one client until it disconnects or the input ends (a running command is stopped then). Returns 0, or 1 after a frame that cannot be read
 // (reported on `log` as "vepro dap: error: malformed frame: WHY"; the stream cannot be resynchronised). After a
 // disconnect the reader thread is joined, which waits for the input to end; `detach` leaves it blocked instead
 // (then `in` must live until the process exits). `in` must not be tied to `out` (std::cin is to std::cout: untie

@@ -1,5 +1,5 @@
-// vepro dap without an editor: Content-Length framing (malformed and hostile frames), request handling, and a
-// client pausing a running program through pipes while the server's reader and request loop run.
+// vepro dap without an editor: Content-Length framing (malformed and hostile frames), and requests as a client
+// sends them, each answer awaited (dap_running_test.cpp: the requests while a command runs).
 #include <ext/stdio_filebuf.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -11,11 +11,14 @@
 
 #include "debugger/dap/framing.h"
 #include "debugger/dap/server.h"
+#include "dap_client.h"
 #include "programs.h"
 
 using nlohmann::json;
 using vepro::debugger::dap::FrameError;
 using vepro::debugger::dap::read_frame;
+using vepro::debugger::testing::DapClient;
+using vepro::debugger::testing::converse;
 
 namespace {
 
@@ -131,7 +134,8 @@ TEST(DapServer, StopsWithAMessageAtAFrameItCannotRead) {
 }
 
 TEST(DapServer, BreaksOnASourceLineAndShowsTheStateByName) {
-  Served s = serve(requests({
+  DapClient s;
+  converse(s, {
       {{"command", "initialize"}, {"arguments", json::object()}},
       {{"command", "launch"}, {"arguments", {{"program", kCalls}}}},
       {{"command", "setBreakpoints"},
@@ -146,7 +150,8 @@ TEST(DapServer, BreaksOnASourceLineAndShowsTheStateByName) {
       {{"command", "disassemble"}, {"arguments", {{"memoryReference", "0x1b0"}, {"instructionCount", 2}}}},
       {{"command", "readMemory"}, {"arguments", {{"memoryReference", "0xc"}, {"count", 8}}}},
       {{"command", "disconnect"}},
-  }));
+  });
+  EXPECT_EQ(s.finish(), 0) << s.log();
   const json& bps = s.response("setBreakpoints")["body"]["breakpoints"];
   EXPECT_TRUE(bps[0]["verified"]);
   EXPECT_EQ(bps[0]["line"], 35);
@@ -174,7 +179,8 @@ TEST(DapServer, BreaksOnASourceLineAndShowsTheStateByName) {
 }
 
 TEST(DapServer, HitConditionsLogPointsStepOutDataBreakpointsAndReverse) {
-  Served s = serve(requests({
+  DapClient s;
+  converse(s, {
       {{"command", "initialize"}},
       {{"command", "launch"}, {"arguments", {{"program", kCalls}}}},
       {{"command", "setFunctionBreakpoints"}, {"arguments", {{"breakpoints", {{{"name", "Lift"}, {"hitCondition", "2"}}, {{"name", "Nope"}}}}}}},
@@ -193,7 +199,8 @@ TEST(DapServer, HitConditionsLogPointsStepOutDataBreakpointsAndReverse) {
       {{"command", "evaluate"}, {"arguments", {{"expression", "n"}}}},
       {{"command", "terminate"}},
       {{"command", "disconnect"}},
-  }));
+  });
+  EXPECT_EQ(s.finish(), 0) << s.log();
   const json& functions = s.response("setFunctionBreakpoints")["body"]["breakpoints"];
   EXPECT_TRUE(functions[0]["verified"]);
   EXPECT_EQ(functions[1]["message"], "no label 'Nope'");
@@ -204,7 +211,7 @@ TEST(DapServer, HitConditionsLogPointsStepOutDataBreakpointsAndReverse) {
   EXPECT_EQ(stopped[2]["body"]["reason"], "data breakpoint");
   EXPECT_EQ(stopped[3]["body"]["reason"], "breakpoint");  // back at the log point's line
   std::vector<std::string> evaluated, lines;
-  for (const json& m : s.messages) {
+  for (const json& m : s.messages()) {
     if (m["type"] == "response" && m["command"] == "evaluate") evaluated.push_back(m["body"]["result"]);
     if (m["type"] == "response" && m["command"] == "stackTrace") lines.push_back(std::to_string(m["body"]["stackFrames"][0]["line"].get<int>()));
   }
@@ -224,7 +231,8 @@ TEST(DapServer, HitConditionsLogPointsStepOutDataBreakpointsAndReverse) {
 
 TEST(DapServer, StopsOnEntryReportsAFaultInItsKernelAndRestarts) {
   const std::string fault = vepro::debugger::testing::kPrograms + "/fault.vasm";
-  Served s = serve(requests({
+  DapClient s;
+  converse(s, {
       {{"command", "initialize"}},
       {{"command", "launch"}, {"arguments", {{"program", fault}, {"stopOnEntry", true}, {"kernels", 2}}}},
       {{"command", "configurationDone"}},
@@ -235,7 +243,8 @@ TEST(DapServer, StopsOnEntryReportsAFaultInItsKernelAndRestarts) {
       {{"command", "restart"}},
       {{"command", "evaluate"}, {"arguments", {{"expression", "PC"}}}},
       {{"command", "disconnect"}},
-  }));
+  });
+  EXPECT_EQ(s.finish(), 0) << s.log();
   std::vector<json> stopped = s.events("stopped");
   ASSERT_EQ(stopped.size(), 4u);
   EXPECT_EQ(stopped[0]["body"]["reason"], "entry");
@@ -254,94 +263,3 @@ TEST(DapServer, StopsOnEntryReportsAFaultInItsKernelAndRestarts) {
   EXPECT_EQ(s.response("evaluate")["body"]["result"], std::to_string(0x100));
 }
 
-// A client quick to continue after a pause: the reader has read a second pause before the request loop handles
-// the first. That pause must stop the continue queued before it (handling the first one used to lower the flag,
-// and the continue ran to the step limit). The reader is played by hand, so the interleaving is exactly that one.
-TEST(DapServer, APauseReadAheadStopsTheContinueQueuedBeforeIt) {
-  std::ostringstream out, log;
-  vepro::debugger::dap::Connection connection(out, log);
-  int seq = 0;
-  auto send = [&](json r) {
-    r["seq"] = ++seq;
-    r["type"] = "request";
-    return connection.handle(r.dump());
-  };
-  send({{"command", "initialize"}});
-  send({{"command", "launch"},
-        {"arguments", {{"program", vepro::debugger::testing::kPrograms + "/forever.vasm"}, {"stopOnEntry", true}, {"maxSteps", 100000}}}});
-  send({{"command", "configurationDone"}});
-  connection.interrupt()->pause_read();  // continue, pause, continue, pause: all read before the first continue runs
-  connection.interrupt()->pause_read();
-  for (int round = 0; round < 2; ++round) {
-    send({{"command", "continue"}, {"arguments", {{"threadId", 0}}}});
-    send({{"command", "pause"}, {"arguments", {{"threadId", 0}}}});
-  }
-  send({{"command", "continue"}, {"arguments", {{"threadId", 0}}}});  // no pause left: runs to the step limit
-  EXPECT_FALSE(send({{"command", "disconnect"}}));
-  std::vector<std::string> events;
-  std::istringstream frames(out.str());
-  while (auto body = read_frame(frames)) {
-    json m = json::parse(*body);
-    if (m["type"] == "event" && m["event"] == "stopped") events.push_back(m["body"]["reason"]);
-  }
-  EXPECT_EQ(events, (std::vector<std::string>{"entry", "pause", "pause", "exception"}));  // the last: the step limit
-}
-
-// The threaded path as an editor drives it: requests written to a pipe one at a time, each answer awaited, and a
-// pause sent while `continue` runs an endless loop (the reader must see it while the request loop is busy).
-TEST(DapServer, PauseFromTheClientStopsARunningContinue) {
-  int to_server[2], from_server[2];
-  ASSERT_EQ(pipe(to_server), 0);
-  ASSERT_EQ(pipe(from_server), 0);
-  std::ostringstream log;
-  int status = -1;
-  std::thread server([&] {
-    __gnu_cxx::stdio_filebuf<char> in_buf(to_server[0], std::ios::in), out_buf(from_server[1], std::ios::out);
-    std::istream in(&in_buf);
-    std::ostream out(&out_buf);
-    status = vepro::debugger::dap::serve(in, out, log);
-  });  // the buffers close the server's ends of the pipes
-  __gnu_cxx::stdio_filebuf<char> answers_buf(from_server[0], std::ios::in);
-  std::istream answers(&answers_buf);
-  int seq = 0;
-  auto send = [&](json r) {
-    r["seq"] = ++seq;
-    r["type"] = "request";
-    const std::string bytes = frame(r.dump());
-    ASSERT_EQ(write(to_server[1], bytes.data(), bytes.size()), static_cast<ssize_t>(bytes.size()));
-  };
-  // Reads messages until one satisfies `until`; all of them, in order.
-  auto await = [&](const std::function<bool(const json&)>& until) {
-    std::vector<json> seen;
-    while (std::optional<std::string> body = read_frame(answers)) {
-      seen.push_back(json::parse(*body));
-      if (until(seen.back())) break;
-    }
-    return seen;
-  };
-  auto response = [](const std::string& command) { return [command](const json& m) { return m["type"] == "response" && m["command"] == command; }; };
-  auto stopped = [](const json& m) { return m["type"] == "event" && m["event"] == "stopped"; };
-
-  send({{"command", "initialize"}});
-  await(response("initialize"));
-  send({{"command", "launch"}, {"arguments", {{"program", vepro::debugger::testing::kPrograms + "/forever.vasm"}, {"stopOnEntry", true}}}});
-  await(response("launch"));
-  send({{"command", "configurationDone"}});
-  EXPECT_EQ(await(stopped).back()["body"]["reason"], "entry");
-  send({{"command", "continue"}, {"arguments", {{"threadId", 0}}}});
-  EXPECT_TRUE(await(response("continue")).back()["success"]);  // sent before the run starts
-  send({{"command", "pause"}, {"arguments", {{"threadId", 0}}}});
-  std::vector<json> seen = await(stopped);
-  EXPECT_EQ(seen.back()["body"]["reason"], "pause");
-  for (const json& m : seen) EXPECT_NE(m["event"], "terminated") << m;  // paused, not run to the step limit
-  await(response("pause"));
-  send({{"command", "evaluate"}, {"arguments", {{"expression", "R(4)"}}}});
-  // The session answers after the pause (the loop's counter: its value depends on when the pause arrived).
-  const json counted = await(response("evaluate")).back();
-  EXPECT_TRUE(counted["success"]) << counted;
-  send({{"command", "disconnect"}});
-  await(response("disconnect"));
-  close(to_server[1]);  // the end of input lets the server join its reader
-  server.join();
-  EXPECT_EQ(status, 0) << log.str();
-}
