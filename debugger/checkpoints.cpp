@@ -28,8 +28,17 @@ size_t curve_bytes(const periph::Curve& c) {
 }  // namespace
 
 void Checkpoints::account(const Entry& entry, int sign) {
+  // The slots themselves: an empty register file's place in a kernel's or a TMU slot's optional costs its
+  // 4 KiB too (16 kernels make a snapshot of some 270 KiB before a single register is set).
+  const Stepper::Snapshot& s = entry.snapshot;
+  const size_t slots = sizeof(Entry) + s.machine.kernels.capacity() * sizeof(vm::Kernel::Snapshot) +
+                       s.machine.tmu.slots.capacity() * sizeof(decltype(s.machine.tmu.slots)::value_type) + s.ticked.capacity() / 8 +
+                       s.machine.dcu.block.axes.capacity() * sizeof(int32_t) + s.machine.dcu.events.size() * sizeof(int32_t);
+  for (const vm::Kernel::Snapshot& k : s.machine.kernels) bytes_ = sign > 0 ? bytes_ + k.progress.stack.capacity() * sizeof(size_t)
+                                                                             : bytes_ - k.progress.stack.capacity() * sizeof(size_t);
+  bytes_ = sign > 0 ? bytes_ + slots : bytes_ - slots;
   for_each_file(entry.snapshot, [&](const periph::RegisterFile& file) {
-    size_t own = sizeof file + static_cast<size_t>(file.curve_count()) * sizeof(periph::CurveSlot);
+    size_t own = static_cast<size_t>(file.curve_count()) * sizeof(periph::CurveSlot);  // the file's place: above
     bytes_ = sign > 0 ? bytes_ + own : bytes_ - own;
     for (int i = 0; i < file.curve_count(); ++i) {
       const periph::Curve& c = file.c(i);
@@ -44,19 +53,20 @@ void Checkpoints::account(const Entry& entry, int sign) {
   });
 }
 
-void Checkpoints::stepped(uint64_t position, std::chrono::nanoseconds took, size_t rows, Stepper& stepper) {
+void Checkpoints::stepped(uint64_t position, std::chrono::nanoseconds took, size_t rows, Stepper& stepper, size_t history) {
   since_ += took;
   if (since_ < interval_ && position - last_ < options_.instructions) return;
+  history_ = history;
   entries_.push_back(Entry{position, rows, stepper.save()});
   account(entries_.back(), +1);
   since_ = std::chrono::nanoseconds(0);
   last_ = position;
-  if (bytes_ > options_.budget_bytes) thin();
+  if (bytes_ + history_ > options_.budget_bytes) thin();
 }
 
 // Keeps every other checkpoint (the newest always), so that the replay bound doubles but memory halves.
 void Checkpoints::thin() {
-  while (bytes_ > options_.budget_bytes && entries_.size() > 1) {
+  while (bytes_ + history_ > options_.budget_bytes && entries_.size() > 1) {
     std::vector<Entry> kept;
     for (size_t i = 0; i < entries_.size(); ++i) {
       if ((entries_.size() - 1 - i) % 2 == 0) kept.push_back(std::move(entries_[i]));

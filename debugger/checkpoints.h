@@ -16,8 +16,9 @@ struct CheckpointOptions {
   std::chrono::nanoseconds interval{std::chrono::milliseconds(10)};
   // ... or after this many instructions, whichever comes first.
   uint64_t instructions = 1 << 16;
-  // What the checkpoints may hold (register files and the curves only they keep alive); past it every other
-  // one is dropped and the interval doubles.
+  // What the checkpoints and the schedule history may hold together (each snapshot's kernel and TMU slots,
+  // register files, the curves only they keep alive; the history's runs); past it every other checkpoint is
+  // dropped and the interval doubles (a backstep further back replays longer, never wrongly).
   size_t budget_bytes = size_t{256} << 20;
 };
 
@@ -26,8 +27,9 @@ class Checkpoints {
   explicit Checkpoints(CheckpointOptions options = {}) : options_(options), interval_(options.interval) {}
 
   // After the instruction that made the history `position` long, which took `took` to execute: takes a
-  // checkpoint of the stepper (and the sink's length `rows`) when one is due.
-  void stepped(uint64_t position, std::chrono::nanoseconds took, size_t rows, Stepper& stepper);
+  // checkpoint of the stepper (and the sink's length `rows`) when one is due. `history` is what the history
+  // holds, counted against the same budget.
+  void stepped(uint64_t position, std::chrono::nanoseconds took, size_t rows, Stepper& stepper, size_t history = 0);
 
   struct Entry {
     uint64_t position = 0;  // instructions executed before it
@@ -54,6 +56,7 @@ class Checkpoints {
   std::vector<Entry> entries_;         // by position
   std::map<const periph::Curve*, size_t> curves_;  // curves held by checkpoints: how many register files
   size_t bytes_ = 0;
+  size_t history_ = 0;  // the history's bytes at the last checkpoint
 };
 
 }  // namespace vepro::debugger

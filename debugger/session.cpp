@@ -146,7 +146,7 @@ Stop Session::run_until(Goal& goal) {
       Clock::time_point started = Clock::now();
       if (!stepper_->try_step(k)) continue;
       history_.push_back(history_entry(k, kernel_));
-      checkpoints_.stepped(history_.size(), Clock::now() - started, sink_.stream.size(), *stepper_);
+      checkpoints_.stepped(history_.size(), Clock::now() - started, sink_.stream.size(), *stepper_, history_.bytes());
       ran = true;
       if (trace_.is_open()) {
         std::span<const int32_t> last;
@@ -208,7 +208,7 @@ Stop Session::until(uint32_t address) {
 }
 
 bool Session::has_history(int k) const {
-  return std::find_if(history_.rbegin(), history_.rend(), [k](uint8_t e) { return kernel_of(e) == k; }) != history_.rend();
+  return history_.any([k](uint8_t e) { return kernel_of(e) == k; });
 }
 
 uint64_t Session::backstep(uint64_t count) {
@@ -254,7 +254,7 @@ void Session::replay(size_t keep) {
     Clock::time_point started = Clock::now();
     if (!stepper_->try_step(kernel_of(history_[i])))
       throw std::logic_error("backstep: the replay diverged from the recorded schedule");
-    checkpoints_.stepped(i + 1, Clock::now() - started, sink_.stream.size(), *stepper_);
+    checkpoints_.stepped(i + 1, Clock::now() - started, sink_.stream.size(), *stepper_, history_.bytes());
   }
   history_.resize(keep);
   std::erase_if(edits_, [keep](const Edit& e) { return e.at > keep; });  // made after the point we are back at

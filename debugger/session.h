@@ -12,6 +12,7 @@
 
 #include "debugger/checkpoints.h"
 #include "debugger/expression.h"
+#include "debugger/history.h"
 #include "debugger/stepper.h"
 #include "debugger/symbols.h"
 #include "debugger/tracer.h"
@@ -162,7 +163,7 @@ class Session {
   periph::MemorySink sink_;
   std::unique_ptr<Stepper> stepper_;
   // Every executed instruction in order: the kernel that ran it (low 4 bits) and the kernel selected then.
-  std::vector<uint8_t> history_;
+  History history_;
   static uint8_t history_entry(int kernel, int selected) { return static_cast<uint8_t>(kernel | selected << 4); }
   static int kernel_of(uint8_t entry) { return entry & 0xf; }
   static int selected_of(uint8_t entry) { return entry >> 4; }
