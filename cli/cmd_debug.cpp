@@ -128,7 +128,7 @@ RegisterCommand reg{45, [](CLI::App& app, int& rc) {
   sub->add_option("--safe-z", options.safe_z, "register (number or DEF name) holding the absolute Z of rapid moves");
   add_number(*sub, "--checkpoint-memory", options.checkpoint_mib,
              "MiB the backstep checkpoints may hold (0: none, every backstep replays from the start)", whole(0, 1 << 20, "MiB"));
-  sub->add_option("--source-dir", options.source_dirs, "where to look for the source files (after the .vbin's folder)");
+  sub->add_option("--source-dir", options.source_dirs, "where to look for the source files (after the path the line table holds, before the .vbin's folder)");
   sub->callback(guarded("debug", options.input, rc, [] { return debug(options); }));
 }};
 

@@ -64,12 +64,13 @@ void Checkpoints::stepped(uint64_t position, std::chrono::nanoseconds took, size
   if (bytes_ + history_ > options_.budget_bytes) thin();
 }
 
-// Keeps every other checkpoint (the newest always), so that the replay bound doubles but memory halves.
+// Keeps every other checkpoint (the newest always), so that the replay bound doubles but memory halves; a
+// last one that alone does not fit goes too (a backstep then replays from the start: slower, never wrong).
 void Checkpoints::thin() {
-  while (bytes_ + history_ > options_.budget_bytes && entries_.size() > 1) {
+  while (bytes_ + history_ > options_.budget_bytes && !entries_.empty()) {
     std::vector<Entry> kept;
     for (size_t i = 0; i < entries_.size(); ++i) {
-      if ((entries_.size() - 1 - i) % 2 == 0) kept.push_back(std::move(entries_[i]));
+      if (entries_.size() > 1 && (entries_.size() - 1 - i) % 2 == 0) kept.push_back(std::move(entries_[i]));
       else account(entries_[i], -1);
     }
     entries_ = std::move(kept);

@@ -64,7 +64,7 @@ const std::vector<Debugger::Command>& Debugger::table() {
        &Debugger::step},
       {"next", "n", "[N]", "as step, but a JSR runs until it returns", &Debugger::next},
       {"continue", "c", "", "run until a breakpoint, a watch, a fault or the end", &Debugger::resume},
-      {"until", "u", "LOCATION", "run until the selected kernel reaches LOCATION (a label, file:line or address)",
+      {"until", "u", "LOCATION", "run until a kernel is about to execute LOCATION (a label, file:line or address): the selected one, or another whose block holds it",
        &Debugger::until},
       {"backstep", "bs", "[N]", "undo the selected kernel's last N instructions (default 1), DCU output included",
        &Debugger::backstep},
@@ -130,8 +130,9 @@ std::vector<std::string> Debugger::completions(const std::string& line, size_t w
 
 std::string banner(Session& session) {
   const object::Program& p = session.program();
-  return "vepro debug: " + std::to_string(session.machine().code().size()) + " instructions, " +
-         std::to_string(p.blocks.size()) + " kernel blocks, DIM " + std::to_string(p.config.dim) +
+  const size_t n = session.machine().code().size();
+  return "vepro debug: " + std::to_string(n) + (n == 1 ? " instruction, " : " instructions, ") + std::to_string(p.blocks.size()) +
+         (p.blocks.size() == 1 ? " kernel block, DIM " : " kernel blocks, DIM ") + std::to_string(p.config.dim) +
          "; help lists the commands\n" + location_text(session, 0);
 }
 
@@ -170,13 +171,29 @@ void Debugger::report(const Stop& stop, std::ostream& out) {
   show_displays(out);
 }
 
+// A step that ran the kernel to the end of its block (END n) leaves it with no instruction to run: the message
+// says what ran rather than only that nothing is left.
+void Debugger::report_step(const Stop& stop, int k, uint64_t before, std::ostream& out) {
+  const uint64_t ran = session_.machine().kernel(k).steps() - before;
+  if (stop.reason != Stop::Reason::kDone || stop.kernel != k || ran == 0 || session_.stepper().upcoming(k) ||
+      session_.machine().kernel(k).fault()) {
+    report(stop, out);
+    return;
+  }
+  for (const std::string& note : stop.notes) out << note << '\n';
+  out << "kernel " << k << " ran " << ran << (ran == 1 ? " instruction" : " instructions") << " to the end of its block: "
+      << state_name(session_.stepper().state(k)) << ", no instruction to run\n";
+  show_displays(out);
+}
+
 void Debugger::print_stop(const Stop& stop, std::ostream& out) {
   for (const std::string& note : stop.notes) out << note << '\n';
   switch (stop.reason) {
     case Stop::Reason::kEnded: {
       std::optional<vm::Fault> fault = session_.stepper().fault();
       vm::RunResult r = session_.stepper().result();
-      out << "program ended" << (fault ? " with a fault" : "") << ": " << r.setpoints << " setpoints, instructions:";
+      out << "program ended" << (fault ? " with a fault" : "") << ": " << r.setpoints << (r.setpoints == 1 ? " setpoint" : " setpoints")
+          << ", instructions:";
       for (size_t k = 0; k < r.instructions.size(); ++k)
         if (k == 0 || r.instructions[k] > 0) out << " k" << k << '=' << r.instructions[k];
       out << '\n';
@@ -234,13 +251,17 @@ void Debugger::help(const std::string& args, std::ostream& out) {
 void Debugger::step(const std::string& args, std::ostream& out) {
   std::vector<std::string> a = words(args);
   no_more(a, 1);
-  report(session_.step(count_of(a, 0, 1, "the count")), out);
+  const int k = session_.kernel();
+  const uint64_t before = session_.machine().kernel(k).steps();
+  report_step(session_.step(count_of(a, 0, 1, "the count")), k, before, out);
 }
 
 void Debugger::next(const std::string& args, std::ostream& out) {
   std::vector<std::string> a = words(args);
   no_more(a, 1);
-  report(session_.next(count_of(a, 0, 1, "the count")), out);
+  const int k = session_.kernel();
+  const uint64_t before = session_.machine().kernel(k).steps();
+  report_step(session_.next(count_of(a, 0, 1, "the count")), k, before, out);
 }
 
 void Debugger::resume(const std::string& args, std::ostream& out) {
@@ -258,17 +279,24 @@ void Debugger::until(const std::string& args, std::ostream& out) {
 void Debugger::backstep(const std::string& args, std::ostream& out) {
   std::vector<std::string> a = words(args);
   no_more(a, 1);
-  uint64_t undone = session_.backstep(count_of(a, 0, 1, "the count"));
+  session_.backstep(count_of(a, 0, 1, "the count"));
   const Undo& u = session_.last_undo();
-  out << "undid " << undone << " instruction" << (undone == 1 ? "" : "s") << " of kernel " << session_.kernel();
+  out << "undid " << u.undone << " instruction" << (u.undone == 1 ? "" : "s") << " of kernel " << session_.kernel();
   std::string others;
   for (size_t k = 0; k < u.by_kernel.size(); ++k)
     if (static_cast<int>(k) != session_.kernel() && u.by_kernel[k])
       others += (others.empty() ? "" : ", ") + std::to_string(u.by_kernel[k]) + " of kernel " + std::to_string(k);
   if (!others.empty()) out << " and " << others << " (run after it or while it waited)";
+  std::string faults;  // a faulting instruction never ran: its undo is the fault's, counted apart
+  for (size_t i = 0; i < u.faults.size(); ++i)
+    faults += (i == 0 ? "" : i + 1 == u.faults.size() ? " and " : ", ") + std::to_string(u.faults[i]);
+  if (!faults.empty())
+    out << (u.faults.size() == 1 ? ", and the fault of kernel " : ", and the faults of kernels ") << faults
+        << (u.faults.size() == 1 ? " (its instruction never ran)" : " (their instructions never ran)");
   if (u.interrupted) out << " (interrupted: the replay stopped early)";
   else if (u.at_start) out << " (back at the start)";
-  out << "; " << session_.executed() << " executed in all, " << session_.output().size() << " setpoints\n";
+  out << "; " << session_.executed() << " executed in all, " << session_.output().size()
+      << (session_.output().size() == 1 ? " setpoint\n" : " setpoints\n");
   out << location_text(session_, session_.kernel());
   show_displays(out);
 }

@@ -79,6 +79,8 @@ class Debugger {
   static const std::vector<Command>& table();
   size_t errors_ = 0;
   void report(const Stop& stop, std::ostream& out);  // the stop, then the displays
+  // After step or next of kernel k, which had executed `before` instructions.
+  void report_step(const Stop& stop, int k, uint64_t before, std::ostream& out);
   void print_stop(const Stop& stop, std::ostream& out);
   uint32_t location(const std::string& spec) const;
 

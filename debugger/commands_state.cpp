@@ -158,8 +158,10 @@ void Debugger::save(const std::string& args, std::ostream& out) {
   for (const Display& d : displays_) text << "display " << d.text << '\n';
   std::ofstream file(path, std::ios::trunc);
   if (!(file << text.str())) throw std::invalid_argument("cannot write " + path);
-  out << "saved " << session_.breakpoints().size() << " breakpoints, " << session_.watches().size() << " watches and "
-      << displays_.size() << " displays to " << path << '\n';
+  auto things = [](size_t n, const char* one, const char* many) { return std::to_string(n) + " " + (n == 1 ? one : many); };
+  out << "saved " << things(session_.breakpoints().size(), "breakpoint", "breakpoints") << ", "
+      << things(session_.watches().size(), "watch", "watches") << " and " << things(displays_.size(), "display", "displays")
+      << " to " << path << '\n';
 }
 
 }  // namespace vepro::debugger

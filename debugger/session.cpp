@@ -222,14 +222,22 @@ uint64_t Session::backstep(uint64_t count) {
   if (undone == 0 && count > 0)
     throw std::invalid_argument("kernel " + std::to_string(kernel_) + " has executed no instruction: nothing to undo");
   remember_registers();
-  undo_ = Undo{undone, std::vector<uint64_t>(static_cast<size_t>(machine().kernel_count()), 0), undone < count, false};
-  for (size_t i = keep; i < history_.size(); ++i) ++undo_.by_kernel[static_cast<size_t>(kernel_of(history_[i]))];
+  const int kernels = machine().kernel_count();
+  undo_ = Undo{undone, std::vector<uint64_t>(static_cast<size_t>(kernels), 0), {}, undone < count, false};
+  std::vector<uint64_t> steps;  // what each kernel had executed: a faulting instruction is recorded, never run
+  std::vector<bool> faulted;
+  for (int k = 0; k < kernels; ++k) steps.push_back(machine().kernel(k).steps()), faulted.push_back(machine().kernel(k).fault().has_value());
   replay(keep);
+  for (int k = 0; k < kernels; ++k) {
+    undo_.by_kernel[static_cast<size_t>(k)] = steps[static_cast<size_t>(k)] - machine().kernel(k).steps();
+    if (faulted[static_cast<size_t>(k)] && !machine().kernel(k).fault()) undo_.faults.push_back(k);
+  }
   undo_.undone = undo_.by_kernel[static_cast<size_t>(kernel_)];
   show(kernel_);
   for (Watch& w : watches_) read_watch(w);
   if (trace_.is_open()) trace_ << "# backstep: back to instruction " << history_.size() << '\n';
-  return undo_.undone;
+  // Recorded steps: the instructions that ran, and the fault's step whose instruction did not.
+  return undo_.undone + static_cast<uint64_t>(std::count(undo_.faults.begin(), undo_.faults.end(), kernel_));
 }
 
 // From the nearest checkpoint at or before `keep` (or the start), the recorded schedule up to `keep`.
@@ -245,7 +253,6 @@ void Session::replay(size_t keep) {
   }
   for (size_t i = from; i < keep; ++i) {
     if (interrupt_ && interrupt_->exchange(false)) {  // the session stays where the replay got to
-      for (size_t j = i; j < keep; ++j) ++undo_.by_kernel[static_cast<size_t>(kernel_of(history_[j]))];
       undo_.interrupted = true;
       keep = i;
       break;

@@ -69,8 +69,9 @@ struct Stop {
 
 // What the last backstep undid.
 struct Undo {
-  uint64_t undone = 0;               // instructions of the selected kernel
+  uint64_t undone = 0;               // instructions of the selected kernel that had run
   std::vector<uint64_t> by_kernel;   // every kernel's undone instructions (the selected one's included)
+  std::vector<int> faults;           // kernels whose fault was undone (the faulting instruction never ran)
   bool at_start = false;             // fewer instructions than asked: back at the start
   bool interrupted = false;          // the replay was interrupted: the session stands where it had got to
 };
@@ -103,8 +104,9 @@ class Session {
   Stop until(uint32_t address);  // until any kernel is about to execute the address (the selected one first)
   // Undoes the selected kernel's last `count` instructions, whatever any kernel did after the first of them,
   // and what other kernels ran just before each of them while it waited (so `step` then `backstep` is an
-  // identity), by replaying the rest from the nearest checkpoint. Returns how many of its instructions were
-  // undone; last_undo() tells the rest. Throws std::invalid_argument when the kernel has executed nothing.
+  // identity), by replaying the rest from the nearest checkpoint. Returns how many of its recorded steps were
+  // undone (a fault counts as one though its instruction never ran); last_undo() tells what they were.
+  // Throws std::invalid_argument when the kernel has executed nothing.
   uint64_t backstep(uint64_t count);
   const Undo& last_undo() const { return undo_; }
   // Kernel k has executed an instruction backstep can undo.

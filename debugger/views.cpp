@@ -143,18 +143,28 @@ nlohmann::json kernels_json(Session& session) {
 }
 
 std::string kernels_text(Session& session) {
-  std::string out;
+  // One row of cells per kernel the program uses; each column as wide as its widest cell.
+  std::vector<nlohmann::json> rows;
+  std::vector<std::vector<std::string>> cells;
   for (const nlohmann::json& j : kernels_json(session)) {
     if (!j["block"].get<bool>() && j["instructions"].get<uint64_t>() == 0) continue;  // a kernel the program never uses
+    std::vector<std::string> row{"k" + std::to_string(j["kernel"].get<int>()), j["state"].get<std::string>()};
+    if (j.contains("pc"))
+      for (const char* key : {"label", "source", "instruction"}) row.push_back(j[key].get<std::string>());
+    row.insert(row.begin() + 2, j.contains("pc") ? hex_address(j["pc"].get<uint32_t>()) : "-");
+    row.resize(6);
+    rows.push_back(j);
+    cells.push_back(std::move(row));
+  }
+  std::vector<size_t> width(6, 0);
+  for (const auto& row : cells)
+    for (size_t c = 0; c < row.size(); ++c) width[c] = std::max(width[c], row[c].size());
+  std::string out;
+  for (size_t r = 0; r < rows.size(); ++r) {
+    const nlohmann::json& j = rows[r];
     out += j["selected"].get<bool>() ? "* " : "  ";
-    out += padded("k" + std::to_string(j["kernel"].get<int>()), 4) + padded(j["state"].get<std::string>(), 18);
-    if (j.contains("pc")) {
-      out += hex_address(j["pc"].get<uint32_t>()) + " " + padded(j["label"].get<std::string>(), 10) + " " +
-             padded(j["source"].get<std::string>(), 20) + " " + padded(j["instruction"].get<std::string>(), 24);
-    } else {
-      out += padded("-", 68);
-    }
-    out += " " + count(j["instructions"].get<uint64_t>(), "instruction");
+    for (size_t c = 0; c < cells[r].size(); ++c) out += padded(cells[r][c], width[c]) + "  ";
+    out += count(j["instructions"].get<uint64_t>(), "instruction");
     if (j["call_depth"].get<size_t>()) out += ", call depth " + std::to_string(j["call_depth"].get<size_t>());
     out += "\n";
     if (j.contains("fault")) out += "      fault: " + j["fault"].get<std::string>() + "\n";
@@ -199,14 +209,20 @@ std::string regs_text(Session& session, int kernel, bool all) {
   const int dim = static_cast<int>(session.program().config.dim);
   std::string out = "kernel " + std::to_string(kernel) + " (" + std::string(state_name(session.stepper().state(kernel))) +
                     "), " + count(session.machine().kernel(kernel).steps(), "instruction") + "; '*' changed by the last command\n";
+  std::vector<int> shown;
+  size_t name_width = 8;  // the names' column fits the longest DEF name shown
   for (int i = 0; i < periph::kStatusRegister; ++i) {
     const std::string& name = session.symbols().register_name(i);
     bool changed = regs.r(i) != previous[static_cast<size_t>(i)];
     if (!all && i > dim && regs.r(i) == 0 && !changed && name.empty()) continue;
-    char line[96];
-    std::snprintf(line, sizeof line, "%-8s %-8s = %11d  0x%08x%s\n", ("R(" + std::to_string(i) + ")").c_str(), name.c_str(),
-                  regs.r(i), static_cast<uint32_t>(regs.r(i)), changed ? " *" : "");
-    out += line;
+    shown.push_back(i);
+    name_width = std::max(name_width, name.size());
+  }
+  for (int i : shown) {
+    char value[48];
+    std::snprintf(value, sizeof value, " = %11d  0x%08x", regs.r(i), static_cast<uint32_t>(regs.r(i)));
+    out += padded("R(" + std::to_string(i) + ")", 8) + " " + padded(session.symbols().register_name(i), name_width) + value +
+           (regs.r(i) != previous[static_cast<size_t>(i)] ? " *" : "") + "\n";
   }
   out += "S        = " + hex_address(regs.status());
   for (size_t f = 0; f < std::size(isa::kFlagNames); ++f)
@@ -358,7 +374,7 @@ void write_out_json(Session& session, size_t count, std::ostream& out) {
 
 std::string out_text(Session& session, size_t count) {
   const periph::SetpointBlock& s = session.output();
-  std::string out = std::to_string(s.size()) + " setpoints sent to the DCU";
+  std::string out = vepro::debugger::count(s.size(), "setpoint") + " sent to the DCU";
   if (s.size() == 0) return out + "\n";
   size_t first = s.size() > count ? s.size() - count : 0;
   out += "; the last " + std::to_string(s.size() - first) + ":\n";

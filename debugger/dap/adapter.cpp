@@ -46,6 +46,63 @@ const std::map<std::string, Adapter::Handler>& Adapter::handlers() {
   return table;
 }
 
+namespace {
+
+// The arguments the DAP specification requires of a request, each with its JSON type; a request missing one,
+// or holding it with another type, is refused (never answered as if 0 or "" had been sent).
+enum class Type { kInteger, kString, kArray, kObject };
+struct Required {
+  const char* key;
+  Type type;
+};
+const std::map<std::string, std::vector<Required>>& required_arguments() {
+  static const std::map<std::string, std::vector<Required>> table{
+      {"initialize", {{"adapterID", Type::kString}}},
+      {"launch", {}},  // the arguments object itself ("program" is checked by launch)
+      {"setBreakpoints", {{"source", Type::kObject}}},
+      {"setFunctionBreakpoints", {{"breakpoints", Type::kArray}}},
+      {"setExceptionBreakpoints", {{"filters", Type::kArray}}},
+      {"dataBreakpointInfo", {{"name", Type::kString}}},
+      {"setDataBreakpoints", {{"breakpoints", Type::kArray}}},
+      {"stackTrace", {{"threadId", Type::kInteger}}},
+      {"scopes", {{"frameId", Type::kInteger}}},
+      {"variables", {{"variablesReference", Type::kInteger}}},
+      {"setVariable", {{"variablesReference", Type::kInteger}, {"name", Type::kString}, {"value", Type::kString}}},
+      {"evaluate", {{"expression", Type::kString}}},
+      {"continue", {{"threadId", Type::kInteger}}},
+      {"next", {{"threadId", Type::kInteger}}},
+      {"stepIn", {{"threadId", Type::kInteger}}},
+      {"stepOut", {{"threadId", Type::kInteger}}},
+      {"stepBack", {{"threadId", Type::kInteger}}},
+      {"reverseContinue", {{"threadId", Type::kInteger}}},
+      {"pause", {{"threadId", Type::kInteger}}},
+      {"disassemble", {{"memoryReference", Type::kString}, {"instructionCount", Type::kInteger}}},
+      {"readMemory", {{"memoryReference", Type::kString}, {"count", Type::kInteger}}},
+  };
+  return table;
+}
+
+// Why the request's arguments do not do, or "" when they do.
+std::string argument_mistake(const std::string& command, const json* arguments) {
+  if (arguments && !arguments->is_object()) return "\"arguments\" must be an object";
+  auto it = required_arguments().find(command);
+  if (it == required_arguments().end()) return "";
+  if (!arguments) return command + " needs arguments";
+  for (const Required& r : it->second) {
+    const json* v = member(*arguments, r.key);
+    if (!v) return command + " needs \"" + r.key + "\"";
+    const bool right = r.type == Type::kInteger ? v->is_number_integer()
+                       : r.type == Type::kString ? v->is_string()
+                       : r.type == Type::kArray  ? v->is_array()
+                                                 : v->is_object();
+    static const char* const kinds[] = {"an integer", "a string", "an array", "an object"};
+    if (!right) return "\"" + std::string(r.key) + "\" must be " + kinds[static_cast<int>(r.type)];
+  }
+  return "";
+}
+
+}  // namespace
+
 bool Adapter::handle(const json& message) {
   const json* command = message.is_object() ? member(message, "command") : nullptr;
   if (!message.is_object() || !member(message, "type") || message.at("type") != "request" || !command || !command->is_string()) {
@@ -58,6 +115,10 @@ bool Adapter::handle(const json& message) {
     return true;
   }
   const json* arguments = member(message, "arguments");
+  if (std::string why = argument_mistake(it->first, arguments); !why.empty()) {
+    respond(message, false, nullptr, why);
+    return true;
+  }
   static const std::set<std::string> while_running{"initialize", "threads", "stackTrace", "pause", "terminate", "disconnect", "restart"};
   if (running() && !while_running.contains(it->first)) {
     respond(message, false, nullptr,
@@ -69,7 +130,7 @@ bool Adapter::handle(const json& message) {
   deferred_ = false;
   request_ = message;
   try {
-    json body = std::invoke(it->second, *this, arguments && arguments->is_object() ? *arguments : json::object());
+    json body = std::invoke(it->second, *this, arguments ? *arguments : json::object());
     if (!deferred_) respond(message, true, std::move(body));
   } catch (const std::exception& e) {  // RequestError, a session's invalid_argument, a json type_error, a FaultError
     after_ = nullptr;
@@ -199,6 +260,19 @@ json Adapter::launch(const json& a) {
   const std::string path = string(a, "program", "");
   if (path.empty()) throw RequestError("launch needs \"program\": a .vasm source or a .vbin object file");
   std::vector<std::string> include = strings(a, "include");
+  // Every argument is checked before the program is read: a wrong one is refused without the assembler's output.
+  SessionOptions options;
+  options.machine.kernels = integer(a, "kernels", 1 + static_cast<int>(isa::kMaxKernel));
+  if (options.machine.kernels < 1 || options.machine.kernels > 16) throw RequestError("\"kernels\" must be 1..16");
+  const int64_t max_steps = integer64(a, "maxSteps", 1'000'000'000);
+  if (max_steps < 0) throw RequestError("\"maxSteps\" must be 0 (no limit) or more");
+  options.machine.max_steps = static_cast<uint64_t>(max_steps);
+  // safeZ: a register number, or a string (a DEF name, R(i) or a number) resolved once the program is read.
+  std::string safe_z;
+  if (const json* z = member(a, "safeZ"); z && z->is_number_integer()) safe_z = std::to_string(z->get<int64_t>());
+  else safe_z = string(a, "safeZ", "");  // refuses any other type: "must be a string"
+  options.source_dirs = strings(a, "sourceDirs");
+  boolean(a, "stopOnEntry", false);
   std::optional<std::string> bytes = assembler::read_whole_file(path);
   if (!bytes) throw RequestError(path + ": cannot read the program");
   std::optional<object::Program> program;
@@ -216,16 +290,16 @@ json Adapter::launch(const json& a) {
     if (!read) throw RequestError(path + ": " + read.error().message());
     program = std::move(*read);
   }
-  SessionOptions options;
-  options.machine.kernels = integer(a, "kernels", 1 + static_cast<int>(isa::kMaxKernel));
-  if (options.machine.kernels < 1 || options.machine.kernels > 16) throw RequestError("\"kernels\" must be 1..16");
-  options.machine.max_steps = static_cast<uint64_t>(integer(a, "maxSteps", 1'000'000'000));
-  if (std::string z = string(a, "safeZ", ""); !z.empty()) {
-    unsigned r = Symbols(*program, {}).register_index(z);
-    if (r < 1 || r >= static_cast<unsigned>(periph::kStatusRegister)) throw RequestError("safeZ " + z + " is outside R(1)..R(1022)");
+  if (!safe_z.empty()) {
+    unsigned r = 0;
+    try {
+      r = Symbols(*program, {}).register_index(safe_z);
+    } catch (const std::invalid_argument& e) {
+      throw RequestError(std::string("safeZ: ") + e.what());
+    }
+    if (r < 1 || r >= static_cast<unsigned>(periph::kStatusRegister)) throw RequestError("safeZ " + safe_z + " is outside R(1)..R(1022)");
     options.machine.safe_z_register = r;
   }
-  options.source_dirs = strings(a, "sourceDirs");
   options.source_dirs.push_back(std::filesystem::absolute(path).parent_path().string());
   options.source_dirs.insert(options.source_dirs.end(), include.begin(), include.end());
   source_dirs_ = options.source_dirs;
@@ -277,6 +351,8 @@ json Adapter::set_breakpoints(const json& a) {
   const json& source = member_object(a, "source");
   const std::string path = string(source, "path", "");
   if (path.empty()) throw RequestError("setBreakpoints needs source.path");
+  const json& list = member_array(a, "breakpoints");
+  for (size_t i = 0; i < list.size(); ++i) needs(list[i], "breakpoints", i, "line"), integer(list[i], "line", 0);  // before any is changed
   for (const SourceBreakpoint& b : breakpoints_[path]) session().remove(b.id);
   breakpoints_[path].clear();
   json result = json::array();
@@ -285,7 +361,7 @@ json Adapter::set_breakpoints(const json& a) {
   const std::string wanted = std::filesystem::absolute(path).lexically_normal().string();
   for (const std::string& f : session().program().files)
     if (source_path(f) == wanted) file = f, missing.clear();
-  for (const json& b : member_array(a, "breakpoints")) {
+  for (const json& b : list) {
     const int line = integer(b, "line", 0);
     if (!missing.empty() || line <= 0) {
       result.push_back({{"verified", false}, {"line", line}, {"message", missing.empty() ? "no line" : missing}});
@@ -309,10 +385,12 @@ json Adapter::set_breakpoints(const json& a) {
 }
 
 json Adapter::set_function_breakpoints(const json& a) {
+  const json& list = member_array(a, "breakpoints");
+  for (size_t i = 0; i < list.size(); ++i) needs(list[i], "breakpoints", i, "name"), string(list[i], "name", "");  // before any is changed
   for (const SourceBreakpoint& b : breakpoints_[""]) session().remove(b.id);
   breakpoints_[""].clear();
   json result = json::array();
-  for (const json& b : member_array(a, "breakpoints")) {
+  for (const json& b : list) {
     const std::string name = string(b, "name", "");
     const object::Symbol* s = session().symbols().find(name);
     if (!s || s->kind != object::SymbolKind::label) {
@@ -426,13 +504,20 @@ json Adapter::read_memory(const json& a) {
   if (count < 0 || count > (1 << 20)) throw RequestError("count must be 0..1048576 bytes");
   std::string bytes;
   const periph::MemoryImage& memory = session().machine().mmu().memory();
+  const object::Program& program = session().program();
   for (int64_t at = start; at < start + count; ++at) {
-    try {
-      uint32_t word = memory.word(at - ((at % 4) + 4) % 4);
-      bytes.push_back(static_cast<char>(word >> (8 * (((at % 4) + 4) % 4)) & 0xff));  // little-endian words
-    } catch (const periph::FaultError&) {
-      break;
+    const int64_t word_at = at - at % 4;  // at >= 0
+    uint32_t word = 0;
+    if (word_at >= program.code_origin && word_at < static_cast<int64_t>(program.code_end())) {
+      word = program.code[static_cast<size_t>(word_at - program.code_origin) / 4];  // the code section, as `x` shows it
+    } else {
+      try {
+        word = memory.word(word_at);
+      } catch (const periph::FaultError&) {
+        break;
+      }
     }
+    bytes.push_back(static_cast<char>(word >> (8 * (at % 4)) & 0xff));  // little-endian words
   }
   return {{"address", hex(static_cast<uint32_t>(start))}, {"data", base64(bytes)},
           {"unreadableBytes", count - static_cast<int>(bytes.size())}};

@@ -25,6 +25,14 @@ inline int integer(const json& a, const char* key, int fallback) {
   return static_cast<int>(n);
 }
 
+inline int64_t integer64(const json& a, const char* key, int64_t fallback) {
+  const json* v = member(a, key);
+  if (!v) return fallback;
+  if (!v->is_number_integer() || (v->is_number_unsigned() && v->get<uint64_t>() > INT64_MAX))
+    throw RequestError(std::string("\"") + key + "\" must be an integer");
+  return v->get<int64_t>();
+}
+
 inline std::string string(const json& a, const char* key, const std::string& fallback) {
   const json* v = member(a, key);
   if (!v) return fallback;
@@ -51,6 +59,13 @@ inline const json& member_object(const json& a, const char* key) {
   const json* v = member(a, key);
   if (!v || !v->is_object()) throw RequestError(std::string("\"") + key + "\" must be an object");
   return *v;
+}
+
+// Checks that element `i` of the list `list` is an object holding `key` (which the specification requires).
+inline void needs(const json& element, const char* list, size_t i, const char* key) {
+  const std::string where = std::string(list) + "[" + std::to_string(i) + "]";
+  if (!element.is_object()) throw RequestError(where + " must be an object");
+  if (!member(element, key)) throw RequestError(where + " needs \"" + key + "\"");
 }
 
 inline std::vector<std::string> strings(const json& a, const char* key) {

@@ -177,10 +177,12 @@ json Adapter::data_breakpoint_info(const json& a) {
 }
 
 json Adapter::set_data_breakpoints(const json& a) {
+  const json& list = member_array(a, "breakpoints");
+  for (size_t i = 0; i < list.size(); ++i) needs(list[i], "breakpoints", i, "dataId"), string(list[i], "dataId", "");  // before any is changed
   for (int id : watches_) session().remove(id);
   watches_.clear();
   json result = json::array();
-  for (const json& b : member_array(a, "breakpoints")) {
+  for (const json& b : list) {
     const std::string id = string(b, "dataId", "");
     const size_t colon = id.find(':');
     try {

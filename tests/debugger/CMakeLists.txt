@@ -11,7 +11,7 @@ gtest_discover_tests(debugger_tests TEST_PREFIX "debugger." PROPERTIES LABELS "d
 # vepro dap's server runs a reader thread beside the request loop (and a client thread in the pause test):
 # its own executable, labelled `threads` for the ThreadSanitizer run (one label: gtest_discover_tests passes a
 # list of labels on as separate properties).
-add_executable(debugger_dap_tests dap_test.cpp dap_running_test.cpp)
+add_executable(debugger_dap_tests dap_test.cpp dap_running_test.cpp dap_conformance_test.cpp)
 target_link_libraries(debugger_dap_tests PRIVATE vepro_dap vepro_debugger vepro_asm GTest::gtest_main)
 target_include_directories(debugger_dap_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests/vm)
 target_compile_definitions(debugger_dap_tests PRIVATE VEPRO_DEBUGGER_TESTS="${CMAKE_CURRENT_SOURCE_DIR}"

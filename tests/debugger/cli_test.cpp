@@ -7,6 +7,7 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <pty.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -261,6 +262,61 @@ std::string spin_vbin() {
   std::vector<std::byte> bytes = object::write(*r.program);
   std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
   return path;
+}
+
+// A test program as a .vbin in the work folder.
+std::string vbin_of(const std::string& name) {
+  std::filesystem::create_directories(kWork);
+  const std::string path = kWork + name + ".vbin";
+  std::vector<std::byte> bytes = object::write(program(name));
+  std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  return path;
+}
+
+// Runs `command` (through the shell, which execs it): its stdout, exit status and peak resident memory in KiB.
+struct Measured {
+  std::string out;
+  int status = -1;
+  long peak_kib = 0;
+};
+Measured measure(const std::string& command) {
+  const std::string out_path = kWork + "measured-" + std::to_string(getpid()) + ".txt";
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const int fd = open(out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd < 0 || dup2(fd, STDOUT_FILENO) < 0) _exit(126);
+    execl("/bin/sh", "sh", "-c", ("exec " + command).c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  Measured m;
+  rusage usage{};
+  EXPECT_EQ(wait4(pid, &m.status, 0, &usage), pid);
+  m.peak_kib = usage.ru_maxrss;
+  m.out = read_text(out_path);
+  std::filesystem::remove(out_path);
+  return m;
+}
+
+// Issue 28: an endless `continue` with a 64 MiB checkpoint budget stays under the budget plus 64 MiB of
+// resident memory (the program, the VM, the allocator), every other checkpoint dropped as it goes; and a
+// backstep after that thinning still lands on the right state. The step limit ends the endless loop: 40 million
+// instructions: a checkpoint of the 16 kernels' state every 65536 of them at first, far more than 64 MiB of them
+// (the undone fault is the step limit's, whose instruction never ran).
+TEST(DebugCli, AnEndlessContinueStaysInsideTheCheckpointBudget) {
+  const std::string script = kWork + "endless.dbg";
+  std::ofstream(script) << "continue\nbackstep 3\nprint R(4)\nwhere\nstep 2\nprint R(4)\n";
+  const Measured m = measure(std::string(VEPRO) + " debug " + vbin_of("forever") + " --checkpoint-memory 64 --max-steps 40000000 --script " +
+                             script + " --source-dir " + kPrograms);
+  EXPECT_TRUE(WIFEXITED(m.status) && WEXITSTATUS(m.status) == 0) << m.out;
+  EXPECT_NE(m.out.find("faulted: "), std::string::npos) << m.out;  // the step limit
+  // Kernel 0 ran INC R(4), JMP Loop 20 million times; three instructions back it stands before the last INC.
+  EXPECT_NE(m.out.find("(vdb) print R(4)\nR(4) = 19999999 (0x1312cff)\n"), std::string::npos) << m.out;
+  EXPECT_NE(m.out.find("undid 2 instructions of kernel 0, and the fault of kernel 0 (its instruction never ran)"), std::string::npos) << m.out;
+  EXPECT_NE(m.out.find("<Loop> forever.vasm:3: INC R(4)"), std::string::npos) << m.out;
+  EXPECT_NE(m.out.find("(vdb) step 2\n"), std::string::npos) << m.out;
+  EXPECT_TRUE(m.out.ends_with("R(4) = 20000000 (0x1312d00)\n")) << m.out;
+  std::cout << "peak resident memory " << m.peak_kib / 1024 << " MiB\n";
+  EXPECT_LT(m.peak_kib, (64 + 64) * 1024);
 }
 
 // What pressing Ctrl-C (every 2 s) did: `text` appeared, or the line editor still held the command's line and

@@ -18,7 +18,7 @@ const std::string kForever = kPrograms + "/forever.vasm";
 
 // Launched, stopped on entry, then `command` sent: its response awaited (the run goes on on the worker).
 void launch_and_run(DapClient& c, const std::string& program, const std::string& command, json launch = json::object()) {
-  c.request("initialize", json::object());
+  c.request("initialize", {{"adapterID", "vepro"}});
   launch["program"] = program;
   launch["stopOnEntry"] = true;
   launch["maxSteps"] = 0;  // no limit: only the client can stop it
@@ -116,7 +116,7 @@ TEST(DapRunning, PauseStopsALineStepThatNeverEnds) {
 TEST(DapRunning, PauseStopsAReverseContinue) {
   // A long history: two million steps, ended by the step limit (an exception stop).
   DapClient d;
-  d.request("initialize", json::object());
+  d.request("initialize", {{"adapterID", "vepro"}});
   d.request("launch", {{"program", kForever}, {"maxSteps", 2'000'000}});
   d.request("configurationDone");
   EXPECT_EQ(d.event("stopped", 0)["body"]["reason"], "exception");  // the step limit
@@ -140,7 +140,7 @@ TEST(DapRunning, PauseStopsAReverseContinue) {
 TEST(DapKernels, BreaksStepsAndStepsBackOnAKernelsFirstLine) {
   const std::string parallel = VEPRO_EXAMPLES "/vm/parallel.vasm";
   DapClient c;
-  c.request("initialize", json::object());
+  c.request("initialize", {{"adapterID", "vepro"}});
   ASSERT_TRUE(c.request("launch", {{"program", parallel}})["success"]);
   const json set = c.request("setBreakpoints", {{"source", {{"path", parallel}}}, {"breakpoints", {{{"line", 42}}}}});
   ASSERT_TRUE(set["body"]["breakpoints"][0]["verified"]) << set;
@@ -178,7 +178,7 @@ TEST(DapKernels, BreaksStepsAndStepsBackOnAKernelsFirstLine) {
 // A breakpoint on the program's first line stops a launch that does not stop on entry.
 TEST(DapKernels, BreaksOnTheProgramsFirstInstruction) {
   DapClient c;
-  c.request("initialize", json::object());
+  c.request("initialize", {{"adapterID", "vepro"}});
   c.request("launch", {{"program", kForever}, {"maxSteps", 1000}});
   const json set = c.request("setBreakpoints", {{"source", {{"path", kForever}}}, {"breakpoints", {{{"line", 3}}}}});
   ASSERT_TRUE(set["body"]["breakpoints"][0]["verified"]) << set;

@@ -127,7 +127,7 @@ TEST(DapServer, RefusesMessagesNestedTooDeep) {
 }
 
 TEST(DapServer, StopsWithAMessageAtAFrameItCannotRead) {
-  Served s = serve(requests({{{"command", "initialize"}}}) + "Content-Length: 999999999999\r\n\r\n");
+  Served s = serve(requests({{{"command", "initialize"}, {"arguments", {{"adapterID", "vepro"}}}}}) + "Content-Length: 999999999999\r\n\r\n");
   EXPECT_EQ(s.status, 1);
   EXPECT_TRUE(s.response("initialize")["success"]);
   EXPECT_NE(s.log.find("exceeds the limit"), std::string::npos) << s.log;
@@ -136,7 +136,7 @@ TEST(DapServer, StopsWithAMessageAtAFrameItCannotRead) {
 TEST(DapServer, BreaksOnASourceLineAndShowsTheStateByName) {
   DapClient s;
   converse(s, {
-      {{"command", "initialize"}, {"arguments", json::object()}},
+      {{"command", "initialize"}, {"arguments", {{"adapterID", "vepro"}}}},
       {{"command", "launch"}, {"arguments", {{"program", kCalls}}}},
       {{"command", "setBreakpoints"},
        {"arguments", {{"source", {{"path", kCalls}}}, {"breakpoints", {{{"line", 35}, {"condition", "n == 1"}}, {{"line", 200}}}}}}},
@@ -181,7 +181,7 @@ TEST(DapServer, BreaksOnASourceLineAndShowsTheStateByName) {
 TEST(DapServer, HitConditionsLogPointsStepOutDataBreakpointsAndReverse) {
   DapClient s;
   converse(s, {
-      {{"command", "initialize"}},
+      {{"command", "initialize"}, {"arguments", {{"adapterID", "vepro"}}}},
       {{"command", "launch"}, {"arguments", {{"program", kCalls}}}},
       {{"command", "setFunctionBreakpoints"}, {"arguments", {{"breakpoints", {{{"name", "Lift"}, {"hitCondition", "2"}}, {{"name", "Nope"}}}}}}},
       {{"command", "setBreakpoints"},
@@ -233,7 +233,7 @@ TEST(DapServer, StopsOnEntryReportsAFaultInItsKernelAndRestarts) {
   const std::string fault = vepro::debugger::testing::kPrograms + "/fault.vasm";
   DapClient s;
   converse(s, {
-      {{"command", "initialize"}},
+      {{"command", "initialize"}, {"arguments", {{"adapterID", "vepro"}}}},
       {{"command", "launch"}, {"arguments", {{"program", fault}, {"stopOnEntry", true}, {"kernels", 2}}}},
       {{"command", "configurationDone"}},
       {{"command", "threads"}},

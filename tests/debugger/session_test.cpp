@@ -105,7 +105,7 @@ SessionOptions checkpointed(std::chrono::nanoseconds interval, uint64_t instruct
 TEST(Session, BackstepFromACheckpointEqualsAReplayFromTheStart) {
   const std::chrono::hours never(1000);
   for (SessionOptions o : {checkpointed(never, UINT64_MAX, SIZE_MAX), checkpointed(std::chrono::nanoseconds(0), 1, SIZE_MAX),
-                           checkpointed(std::chrono::nanoseconds(0), 1, 200'000), options()}) {
+                           checkpointed(std::chrono::nanoseconds(0), 1, 2'000'000), options()}) {
     Session session(program("table5-5"), o);
     std::vector<std::pair<uint64_t, State>> points;
     auto mark = [&] { points.emplace_back(session.executed(), state_of(session)); };
@@ -121,8 +121,8 @@ TEST(Session, BackstepFromACheckpointEqualsAReplayFromTheStart) {
     if (o.checkpoints.instructions == 1) {
       EXPECT_GT(session.checkpoints().count(), 1u);
     }
-    if (o.checkpoints.budget_bytes == 200'000) {
-      EXPECT_LE(session.checkpoints().bytes(), 200'000u);
+    if (o.checkpoints.budget_bytes == 2'000'000) {
+      EXPECT_LE(session.checkpoints().bytes(), 2'000'000u);
     }
     // Kernel 0's instructions one at a time back to the start: every recorded point is passed on the way.
     size_t next = points.size() - 1;

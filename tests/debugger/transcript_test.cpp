@@ -26,7 +26,7 @@ TEST_P(Transcript, MatchesTheExpectedOneEveryTime) {
   EXPECT_EQ(first, read_text(base + ".expected"));
 }
 
-INSTANTIATE_TEST_SUITE_P(Scripts, Transcript, ::testing::Values("thesis", "calls", "fault", "errors", "state", "kernels", "edit", "blocks"));
+INSTANTIATE_TEST_SUITE_P(Scripts, Transcript, ::testing::Values("thesis", "calls", "fault", "errors", "state", "kernels", "edit", "blocks", "small"));
 
 }  // namespace
 
