@@ -17,6 +17,7 @@ packages=(
   linuxcnc-uspace                   # test-only: LinuxCNC's rs274 reads the `vepro gcode` export
   libpugixml-dev                    # the XML parser under `vepro import`
   librsvg2-bin                      # test-only: rsvg-convert, the reference renderer for the import check
+  neovim                            # test-only: the docs' nvim-dap snippet (tests/editors/nvim.test.js)
 )
 # npm fetches the public test drawings (scripts/fetch-corpus.sh) and the viewer's packages (scripts/fetch-web.sh); a machine with Node.js from elsewhere keeps it.
 command -v npm >/dev/null || packages+=(nodejs npm)

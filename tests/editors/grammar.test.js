@@ -123,7 +123,7 @@ test('the extension manifest: the language, its grammar, and the launch attribut
   const declared = Object.keys(debuggerType.configurationAttributes.launch.properties).sort();
   const adapter = fs.readFileSync(path.join(root, 'debugger/dap/adapter.cpp'), 'utf8');
   const launch = adapter.slice(adapter.indexOf('json Adapter::launch('), adapter.indexOf('json Adapter::configuration_done('));
-  const read = [...launch.matchAll(/(?:string|integer|strings|boolean)\(a, "(\w+)"/g)].map(m => m[1]);
+  const read = [...launch.matchAll(/(?:string|integer|integer64|strings|boolean)\(a, "(\w+)"/g)].map(m => m[1]);
   const start = adapter.slice(adapter.indexOf('void Adapter::start('));
   read.push(...[...start.matchAll(/boolean\(launch_arguments_, "(\w+)"/g)].map(m => m[1]));
   assert.deepStrictEqual([...new Set(read)].sort(), declared);
