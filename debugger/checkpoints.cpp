@@ -98,6 +98,9 @@ void Checkpoints::clear() {
   entries_.clear();
   curves_.clear();
   bytes_ = 0;
+  history_ = 0;
+  options_ = initial_;
+  interval_ = initial_.interval;
   last_ = 0;
   since_ = std::chrono::nanoseconds(0);
 }

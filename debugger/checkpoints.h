@@ -24,7 +24,7 @@ struct CheckpointOptions {
 
 class Checkpoints {
  public:
-  explicit Checkpoints(CheckpointOptions options = {}) : options_(options), interval_(options.interval) {}
+  explicit Checkpoints(CheckpointOptions options = {}) : initial_(options), options_(options), interval_(options.interval) {}
 
   // After the instruction that made the history `position` long, which took `took` to execute: takes a
   // checkpoint of the stepper (and the sink's length `rows`) when one is due. `history` is what the history
@@ -40,7 +40,7 @@ class Checkpoints {
   Entry* nearest(uint64_t position);
   // Drops the checkpoints after `position` (the history was cut there).
   void truncate(uint64_t position);
-  void clear();
+  void clear();  // every checkpoint, and the intervals back to the options
 
   size_t count() const { return entries_.size(); }
   size_t bytes() const { return bytes_; }
@@ -49,7 +49,8 @@ class Checkpoints {
   void account(const Entry& entry, int sign);
   void thin();
 
-  CheckpointOptions options_;
+  CheckpointOptions initial_;  // as given: clear() starts over with it
+  CheckpointOptions options_;  // its instruction count doubled by each thinning
   std::chrono::nanoseconds interval_;
   std::chrono::nanoseconds since_{0};  // execution time since the last checkpoint
   uint64_t last_ = 0;                  // its position

@@ -277,9 +277,9 @@ json Adapter::launch(const json& a) {
   if (!bytes) throw RequestError(path + ": cannot read the program");
   std::optional<object::Program> program;
   if (path.ends_with(".vasm")) {
-    assembler::Options options;
-    options.include_dirs = include;
-    assembler::Result r = assembler::assemble(*bytes, std::filesystem::absolute(path).lexically_normal().string(), options);
+    assembler::Options assembly;
+    assembly.include_dirs = include;
+    assembler::Result r = assembler::assemble(*bytes, std::filesystem::absolute(path).lexically_normal().string(), assembly);
     std::string diagnostics;
     for (const assembler::Diagnostic& d : r.diagnostics) diagnostics += assembler::format(d) + "\n";
     if (!r.ok()) throw RequestError(path + " does not assemble:\n" + diagnostics);
