@@ -1,6 +1,7 @@
 // Run control of a debugging session: the scheduler loop with breakpoints and watches, and undo by replay.
 #include "debugger/session.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <functional>
@@ -35,6 +36,7 @@ Session::Session(object::Program program, SessionOptions options)
       tracer_(symbols_) {
   rebuild();
   remember_registers();
+  show(kernel_);  // the banner shows kernel 0's first instruction
 }
 
 void Session::rebuild() {
@@ -47,6 +49,7 @@ void Session::select_kernel(int k) {
     throw std::invalid_argument("kernel " + std::to_string(k) + " does not exist: the machine has kernels 0.." +
                                 std::to_string(machine().kernel_count() - 1));
   kernel_ = k;
+  show(k);  // the user looks at it where it stands
 }
 
 void Session::remember_registers() {
@@ -61,9 +64,16 @@ void Session::remember_registers() {
   }
 }
 
+Session::Position Session::position(int k) const { return {stepper_->machine().kernel(k).steps(), stepper_->upcoming(k)}; }
+
+void Session::show(int k) {
+  shown_.resize(static_cast<size_t>(machine().kernel_count()));
+  shown_[static_cast<size_t>(k)] = position(k);
+}
+
 bool Session::at_resume_point(int k) const {
-  const auto& [steps, upcoming] = resume_[static_cast<size_t>(k)];
-  return stepper_->machine().kernel(k).steps() == steps && stepper_->upcoming(k) == upcoming;
+  const size_t i = static_cast<size_t>(k);
+  return i < shown_.size() && shown_[i] && *shown_[i] == position(k);
 }
 
 const Breakpoint* Session::breakpoint_at(int k, size_t pc, std::vector<std::string>& notes) {
@@ -109,13 +119,13 @@ Stop Session::run(Goal& goal) {
     case Stop::Reason::kUntil: kernel_ = stop.kernel; break;
     default: break;
   }
+  show(kernel_);
+  if (stop.kernel >= 0 && stop.kernel < machine().kernel_count()) show(stop.kernel);
   return stop;
 }
 
 Stop Session::run_until(Goal& goal) {
   remember_registers();
-  resume_.clear();
-  for (int k = 0; k < machine().kernel_count(); ++k) resume_.emplace_back(machine().kernel(k).steps(), stepper_->upcoming(k));
   for (;;) {
     if (stepper_->finished()) return Stop{Stop::Reason::kEnded, 0, {}};
     if (interrupt_ && interrupt_->exchange(false)) return Stop{Stop::Reason::kInterrupted, kernel_, {"interrupted"}};
@@ -136,7 +146,7 @@ Stop Session::run_until(Goal& goal) {
       Clock::time_point started = Clock::now();
       if (!stepper_->try_step(k)) continue;
       history_.push_back(history_entry(k, kernel_));
-      checkpoints_.stepped(history_.size(), Clock::now() - started, sink_.stream.size(), *stepper_);
+      checkpoints_.stepped(history_.size(), Clock::now() - started, sink_.stream.size(), *stepper_, history_.bytes());
       ran = true;
       if (trace_.is_open()) {
         std::span<const int32_t> last;
@@ -183,7 +193,8 @@ Stop Session::next(uint64_t count) {
   return run(goal);
 }
 
-Stop Session::resume() {
+Stop Session::resume(bool step_over) {
+  if (!step_over && static_cast<size_t>(kernel_) < shown_.size()) shown_[static_cast<size_t>(kernel_)].reset();
   Goal goal;
   return run(goal);
 }
@@ -194,6 +205,10 @@ Stop Session::until(uint32_t address) {
   }
   Goal goal{address, {}};
   return run(goal);
+}
+
+bool Session::has_history(int k) const {
+  return history_.any([k](uint8_t e) { return kernel_of(e) == k; });
 }
 
 uint64_t Session::backstep(uint64_t count) {
@@ -207,13 +222,22 @@ uint64_t Session::backstep(uint64_t count) {
   if (undone == 0 && count > 0)
     throw std::invalid_argument("kernel " + std::to_string(kernel_) + " has executed no instruction: nothing to undo");
   remember_registers();
-  undo_ = Undo{undone, std::vector<uint64_t>(static_cast<size_t>(machine().kernel_count()), 0), undone < count, false};
-  for (size_t i = keep; i < history_.size(); ++i) ++undo_.by_kernel[static_cast<size_t>(kernel_of(history_[i]))];
+  const int kernels = machine().kernel_count();
+  undo_ = Undo{undone, std::vector<uint64_t>(static_cast<size_t>(kernels), 0), {}, undone < count, false};
+  std::vector<uint64_t> steps;  // what each kernel had executed: a faulting instruction is recorded, never run
+  std::vector<bool> faulted;
+  for (int k = 0; k < kernels; ++k) steps.push_back(machine().kernel(k).steps()), faulted.push_back(machine().kernel(k).fault().has_value());
   replay(keep);
+  for (int k = 0; k < kernels; ++k) {
+    undo_.by_kernel[static_cast<size_t>(k)] = steps[static_cast<size_t>(k)] - machine().kernel(k).steps();
+    if (faulted[static_cast<size_t>(k)] && !machine().kernel(k).fault()) undo_.faults.push_back(k);
+  }
   undo_.undone = undo_.by_kernel[static_cast<size_t>(kernel_)];
+  show(kernel_);
   for (Watch& w : watches_) read_watch(w);
   if (trace_.is_open()) trace_ << "# backstep: back to instruction " << history_.size() << '\n';
-  return undo_.undone;
+  // Recorded steps: the instructions that ran, and the fault's step whose instruction did not.
+  return undo_.undone + static_cast<uint64_t>(std::count(undo_.faults.begin(), undo_.faults.end(), kernel_));
 }
 
 // From the nearest checkpoint at or before `keep` (or the start), the recorded schedule up to `keep`.
@@ -229,7 +253,6 @@ void Session::replay(size_t keep) {
   }
   for (size_t i = from; i < keep; ++i) {
     if (interrupt_ && interrupt_->exchange(false)) {  // the session stays where the replay got to
-      for (size_t j = i; j < keep; ++j) ++undo_.by_kernel[static_cast<size_t>(kernel_of(history_[j]))];
       undo_.interrupted = true;
       keep = i;
       break;
@@ -238,7 +261,7 @@ void Session::replay(size_t keep) {
     Clock::time_point started = Clock::now();
     if (!stepper_->try_step(kernel_of(history_[i])))
       throw std::logic_error("backstep: the replay diverged from the recorded schedule");
-    checkpoints_.stepped(i + 1, Clock::now() - started, sink_.stream.size(), *stepper_);
+    checkpoints_.stepped(i + 1, Clock::now() - started, sink_.stream.size(), *stepper_, history_.bytes());
   }
   history_.resize(keep);
   std::erase_if(edits_, [keep](const Edit& e) { return e.at > keep; });  // made after the point we are back at
@@ -251,6 +274,9 @@ void Session::restart() {
   checkpoints_.clear();
   edits_.clear();
   rebuild();
+  shown_.clear();
+  kernel_ = 0;  // as at the start: kernel 0 and its first instruction are shown
+  show(0);
   for (Watch& w : watches_) read_watch(w);
   if (trace_.is_open()) trace_ << "# restart\n";
 }

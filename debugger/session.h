@@ -12,6 +12,7 @@
 
 #include "debugger/checkpoints.h"
 #include "debugger/expression.h"
+#include "debugger/history.h"
 #include "debugger/stepper.h"
 #include "debugger/symbols.h"
 #include "debugger/tracer.h"
@@ -68,8 +69,9 @@ struct Stop {
 
 // What the last backstep undid.
 struct Undo {
-  uint64_t undone = 0;               // instructions of the selected kernel
+  uint64_t undone = 0;               // instructions of the selected kernel that had run
   std::vector<uint64_t> by_kernel;   // every kernel's undone instructions (the selected one's included)
+  std::vector<int> faults;           // kernels whose fault was undone (the faulting instruction never ran)
   bool at_start = false;             // fewer instructions than asked: back at the start
   bool interrupted = false;          // the replay was interrupted: the session stands where it had got to
 };
@@ -96,14 +98,19 @@ class Session {
   // breakpoint, watch, fault or `until` selects the kernel it is about, as GDB's current thread follows a stop.
   Stop step(uint64_t count);
   Stop next(uint64_t count);  // as step, but a JSR runs to its return
-  Stop resume();              // `continue`
+  // `continue`. `step_over`: the selected kernel does not stop at a breakpoint where it stands (it has been shown
+  // there); false when nothing has been shown yet (a DAP launch that does not stop on entry).
+  Stop resume(bool step_over = true);
   Stop until(uint32_t address);  // until any kernel is about to execute the address (the selected one first)
   // Undoes the selected kernel's last `count` instructions, whatever any kernel did after the first of them,
   // and what other kernels ran just before each of them while it waited (so `step` then `backstep` is an
-  // identity), by replaying the rest from the nearest checkpoint. Returns how many of its instructions were
-  // undone; last_undo() tells the rest. Throws std::invalid_argument when the kernel has executed nothing.
+  // identity), by replaying the rest from the nearest checkpoint. Returns how many of its recorded steps were
+  // undone (a fault counts as one though its instruction never ran); last_undo() tells what they were.
+  // Throws std::invalid_argument when the kernel has executed nothing.
   uint64_t backstep(uint64_t count);
   const Undo& last_undo() const { return undo_; }
+  // Kernel k has executed an instruction backstep can undo.
+  bool has_history(int k) const;
   void restart();
   // Runs until the selected kernel returns from its current subroutine (throws std::invalid_argument outside one).
   Stop finish();
@@ -158,7 +165,7 @@ class Session {
   periph::MemorySink sink_;
   std::unique_ptr<Stepper> stepper_;
   // Every executed instruction in order: the kernel that ran it (low 4 bits) and the kernel selected then.
-  std::vector<uint8_t> history_;
+  History history_;
   static uint8_t history_entry(int kernel, int selected) { return static_cast<uint8_t>(kernel | selected << 4); }
   static int kernel_of(uint8_t entry) { return entry & 0xf; }
   static int selected_of(uint8_t entry) { return entry >> 4; }
@@ -169,7 +176,14 @@ class Session {
   std::vector<Watch> watches_;
   int next_id_ = 1;
   std::vector<std::vector<int32_t>> previous_;
-  std::vector<std::pair<uint64_t, std::optional<size_t>>> resume_;  // each kernel's (steps, upcoming) at the run's start
+  // Where a kernel stands: its executed instructions and its next one.
+  using Position = std::pair<uint64_t, std::optional<size_t>>;
+  Position position(int k) const;
+  // Where each kernel was last shown (selected when a command ended, or the kernel a stop was about): a run
+  // steps over a breakpoint there, as GDB's stopped thread does. A kernel never shown at its position (a block
+  // entered while another kernel was stopped) stops at a breakpoint on its first instruction.
+  std::vector<std::optional<Position>> shown_;
+  void show(int k);
   std::ofstream trace_;
   std::string trace_path_;
   Tracer tracer_;

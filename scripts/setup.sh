@@ -26,6 +26,7 @@ test_packages=(
   linuxcnc-uspace                   # LinuxCNC's rs274 reads the `vepro gcode` export
   librsvg2-bin                      # rsvg-convert, the reference renderer for the import check; libpng reads its PNGs
   python3-ezdxf                     # writes the DXF test parts and their SVG twins (tests/drawing/dxf)
+  neovim                            # the docs' nvim-dap snippet (tests/editors/nvim.test.js)
 )
 case "${1:-}" in
   --test) packages+=("${test_packages[@]}") ;;
