@@ -13,15 +13,15 @@ namespace vepro::dy10::detail {
 namespace {
 
 // A window is the items that end within the next kWindow LF/AF bits (an item ends where LF changes), up to
-// before a second zero run: values, at most one run, values. One table load per window gives its items' D,
+// before a third zero run: values, a run, values, a run, values (each part may be empty). One table load per window gives its items' D,
 // sign and ZF needs and its length; D is written to an int8 block, which is integrated afterwards in one loop.
 constexpr int kWindow = 8;
 constexpr int kWindowsPerRefill = 4;    // 4 windows of 8 bits and the end bit after the last fit the 33 of a refill
-constexpr uint32_t kMaxPerWindow = 255;  // an 8-bit run
+constexpr uint32_t kMaxPerWindow = 255;  // an 8-bit run (two runs share the 8 bits: fewer)
 constexpr uint32_t kBlock = 1024;       // D values decoded before they are integrated
 constexpr uint32_t kSlack = 32;         // a window stores up to 16 bytes past its last D value
 constexpr uint32_t kFallback = 32;      // samples the reference reads after a window the table does not take
-constexpr int kMaxRuns = 1;
+constexpr int kMaxRuns = 2;        // 16 kHz feeds: a run, ±1, ±1, a run in one window
 constexpr uint64_t kMaxValue = 127;     // |D| of a 7-bit value: D fits int8
 static_assert(kWindowsPerRefill * kWindow + 1 <= 33);
 
@@ -134,6 +134,12 @@ inline uint64_t drop_slots(uint64_t values, int slot) {
   return std::endian::native == std::endian::little ? values >> half >> half : values << half << half;
 }
 
+// `zeros` (0..255) zero bytes at d, 16 of them at least.
+inline void store_zeros(int8_t* d, uint64_t zeros) {
+  std::memset(d, 0, 16);
+  if (zeros > 16) [[unlikely]] std::memset(d + 16, 0, zeros - 16);
+}
+
 // MSB-first bit buffer of one field with a refill that does not branch; the unread bits are left-aligned.
 struct Field {
   const uint32_t* next;
@@ -190,29 +196,36 @@ uint32_t decode_block(const Layout& layout, State& state, int8_t* block, uint32_
     for (int window = 0; window < kWindowsPerRefill; ++window) {
       const uint64_t ends = lf.bits ^ (lf.bits << 1);  // bit i set: an item ends at bit i (MSB first)
       const Entry& e = table[(ends >> 48 & 0xFF00) | af.bits >> 56];
-      const int signs = e.counts >> 4, run_bits = e.runs[0] & 0xF;
-      const uint64_t zeros = zf.bits >> 1 >> (63 - run_bits);  // the run's zeros, 0 without a run
+      const int signs = e.counts >> 4, run0_bits = e.runs[0] & 0xF, run1_bits = e.runs[1] & 0xF;
+      // Each run's zeros, 0 without it: its ZF bits as a number (the second run's follow the first's).
+      const uint64_t zeros0 = zf.bits >> 1 >> (63 - run0_bits);
+      const uint64_t zeros1 = (zf.bits << run0_bits) >> 1 >> (63 - run1_bits);
       // Bitwise, not short-circuit: one well-predicted branch for every case left to the reference, and for
       // a window whose D does not fit `room` (it cannot overrun the samples then: room <= the samples left).
       if (((e.flags & kOk) == 0) | ((e.flags & kFirstZero) != 0 && last_zero) | (signs > sf.available) |
           (e.zf_bits > zf.available) | ((zf.bits >> 56 & e.zf_leads) != e.zf_leads) |
-          (static_cast<uint64_t>(d - block) + (e.counts & 0xF) + zeros > room)) {
+          (static_cast<uint64_t>(d - block) + (e.counts & 0xF) + zeros0 + zeros1 > room)) {
         stopped = true;
         break;
       }
       const int bits = e.bits;
       const uint64_t negative = negative_mask(e.nonzero, sf.bits);
       const uint64_t values = (e.magnitudes ^ negative) + (negative & 0x0101010101010101u);
-      // The values before the run stored whole, the run's zeros over what follows them, the values after it.
-      const int before = e.runs[0] >> 4;
+      // The values stored whole, a run's zeros over what follows the values before it, the values after it
+      // moved down to the run's end, and so on: every store is a fixed 8 or 16 bytes (kSlack covers them).
+      const int before0 = e.runs[0] >> 4, before1 = e.runs[1] >> 4;
       std::memcpy(d, &values, 8);
-      d += before;
-      std::memset(d, 0, 16);
-      if (zeros > 16) [[unlikely]] std::memset(d + 16, 0, zeros - 16);
-      d += zeros;
-      const uint64_t after = drop_slots(values, before);
+      d += before0;
+      store_zeros(d, zeros0);
+      d += zeros0;
+      const uint64_t middle = drop_slots(values, before0);
+      std::memcpy(d, &middle, 8);
+      d += before1 - before0;
+      store_zeros(d, zeros1);
+      d += zeros1;
+      const uint64_t after = drop_slots(values, before1);
       std::memcpy(d, &after, 8);
-      d += (e.counts & 0xF) - before;
+      d += (e.counts & 0xF) - before1;
       lf.consume(bits);
       af.consume(bits);
       sf.consume(signs);
