@@ -16,6 +16,8 @@ namespace {
 // before a third zero run: values, a run, values, a run, values (each part may be empty). One table load per window gives its items' D,
 // sign and ZF needs and its length; D is written to an int8 block, which is integrated afterwards in one loop.
 constexpr int kWindow = 8;
+constexpr int kEntries = 1 << (2 * kWindow);                        // index: kWindow end flags, kWindow AF bits
+constexpr uint64_t kEndsMask = ((uint64_t{1} << kWindow) - 1) << kWindow;  // the end flags' place in the index
 constexpr int kWindowsPerRefill = 4;    // 4 windows of 8 bits and the end bit after the last fit the 33 of a refill
 constexpr uint32_t kMaxPerWindow = 255;  // an 8-bit run (two runs share the 8 bits: fewer)
 constexpr uint32_t kBlock = 1024;       // D values decoded before they are integrated
@@ -48,16 +50,16 @@ Entry make_entry(int index) {
   Entry e;
   int last_end = -1;
   for (int i = 0; i < kWindow; ++i)
-    if (index >> (15 - i) & 1) last_end = i;
+    if (index >> (2 * kWindow - 1 - i) & 1) last_end = i;
   if (last_end < 0) return e;
   bool ok = true, previous_zero = false;
   int values = 0, signs = 0, items = 0, runs = 0, zf_offset = 0;
   for (int start = 0; start <= last_end;) {
     int end = start;
-    while (!(index >> (15 - end) & 1)) ++end;
+    while (!(index >> (2 * kWindow - 1 - end) & 1)) ++end;
     const int length = end - start + 1;
     uint64_t amplitude = 0;
-    for (int i = start; i <= end; ++i) amplitude = amplitude << 1 | static_cast<uint64_t>(index >> (7 - i) & 1);
+    for (int i = start; i <= end; ++i) amplitude = amplitude << 1 | static_cast<uint64_t>(index >> (kWindow - 1 - i) & 1);
     const bool zero = amplitude == 0;
     if (zero && length > 1 && runs == kMaxRuns) {
       last_end = start - 1;  // the window ends before a run it cannot hold
@@ -94,10 +96,10 @@ Entry make_entry(int index) {
   return e;
 }
 
-const std::array<Entry, 1 << 16>& entries() {
+const std::array<Entry, kEntries>& entries() {
   static const auto table = [] {
-    auto t = std::make_unique<std::array<Entry, 1 << 16>>();
-    for (int index = 0; index < (1 << 16); ++index) (*t)[index] = make_entry(index);
+    auto t = std::make_unique<std::array<Entry, kEntries>>();
+    for (int index = 0; index < kEntries; ++index) (*t)[index] = make_entry(index);
     return t;
   }();
   return *table;
@@ -184,7 +186,7 @@ uint32_t decode_block(const Layout& layout, State& state, int8_t* block, uint32_
   Field zf(zf_begin, image + layout.available, state.zf_bit);
   bool last_zero = state.last_was_zero;
   uint64_t items = state.items;
-  const std::array<Entry, 1 << 16>& table = entries();
+  const std::array<Entry, kEntries>& table = entries();
   int8_t* d = block;
   bool stopped = false;
   while (!stopped) {
@@ -195,7 +197,7 @@ uint32_t decode_block(const Layout& layout, State& state, int8_t* block, uint32_
     if (lf.available <= kWindowsPerRefill * kWindow) break;  // LF's last bits: the reference reads them
     for (int window = 0; window < kWindowsPerRefill; ++window) {
       const uint64_t ends = lf.bits ^ (lf.bits << 1);  // bit i set: an item ends at bit i (MSB first)
-      const Entry& e = table[(ends >> 48 & 0xFF00) | af.bits >> 56];
+      const Entry& e = table[(ends >> (64 - 2 * kWindow) & kEndsMask) | af.bits >> (64 - kWindow)];
       const int signs = e.counts >> 4, run0_bits = e.runs[0] & 0xF, run1_bits = e.runs[1] & 0xF;
       // Each run's zeros, 0 without it: its ZF bits as a number (the second run's follow the first's).
       const uint64_t zeros0 = zf.bits >> 1 >> (63 - run0_bits);
