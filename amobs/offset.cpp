@@ -83,11 +83,18 @@ std::vector<Polyline> offset(std::span<const Polyline> base_sets, double radius,
   const SegmentTree tree(std::move(segments));     // distances
   // Interference margin: ε, but never more than half the radius, so that tiny radii still trim.
   const double reach = r - std::min(options.tolerance, r / 2);
+  // Where every set is closed and none crosses another, one raw loop per set and the winding numbers decide the
+  // pieces exactly (Method 4); elsewhere both sides where needed and the distance probes.
+  const std::optional<std::vector<Sides>> exact = winding_sides(sets, grid, radius, touching);
   std::vector<RawLoop> loops =
-      raw_loops(sets, sides_needed(sets, grid, radius), r, options.tolerance / 4, tree, reach);
+      raw_loops(sets, exact ? *exact : sides_needed(sets, grid, radius), r, options.tolerance / 4, tree, reach);
   mark_dead(loops, tree, reach);
   const std::vector<Event> events = intersections(loops);
-  std::vector<Polyline> curves = linked_curves(sets, loops, events, grid, tree, radius, options.tolerance, reach);
+  std::optional<WindingIndex> winding;
+  if (exact) winding.emplace(loops, radius < 0);
+  if (winding && !winding->exact()) winding.reset();  // beyond 2^31 counts: the probes decide
+  std::vector<Polyline> curves = linked_curves(sets, loops, events, grid, tree, radius, options.tolerance, reach,
+                                               winding ? &*winding : nullptr);
   if (!touching) return without_interference(std::move(curves), tree, reach);
   // e(j) (accuracy) measures from the samples' region, so the last check does too (a fuzz input kept a point
   // 1640 counts from a retraced stretch of the samples at r = 2035).

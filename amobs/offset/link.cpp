@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <array>
+#include <optional>
 #include <cmath>
 #include <tuple>
 #include <utility>
@@ -39,11 +40,16 @@ struct Cco {
         pieces.push_back({l, -1, 0, -1, 0, 0, n});
         continue;
       }
-      auto key = [&](const std::pair<int, int>& ep) {
-        const Port& p = events[ep.first].port[ep.second];
-        return std::make_tuple(p.seg, p.t, p.dt1, p.dt2, ep.first, ep.second);
+      // Along the loop: by segment, then t; crossings at one point (t equal but for rounding, a few ulps)
+      // by how the shifts move them.
+      auto before = [&](const std::pair<int, int>& ea, const std::pair<int, int>& eb) {
+        const Port& p = events[ea.first].port[ea.second];
+        const Port& q = events[eb.first].port[eb.second];
+        if (p.seg != q.seg) return p.seg < q.seg;
+        if (std::abs(p.t - q.t) > 1e-12) return p.t < q.t;
+        return std::make_tuple(p.dt1, p.dt2, ea.first, ea.second) < std::make_tuple(q.dt1, q.dt2, eb.first, eb.second);
       };
-      std::sort(ports.begin(), ports.end(), [&](const auto& a, const auto& b) { return key(a) < key(b); });
+      std::sort(ports.begin(), ports.end(), before);
       for (std::size_t i = 0; i < ports.size(); ++i) {
         const auto [fe, fp] = ports[i];
         const auto [te, tp] = ports[(i + 1) % ports.size()];
@@ -76,7 +82,41 @@ struct Cco {
 
   // AMOBS' removal of invalid boundary points, applied to samples: a piece is valid or not as a whole, so its
   // middle (and quartiles, by majority) decide.
-  void classify(const SegmentTree& grid, double reach) {
+  // The winding number just right of a piece, at a dyadic point (t = j / 2^k, so the predicates are exact) in
+  // the middle of a segment's share of it: crossings lie at its ends, so the point is on no other raw segment
+  // but where loops overlap, which the shifts decide. None for a share too short for kMaxDyadic.
+  std::optional<int> winding_right(const Piece& p, const WindingIndex& winding) const {
+    const std::uint32_t n = static_cast<std::uint32_t>(loops[p.loop].points.size());
+    std::uint32_t seg;
+    double t0 = 0, t1 = 1;
+    if (p.from_event < 0) {
+      seg = p.first_vertex;
+    } else {
+      const Port& from = events[p.from_event].port[p.from_port];
+      const Port& to = events[p.to_event].port[p.to_port];
+      const std::uint32_t covered = p.vertices + 1;
+      // A segment wholly inside the piece when there is one, else the longer share.
+      if (covered >= 3) {
+        seg = (from.seg + covered / 2) % n;
+      } else if (covered == 2) {
+        const bool first = 1 - from.t >= to.t;
+        seg = first ? from.seg : to.seg;
+        (first ? t0 : t1) = first ? from.t : to.t;
+      } else {
+        seg = from.seg, t0 = from.t, t1 = to.t;
+      }
+    }
+    const double middle = 0.5 * (t0 + t1), room = 0.25 * (t1 - t0);
+    for (int k = 1; k <= kMaxDyadic; ++k) {
+      const double scale = std::ldexp(1.0, k);
+      const std::int64_t j = std::llround(middle * scale);
+      if (j > 0 && j < (std::int64_t{1} << k) && std::abs(j / scale - middle) <= room)
+        return winding.right_of(p.loop, seg, j, k);
+    }
+    return std::nullopt;
+  }
+
+  void classify(const SegmentTree& grid, double reach, const WindingIndex* winding) {
     std::uint32_t witness = SegmentTree::kNoWitness;  // pieces come in loop order: neighbours share their base
     for (Piece& p : pieces) {
       // A piece over a dead segment (mark_dead) is inside the swept region; its probe is that segment's middle.
@@ -90,6 +130,12 @@ struct Cco {
       if (dead < n) {
         p.valid = false;
         p.probe = 0.5 * (loop.points[dead] + loop.points[(dead + 1) % n]);
+        continue;
+      }
+      const std::optional<int> w = winding ? winding_right(p, *winding) : std::nullopt;
+      if (w) {
+        p.valid = *w == 0;
+        p.probe = along(p, (p.from_event < 0 ? p.vertices : p.vertices + 1.0) / 2);  // for the material test
         continue;
       }
       const double span = p.from_event < 0 ? p.vertices : p.vertices + 1.0;
@@ -147,7 +193,7 @@ struct Candidate {
 class Assembler {
  public:
   Assembler(const std::vector<BaseSet>& sets, const std::vector<RawLoop>& loops, const std::vector<Event>& events,
-            const SegmentGrid& grid, const SegmentTree& tree, double radius, double tolerance)
+            const SegmentGrid& grid, const SegmentTree& tree, double radius, double tolerance, bool exact)
       : sets_(sets),
         loops_(loops),
         events_(events),
@@ -155,7 +201,8 @@ class Assembler {
         tree_(tree),
         outside_(radius > 0),
         radius_(std::abs(radius)),
-        tolerance_(tolerance) {}
+        tolerance_(tolerance),
+        exact_(exact) {}
 
   // One closed boundary curve (a cycle of linked pieces): kept whole, in runs (open sets), or not at all.
   void add(const Cco& cco, const std::vector<int>& cycle) {
@@ -286,7 +333,7 @@ class Assembler {
     std::vector<Point> curve;
     curve.reserve(pts.size());
     for (const CurvePoint& q : pts) curve.push_back(q.at);
-    if (is_sliver(curve)) return;
+    if (!exact_ && is_sliver(curve)) return;  // with exact windings every cycle is a boundary curve
     bool reverse;
     if (side_of(key) == Side::kClosed) {
       const double base_area = signed_area(sets_[set].points);
@@ -321,6 +368,7 @@ class Assembler {
   const SegmentTree& tree_;
   bool outside_;
   double radius_, tolerance_;
+  bool exact_;  // the pieces were decided by winding numbers
   bool inside_ = false;
   std::vector<Candidate> candidates_;
 };
@@ -329,11 +377,12 @@ class Assembler {
 
 std::vector<Polyline> linked_curves(const std::vector<BaseSet>& sets, const std::vector<RawLoop>& loops,
                                     const std::vector<Event>& events, const SegmentGrid& grid,
-                                    const SegmentTree& tree, double radius, double tolerance, double reach) {
+                                    const SegmentTree& tree, double radius, double tolerance, double reach,
+                                    const WindingIndex* winding) {
   Cco cco(loops, events);
-  cco.classify(tree, reach);
+  cco.classify(tree, reach, winding);
   cco.link(tree, reach);
-  Assembler assembler(sets, loops, events, grid, tree, radius, tolerance);
+  Assembler assembler(sets, loops, events, grid, tree, radius, tolerance, winding != nullptr);
   // Every boundary curve is a cycle of linked pieces. A chain that does not close is discarded: it can only be
   // made of pieces misjudged within the tolerance (the tests compare loop counts with Clipper).
   std::vector<bool> done(cco.pieces.size(), false);

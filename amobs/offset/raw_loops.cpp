@@ -59,8 +59,9 @@ class RawBuilder {
   }
 
  private:
+  // On the grid of the exact predicates (stages.h): 2^-20 counts, far below any tolerance.
   void emit(Point p, Side side, RawLoop& out) const {
-    out.points.push_back(p);
+    out.points.push_back(snapped(p));
     out.sides.push_back(side);
   }
 

@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -54,6 +55,53 @@ inline double signed_area(const std::vector<Point>& pts) {
   return twice / 2;
 }
 
+// Exact predicates on the raw loops (sweep.cpp, winding.cpp). Raw points lie on a grid of 2^-20 counts
+// (raw_loops.cpp snaps them), so within |coordinate| < 2^31 counts they are integers of 51 bits in grid units,
+// and orientations of them, of dyadic points between them (scaled by 2^k, k <= kMaxDyadic) and of their shifts
+// below are exact in 128-bit integers.
+inline constexpr double kRawGrid = 1048576.0;
+inline constexpr int kMaxDyadic = 10;
+inline Point snapped(Point p) { return {std::nearbyint(p.x * kRawGrid) / kRawGrid, std::nearbyint(p.y * kRawGrid) / kRawGrid}; }
+inline bool exact_range(Point p) { return std::abs(p.x) < 2147483648.0 && std::abs(p.y) < 2147483648.0; }
+__extension__ typedef __int128 Wide;  // GCC and Clang
+struct Fixed {
+  Wide x, y;
+};
+// A raw point in grid units, times 2^k.
+inline Fixed fixed(Point p, int k = 0) {
+  return {static_cast<Wide>(std::llround(p.x * kRawGrid)) << k, static_cast<Wide>(std::llround(p.y * kRawGrid)) << k};
+}
+
+// Simulation of simplicity: vertex v of loop l is read as shifted by vertex_shift(l, v) · (ε2, ε1), ε2 ≪ ε1
+// infinitesimal; one shift for each vertex, so every orientation below is that of one perturbed configuration.
+// Loops differ in the leading term: loop l lies l · 2^26 shifts away. Shifts are integers (times 2^k for a
+// dyadic point between two vertices).
+inline std::int64_t vertex_shift(std::uint32_t loop, std::uint32_t vertex) {
+  return static_cast<std::int64_t>(loop) * 67108864 + vertex;
+}
+// Is c left of ab once every point is shifted by its s? The perturbed orientation is
+// o + ε1 (γ Bx − β Cx) + ε2 (β Cy − γ By), B = b − a, C = c − a, β = sb − sa, γ = sc − sa; a configuration
+// degenerate even then (collinear points whose shifts follow their positions) reads as left.
+inline bool left_exact(Fixed a, Wide sa, Fixed b, Wide sb, Fixed c, Wide sc) {
+  const Wide bx = b.x - a.x, by = b.y - a.y, cx = c.x - a.x, cy = c.y - a.y;
+  const Wide o = bx * cy - by * cx;
+  if (o != 0) return o > 0;
+  const Wide beta = sb - sa, gamma = sc - sa;
+  const Wide e1 = gamma * bx - beta * cx;
+  if (e1 != 0) return e1 > 0;
+  return beta * cy - gamma * by >= 0;
+}
+// The same where the coordinates exceed the exact range: doubles, a zero read by the same shifts.
+inline bool left_rounded(Point a, double sa, Point b, double sb, Point c, double sc) {
+  const double bx = b.x - a.x, by = b.y - a.y, cx = c.x - a.x, cy = c.y - a.y;
+  const double o = bx * cy - by * cx;
+  if (o != 0) return o > 0;
+  const double beta = sb - sa, gamma = sc - sa;
+  const double e1 = gamma * bx - beta * cx;
+  if (e1 != 0) return e1 > 0;
+  return beta * cy - gamma * by >= 0;
+}
+
 inline bool lex_less(Point a, Point b) { return a.x < b.x || (a.x == b.x && a.y < b.y); }
 
 // Which raw loops of a closed set are built: its right side (walking its points in order) and/or its left.
@@ -94,10 +142,38 @@ void mark_dead(std::vector<RawLoop>& loops, const SegmentTree& tree, double reac
 // ---- sweep.cpp: step 3 ----
 std::vector<Event> intersections(const std::vector<RawLoop>& loops);
 
+// ---- winding.cpp: step 4's exact decision, where it applies ----
+// One side per set, the outward offset of R (the material for r > 0, its complement for r < 0), when every set
+// is closed, none is a slot and none crosses another (rings from regularize meet only at vertices); else none.
+std::optional<std::vector<Sides>> winding_sides(const std::vector<BaseSet>& sets, const SegmentGrid& grid,
+                                                double radius, bool regularized);
+// Winding numbers of all raw loops (plus 1 when R is unbounded) along rays towards +x, over bands of rows.
+class WindingIndex {
+ public:
+  WindingIndex(const std::vector<RawLoop>& loops, bool unbounded);
+  bool exact() const { return exact_; }  // every raw point within the exact predicates' range
+  // Just right of segment `seg` of `loop` at t = j / 2^k (0 < j < 2^k, k <= kMaxDyadic).
+  int right_of(std::uint32_t loop, std::uint32_t seg, std::int64_t j, int k) const;
+
+ private:
+  int row(double y) const;
+  const std::vector<RawLoop>& loops_;
+  int outside_;
+  bool exact_ = true;
+  int rows_ = 0;
+  double y0_ = 0, inverse_ = 0;
+  struct Ref {
+    std::uint32_t loop, seg;
+  };
+  std::vector<std::vector<Ref>> bands_;
+};
+
 // ---- link.cpp: steps 4 to 6 ----
+// With `winding`, a piece is valid when the winding number right of it is 0; without, by distance probes.
 std::vector<Polyline> linked_curves(const std::vector<BaseSet>& sets, const std::vector<RawLoop>& loops,
                                     const std::vector<Event>& events, const SegmentGrid& grid,
-                                    const SegmentTree& tree, double radius, double tolerance, double reach);
+                                    const SegmentTree& tree, double radius, double tolerance, double reach,
+                                    const WindingIndex* winding = nullptr);
 
 // ---- check.cpp: the last check ----
 std::vector<Segment> segments_of(const std::vector<BaseSet>& sets);

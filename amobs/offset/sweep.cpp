@@ -2,6 +2,7 @@
 #include "stages.h"
 
 #include <algorithm>
+#include <cmath>
 #include <tuple>
 
 namespace vepro::amobs::detail {
@@ -45,33 +46,61 @@ std::vector<Chain> monotone_chains(const std::vector<RawLoop>& loops) {
   return chains;
 }
 
-// Is a point at orientation o against the line ab (cross(b - a, p - a)) on its left? A zero is decided as if
-// the point's loop were shifted by shift · (ε1 (0, 1) + ε2 (1, 0)) against ab's, with ε2 ≪ ε1 infinitesimal
-// (simulation of simplicity): loop l lies at l times that shift, so `shift` is the point's loop minus ab's.
-// Two raw loops that touch at a vertex or overlap along collinear segments (integer base points with
-// symmetric arcs, e.g. two drill holes one count apart diagonally) then cross where one shifted copy would
-// cross the other, consistently for every segment through the same point; collinear overlaps never cross.
-// Within one loop (shift 0) a zero counts as positive.
-bool left_of(double o, Point a, Point b, double shift) {
-  if (o != 0 || shift == 0) return o >= 0;
-  const double first = b.x - a.x;  // cross(b - a, (0, 1)), then cross(b - a, (1, 0)) when ab is vertical
-  return (first != 0 ? first : a.y - b.y) * shift > 0;
-}
-
-// Proper crossing of segment ab and segment cd of a loop `shift` (its index minus ab's) away, at
-// ab's parameter ta.t and cd's tc.t; a crossing through a shared vertex is found once, on one of the two
-// segments that meet there. `entering` tells whether a lies outside cd's left side.
-bool crossing(Point a, Point b, Point c, Point d, double shift, Port& ta, Port& tc, bool& entering) {
+// Proper crossing of segment ab and segment cd, at ab's parameter ta.t and cd's tc.t; `entering` tells whether
+// a lies outside cd's left side. Zero orientations are decided by simulation of simplicity (orientation(), in
+// stages.h): every raw vertex is read as shifted by its own multiple of (ε2, ε1), so that crossings through
+// shared vertices, vertices on other segments and collinear overlaps (integer base points with symmetric arcs:
+// two drill holes one count apart diagonally, translated arcs of one staircase loop) are found exactly where
+// the shifted copies cross, consistently for every segment through the same point; `s` are the shifts.
+bool crossing(Point a, Point b, Point c, Point d, const std::int64_t (&s)[4], double shift, Port& ta, Port& tc,
+              bool& entering) {
   const double o1 = cross(b - a, c - a), o2 = cross(b - a, d - a);
-  if (left_of(o1, a, b, shift) == left_of(o2, a, b, shift)) return false;
   const double o3 = cross(d - c, a - c), o4 = cross(d - c, b - c);
-  const bool a_left = left_of(o3, c, d, -shift);
-  if (a_left == left_of(o4, c, d, -shift)) return false;
-  ta.t = o3 / (o3 - o4);
-  tc.t = o1 / (o1 - o2);
-  // Shifting cd by w = shift (ε2, ε1) lowers o3 and o4 by cross(d - c, w), and raises o1 and o2 by cross(b - a, w).
-  ta.dt1 = -shift * (d - c).x / (o3 - o4), ta.dt2 = shift * (d - c).y / (o3 - o4);
-  tc.dt1 = shift * (b - a).x / (o1 - o2), tc.dt2 = -shift * (b - a).y / (o1 - o2);
+  bool a_left;
+  if (exact_range(a) && exact_range(b) && exact_range(c) && exact_range(d)) {
+    const Fixed fa = fixed(a), fb = fixed(b), fc = fixed(c), fd = fixed(d);
+    if (left_exact(fa, s[0], fb, s[1], fc, s[2]) == left_exact(fa, s[0], fb, s[1], fd, s[3])) return false;
+    a_left = left_exact(fc, s[2], fd, s[3], fa, s[0]);
+    if (a_left == left_exact(fc, s[2], fd, s[3], fb, s[1])) return false;
+  } else {
+    const double sa = static_cast<double>(s[0]), sb = static_cast<double>(s[1]);
+    const double sc = static_cast<double>(s[2]), sd = static_cast<double>(s[3]);
+    if (left_rounded(a, sa, b, sb, c, sc) == left_rounded(a, sa, b, sb, d, sd)) return false;
+    a_left = left_rounded(c, sc, d, sd, a, sa);
+    if (a_left == left_rounded(c, sc, d, sd, b, sb)) return false;
+  }
+  if (o3 == o4 || o1 == o2) {
+    // A collinear overlap that only the shifted copies cross: where their shifts agree along the line (the
+    // shifts move both lines the same way, so that is where they meet). c and d sit at uc and ud along ab.
+    const Point ab = b - a;
+    const double length2 = dot(ab, ab), uc = dot(c - a, ab) / length2, ud = dot(d - a, ab) / length2;
+    const double sa = static_cast<double>(s[0]), sb = static_cast<double>(s[1]);
+    const double sc = static_cast<double>(s[2]), sd = static_cast<double>(s[3]);
+    const double v = (sc - sa - uc * (sb - sa)) / ((ud - uc) * (sb - sa) - (sd - sc));
+    ta.t = uc + v * (ud - uc), tc.t = v;
+  } else {
+    ta.t = o3 / (o3 - o4);
+    tc.t = o1 / (o1 - o2);
+  }
+  ta.t = std::isfinite(ta.t) ? std::clamp(ta.t, 0.0, 1.0) : 0.5;
+  tc.t = std::isfinite(tc.t) ? std::clamp(tc.t, 0.0, 1.0) : 0.5;
+  // How t moves with ε1 and ε2 under the shifts: t = o3 / (o3 - o4) with o3, o4 linear in them, so
+  // dt = (o3 do4 - o4 do3) / (o3 - o4)^2; it orders crossings at the same t (a vertex of one loop on collinear
+  // chords of two others, as drill holes in a row give; a loop through one point twice, crossed there).
+  const double sa = static_cast<double>(s[0]), sb = static_cast<double>(s[1]);
+  const double sc = static_cast<double>(s[2]), sd = static_cast<double>(s[3]);
+  auto moves = [](Point p, double sp, Point q, double sq, Point u, double su, Point v, double sv, double ou,
+                  double ov, double& d1, double& d2) {
+    // u and v against the line pq: o(u) = cross(q - p, u - p), perturbed by the shifts.
+    const Point pq = q - p, pu = u - p, pv = v - p;
+    const double au = (su - sp) * pq.x - (sq - sp) * pu.x, bu = (sq - sp) * pu.y - (su - sp) * pq.y;
+    const double av = (sv - sp) * pq.x - (sq - sp) * pv.x, bv = (sq - sp) * pv.y - (sv - sp) * pq.y;
+    const double den = (ou - ov) * (ou - ov);
+    if (den > 0) d1 = (ou * av - ov * au) / den, d2 = (ou * bv - ov * bu) / den;
+  };
+  moves(c, sc, d, sd, a, sa, b, sb, o3, o4, ta.dt1, ta.dt2);
+  moves(a, sa, b, sb, c, sc, d, sd, o1, o2, tc.dt1, tc.dt2);
+  (void)shift;
   entering = !a_left;
   return true;
 }
@@ -107,7 +136,9 @@ void chain_pair_crossings(const std::vector<RawLoop>& loops, const Chain& ca, co
       if (std::max(c.y, d.y) < ay0 || std::min(c.y, d.y) > ay1) continue;
       Port ta{ca.loop, sa, 0}, tc{cb.loop, sb, 0};
       bool entering;
-      if (crossing(a, b, c, d, shift, ta, tc, entering))
+      const std::int64_t s[4] = {vertex_shift(ca.loop, sa), vertex_shift(ca.loop, (sa + 1) % na),
+                           vertex_shift(cb.loop, sb), vertex_shift(cb.loop, (sb + 1) % nb)};
+      if (crossing(a, b, c, d, s, shift, ta, tc, entering))
         events.push_back({a + ta.t * (b - a), {ta, tc}, entering ? 0 : 1});
     }
   }
