@@ -8,7 +8,7 @@ foreach(name amobs_test amobs_thesis_test)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR} ${POLYCLIPPING_INCLUDE_DIR})
 endforeach()
 target_sources(amobs_test PRIVATE offset_test.cpp clipper_cross_test.cpp metrics_test.cpp fuzz_regression_test.cpp
-  bitmap_cross_test.cpp segment_tree_test.cpp)
+  bitmap_cross_test.cpp segment_tree_test.cpp staircase_test.cpp)
 target_sources(amobs_thesis_test PRIVATE thesis_cases_test.cpp bitmap_many_test.cpp)
 target_link_libraries(amobs_thesis_test PRIVATE vepro_drawing)
 target_compile_definitions(amobs_thesis_test PRIVATE
