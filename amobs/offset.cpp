@@ -73,7 +73,14 @@ std::vector<Polyline> offset(std::span<const Polyline> base_sets, double radius,
     // are only asked whether they touch, first: rebuilding them was a third of a traced bitmap's offset.)
     regularize(samples);
     sets = chords_of(samples);
-    regularize(sets);
+    // Chords that keep every sample (staircases: every point a corner) are the rebuilt rings themselves.
+    const bool same = sets.size() == samples.size() &&
+                      std::equal(sets.begin(), sets.end(), samples.begin(), [](const BaseSet& a, const BaseSet& b) {
+                        return a.points.size() == b.points.size() &&
+                               std::equal(a.points.begin(), a.points.end(), b.points.begin(),
+                                          [](Point p, Point q) { return p == q; });
+                      });
+    if (!same) regularize(sets);
   } else {
     samples = {};  // not needed any more: the memory of a large input is its samples
   }
