@@ -20,7 +20,7 @@ struct Setpoint {
 
 // Reads a stream CSV as `vepro run` writes it (header with x, y, z and rapid; the tool from a plc column when
 // there is one; other columns ignored).
-// Throws cases::StreamCsvError naming the line for a malformed row or missing column.
+// Throws output::StreamCsvError naming the line for a malformed row or missing column.
 std::vector<Setpoint> read_setpoints(std::istream& csv);
 
 struct CheckOptions {
@@ -47,7 +47,7 @@ struct CheckReport {
   bool ok() const { return violation_count == 0; }
 };
 
-// The rules (docs/cases.md, "Safe motion"): the stream starts and ends at or above the safe height; a rapid
+// The rules (docs/reference/isa.md, "Safe motion"): the stream starts and ends at or above the safe height; a rapid
 // move lies wholly at or above the clearance plane (so every descent below it is a feed move); a feed move
 // that lies wholly above the plane is a non-cutting move flagged as cutting; with walls, no feed setpoint below
 // the stock top lies outside the pocket or nearer than tool radius − 10 µm to a wall; unless plunges are allowed,
