@@ -1,5 +1,5 @@
 // Step 4's robust decision where every set is closed and none crosses another: the winding number of all raw
-// loops just right of a piece (docs/amobs.md, Method 4). The raw loops of R's outward offset wind at least once
+// loops just right of a piece (docs/design/amobs.md, Method 4). The raw loops of R's outward offset wind at least once
 // round every point of R ⊕ D(r) and nowhere else, so a piece is on the boundary exactly when that number is 0.
 #include "stages.h"
 

@@ -53,7 +53,7 @@ inline std::string describe(const StaircaseCase& c) {
 
 // The radius in counts: |r| from 1 to 30 steps, in tenths of a step, never a multiple of half a step: there the
 // offsets of parallel edges 2|r| apart coincide, and whether a loop of no width remains is a convention (both
-// engines drop it, but at the 1/16-count rounding of Clipper's grid either way; docs/amobs.md, "Tests").
+// engines drop it, but at the 1/16-count rounding of Clipper's grid either way; docs/design/amobs.md, "Tests").
 inline double radius_of(const StaircaseCase& c) {
   int tenths = std::clamp(std::abs(int{c.radius}), 10, 300);
   if (tenths % 5 == 0) tenths += 2;

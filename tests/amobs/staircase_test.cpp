@@ -70,7 +70,7 @@ TEST(StaircaseCross, GeneratedCasesMatchClipper) {
   }
 }
 
-// What the fuzzer found before the winding step (docs/amobs.md, Method 4), smallest of each kind first:
+// What the fuzzer found before the winding step (docs/design/amobs.md, Method 4), smallest of each kind first:
 // grown staircases whose raw offset folds many times within a few counts lost every loop (84 of 89 failures
 // in 3000 cases), or kept a loop too many / too few; one pocket lost a loop.
 TEST(StaircaseCross, FoundByTheFuzzer) {
