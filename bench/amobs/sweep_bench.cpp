@@ -5,6 +5,7 @@
 #include "amobs/keep_memory.h"
 #include "tests/amobs/bitmap_outline.h"
 #include "tests/amobs/drawing.h"
+#include "tests/amobs/staircase.h"
 
 #include <polyclipping/clipper.hpp>
 
@@ -99,6 +100,64 @@ void sweep(Input in, bool clipper, bool clipper_all, double only_radius_mm) {
   std::printf("%s: AMOBS max/min over the sweep %.2f (%.2f .. %.2f ms)\n", in.name.c_str(), hi / lo, lo, hi);
 }
 
+// Clipper's round offset of integer paths (after SimplifyPolygons even-odd, as the sweep), loops and CPU ms.
+std::size_t clipper_loops(const ClipperLib::Paths& paths, double r) {
+  ClipperLib::ClipperOffset offsetter(2.0, 0.25);
+  offsetter.AddPaths(paths, ClipperLib::jtRound, ClipperLib::etClosedPolygon);
+  ClipperLib::Paths solution;
+  offsetter.Execute(solution, r);
+  return solution.size();
+}
+
+// The differential fuzzer's inputs (tests/amobs/staircase.h): `count` generated staircases, each at its radius
+// both ways; per size class the summed CPU times of both engines (least of 3 calls each, Clipper's simplification
+// included, as a caller would need it) and the worst single case.
+void staircases(int count) {
+  struct Row {
+    std::size_t cases = 0, points = 0, same_loops = 0;
+    double amobs = 0, clipper = 0, worst = INFINITY;
+  };
+  const char* names[] = {"< 200 points", "200-999 points", ">= 1000 points"};
+  Row rows[3];
+  std::mt19937 rng(2027);
+  for (int i = 0; i < count; ++i) {
+    const int tenths = 10 + static_cast<int>(rng() % 291);
+    const vepro::amobs::test::StaircaseCase c{static_cast<std::uint32_t>(rng()), static_cast<std::uint8_t>(rng()),
+                                              static_cast<std::uint8_t>(rng()), static_cast<std::int16_t>(tenths),
+                                              static_cast<std::uint8_t>(rng())};
+    const std::vector<Polyline> sets = vepro::amobs::test::staircase(c);
+    if (sets.empty()) continue;
+    const std::size_t n = count_points(sets);
+    Row& row = rows[n < 200 ? 0 : n < 1000 ? 1 : 2];
+    for (double sign : {1.0, -1.0}) {
+      const double r = sign * vepro::amobs::test::radius_of(c);
+      std::size_t ours = 0, theirs = 0;
+      const double t = best_ms([&] { ours = vepro::amobs::offset(sets, r).size(); });
+      const double tc = best_ms([&] {
+        ClipperLib::Paths paths;
+        for (const auto& set : sets) {
+          ClipperLib::Path path;
+          for (const auto& p : set.points) path.push_back({std::llround(p.x), std::llround(p.y)});
+          paths.push_back(std::move(path));
+        }
+        ClipperLib::SimplifyPolygons(paths, ClipperLib::pftEvenOdd);
+        theirs = clipper_loops(paths, r);
+      });
+      ++row.cases, row.points += n, row.same_loops += ours == theirs;
+      row.amobs += t, row.clipper += tc, row.worst = std::min(row.worst, tc / t);
+    }
+  }
+  std::printf("\nstaircases (the fuzzer's generator), %d cases both ways\n", count);
+  std::printf("%16s %6s %8s %10s %10s %8s %8s %6s\n", "class", "cases", "points", "amobs_ms", "clipper_ms", "ratio",
+              "worst", "same");
+  for (int k = 0; k < 3; ++k) {
+    const Row& row = rows[k];
+    if (row.cases == 0) continue;
+    std::printf("%16s %6zu %8zu %10.2f %10.2f %8.2f %8.2f %6zu\n", names[k], row.cases, row.points / row.cases,
+                row.amobs, row.clipper, row.clipper / row.amobs, row.worst, row.same_loops);
+  }
+}
+
 std::vector<double> steps(double from_mm, double to_mm, int count, double sign) {
   std::vector<double> r;
   for (int i = 0; i < count; ++i)
@@ -132,7 +191,7 @@ int main(int argc, char** argv) {
                   "  corpus-dir   the npm drawings (default %s, from scripts/fetch-corpus.sh)\n"
                   "  --no-clipper    AMOBS only\n"
                   "  --clipper-all   Clipper at every radius of the dense inputs too (minutes each)\n"
-                  "  --only NAME     the inputs whose name contains NAME\n"
+                  "  --only NAME     the inputs whose name contains NAME (\"staircases\": the fuzzer's generated cases)\n"
                   "  --radius MM     that radius only, instead of the sweep (signed, mm)\n",
                   VEPRO_CORPUS_DIR);
       return 0;
@@ -206,6 +265,9 @@ int main(int argc, char** argv) {
         return Input{"bitmap noise 60 px x 100 um", vepro::amobs::test::trace(bitmap, o, rng), r};
       },
   };
+  if (clipper && (only.empty() || std::string("staircases").find(only) != std::string::npos) &&
+      !std::isfinite(only_radius_mm))
+    staircases(300);
   for (auto& make : inputs) {
     Input in = make();
     if (!only.empty() && in.name.find(only) == std::string::npos) continue;
