@@ -27,6 +27,13 @@ int ray_cast_cells(std::size_t segments, int at_most) {
   return static_cast<int>(std::clamp(side, 1.0, static_cast<double>(at_most)));
 }
 
+bool same_points(const std::vector<BaseSet>& a, const std::vector<BaseSet>& b) {
+  return std::equal(a.begin(), a.end(), b.begin(), b.end(), [](const BaseSet& s, const BaseSet& t) {
+    return std::equal(s.points.begin(), s.points.end(), t.points.begin(), t.points.end(),
+                      [](Point p, Point q) { return p.x == q.x && p.y == q.y; });
+  });
+}
+
 }  // namespace
 
 namespace detail {
@@ -65,22 +72,18 @@ std::vector<Polyline> offset(std::span<const Polyline> base_sets, double radius,
   };
   std::vector<BaseSet> samples = std::move(sets);
   sets = chords_of(samples);
-  const bool touching = in_contact(sets);
+  // Chords that keep every sample (staircases: every point a corner) are the samples: their contacts are found
+  // once, by the rebuilding itself, and the rebuilt rings need no second pass.
+  const bool kept_all = same_points(sets, samples);
+  const bool touching = kept_all ? regularize(samples) : in_contact(sets);
   if (touching) {
     // Touching sets are rebuilt from their samples, before the chords: the chords of a stretch given twice need
     // not coincide (the greedy pass starts where each copy starts), so their region can differ from the
     // samples' (a fuzz input kept points 325 counts beyond r). The chords may touch anew: once more. (The chords
     // are only asked whether they touch, first: rebuilding them was a third of a traced bitmap's offset.)
-    regularize(samples);
+    if (!kept_all) regularize(samples);
     sets = chords_of(samples);
-    // Chords that keep every sample (staircases: every point a corner) are the rebuilt rings themselves.
-    const bool same = sets.size() == samples.size() &&
-                      std::equal(sets.begin(), sets.end(), samples.begin(), [](const BaseSet& a, const BaseSet& b) {
-                        return a.points.size() == b.points.size() &&
-                               std::equal(a.points.begin(), a.points.end(), b.points.begin(),
-                                          [](Point p, Point q) { return p == q; });
-                      });
-    if (!same) regularize(sets);
+    if (!same_points(sets, samples)) regularize(sets);
   } else {
     samples = {};  // not needed any more: the memory of a large input is its samples
   }

@@ -177,28 +177,21 @@ std::vector<Edge> odd_pieces(const std::vector<Edge>& edges, std::vector<Cut>& c
 }
 
 // Turns every piece so the material (odd parity) lies on its left. Just beside a piece's middle the parity is
-// that of the other pieces, seen along a ray that crosses the piece on one side only: +x for a piece that is not
-// horizontal, +y (a grid over the swapped coordinates) for one that is.
+// that of the other pieces, seen along a ray towards +x: through the middle for a piece that is not horizontal
+// (the ray leaves it at once), and for a horizontal one just above it, which the ray cast's half-open rule gives
+// at the middle itself (a piece counts when one end lies above the ray and the other at or below it: the pieces
+// that reach just above the line do, and the horizontal ones do not).
 void orient(std::vector<Edge>& pieces) {
-  std::vector<Segment> straight, swapped;
-  for (std::uint32_t p = 0; p < pieces.size(); ++p) {
-    const Edge& e = pieces[p];
-    straight.push_back({e.a, e.b, static_cast<std::int32_t>(p), true});
-    swapped.push_back({{e.a.y, e.a.x}, {e.b.y, e.b.x}, static_cast<std::int32_t>(p), true});
-  }
+  std::vector<Segment> straight;
+  straight.reserve(pieces.size());
+  for (std::uint32_t p = 0; p < pieces.size(); ++p)
+    straight.push_back({pieces[p].a, pieces[p].b, static_cast<std::int32_t>(p), true});
   const int cells = std::clamp(static_cast<int>(std::sqrt(static_cast<double>(pieces.size()))), 1, 1024);
-  const SegmentGrid grid(std::move(straight), cells), grid_swapped(std::move(swapped), cells);
+  const SegmentGrid grid(std::move(straight), cells);
   for (std::uint32_t p = 0; p < pieces.size(); ++p) {
     Edge& e = pieces[p];
-    const Point m = 0.5 * (e.a + e.b);
-    bool material_left;
-    if (e.a.y != e.b.y) {
-      const bool right_side = grid.inside(m, static_cast<std::int32_t>(p));
-      material_left = e.b.y > e.a.y ? !right_side : right_side;
-    } else {
-      const bool above = grid_swapped.inside({m.y, m.x}, static_cast<std::int32_t>(p));
-      material_left = e.b.x > e.a.x ? above : !above;
-    }
+    const bool odd = grid.inside(0.5 * (e.a + e.b), static_cast<std::int32_t>(p));  // right of it, or above it
+    const bool material_left = e.a.y != e.b.y ? (e.b.y > e.a.y) != odd : (e.b.x > e.a.x) == odd;
     if (!material_left) std::swap(e.a, e.b);
   }
 }
