@@ -57,7 +57,16 @@ bool crossing(Point a, Point b, Point c, Point d, const std::int64_t (&s)[4], do
   const double o1 = cross(b - a, c - a), o2 = cross(b - a, d - a);
   const double o3 = cross(d - c, a - c), o4 = cross(d - c, b - c);
   bool a_left;
-  if (exact_range(a) && exact_range(b) && exact_range(c) && exact_range(d)) {
+  // Raw points lie on the 2^-20 grid within 2^31 counts, so the differences are exact doubles and each
+  // orientation is off by at most 2^-52 times its two products: beyond that its sign is the exact one.
+  auto clear = [](double o, Point u, Point v) { return std::abs(o) > 1e-15 * (std::abs(u.x * v.y) + std::abs(u.y * v.x)); };
+  const bool in_range = exact_range(a) && exact_range(b) && exact_range(c) && exact_range(d);
+  if (in_range && clear(o1, b - a, c - a) && clear(o2, b - a, d - a) && clear(o3, d - c, a - c) &&
+      clear(o4, d - c, b - c)) {
+    if ((o1 > 0) == (o2 > 0)) return false;
+    a_left = o3 > 0;
+    if (a_left == (o4 > 0)) return false;
+  } else if (in_range) {
     const Fixed fa = fixed(a), fb = fixed(b), fc = fixed(c), fd = fixed(d);
     if (left_exact(fa, s[0], fb, s[1], fc, s[2]) == left_exact(fa, s[0], fb, s[1], fd, s[3])) return false;
     a_left = left_exact(fc, s[2], fd, s[3], fa, s[0]);

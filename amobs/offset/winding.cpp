@@ -87,13 +87,23 @@ int WindingIndex::right_of(std::uint32_t loop, std::uint32_t seg, std::int64_t j
     if (sq != sp) return sq > sp;
     return ny < 0;
   };
-  const double x = own[seg].x + static_cast<double>(j) / static_cast<double>(whole) * (own[(seg + 1) % n].x - own[seg].x);
-  for (const auto& [m, e] : bands_[row(own[seg].y + static_cast<double>(j) / static_cast<double>(whole) *
-                                               (own[(seg + 1) % n].y - own[seg].y))]) {
+  const double f = static_cast<double>(j) / static_cast<double>(whole);
+  const double x = own[seg].x + f * (own[(seg + 1) % n].x - own[seg].x);
+  const double y = own[seg].y + f * (own[(seg + 1) % n].y - own[seg].y);
+  for (const auto& [m, e] : bands_[row(y)]) {
     if (m == loop && e == seg) continue;
     const auto& pts = loops_[m].points;
     const std::uint32_t next = static_cast<std::uint32_t>((e + 1) % pts.size());
-    if (std::max(pts[e].x, pts[next].x) < x - 1) continue;  // wholly west of the point (with a margin)
+    // In doubles first, with a margin far above their rounding: wholly west of the point, above or below its
+    // ray, or crossing the ray wholly east of it (the point then lies left of an upward segment).
+    const Point u = pts[e], v = pts[next];
+    if (std::max(u.x, v.x) < x - 1) continue;
+    const double lo = std::min(u.y, v.y), hi = std::max(u.y, v.y), margin = 1e-6 * (1 + std::abs(y));
+    if (lo > y + margin || hi < y - margin) continue;
+    if (lo < y - margin && hi > y + margin && std::min(u.x, v.x) > x + margin) {
+      w += v.y > u.y ? 1 : -1;
+      continue;
+    }
     const Fixed c = fixed(pts[e], k), d = fixed(pts[next], k);
     const Wide sc = vertex_shift(m, e) * whole, sd = vertex_shift(m, next) * whole;
     const bool up = above(d, sd);
