@@ -132,13 +132,24 @@ struct Cco {
         p.probe = 0.5 * (loop.points[dead] + loop.points[(dead + 1) % n]);
         continue;
       }
-      const std::optional<int> w = winding ? winding_right(p, *winding) : std::nullopt;
-      if (w) {
-        p.valid = *w == 0;
-        p.probe = along(p, (p.from_event < 0 ? p.vertices : p.vertices + 1.0) / 2);  // for the material test
-        continue;
-      }
       const double span = p.from_event < 0 ? p.vertices : p.vertices + 1.0;
+      if (winding) {
+        // A point of the piece closer than the reach to the base lies inside the grown region by at least
+        // min(ε, r/2), far beyond any rounding, and the winding number is the same all along a piece: such a
+        // piece is inside without counting (a query that stops at its first hit; counting scans every raw
+        // loop's crossing of the ray, hundreds where many sets grow into one another).
+        const Point middle = along(p, span / 2);
+        if (grid.any_within(middle, reach, witness)) {
+          p.valid = false;
+          p.probe = middle;
+          continue;
+        }
+        if (const std::optional<int> w = winding_right(p, *winding)) {
+          p.valid = *w == 0;
+          p.probe = middle;  // for the material test
+          continue;
+        }
+      }
       const int count = p.vertices >= 3 ? 3 : 1;
       int votes = 0;
       for (int q = 1; q <= count; ++q) {

@@ -43,9 +43,17 @@ WindingIndex::WindingIndex(const std::vector<RawLoop>& loops, bool unbounded)
       exact_ &= exact_range(p);
     }
   if (count == 0 || !exact_) return;
-  rows_ = static_cast<int>(std::clamp(std::sqrt(static_cast<double>(count)), 1.0, 4096.0));
+  // A query scans one band, so bands of a few segments each: about one row per two raw points, fewer while the
+  // long segments (a chord across a large radius' arc) would fill more than 8 bands each on average.
   y0_ = y0;
-  inverse_ = y1 > y0 ? rows_ / (y1 - y0) : 0;
+  for (rows_ = static_cast<int>(std::clamp(count / 2.0, 1.0, 65536.0));; rows_ /= 2) {
+    inverse_ = y1 > y0 ? rows_ / (y1 - y0) : 0;
+    double entries = 0;
+    for (const RawLoop& l : loops)
+      for (std::size_t k = 0; k < l.points.size(); ++k)
+        entries += std::abs(l.points[k].y - l.points[(k + 1) % l.points.size()].y) * inverse_ + 2;
+    if (rows_ == 1 || entries <= 8.0 * static_cast<double>(count)) break;
+  }
   bands_.assign(static_cast<std::size_t>(rows_) + 1, {});
   for (std::uint32_t l = 0; l < loops.size(); ++l) {
     const auto& pts = loops[l].points;
