@@ -160,12 +160,17 @@ class WindingIndex {
   const std::vector<RawLoop>& loops_;
   int outside_;
   bool exact_ = true;
-  int rows_ = 0;
-  double y0_ = 0, inverse_ = 0;
+  void build() const;
+  std::size_t count_ = 0;
+  double y0_ = 0, height_ = 0;
   struct Ref {
     std::uint32_t loop, seg;
   };
-  std::vector<std::vector<Ref>> bands_;
+  // Built at the first count (a const query of an index local to one offset call).
+  mutable int rows_ = 0;
+  mutable double inverse_ = 0;
+  mutable std::vector<std::uint32_t> band_start_;  // band r holds refs_[band_start_[r] .. band_start_[r + 1])
+  mutable std::vector<Ref> refs_;
 };
 
 // ---- link.cpp: steps 4 to 6 ----

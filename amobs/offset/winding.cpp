@@ -43,29 +43,42 @@ WindingIndex::WindingIndex(const std::vector<RawLoop>& loops, bool unbounded)
       exact_ &= exact_range(p);
     }
   if (count == 0 || !exact_) return;
-  // A query scans one band, so bands of a few segments each: about one row per two raw points, fewer while the
-  // long segments (a chord across a large radius' arc) would fill more than 8 bands each on average.
   y0_ = y0;
-  for (rows_ = static_cast<int>(std::clamp(count / 2.0, 1.0, 65536.0));; rows_ /= 2) {
-    inverse_ = y1 > y0 ? rows_ / (y1 - y0) : 0;
-    double entries = 0;
-    for (const RawLoop& l : loops)
-      for (std::size_t k = 0; k < l.points.size(); ++k)
-        entries += std::abs(l.points[k].y - l.points[(k + 1) % l.points.size()].y) * inverse_ + 2;
-    if (rows_ == 1 || entries <= 8.0 * static_cast<double>(count)) break;
-  }
-  bands_.assign(static_cast<std::size_t>(rows_) + 1, {});
-  for (std::uint32_t l = 0; l < loops.size(); ++l) {
-    const auto& pts = loops[l].points;
-    const std::uint32_t n = static_cast<std::uint32_t>(pts.size());
-    for (std::uint32_t k = 0; k < n; ++k) {
-      const Point a = pts[k], b = pts[(k + 1) % n];
-      // With a margin, so that a query's rounded height finds every segment that reaches it exactly.
-      const double margin = 1e-6 * (1 + std::abs(a.y) + std::abs(b.y));
-      for (int r = row(std::min(a.y, b.y) - margin); r <= row(std::max(a.y, b.y) + margin); ++r)
-        bands_[r].push_back({l, k});
+  height_ = y1 - y0;
+  count_ = count;
+}
+
+// The bands, built at the first count (the tree query decides most pieces, often all). A count scans one band,
+// so bands of a few segments each: about one row per two raw points, fewer where the long segments (chords
+// across a large radius' arc) would fill more than 8 bands each on average (the entries grow with the rows as
+// the segments' summed heights do). Stored as one array with row starts.
+void WindingIndex::build() const {
+  double climb = 0;
+  for (const RawLoop& l : loops_)
+    for (std::size_t k = 0; k < l.points.size(); ++k)
+      climb += std::abs(l.points[k].y - l.points[(k + 1) % l.points.size()].y);
+  const double n = static_cast<double>(count_);
+  const double fit = climb > 0 ? 6 * n * height_ / climb : n;
+  rows_ = static_cast<int>(std::clamp(std::min(n / 2, fit), 1.0, 65536.0));
+  inverse_ = height_ > 0 ? rows_ / height_ : 0;
+  band_start_.assign(static_cast<std::size_t>(rows_) + 2, 0);
+  // With a margin, so that a query's rounded height finds every segment that reaches it exactly.
+  auto each_row = [&](auto&& visit) {
+    for (std::uint32_t l = 0; l < loops_.size(); ++l) {
+      const auto& pts = loops_[l].points;
+      const std::uint32_t m = static_cast<std::uint32_t>(pts.size());
+      for (std::uint32_t k = 0; k < m; ++k) {
+        const Point a = pts[k], b = pts[(k + 1) % m];
+        const double margin = 1e-6 * (1 + std::abs(a.y) + std::abs(b.y));
+        for (int r = row(std::min(a.y, b.y) - margin); r <= row(std::max(a.y, b.y) + margin); ++r) visit(r, l, k);
+      }
     }
-  }
+  };
+  each_row([&](int r, std::uint32_t, std::uint32_t) { ++band_start_[r + 1]; });
+  for (std::size_t r = 1; r < band_start_.size(); ++r) band_start_[r] += band_start_[r - 1];
+  refs_.resize(band_start_.back());
+  std::vector<std::uint32_t> fill(band_start_.begin(), band_start_.end() - 1);
+  each_row([&](int r, std::uint32_t l, std::uint32_t k) { refs_[fill[r]++] = {l, k}; });
 }
 
 int WindingIndex::row(double y) const {
@@ -98,7 +111,10 @@ int WindingIndex::right_of(std::uint32_t loop, std::uint32_t seg, std::int64_t j
   const double f = static_cast<double>(j) / static_cast<double>(whole);
   const double x = own[seg].x + f * (own[(seg + 1) % n].x - own[seg].x);
   const double y = own[seg].y + f * (own[(seg + 1) % n].y - own[seg].y);
-  for (const auto& [m, e] : bands_[row(y)]) {
+  if (band_start_.empty()) build();
+  const int band = row(y);
+  for (std::uint32_t i = band_start_[band]; i < band_start_[band + 1]; ++i) {
+    const auto [m, e] = refs_[i];
     if (m == loop && e == seg) continue;
     const auto& pts = loops_[m].points;
     const std::uint32_t next = static_cast<std::uint32_t>((e + 1) % pts.size());
