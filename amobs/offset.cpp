@@ -27,6 +27,13 @@ int ray_cast_cells(std::size_t segments, int at_most) {
   return static_cast<int>(std::clamp(side, 1.0, static_cast<double>(at_most)));
 }
 
+bool same_points(const std::vector<BaseSet>& a, const std::vector<BaseSet>& b) {
+  return std::equal(a.begin(), a.end(), b.begin(), b.end(), [](const BaseSet& s, const BaseSet& t) {
+    return std::equal(s.points.begin(), s.points.end(), t.points.begin(), t.points.end(),
+                      [](Point p, Point q) { return p.x == q.x && p.y == q.y; });
+  });
+}
+
 }  // namespace
 
 namespace detail {
@@ -65,15 +72,18 @@ std::vector<Polyline> offset(std::span<const Polyline> base_sets, double radius,
   };
   std::vector<BaseSet> samples = std::move(sets);
   sets = chords_of(samples);
-  const bool touching = in_contact(sets);
+  // Chords that keep every sample (staircases: every point a corner) are the samples: their contacts are found
+  // once, by the rebuilding itself, and the rebuilt rings need no second pass.
+  const bool kept_all = same_points(sets, samples);
+  const bool touching = kept_all ? regularize(samples) : in_contact(sets);
   if (touching) {
     // Touching sets are rebuilt from their samples, before the chords: the chords of a stretch given twice need
     // not coincide (the greedy pass starts where each copy starts), so their region can differ from the
     // samples' (a fuzz input kept points 325 counts beyond r). The chords may touch anew: once more. (The chords
     // are only asked whether they touch, first: rebuilding them was a third of a traced bitmap's offset.)
-    regularize(samples);
+    if (!kept_all) regularize(samples);
     sets = chords_of(samples);
-    regularize(sets);
+    if (!same_points(sets, samples)) regularize(sets);
   } else {
     samples = {};  // not needed any more: the memory of a large input is its samples
   }
@@ -83,11 +93,18 @@ std::vector<Polyline> offset(std::span<const Polyline> base_sets, double radius,
   const SegmentTree tree(std::move(segments));     // distances
   // Interference margin: ε, but never more than half the radius, so that tiny radii still trim.
   const double reach = r - std::min(options.tolerance, r / 2);
+  // Where every set is closed and none crosses another, one raw loop per set and the winding numbers decide the
+  // pieces exactly (Method 4); elsewhere both sides where needed and the distance probes.
+  const std::optional<std::vector<Sides>> exact = winding_sides(sets, grid, radius, touching);
   std::vector<RawLoop> loops =
-      raw_loops(sets, sides_needed(sets, grid, radius), r, options.tolerance / 4, tree, reach);
+      raw_loops(sets, exact ? *exact : sides_needed(sets, grid, radius), r, options.tolerance / 4, tree, reach);
   mark_dead(loops, tree, reach);
   const std::vector<Event> events = intersections(loops);
-  std::vector<Polyline> curves = linked_curves(sets, loops, events, grid, tree, radius, options.tolerance, reach);
+  std::optional<WindingIndex> winding;
+  if (exact) winding.emplace(loops, radius < 0);
+  if (winding && !winding->exact()) winding.reset();  // beyond 2^31 counts: the probes decide
+  std::vector<Polyline> curves = linked_curves(sets, loops, events, grid, tree, radius, options.tolerance, reach,
+                                               winding ? &*winding : nullptr);
   if (!touching) return without_interference(std::move(curves), tree, reach);
   // e(j) (accuracy) measures from the samples' region, so the last check does too (a fuzz input kept a point
   // 1640 counts from a retraced stretch of the samples at r = 2035).
