@@ -34,25 +34,13 @@ struct FinishArgs {
 // The tool library's values for what the command line left out: --tool N gives the diameter, shape, feeds and
 // spindle speed; [machine] the post, units and heights.
 void apply_library(FinishArgs& a) {
-  const std::optional<jobs::ToolLibrary> library = cli::load_tool_library("finish", a.machine, a.input);
-  if (library) {
-    const jobs::LibraryTool* tool =
-        a.diameter->count() > 0 ? library->tool(a.job.tool) : cli::library_tool("finish", *library, a.job.tool);
-    cli::apply_tool_library(*library, tool, a.machine, a.job);
-    if (tool && a.diameter->count() == 0) {
-      a.plan.tool_diameter = tool->diameter;
-      a.job.library_values.push_back("tool " + std::to_string(tool->number) + ": diameter");
-    }
-    if (tool && a.shape_option->count() == 0) {
-      a.shape = tool->shape;
-      a.job.library_values.push_back("tool " + std::to_string(tool->number) + ": shape");
-    }
-    cli::library_height(*library, library->machine.stock_top, "stock_top", a.stock_top, a.plan.stock_top, a.job);
-    cli::library_height(*library, library->machine.clearance, "clearance", a.clearance, a.plan.clearance, a.job);
-    cli::library_height(*library, library->machine.safe_z, "safe_z", a.safe_z, a.plan.safe_z, a.job);
+  const jobs::LibraryTool* tool =
+      cli::apply_one_tool_library("finish", a.machine, {a.diameter, a.stock_top, a.clearance, a.safe_z}, a.input, a.plan.tool_diameter,
+                                  a.plan.stock_top, a.plan.clearance, a.plan.safe_z, a.job);
+  if (tool && a.shape_option->count() == 0) {
+    a.shape = tool->shape;
+    a.job.library_values.push_back("tool " + std::to_string(tool->number) + ": shape");
   }
-  if (a.plan.tool_diameter == 0)
-    cli::refuse("finish", "--tool-diameter", "", "--tool-diameter D (or --tool N of the tool library) is required");
 }
 
 // A CSV profile: header x,z (mm), one point per row.

@@ -26,6 +26,8 @@ struct ProfileArgs {
   cli::SvgInput svg;
   jobs::ProfileOptions plan;
   jobs::JobSettings job;
+  cli::MachineOptions machine;
+  cli::OneToolOptions given;  // what the tool library may fill
 };
 
 int run_profile(ProfileArgs& a) {
@@ -42,7 +44,7 @@ int run_profile(ProfileArgs& a) {
   a.plan.direction = a.direction == "climb" ? jobs::Direction::kClimb : jobs::Direction::kConventional;
   std::vector<drawing::BaseSet> sets;
   try {
-    sets = drawing::import_svg(text.str(), import_options(a.svg, a.input, a.plan.counts_per_mm));
+    sets = drawing::import_drawing(text.str(), import_options(a.svg, a.input, a.plan.counts_per_mm));
   } catch (const drawing::SvgError& e) {
     print_svg_error(a.input, e);
     return kExitInputError;
@@ -78,13 +80,14 @@ vepro::cli::RegisterCommand reg{64, [](CLI::App& app, int& rc) {
   static ProfileArgs a;
   a.plan.safe_z = std::numeric_limits<double>::quiet_NaN();
   auto* sub = app.add_subcommand("profile", "Cut a drawing's outlines out (or in, or along) with holding tabs: an SVG to a safe job folder");
-  cli::add_input(*sub, "drawing", a.input, "SVG drawing; the outlines of its filled regions are profiled")->required();
+  cli::add_input(*sub, "drawing", a.input, "SVG, SVGZ or DXF drawing (read by its content); the outlines of its filled regions, a DXF's closed outlines even-odd, are profiled")->required();
   cli::add_job_folder_option(*sub, a.output);
   cli::add_choice(*sub, "--side", a.side,
                   "outside: the filled region is the part, the tool stays off it (contours cut outside, holes inside); inside: the "
                   "filled region is waste, the tool stays in it; on: the tool centre on the outline",
                   {"outside", "inside", "on"});
-  cli::add_number(*sub, "--tool-diameter", a.plan.tool_diameter, "end mill diameter", cli::ranges::tool_diameter_mm())->required();
+  a.given.diameter = cli::add_number(*sub, "--tool-diameter", a.plan.tool_diameter, "end mill diameter (required unless --tool names a tool of the tool library)",
+                                     cli::ranges::tool_diameter_mm());
   cli::add_number(*sub, "--depth", a.plan.depth, "cut depth below the stock top (through the stock: its thickness)", cli::real(0.001, 1000, "mm"))->required();
   cli::add_number(*sub, "--step-down", a.plan.step_down, "depth per level (default: the whole depth)", cli::real(0.001, 1000, "mm"));
   cli::add_number(*sub, "--tabs", a.plan.tabs, "holding tabs per outline, evenly spaced and off corners, left standing on the last levels",
@@ -97,16 +100,18 @@ vepro::cli::RegisterCommand reg{64, [](CLI::App& app, int& rc) {
   cli::add_choice(*sub, "--direction", a.direction, "climb or conventional (spindle clockwise, M3)", {"climb", "conventional"});
   cli::add_number(*sub, "--ramp-angle", a.plan.ramp_degrees, "slope of the descent along the lead-in and the outline, level to level",
                   cli::real(0.1, 45, "degrees"));
-  cli::add_number(*sub, "--stock-top", a.plan.stock_top, "Z of the stock top", cli::ranges::z_mm());
-  cli::add_number(*sub, "--clearance", a.plan.clearance, "height above the stock top where rapids end", cli::ranges::clearance_mm());
-  cli::add_number(*sub, "--safe-z", a.plan.safe_z, "absolute Z of rapid travel, start and end (default: stock top + 5)", cli::ranges::height_mm());
+  a.given.stock_top = cli::add_number(*sub, "--stock-top", a.plan.stock_top, "Z of the stock top", cli::ranges::z_mm());
+  a.given.clearance = cli::add_number(*sub, "--clearance", a.plan.clearance, "height above the stock top where rapids end", cli::ranges::clearance_mm());
+  a.given.safe_z = cli::add_number(*sub, "--safe-z", a.plan.safe_z, "absolute Z of rapid travel, start and end (default: stock top + 5)", cli::ranges::height_mm());
   a.job.max_memory = jobs::kDefaultJobMemory;
   cli::add_number(*sub, "--max-memory", a.job.max_memory, "bytes the job may take (0: no budget): a job whose stream would need more is refused",
                   cli::whole(0, INT64_MAX, "bytes"));
-  cli::add_machine_options(*sub, a.job, "cutting feed (G-code F)", "feed of descents (ramps)", "--tool");
+  a.machine = cli::add_machine_options(*sub, a.job, "cutting feed (G-code F)", "feed of descents (ramps)", "--tool");
   cli::add_svg_options(*sub, a.svg, "scale the drawing so its larger extent is this many mm (default: 1:1, as vepro import)",
                        "sampling step along the drawing");
   cli::after_parse(*sub, [] {
+    cli::apply_one_tool_library("profile", a.machine, a.given, a.input, a.plan.tool_diameter, a.plan.stock_top, a.plan.clearance,
+                                a.plan.safe_z, a.job);
     if (a.plan.step_down > 0 && a.plan.depth / a.plan.step_down > kMaxLevels)
       cli::refuse("profile", "--step-down", cli::default_text_of(a.plan.step_down),
                   "makes " + std::to_string(std::llround(std::ceil(a.plan.depth / a.plan.step_down))) + " levels of --depth " +

@@ -112,6 +112,26 @@ void library_height(const jobs::ToolLibrary& library, const std::optional<double
   job.library_values.push_back(std::string("machine: ") + key);
 }
 
+const jobs::LibraryTool* apply_one_tool_library(const char* command, const MachineOptions& machine, const OneToolOptions& given,
+                                                const std::string& input, double& diameter, double& stock_top, double& clearance,
+                                                double& safe_z, jobs::JobSettings& job) {
+  const jobs::LibraryTool* tool = nullptr;
+  if (const std::optional<jobs::ToolLibrary> library = load_tool_library(command, machine, input)) {
+    // A typed diameter keeps the library's feeds for a tool it has, and needs no tool it lacks.
+    tool = given.diameter->count() > 0 ? library->tool(job.tool) : library_tool(command, *library, job.tool);
+    apply_tool_library(*library, tool, machine, job);
+    if (tool && given.diameter->count() == 0) {
+      diameter = tool->diameter;
+      job.library_values.push_back("tool " + std::to_string(tool->number) + ": diameter");
+    }
+    library_height(*library, library->machine.stock_top, "stock_top", given.stock_top, stock_top, job);
+    library_height(*library, library->machine.clearance, "clearance", given.clearance, clearance, job);
+    library_height(*library, library->machine.safe_z, "safe_z", given.safe_z, safe_z, job);
+  }
+  if (diameter == 0) refuse(command, "--tool-diameter", "", "--tool-diameter D (or --tool N of the tool library) is required");
+  return tool;
+}
+
 void add_svg_options(CLI::App& sub, SvgInput& svg, const char* size_help, const char* step_help) {
   auto* size = add_number(sub, "--size", svg.size, size_help, real(0.1, 2000, "mm"));
   add_number(sub, "--scale", svg.scale, "the drawing's physical size times this (as vepro import)", real(0.001, 1000, ""))->excludes(size);

@@ -62,6 +62,17 @@ void apply_tool_library(const jobs::ToolLibrary& library, const jobs::LibraryToo
 void library_height(const jobs::ToolLibrary& library, const std::optional<double>& value, const char* key,
                     const CLI::Option* given, double& height, jobs::JobSettings& job);
 
+// The options of a one-tool job (profile, engrave, drill, finish) that the tool library may fill.
+struct OneToolOptions {
+  CLI::Option *diameter = nullptr, *stock_top = nullptr, *clearance = nullptr, *safe_z = nullptr;
+};
+// --tool N's diameter, feeds and spindle speed and the library's machine settings and heights, each where the
+// command line left it out (recorded in `job`); then a job without a diameter is refused. Returns the library's
+// tool (nullptr: no library or no --tool).
+const jobs::LibraryTool* apply_one_tool_library(const char* command, const MachineOptions& machine, const OneToolOptions& given,
+                                                const std::string& input, double& diameter, double& stock_top, double& clearance,
+                                                double& safe_z, jobs::JobSettings& job);
+
 // --size, --scale, --strokes, --step and --join.
 void add_svg_options(CLI::App& sub, SvgInput& svg, const char* size_help, const char* step_help);
 

@@ -12,29 +12,33 @@ export CCACHE_BASEDIR=$PWD   # cache hits across clones in different folders
 fuzz_seconds=${VEPRO_FUZZ_SECONDS:-15}
 
 stage() { printf '\n=== %s ===\n' "$*"; }
-# The terminal tests of Ctrl-C type into a pty while libedit reads it: a key that lands between two of its reads
-# can be taken late, so they get up to three runs (a defect fails every one) and the rest of the suite one.
-terminal='DebugCli\.CtrlC'
+# Tests that bound a wall-clock time get up to three runs (a defect fails every one), the rest of the suite one:
+# the terminal tests of Ctrl-C type into a pty while libedit reads it, and a key that lands between two of its
+# reads can be taken late; vepro dap's answers while a program runs are bounded at 100 ms, which a load spike on
+# a 2-core machine can pass once.
+timed='DebugCli\.CtrlC|DapRunning\.'
 
 stage "release build and tests"
 cmake -S . -B build/release -G Ninja -DCMAKE_BUILD_TYPE=Release -DVEPRO_TESTS=ON -DVEPRO_BENCH=ON >/dev/null
 cmake --build build/release -j "$jobs"
-ctest --test-dir build/release --output-on-failure -j "$jobs" -E "$terminal"
-ctest --test-dir build/release --output-on-failure -R "$terminal" --repeat until-pass:3
+ctest --test-dir build/release --output-on-failure -j "$jobs" -E "$timed"
+ctest --test-dir build/release --output-on-failure -R "$timed" --repeat until-pass:3
 
 stage "AddressSanitizer + UndefinedBehaviorSanitizer"
 cmake -S . -B build/asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVEPRO_SANITIZE=address -DVEPRO_BENCH=OFF >/dev/null
 cmake --build build/asan -j "$jobs"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-  ctest --test-dir build/asan --output-on-failure -j "$jobs" -LE slow -E "$terminal"
+  ctest --test-dir build/asan --output-on-failure -j "$jobs" -LE slow -E "$timed"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-  ctest --test-dir build/asan --output-on-failure -LE slow -R "$terminal" --repeat until-pass:3
+  ctest --test-dir build/asan --output-on-failure -LE slow -R "$timed" --repeat until-pass:3
 
 stage "ThreadSanitizer (tests labelled 'threads')"
 cmake -S . -B build/tsan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVEPRO_SANITIZE=thread -DVEPRO_BENCH=OFF >/dev/null
 cmake --build build/tsan -j "$jobs" --target threaded_tests
 TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 \
-  ctest --test-dir build/tsan --output-on-failure -j "$jobs" -L threads --no-tests=ignore
+  ctest --test-dir build/tsan --output-on-failure -j "$jobs" -L threads -E "$timed" --no-tests=ignore
+TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 \
+  ctest --test-dir build/tsan --output-on-failure -L threads -R "$timed" --repeat until-pass:3 --no-tests=ignore
 
 stage "libFuzzer, ${fuzz_seconds}s per target"
 CC=clang CXX=clang++ cmake -S . -B build/fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVEPRO_FUZZ=ON \

@@ -15,7 +15,8 @@ add_executable(debugger_dap_tests dap_test.cpp dap_running_test.cpp dap_conforma
 target_link_libraries(debugger_dap_tests PRIVATE vepro_dap vepro_debugger vepro_asm GTest::gtest_main)
 target_include_directories(debugger_dap_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests/vm)
 target_compile_definitions(debugger_dap_tests PRIVATE VEPRO_DEBUGGER_TESTS="${CMAKE_CURRENT_SOURCE_DIR}"
-                                                      VEPRO_EXAMPLES="${PROJECT_SOURCE_DIR}/examples")
+                                                      VEPRO_EXAMPLES="${PROJECT_SOURCE_DIR}/examples"
+                                                      VEPRO_SANITIZED=$<BOOL:${VEPRO_SANITIZE}>)
 gtest_discover_tests(debugger_dap_tests TEST_PREFIX "debugger." PROPERTIES LABELS threads TIMEOUT 120
                      WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 

@@ -11,8 +11,10 @@ using namespace std::chrono_literals;
 
 namespace {
 
-// The bound for an answer while the program runs.
-constexpr std::chrono::milliseconds kAnswer{100};
+// The bound for an answer while the program runs. A sanitizer's instrumentation makes every VM step 5-15x slower
+// (a reverse continue's stop under TSan measured 300-350 ms), so its builds allow five times as long: still far
+// below a wait for the run, which never ends here.
+constexpr std::chrono::milliseconds kAnswer{VEPRO_SANITIZED ? 500 : 100};
 
 const std::string kForever = kPrograms + "/forever.vasm";
 
@@ -107,8 +109,11 @@ TEST(DapRunning, PauseStopsALineStepThatNeverEnds) {
   const size_t from = c.seen();
   EXPECT_TRUE(timed(c, "pause", {{"threadId", 0}})["success"]);
   EXPECT_EQ(timed_end(c, from)["body"]["reason"], "pause");
+  // In the subroutine (INC or JMP), or still on the JSR when the pause came before the worker's first step (a
+  // loaded machine): either way stopped where the program stands, not after the step.
   const json stack = c.request("stackTrace", {{"threadId", 0}});
-  EXPECT_EQ(stack["body"]["stackFrames"][0]["name"].get<std::string>().substr(0, 4), "Spin") << stack;  // INC or JMP
+  const json& top = stack["body"]["stackFrames"][0];
+  EXPECT_TRUE(top["name"].get<std::string>().starts_with("Spin") || top["line"] == 3) << stack;
   EXPECT_EQ(c.finish(), 0) << c.log();
 }
 

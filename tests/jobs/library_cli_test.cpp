@@ -1,4 +1,4 @@
-// `vepro pocket` and `vepro finish` with a tool library (vepro.toml): a tool of it fills the job's diameter, feeds
+// `vepro pocket`, `profile`, `engrave`, `drill` and `finish` with a tool library (vepro.toml): a tool of it fills the job's diameter, feeds
 // and spindle; its machine settings the post and heights; the command line overrides; job.json records the file.
 #include <gtest/gtest.h>
 
@@ -110,6 +110,26 @@ TEST_F(Library, TheUsersConfigIsTheFallbackAndFinishTakesTheToolsShape) {
   EXPECT_EQ(run("finish " + (dir / "wave.csv").string() + " -o " + job + " --tool 4 --length 10 --stepover 1"), 2);
   EXPECT_TRUE(has(log(), "--tool 4: the tool library " + (dir / "config" / "vepro" / "vepro.toml").string() + " has no tool 4 (it has 3, 5)")) << log();
   EXPECT_EQ(run("finish " + (dir / "wave.csv").string() + " -o " + job + " --length 10 --stepover 1"), 2);
+  EXPECT_TRUE(has(log(), "--tool-diameter D (or --tool N of the tool library) is required")) << log();
+}
+
+TEST_F(Library, ProfileEngraveAndDrillTakeTheToolFromTheLibrary) {
+  write(dir / "vepro.toml", kLibrary);
+  write(dir / "hole.svg", R"(<svg xmlns="http://www.w3.org/2000/svg" width="40mm" height="30mm" viewBox="0 0 40 30">
+<circle cx="20" cy="15" r="2" fill="black"/></svg>)");
+  const std::string part = (dir / "part.svg").string();
+  for (const std::string& command : {"profile " + part + " --depth 1", "engrave " + part + " --depth 0.2", "drill " + (dir / "hole.svg").string() + " --depth 1"}) {
+    const std::string job = (dir / "job").string();
+    ASSERT_EQ(run(command + " -o " + job + " --tool 3"), 0) << command << "\n" << log();
+    const std::string json = read(dir / "job" / "job.json"), ngc = read(dir / "job" / "job.ngc");
+    EXPECT_TRUE(has(json, R"("diameter": 4.0)") && has(json, R"("tool 3: diameter")")) << command << "\n" << json;
+    EXPECT_TRUE(has(json, R"("feed": 1234.0)") && has(json, R"("spindle_rpm": 15000)")) << command << "\n" << json;
+    EXPECT_TRUE(has(json, R"("safe_z": 12.0)") && has(json, R"("post": "grbl")")) << command << "\n" << json;
+    EXPECT_TRUE(has(ngc, "S15000 M3")) << command << "\n" << ngc;
+    fs::remove_all(dir / "job");
+  }
+  // Without a library tool and without --tool-diameter, refused naming both.
+  EXPECT_EQ(run("profile " + part + " --depth 1 -o " + (dir / "job").string()), 2);
   EXPECT_TRUE(has(log(), "--tool-diameter D (or --tool N of the tool library) is required")) << log();
 }
 
