@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# `vepro pocket` of an ezdxf-written DXF gives the job of its SVG twin (same regions, levels and passes; cutting and
-# rapid lengths within 0.5 and 2 %); `vepro import` picks the reader by content (a DXF named .svg, an SVG named .dxf, SVGZ);
+# `vepro pocket` and `vepro profile` of an ezdxf-written DXF give the jobs of its SVG twin (same regions, levels and
+# passes; cutting and rapid lengths within 0.5 and 3 %); `vepro import` picks the reader by content (a DXF named .svg, an SVG named .dxf, SVGZ);
 # `vepro finish` reads a DXF profile; a malformed DXF is refused with its line.
 # Usage: dxf_pocket_twin.sh VEPRO TWINS_DIR WORK_DIR   (TWINS_DIR as tests/drawing/dxf/make_twins.py writes it)
 set -euo pipefail
@@ -9,22 +9,25 @@ rm -rf "$work" && mkdir -p "$work"
 fail() { echo "dxf_pocket_twin: FAIL: $*" >&2; exit 1; }
 
 for part in plate blocks; do
-  for kind in dxf svg; do
-    "$vepro" pocket "$twins/$part.$kind" -o "$work/$part-$kind" --tool-diameter 3 --depth 2 --step-down 1 \
-      >/dev/null 2>"$work/$part-$kind.err" || fail "$part.$kind: pocket failed: $(cat "$work/$part-$kind.err")"
-    grep -q '^check: passed' "$work/$part-$kind/summary.txt" || fail "$part.$kind: check did not pass"
-  done
-  # line 1: job name, kind, regions, levels, passes, tool, stepover
-  a=$(head -1 "$work/$part-dxf/summary.txt") b=$(head -1 "$work/$part-svg/summary.txt")
-  [ "$a" = "$b" ] || fail "$part: '$a' differs from the SVG twin's '$b'"
-  # the stream line's lengths: cutting within 0.5 %, rapids (their order follows the sets' start points) within 2 %
-  for limit in cutting:0.005 rapid:0.02; do
-    what=${limit%%:*}
-    x=$(grep '^stream:' "$work/$part-dxf/summary.txt" | sed -n "s/.* $what \([0-9.]*\) mm.*/\1/p")
-    y=$(grep '^stream:' "$work/$part-svg/summary.txt" | sed -n "s/.* $what \([0-9.]*\) mm.*/\1/p")
-    awk -v x="$x" -v y="$y" -v k="${limit#*:}" 'BEGIN { d = x - y; if (d < 0) d = -d; exit !(y > 0 && d <= k * y) }' ||
-      fail "$part: $what $x mm, the SVG twin $y mm"
-    echo "$part: $what $x mm (SVG twin $y mm)"
+  for job in "pocket --depth 2 --step-down 1" "profile --depth 2 --step-down 1 --tabs 2"; do
+    command=${job%% *} name=$part-${job%% *}
+    for kind in dxf svg; do
+      "$vepro" $command "$twins/$part.$kind" -o "$work/$name-$kind" --tool-diameter 3 ${job#* } \
+        >/dev/null 2>"$work/$name-$kind.err" || fail "$part.$kind: $command failed: $(cat "$work/$name-$kind.err")"
+      grep -q '^check: passed' "$work/$name-$kind/summary.txt" || fail "$part.$kind: $command: check did not pass"
+    done
+    # line 1: job name, kind, regions (loops), levels, passes, tool, stepover
+    a=$(head -1 "$work/$name-dxf/summary.txt") b=$(head -1 "$work/$name-svg/summary.txt")
+    [ "$a" = "$b" ] || fail "$part $command: '$a' differs from the SVG twin's '$b'"
+    # the stream line's lengths: cutting within 0.5 %, rapids (their order and the leads follow the sets' start points) within 3 %
+    for limit in cutting:0.005 rapid:0.03; do
+      what=${limit%%:*}
+      x=$(grep '^stream:' "$work/$name-dxf/summary.txt" | sed -n "s/.* $what \([0-9.]*\) mm.*/\1/p")
+      y=$(grep '^stream:' "$work/$name-svg/summary.txt" | sed -n "s/.* $what \([0-9.]*\) mm.*/\1/p")
+      awk -v x="$x" -v y="$y" -v k="${limit#*:}" 'BEGIN { d = x - y; if (d < 0) d = -d; exit !(y > 0 && d <= k * y) }' ||
+        fail "$part $command: $what $x mm, the SVG twin $y mm"
+      echo "$part $command: $what $x mm (SVG twin $y mm)"
+    done
   done
 done
 
