@@ -1,8 +1,6 @@
 // `vepro drill`: a drawing's circles up to a diameter drilled at their centres, in pecks if asked, to a safe job folder (docs/reference/jobs.md).
 #include "command.h"
-#include "file_options.h"
-#include "input_file.h"
-#include "interrupt.h"
+#include "drawing_job.h"
 #include "job_options.h"
 #include "number_option.h"
 
@@ -10,10 +8,8 @@
 #include "jobs/job_budget.h"
 
 #include <cmath>
-#include <fstream>
 #include <iostream>
 #include <limits>
-#include <sstream>
 
 namespace {
 
@@ -31,53 +27,16 @@ struct DrillArgs {
 };
 
 int run_drill(DrillArgs& a) {
-  using namespace vepro::cli;
-  std::ifstream in;
-  if (!open_input(in, "drill", a.input)) return kExitInputError;
-  StagedJobFolder staged;
-  if (const int refused = staged.stage("drill", a.output)) return refused;
-  catch_interrupts();
-  a.job.cancel = &stop_requested;
-  std::ostringstream text;
-  text << in.rdbuf();
-  std::vector<drawing::BaseSet> sets;
-  try {
-    sets = drawing::import_drawing(text.str(), import_options(a.svg, a.input, a.plan.counts_per_mm));
-  } catch (const drawing::SvgError& e) {
-    print_svg_error(a.input, e);
-    return kExitInputError;
-  }
-  jobs::DrillPlan plan;
-  try {
-    plan = jobs::plan_drill(sets, a.plan);
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "vepro drill: error: " << a.input << ": " << e.what() << '\n';
-    return kExitInputError;
-  }
-  for (const std::string& note : plan.notes) std::cerr << "vepro drill: warning: " << a.input << ": " << note << '\n';
-  place_job(a.job, a.output, a.input);
-  a.job.dir = staged.dir();
-  jobs::JobResult result;
-  try {
-    result = jobs::write_drill_job(plan, a.plan, a.job, std::cerr);
-  } catch (const jobs::JobOptionError& e) {
-    std::cerr << "vepro drill: error: " << e.what() << '\n';
-    return kExitUsage;
-  } catch (const std::exception& e) {
-    if (interrupted()) return interrupted_job("drill");
-    std::cerr << "vepro drill: error: " << e.what() << '\n';
-    return kExitInputError;
-  }
-  if (interrupted()) return interrupted_job("drill");
-  if (const int failed = staged.commit("drill")) return failed;
-  a.job.dir = a.output;
-  return job_exit_code("drill", result, a.job);
+  return cli::run_drawing_job(
+      "drill", a.input, a.output, a.svg, a.plan.counts_per_mm, a.job,
+      [&a](const std::vector<drawing::BaseSet>& sets) { return jobs::plan_drill(sets, a.plan); },
+      [&a](const jobs::DrillPlan& plan) { return jobs::write_drill_job(plan, a.plan, a.job, std::cerr); });
 }
 
 vepro::cli::RegisterCommand reg{66, [](CLI::App& app, int& rc) {
   static DrillArgs a;
   a.plan.safe_z = std::numeric_limits<double>::quiet_NaN();
-  auto* sub = app.add_subcommand("drill", "Drill a drawing's circles up to a diameter at their centres: an SVG to a safe job folder");
+  auto* sub = app.add_subcommand("drill", "Drill a drawing's circles up to a diameter at their centres: a drawing to a safe job folder");
   cli::add_input(*sub, "drawing", a.input, "SVG, SVGZ or DXF drawing (read by its content); its circles (filled or stroked) up to --max-diameter are drilled")->required();
   cli::add_job_folder_option(*sub, a.output);
   a.given.diameter = cli::add_number(*sub, "--tool-diameter", a.plan.tool_diameter, "the drill's diameter (required unless --tool names a tool of the tool library)",

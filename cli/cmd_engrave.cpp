@@ -1,8 +1,6 @@
 // `vepro engrave`: the tool centre along a drawing's paths (stroke centre lines, outlines) to a depth, to a safe job folder (docs/reference/jobs.md).
 #include "command.h"
-#include "file_options.h"
-#include "input_file.h"
-#include "interrupt.h"
+#include "drawing_job.h"
 #include "job_options.h"
 #include "number_option.h"
 
@@ -10,10 +8,8 @@
 #include "jobs/job_budget.h"
 
 #include <cmath>
-#include <fstream>
 #include <iostream>
 #include <limits>
-#include <sstream>
 
 namespace {
 
@@ -31,53 +27,16 @@ struct EngraveArgs {
 };
 
 int run_engrave(EngraveArgs& a) {
-  using namespace vepro::cli;
-  std::ifstream in;
-  if (!open_input(in, "engrave", a.input)) return kExitInputError;
-  StagedJobFolder staged;
-  if (const int refused = staged.stage("engrave", a.output)) return refused;
-  catch_interrupts();
-  a.job.cancel = &stop_requested;
-  std::ostringstream text;
-  text << in.rdbuf();
-  std::vector<drawing::BaseSet> sets;
-  try {
-    sets = drawing::import_drawing(text.str(), import_options(a.svg, a.input, a.plan.counts_per_mm));
-  } catch (const drawing::SvgError& e) {
-    print_svg_error(a.input, e);
-    return kExitInputError;
-  }
-  jobs::EngravePlan plan;
-  try {
-    plan = jobs::plan_engrave(sets, a.plan);
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "vepro engrave: error: " << a.input << ": " << e.what() << '\n';
-    return kExitInputError;
-  }
-  for (const std::string& note : plan.notes) std::cerr << "vepro engrave: warning: " << a.input << ": " << note << '\n';
-  place_job(a.job, a.output, a.input);
-  a.job.dir = staged.dir();
-  jobs::JobResult result;
-  try {
-    result = jobs::write_engrave_job(plan, a.plan, a.job, std::cerr);
-  } catch (const jobs::JobOptionError& e) {
-    std::cerr << "vepro engrave: error: " << e.what() << '\n';
-    return kExitUsage;
-  } catch (const std::exception& e) {
-    if (interrupted()) return interrupted_job("engrave");
-    std::cerr << "vepro engrave: error: " << e.what() << '\n';
-    return kExitInputError;
-  }
-  if (interrupted()) return interrupted_job("engrave");
-  if (const int failed = staged.commit("engrave")) return failed;
-  a.job.dir = a.output;
-  return job_exit_code("engrave", result, a.job);
+  return cli::run_drawing_job(
+      "engrave", a.input, a.output, a.svg, a.plan.counts_per_mm, a.job,
+      [&a](const std::vector<drawing::BaseSet>& sets) { return jobs::plan_engrave(sets, a.plan); },
+      [&a](const jobs::EngravePlan& plan) { return jobs::write_engrave_job(plan, a.plan, a.job, std::cerr); });
 }
 
 vepro::cli::RegisterCommand reg{65, [](CLI::App& app, int& rc) {
   static EngraveArgs a;
   a.plan.safe_z = std::numeric_limits<double>::quiet_NaN();
-  auto* sub = app.add_subcommand("engrave", "Engrave along a drawing's paths (stroke centre lines and outlines) to a depth: an SVG to a safe job folder");
+  auto* sub = app.add_subcommand("engrave", "Engrave along a drawing's paths (stroke centre lines and outlines) to a depth: a drawing to a safe job folder");
   cli::add_input(*sub, "drawing", a.input, "SVG, SVGZ or DXF drawing (read by its content); its stroked paths (centre lines, a DXF's open chains) and filled outlines are engraved")->required();
   cli::add_job_folder_option(*sub, a.output);
   cli::add_number(*sub, "--depth", a.plan.depth, "engraving depth below the stock top", cli::real(0.001, 1000, "mm"))->required();

@@ -1,8 +1,6 @@
 // `vepro profile`: a drawing's outlines cut out (outside), cut in (inside) or along (on) with tabs, to a safe job folder (docs/reference/jobs.md).
 #include "command.h"
-#include "file_options.h"
-#include "input_file.h"
-#include "interrupt.h"
+#include "drawing_job.h"
 #include "job_options.h"
 #include "number_option.h"
 
@@ -10,10 +8,8 @@
 #include "jobs/profile_job.h"
 
 #include <cmath>
-#include <fstream>
 #include <iostream>
 #include <limits>
-#include <sstream>
 
 namespace {
 
@@ -31,55 +27,18 @@ struct ProfileArgs {
 };
 
 int run_profile(ProfileArgs& a) {
-  using namespace vepro::cli;
-  std::ifstream in;
-  if (!open_input(in, "profile", a.input)) return kExitInputError;
-  StagedJobFolder staged;
-  if (const int refused = staged.stage("profile", a.output)) return refused;
-  catch_interrupts();
-  a.job.cancel = &stop_requested;
-  std::ostringstream text;
-  text << in.rdbuf();
   a.plan.side = a.side == "outside" ? jobs::Side::kOutside : a.side == "inside" ? jobs::Side::kInside : jobs::Side::kOn;
   a.plan.direction = a.direction == "climb" ? jobs::Direction::kClimb : jobs::Direction::kConventional;
-  std::vector<drawing::BaseSet> sets;
-  try {
-    sets = drawing::import_drawing(text.str(), import_options(a.svg, a.input, a.plan.counts_per_mm));
-  } catch (const drawing::SvgError& e) {
-    print_svg_error(a.input, e);
-    return kExitInputError;
-  }
-  jobs::ProfilePlan plan;
-  try {
-    plan = jobs::plan_profile(sets, a.plan);
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "vepro profile: error: " << a.input << ": " << e.what() << '\n';
-    return kExitInputError;
-  }
-  for (const std::string& note : plan.notes) std::cerr << "vepro profile: warning: " << a.input << ": " << note << '\n';
-  place_job(a.job, a.output, a.input);
-  a.job.dir = staged.dir();
-  jobs::JobResult result;
-  try {
-    result = jobs::write_profile_job(plan, a.plan, a.job, std::cerr);
-  } catch (const jobs::JobOptionError& e) {
-    std::cerr << "vepro profile: error: " << e.what() << '\n';
-    return kExitUsage;
-  } catch (const std::exception& e) {
-    if (interrupted()) return interrupted_job("profile");
-    std::cerr << "vepro profile: error: " << e.what() << '\n';
-    return kExitInputError;
-  }
-  if (interrupted()) return interrupted_job("profile");
-  if (const int failed = staged.commit("profile")) return failed;
-  a.job.dir = a.output;
-  return job_exit_code("profile", result, a.job);
+  return cli::run_drawing_job(
+      "profile", a.input, a.output, a.svg, a.plan.counts_per_mm, a.job,
+      [&a](const std::vector<drawing::BaseSet>& sets) { return jobs::plan_profile(sets, a.plan); },
+      [&a](const jobs::ProfilePlan& plan) { return jobs::write_profile_job(plan, a.plan, a.job, std::cerr); });
 }
 
 vepro::cli::RegisterCommand reg{64, [](CLI::App& app, int& rc) {
   static ProfileArgs a;
   a.plan.safe_z = std::numeric_limits<double>::quiet_NaN();
-  auto* sub = app.add_subcommand("profile", "Cut a drawing's outlines out (or in, or along) with holding tabs: an SVG to a safe job folder");
+  auto* sub = app.add_subcommand("profile", "Cut a drawing's outlines out (or in, or along) with holding tabs: a drawing to a safe job folder");
   cli::add_input(*sub, "drawing", a.input, "SVG, SVGZ or DXF drawing (read by its content); the outlines of its filled regions, a DXF's closed outlines even-odd, are profiled")->required();
   cli::add_job_folder_option(*sub, a.output);
   cli::add_choice(*sub, "--side", a.side,
