@@ -34,7 +34,7 @@ struct FinishArgs {
 // The tool library's values for what the command line left out: --tool N gives the diameter, shape, feeds and
 // spindle speed; [machine] the post, units and heights.
 void apply_library(FinishArgs& a) {
-  const jobs::LibraryTool* tool =
+  const std::optional<jobs::LibraryTool> tool =
       cli::apply_one_tool_library("finish", a.machine, {a.diameter, a.stock_top, a.clearance, a.safe_z}, a.input, a.plan.tool_diameter,
                                   a.plan.stock_top, a.plan.clearance, a.plan.safe_z, a.job);
   if (tool && a.shape_option->count() == 0) {

@@ -112,14 +112,15 @@ void library_height(const jobs::ToolLibrary& library, const std::optional<double
   job.library_values.push_back(std::string("machine: ") + key);
 }
 
-const jobs::LibraryTool* apply_one_tool_library(const char* command, const MachineOptions& machine, const OneToolOptions& given,
+std::optional<jobs::LibraryTool> apply_one_tool_library(const char* command, const MachineOptions& machine, const OneToolOptions& given,
                                                 const std::string& input, double& diameter, double& stock_top, double& clearance,
                                                 double& safe_z, jobs::JobSettings& job) {
-  const jobs::LibraryTool* tool = nullptr;
+  std::optional<jobs::LibraryTool> chosen;
   if (const std::optional<jobs::ToolLibrary> library = load_tool_library(command, machine, input)) {
     // A typed diameter keeps the library's feeds for a tool it has, and needs no tool it lacks.
-    tool = given.diameter->count() > 0 ? library->tool(job.tool) : library_tool(command, *library, job.tool);
+    const jobs::LibraryTool* tool = given.diameter->count() > 0 ? library->tool(job.tool) : library_tool(command, *library, job.tool);
     apply_tool_library(*library, tool, machine, job);
+    if (tool) chosen = *tool;
     if (tool && given.diameter->count() == 0) {
       diameter = tool->diameter;
       job.library_values.push_back("tool " + std::to_string(tool->number) + ": diameter");
@@ -129,7 +130,7 @@ const jobs::LibraryTool* apply_one_tool_library(const char* command, const Machi
     library_height(*library, library->machine.safe_z, "safe_z", given.safe_z, safe_z, job);
   }
   if (diameter == 0) refuse(command, "--tool-diameter", "", "--tool-diameter D (or --tool N of the tool library) is required");
-  return tool;
+  return chosen;  // a copy: the library ends here
 }
 
 void add_svg_options(CLI::App& sub, SvgInput& svg, const char* size_help, const char* step_help) {

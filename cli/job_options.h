@@ -68,8 +68,8 @@ struct OneToolOptions {
 };
 // --tool N's diameter, feeds and spindle speed and the library's machine settings and heights, each where the
 // command line left it out (recorded in `job`); then a job without a diameter is refused. Returns the library's
-// tool (nullptr: no library or no --tool).
-const jobs::LibraryTool* apply_one_tool_library(const char* command, const MachineOptions& machine, const OneToolOptions& given,
+// tool (none: no library or no --tool).
+std::optional<jobs::LibraryTool> apply_one_tool_library(const char* command, const MachineOptions& machine, const OneToolOptions& given,
                                                 const std::string& input, double& diameter, double& stock_top, double& clearance,
                                                 double& safe_z, jobs::JobSettings& job);
 

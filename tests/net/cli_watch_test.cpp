@@ -105,7 +105,9 @@ TEST_F(ServeCliWatch, RunLimitsMeanWhatTheySay) {
   EXPECT_NE(err.find("`: memory limit: the run's setpoints need more than 1048576 bytes (--max-run-memory)"), std::string::npos)
       << err;
   EXPECT_EQ(err.find("step limit"), std::string::npos) << err;
-  // 64 GiB: more than this machine can reserve unless it has that much memory and swap, or overcommits.
+  // 64 GiB: more than this machine can reserve unless it has that much memory and swap, or overcommits. Not under
+  // AddressSanitizer, whose operator new reports a request it cannot meet and ends the process instead of throwing.
+#ifndef __SANITIZE_ADDRESS__
   const std::string meminfo = slurp("/proc/meminfo"), overcommit = slurp("/proc/sys/vm/overcommit_memory");
   const auto kib = [&](const std::string& key) { return std::stoull(meminfo.substr(meminfo.find(key) + key.size())); };
   if (overcommit != "1\n" && (kib("MemTotal:") + kib("SwapTotal:")) * 1024 < (uint64_t{1} << 36)) {
@@ -113,6 +115,7 @@ TEST_F(ServeCliWatch, RunLimitsMeanWhatTheySay) {
     EXPECT_NE(slurp(dir_ / "err.txt").find("--max-run-memory 68719476736: this machine cannot reserve"), std::string::npos)
         << slurp(dir_ / "err.txt");
   }
+#endif
 }
 
 // A finished run lets go of its setpoint table: the next run computes without the last one's table beside it, so
