@@ -303,6 +303,9 @@ Measured measure(const std::string& command) {
 // instructions: a checkpoint of the 16 kernels' state every 65536 of them at first, far more than 64 MiB of them
 // (the undone fault is the step limit's, whose instruction never ran).
 TEST(DebugCli, AnEndlessContinueStaysInsideTheCheckpointBudget) {
+#ifdef __SANITIZE_ADDRESS__
+  GTEST_SKIP() << "AddressSanitizer's shadow memory and freed-memory quarantine are part of the process's RSS";
+#endif
   const std::string script = kWork + "endless.dbg";
   std::ofstream(script) << "continue\nbackstep 3\nprint R(4)\nwhere\nstep 2\nprint R(4)\n";
   const Measured m = measure(std::string(VEPRO) + " debug " + vbin_of("forever") + " --checkpoint-memory 64 --max-steps 40000000 --script " +
