@@ -106,8 +106,9 @@ TEST_F(ServeCliWatch, RunLimitsMeanWhatTheySay) {
       << err;
   EXPECT_EQ(err.find("step limit"), std::string::npos) << err;
   // 64 GiB: more than this machine can reserve unless it has that much memory and swap, or overcommits. Not under
-  // AddressSanitizer, whose operator new reports a request it cannot meet and ends the process instead of throwing.
-#ifndef __SANITIZE_ADDRESS__
+  // AddressSanitizer or ThreadSanitizer, whose operator new reports a request it cannot meet and ends the process
+  // instead of throwing.
+#if !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
   const std::string meminfo = slurp("/proc/meminfo"), overcommit = slurp("/proc/sys/vm/overcommit_memory");
   const auto kib = [&](const std::string& key) { return std::stoull(meminfo.substr(meminfo.find(key) + key.size())); };
   if (overcommit != "1\n" && (kib("MemTotal:") + kib("SwapTotal:")) * 1024 < (uint64_t{1} << 36)) {
